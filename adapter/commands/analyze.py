@@ -1,0 +1,41 @@
+"""`analyze`: the optics numbers of a profile's design, without CAD."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from adapter.commands.common import add_profile_args, output_dir, write_json
+
+HELP = "print the optics numbers of a design (no CAD) and write them as JSON"
+EXAMPLES = """examples:
+  python -m adapter analyze phones/mi_a2.yaml
+  python -m adapter analyze phones/mi_a2.yaml --set design.mirror.angle_deg=50 --json
+"""
+
+
+def register(sub) -> None:
+    p = sub.add_parser("analyze", help=HELP, description=HELP.capitalize() + ".",
+                       epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_profile_args(p)
+    p.add_argument("--json", action="store_true", help="also print the JSON to stdout")
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from adapter.analyze import closed_form_analysis, format_table
+    from adapter.design import resolve
+    from adapter.profile import load_profile
+
+    loaded = load_profile(args.profile, args.overrides)
+    design = resolve(loaded)
+    result = {"profile": loaded.shown, "profile_sha256": loaded.digest(),
+              "overrides": list(loaded.overrides), **closed_form_analysis(design)}
+    target = output_dir(args.out, loaded.name) / "analysis.json"
+    write_json(target, result)
+    if args.json:
+        print(json.dumps(result, indent=2, sort_keys=True))
+    else:
+        print(format_table(design.phone_name, result))
+        print(f"\nwritten: {target}")
+    return 0

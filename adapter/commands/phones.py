@@ -1,0 +1,41 @@
+"""`phones`: list the profiles in a folder with their status."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+HELP = "list the phone profiles with their status and how much of each is estimated"
+
+
+def register(sub) -> None:
+    p = sub.add_parser("phones", help=HELP, description=HELP.capitalize() + ".",
+                       epilog="examples:\n  python -m adapter phones\n"
+                              "  python -m adapter phones my_phones/",
+                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("folder", nargs="?", default="phones", help="folder of profiles "
+                                                               "(default: phones)")
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from adapter.errors import ProfileError
+    from adapter.profile import load_profile
+    from adapter.profile.summary import estimated_pct
+
+    folder = Path(args.folder)
+    files = sorted(folder.glob("*.yaml"))
+    if not files:
+        raise ProfileError.single(str(folder), "", "no *.yaml profiles in this folder")
+    print(f"{'profile':24s} {'phone':28s} {'estimated':>9s}  status")
+    bad = 0
+    for path in files:
+        try:
+            loaded = load_profile(path)
+        except ProfileError as exc:
+            bad += 1
+            print(f"{path.stem:24s} {'':28s} {'':>9s}  invalid: {exc.problems[0].render()}")
+            continue
+        p = loaded.profile
+        print(f"{path.stem:24s} {p.phone.name:28s} {estimated_pct(p):8.0f}%  valid")
+    return 1 if bad else 0

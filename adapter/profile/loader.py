@@ -1,0 +1,198 @@
+"""Load a profile: read strict YAML, resolve `extends`, apply `--set` overrides, validate with
+the schema, then check the cross-field rules. Every problem names the file that set the value.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+from pydantic import BaseModel, ValidationError
+
+from adapter.errors import ProfileError
+from adapter.profile.messages import _strip_optional, problems_from
+from adapter.profile.rules import buildability_problems
+from adapter.profile.schema import Profile
+from adapter.profile.yaml_strict import parse_scalar, read_yaml_file
+
+EXTENDS_KEY = "extends"
+_SET_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*$")
+
+
+@dataclass(frozen=True)
+class LoadedProfile:
+    """A validated profile with where it came from.
+
+    `chain` lists the files read, the root ancestor first; `data` is the merged input after
+    `extends` and `--set`, before defaults; `name` (the file stem) names the output folder.
+    """
+
+    profile: Profile
+    shown: str
+    chain: tuple[str, ...]
+    overrides: tuple[str, ...]
+    data: dict
+
+    @property
+    def name(self) -> str:
+        return Path(self.shown).stem
+
+    def digest(self) -> str:
+        """SHA-256 of the resolved profile (defaults filled in), as canonical JSON."""
+        canonical = json.dumps(self.profile.model_dump(mode="json"), sort_keys=True,
+                               separators=(",", ":"))
+        return hashlib.sha256(canonical.encode()).hexdigest()
+
+
+def _shown(path: Path) -> str:
+    try:
+        return str(path.resolve().relative_to(Path.cwd().resolve()))
+    except ValueError:
+        return str(path)
+
+
+def _leaves(data: object, prefix: str = ""):
+    if isinstance(data, dict):
+        for key, value in data.items():
+            yield from _leaves(value, f"{prefix}.{key}" if prefix else key)
+    else:
+        yield prefix
+
+
+def _merge(base: dict, top: dict) -> dict:
+    """Deep merge: mappings merge key by key, anything else in `top` replaces `base`."""
+    out = dict(base)
+    for key, value in top.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merge(out[key], value)
+        else:
+            out[key] = value
+    return out
+
+
+def _record_origins(data: dict, shown: str, origins: dict[str, str]) -> None:
+    for leaf in _leaves(data):
+        origins[leaf] = shown
+
+
+def _schema_walk(key: str) -> str | None:
+    """None if `key` names a field of the profile schema, else the rule it breaks."""
+    current: object = Profile
+    for part in key.split("."):
+        current = _strip_optional(current)
+        if not (isinstance(current, type) and issubclass(current, BaseModel)):
+            return "cannot be set from the command line (it is inside a list or a mapping); " \
+                   "edit the file"
+        if part not in current.model_fields:
+            return f"unknown key (allowed here: {', '.join(current.model_fields)})"
+        current = current.model_fields[part].annotation
+    return None
+
+
+def apply_overrides(data: dict, overrides: Sequence[str], shown: str,
+                    origins: dict[str, str]) -> dict:
+    """Apply `--set key=value` overrides to merged profile data (a new dict is returned)."""
+    out = json.loads(json.dumps(data))
+    where = f"{shown} (--set)"
+    for item in overrides:
+        key, sep, text = item.partition("=")
+        key = key.strip()
+        if not sep or not _SET_KEY.match(key):
+            raise ProfileError.single(where, "", f"--set {item!r}: expected key=value, for "
+                                      "example design.mirror.angle_deg=50")
+        rule = _schema_walk(key)
+        if rule:
+            raise ProfileError.single(where, key, rule)
+        value = parse_scalar(text)
+        node = out
+        parts = key.split(".")
+        for i, part in enumerate(parts[:-1]):
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                raise ProfileError.single(where, ".".join(parts[: i + 1]),
+                                          "is not a mapping in the profile, cannot set inside it")
+            node = child
+        node[parts[-1]] = value
+        for leaf in [k for k in origins if k == key or k.startswith(key + ".")]:
+            del origins[leaf]
+        origins[key] = where
+    return out
+
+
+def load_profile_data(path: str | Path, overrides: Sequence[str] = ()) -> tuple[
+        dict, tuple[str, ...], dict[str, str], str]:
+    """Read a profile file with its `extends` chain and overrides, without validating.
+
+    Returns (merged data, chain of files, origin of each leaf path, shown name of the file).
+    Raises ProfileError.
+    """
+    path = Path(path)
+    shown = str(path)
+    origins: dict[str, str] = {}
+    chain_files: list[str] = []
+
+    def read(p: Path, name: str, stack: list[Path]) -> dict:
+        data = read_yaml_file(p, name)
+        if EXTENDS_KEY in data:
+            base = _extends_target(p, name, data.pop(EXTENDS_KEY), root_dir, stack)
+            merged_base = read(base, _shown(base), [*stack, base])
+            chain_files.append(name)
+            _record_origins(data, name, origins)
+            return _merge(merged_base, data)
+        chain_files.append(name)
+        _record_origins(data, name, origins)
+        return data
+
+    root_dir = path.resolve().parent
+    data = read(path, shown, [path.resolve()])
+    data = apply_overrides(data, overrides, shown, origins)
+    return data, tuple(chain_files), origins, shown
+
+
+def _extends_target(path: Path, shown: str, target_text: object, root_dir: Path,
+                    stack: list[Path]) -> Path:
+    if not isinstance(target_text, str) or not target_text.strip():
+        raise ProfileError.single(shown, EXTENDS_KEY, "must be the path of another profile, "
+                                  "relative to this file", value=target_text, has_value=True)
+    target = (path.parent / target_text).resolve()
+    if Path(target_text).is_absolute() or not target.is_relative_to(root_dir):
+        raise ProfileError.single(shown, EXTENDS_KEY, f"must stay inside {_shown(root_dir)}/ "
+                                  "(a relative path that does not leave it)", value=target_text,
+                                  has_value=True)
+    if target in stack:
+        cycle = " -> ".join(_shown(p) for p in [*stack[stack.index(target):], target])
+        raise ProfileError.single(shown, EXTENDS_KEY, f"extends itself ({cycle})",
+                                  value=target_text, has_value=True)
+    if not target.is_file():
+        raise ProfileError.single(shown, EXTENDS_KEY, "no such profile", value=target_text,
+                                  has_value=True)
+    return target
+
+
+def load_profile(path: str | Path, overrides: Sequence[str] = ()) -> LoadedProfile:
+    """Load and validate one profile file. Raises ProfileError listing every problem found."""
+    data, chain, origins, shown = load_profile_data(path, overrides)
+
+    def origin_of(dotted_path: str) -> str:
+        probe = dotted_path
+        while probe:
+            if probe in origins:
+                return origins[probe]
+            if probe.endswith("]"):
+                probe = re.sub(r"\[\d+\]$", "", probe)
+            else:
+                probe = probe.rsplit(".", 1)[0] if "." in probe else ""
+        return shown
+
+    try:
+        profile = Profile.model_validate(data)
+    except ValidationError as exc:
+        raise ProfileError(problems_from(exc, Profile, origin_of)) from None
+    problems = buildability_problems(profile, origin_of)
+    if problems:
+        raise ProfileError(problems)
+    return LoadedProfile(profile, shown, chain, tuple(overrides), data)

@@ -1,0 +1,124 @@
+"""Schema of the adapter's design (mirrors, slider, fits, fasteners), the user's targets and
+the printer. Fits and fasteners are named, documented values with reasons; geometry code takes
+them from the resolved design and never uses a bare number instead."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field
+
+from adapter.profile.fields import Strict, choice, quantity
+
+
+class Mirror(Strict):
+    """The two square planar mirrors (the same stock for both cameras)."""
+
+    side_mm: float = quantity("Mirror side l_m (square mirror).", ge=10, le=60)
+    thickness_mm: float = quantity("Glass (or acrylic) thickness.", ge=0.5, le=6)
+    kind: Literal["first_surface", "back_surface"] = Field(
+        description="first_surface: reflects at its front face (no ghost image); back_surface: "
+                    "an ordinary mirror, reflecting at its rear face through the glass.")
+    angle_deg: float = quantity("Mirror angle beta between the mirror plane and the phone plane "
+                                "(45 makes the virtual axis parallel to the phone).",
+                                ge=30, le=75)
+    distance_mm: float = quantity("b_m: camera centre to the centre of the reflecting plane, "
+                                  "along the camera's optical axis.", ge=5, le=80)
+
+
+class Slider(Strict):
+    """The baseline slider: each arm slides along the phone's normal on a rail."""
+
+    travel_mm: float = quantity(
+        "Slider travel each way around the design distance b_m.", ge=1, le=20, default=5.0,
+        reason="+/-5 mm covers printing error and the paper's baseline tuning.")
+    tick_pitch_mm: float = quantity(
+        "Spacing of the tick marks on the rail.", ge=0.5, le=5, default=1.0,
+        reason="1 mm steps make a setting repeatable by eye.")
+
+
+class Fits(Strict):
+    """Print clearances, per side (0.4 mm nozzle FDM)."""
+
+    phone_clearance_mm: float = quantity(
+        "Gap between the phone body and the cradle, per side.", ge=0.05, le=1.5, default=0.3,
+        reason="a sliding fit (0.2-0.3 mm per side on FDM) lets the phone slide in by hand; "
+               "the clamp, not friction, holds it.")
+    mirror_pocket_clearance_mm: float = quantity(
+        "Gap between the mirror's edges (and back) and its pocket, per side.", ge=0.05, le=1.0,
+        default=0.25, reason="stock glass + 0.2-0.3 mm drops in without forcing.")
+    slider_clearance_mm: float = quantity(
+        "Gap between a slider and its rail, per side.", ge=0.05, le=1.0, default=0.25,
+        reason="sliding fit 0.2-0.3 mm per side on FDM.")
+
+
+class Fasteners(Strict):
+    """The slider clamp: an M3 screw into a nut trap or a heat-set insert."""
+
+    clamp: Literal["nut", "heat_set_insert"] = choice(
+        "What the clamp screw threads into.", default="nut",
+        reason="an M3 nut needs no soldering iron.")
+    screw_clearance_hole_mm: float = quantity(
+        "Screw clearance hole diameter.", ge=1.5, le=8, default=3.4,
+        reason="M3 clearance hole for FDM.")
+    screw_head_diameter_mm: float = quantity(
+        "Screw head diameter.", ge=3, le=12, default=5.5,
+        reason="ISO 4762 M3 socket head cap screw.")
+    screw_length_mm: float = quantity(
+        "Clamp screw length.", ge=4, le=30, default=10.0, reason="M3x10, the commonest stock.")
+    nut_across_flats_mm: float = quantity(
+        "Nut size across flats.", ge=3, le=12, default=5.5, reason="ISO 4032 M3 nut.")
+    nut_thickness_mm: float = quantity(
+        "Nut thickness.", ge=1, le=8, default=2.4, reason="ISO 4032 M3 nut.")
+    insert_hole_mm: float = quantity(
+        "Hole diameter for the heat-set insert.", ge=2, le=8, default=4.0,
+        reason="typical M3 x 4 insert; take the exact size from its data sheet.")
+    insert_length_mm: float = quantity(
+        "Heat-set insert length.", ge=2, le=10, default=4.0, reason="typical M3 x 4 insert.")
+
+
+class Design(Strict):
+    """The adapter's design: the optics-defining mirror pose and the print parameters."""
+
+    mirror: Mirror
+    slider: Slider = choice("Baseline slider.", default=Slider(),
+                            reason="see each field's reason.")
+    fits: Fits = choice("Print fits.", default=Fits(), reason="see each field's reason.")
+    fasteners: Fasteners = choice("Clamp hardware.", default=Fasteners(),
+                                  reason="see each field's reason.")
+    wall_thickness_mm: float = quantity(
+        "Smallest wall anywhere in a printed part.", ge=1.2, le=6, default=2.0,
+        reason="1.2 mm is the FDM minimum; 2 mm (five 0.4 mm perimeters) keeps the arms stiff so "
+               "the mirror angle holds.")
+    mirror_lip_mm: float = quantity(
+        "How far the pocket's retaining lips reach over the mirror's edge.", ge=0.3, le=1.5,
+        default=1.0, reason="holds the glass while covering little of it (at most 1.5 mm).")
+    camera_window_margin_mm: float = quantity(
+        "Extra room around each camera's ray bundle where the cradle is cut away.",
+        ge=0, le=10, default=1.0, reason="covers placement error of the phone in its cradle.")
+
+
+class Targets(Strict):
+    """What the user needs from the stereo pair."""
+
+    subject_height_m: float = quantity("Height of the subject that must fit in both views.",
+                                       gt=0.01, le=5)
+    max_d_min_m: float = quantity("Largest acceptable d_min: the subject must fit in both "
+                                  "views from this distance on.", gt=0.05, le=50)
+    min_common_fov_pct: float = quantity("Smallest acceptable common FOV, the paper's %FOV "
+                                         "metric at d_min.", ge=0, le=100)
+    min_baseline_mm: float = quantity("Smallest acceptable baseline between the virtual "
+                                      "cameras.", ge=0, le=500)
+
+
+class Printer(Strict):
+    """The FDM printer the parts are laid out for."""
+
+    bed_x_mm: float = quantity("Bed size in x.", ge=80, le=1000, default=250.0,
+                               reason="Prusa MK4 class bed (250 x 210 mm), a common size.")
+    bed_y_mm: float = quantity("Bed size in y.", ge=80, le=1000, default=210.0,
+                               reason="Prusa MK4 class bed (250 x 210 mm), a common size.")
+    max_height_mm: float = quantity("Largest print height.", ge=50, le=1000, default=210.0,
+                                    reason="Prusa MK4 class printer.")
+    nozzle_mm: float = quantity("Nozzle diameter.", ge=0.1, le=1.2, default=0.4,
+                                reason="the common default nozzle.")
