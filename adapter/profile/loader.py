@@ -55,12 +55,13 @@ def _shown(path: Path) -> str:
         return str(path)
 
 
-def _leaves(data: object, prefix: str = ""):
+def _nodes(data: object, prefix: str = ""):
+    """Every dotted path in `data`, mappings included (lists are leaves)."""
+    if prefix:
+        yield prefix
     if isinstance(data, dict):
         for key, value in data.items():
-            yield from _leaves(value, f"{prefix}.{key}" if prefix else key)
-    else:
-        yield prefix
+            yield from _nodes(value, f"{prefix}.{key}" if prefix else key)
 
 
 def _merge(base: dict, top: dict) -> dict:
@@ -75,8 +76,9 @@ def _merge(base: dict, top: dict) -> dict:
 
 
 def _record_origins(data: dict, shown: str, origins: dict[str, str]) -> None:
-    for leaf in _leaves(data):
-        origins[leaf] = shown
+    """Each path a file writes is attributed to it; later (extending) files win."""
+    for node in _nodes(data):
+        origins[node] = shown
 
 
 def _schema_walk(key: str) -> str | None:

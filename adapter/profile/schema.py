@@ -17,10 +17,10 @@ class Profile(Strict):
     folder tree) to start from another profile; that key is resolved before validation.
     """
 
-    phone: Phone
-    cameras: Cameras
-    design: Design
-    targets: Targets
+    phone: Phone = Field(description="the phone's name, body and keep-out zones")
+    cameras: Cameras = Field(description="the front and back cameras")
+    design: Design = Field(description="the adapter's mirrors, slider, fits and fasteners")
+    targets: Targets = Field(description="what the stereo pair must achieve")
     printer: Printer = choice("The printer.", default=Printer(), reason="see each field's "
                                                                         "reason.")
     notes: str = Field("", description="Free text about the profile (kept in the report).",

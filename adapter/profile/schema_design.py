@@ -80,7 +80,7 @@ class Fasteners(Strict):
 class Design(Strict):
     """The adapter's design: the optics-defining mirror pose and the print parameters."""
 
-    mirror: Mirror
+    mirror: Mirror = Field(description="The mirrors' stock and pose (beta, b_m).")
     slider: Slider = choice("Baseline slider.", default=Slider(),
                             reason="see each field's reason.")
     fits: Fits = choice("Print fits.", default=Fits(), reason="see each field's reason.")

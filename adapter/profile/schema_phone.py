@@ -42,7 +42,7 @@ class Phone(Strict):
 
     name: str = Field(min_length=1, max_length=80, description="Display name, e.g. "
                                                                 "'Xiaomi Mi A2'.")
-    body: Body
+    body: Body = Field(description="The body's size and corner radius.")
     clamp_end: Literal["top", "bottom"] = choice(
         "Which end of the phone the cradle clamps; the mirrors sit past that end.",
         default="top",
@@ -144,11 +144,11 @@ class Image(Strict):
 class Camera(Sourced):
     """One camera (front or back): where it is, its bump, its field of view and image."""
 
-    optical_centre: OpticalCentre
+    optical_centre: OpticalCentre = Field(description="Where the lens's centre is on its face.")
     bump: Bump | None = Field(description="The raised camera island, or null for a flush lens "
                                           "(most front cameras).")
-    fov: FieldOfView
-    image: Image
+    fov: FieldOfView = Field(description="Its field of view, in one of three forms.")
+    image: Image = Field(description="The recorded image size.")
     sensor_long_side_along: Literal["phone_length", "phone_width"] = choice(
         "Which way the sensor's long side lies on the phone.",
         default="phone_length",

@@ -40,12 +40,17 @@ class _ComposeOnly(yaml.SafeLoader):
     yaml_implicit_resolvers: dict = {None: [(_PLAIN, re.compile(r".*", re.S))]}
 
 
+def _tag_text(tag: str) -> str:
+    return "!!" + tag.removeprefix("tag:yaml.org,2002:") if tag.startswith("tag:yaml.org,2002:") \
+        else tag
+
+
 def _scalar(node: yaml.ScalarNode) -> object:
     text = node.value
     if node.tag == _STR:  # quoted, or tagged !!str: always a string
         return text
     if node.tag != _PLAIN:
-        raise _Refused(node, f"tag {node.tag!r} is not allowed in a profile")
+        raise _Refused(node, f"tag {_tag_text(node.tag)} is not allowed in a profile")
     if _NULL.match(text):
         return None
     if _BOOL.match(text):
@@ -76,11 +81,11 @@ def _convert(node: yaml.Node, path: str) -> object:
             raise
     if isinstance(node, yaml.SequenceNode):
         if node.tag != _SEQ:
-            raise _Refused(node, f"tag {node.tag!r} is not allowed in a profile", path)
+            raise _Refused(node, f"tag {_tag_text(node.tag)} is not allowed in a profile", path)
         return [_convert(item, f"{path}[{i}]") for i, item in enumerate(node.value)]
     if isinstance(node, yaml.MappingNode):
         if node.tag != _MAP:
-            raise _Refused(node, f"tag {node.tag!r} is not allowed in a profile", path)
+            raise _Refused(node, f"tag {_tag_text(node.tag)} is not allowed in a profile", path)
         out: dict[str, object] = {}
         for key_node, value_node in node.value:
             if key_node.tag == _PLAIN and key_node.value == "<<":
@@ -136,7 +141,7 @@ def read_yaml_text(text: str, shown: str) -> dict:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else None
         problem = exc.problem or exc.context or "malformed YAML"
-        if "\t" in text and "tab" in str(exc).lower():
+        if "\t" in str(exc) or "tab" in str(exc).lower():
             problem = "a tab character is not allowed for indentation in YAML: use spaces"
         raise ProfileError.single(shown, "", f"YAML syntax error: {problem}", line=line) \
             from None

@@ -1,0 +1,3 @@
+extends: _good.yaml
+design:
+  mirror: {kind: silver}

@@ -1,0 +1,3 @@
+extends: _good.yaml
+design:
+  mirror: {angle_deg: 50, distance_mm: 25

@@ -1,0 +1,4 @@
+extends: _good.yaml
+phone:
+  body:
+    corner_radius_mm: 38

@@ -1,0 +1,1 @@
+extends: extends_cycle_b.yaml

@@ -1,0 +1,1 @@
+extends: ../../phones/mi_a2.yaml

@@ -1,0 +1,4 @@
+extends: _good.yaml
+cameras:
+  back:
+    fov: {diagonal_deg: 80}

@@ -1,0 +1,4 @@
+extends: _good.yaml
+phone:
+  body:
+    width_mm: .inf

@@ -1,0 +1,4 @@
+extends: _good.yaml
+phone:
+  keep_out:
+    - {name: volume rocker, side: left, start_mm: 120, length_mm: 40}

@@ -1,0 +1,4 @@
+base: &b {angle_deg: 50}
+design:
+  mirror:
+    <<: *b

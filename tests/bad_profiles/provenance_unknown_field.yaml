@@ -1,0 +1,5 @@
+extends: _good.yaml
+phone:
+  body:
+    provenance:
+      depth_mm: {status: measured, note: calipers}

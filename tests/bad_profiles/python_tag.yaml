@@ -1,0 +1,2 @@
+extends: _good.yaml
+notes: !!python/object/apply:os.system ["echo owned"]

@@ -1,0 +1,3 @@
+extends: _good.yaml
+camera:
+  front: {}

@@ -1,0 +1,3 @@
+extends: _good.yaml
+phone:
+  keep_out: {name: button}

@@ -1,0 +1,40 @@
+"""Project hygiene: CI runs the README's test command, and the code stays ruff-clean."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+
+import pytest
+
+from tests.conftest import ROOT
+
+
+def _readme_commands() -> list[str]:
+    text = (ROOT / "README.md").read_text()
+    block = re.search(r"## Quick start.*?```sh\n(.*?)```", text, re.S)
+    assert block, "README has no quick-start block"
+    return [line for line in block.group(1).splitlines() if line.strip()]
+
+
+def test_readme_quick_start_is_two_commands_and_ci_runs_the_test_one():
+    commands = _readme_commands()
+    assert len(commands) == 2
+    assert "pytest" in commands[1]
+    ci = (ROOT / ".ci" / "run").read_text().splitlines()
+    assert commands[1] in ci
+
+
+def test_readme_first_command_uses_the_default_profile():
+    assert "phones/mi_a2.yaml" in _readme_commands()[0]
+
+
+@pytest.mark.skipif(shutil.which("ruff") is None and subprocess.run(
+    [sys.executable, "-m", "ruff", "--version"], capture_output=True).returncode != 0,
+    reason="ruff not installed (it is in the [test] extra)")
+def test_ruff_clean():
+    result = subprocess.run([sys.executable, "-m", "ruff", "check", str(ROOT)],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stdout + result.stderr
