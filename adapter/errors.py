@@ -43,12 +43,14 @@ class Problem:
     line: int | None = None
 
     def render(self) -> str:
+        """One line: `file[:line]: path = value: rule` (value and path when known)."""
         where = self.file if self.line is None else f"{self.file}:{self.line}"
+        rule = " ".join(self.rule.split())  # YAML library messages can span lines
         if not self.path:
-            return f"{where}: {self.rule}"
+            return f"{where}: {rule}"
         if self.has_value:
-            return f"{where}: {self.path} = {format_value(self.value)}: {self.rule}"
-        return f"{where}: {self.path}: {self.rule}"
+            return f"{where}: {self.path} = {format_value(self.value)}: {rule}"
+        return f"{where}: {self.path}: {rule}"
 
 
 class ProfileError(Exception):

@@ -109,7 +109,12 @@ def apply_overrides(data: dict, overrides: Sequence[str], shown: str,
         rule = _schema_walk(key)
         if rule:
             raise ProfileError.single(where, key, rule)
-        value = parse_scalar(text)
+        try:
+            value = parse_scalar(text)
+        except ProfileError as exc:
+            rule = exc.problems[0].rule
+            raise ProfileError.single(where, key, f"cannot read the value: {rule}", value=text,
+                                      has_value=True) from None
         node = out
         parts = key.split(".")
         for i, part in enumerate(parts[:-1]):
@@ -179,7 +184,12 @@ def load_profile(path: str | Path, overrides: Sequence[str] = ()) -> LoadedProfi
     """Load and validate one profile file. Raises ProfileError listing every problem found."""
     data, chain, origins, shown = load_profile_data(path, overrides)
 
+    set_by_override = [k for k, v in origins.items() if v.endswith("(--set)")]
+
     def origin_of(dotted_path: str) -> str:
+        # A group-level problem caused by an override inside the group is the override's.
+        if any(k.startswith(dotted_path + ".") for k in set_by_override):
+            return f"{shown} (--set)"
         probe = dotted_path
         while probe:
             if probe in origins:

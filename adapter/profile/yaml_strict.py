@@ -145,6 +145,11 @@ def read_yaml_text(text: str, shown: str) -> dict:
             problem = "a tab character is not allowed for indentation in YAML: use spaces"
         raise ProfileError.single(shown, "", f"YAML syntax error: {problem}", line=line) \
             from None
+    except yaml.reader.ReaderError as exc:
+        line = text.count("\n", 0, exc.position) + 1
+        code = exc.character if isinstance(exc.character, int) else ord(exc.character)
+        raise ProfileError.single(shown, "", f"control character U+{code:04X} is not allowed "
+                                  "in YAML", line=line) from None
     except yaml.YAMLError as exc:
         raise ProfileError.single(shown, "", f"YAML syntax error: {exc}") from None
     if root is None:
