@@ -1,0 +1,36 @@
+"""Render a report `Document` as Markdown that reads well on a code forge; pictures become
+files beside it (PNG preferred: forges show it everywhere)."""
+
+from __future__ import annotations
+
+from adapter.report.document import Document, Paragraph, Table
+
+
+def _cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
+
+
+def render_markdown(doc: Document, figure_dir: str) -> tuple[str, dict[str, bytes]]:
+    """(markdown text, {relative file path: bytes}) for the figures it links to."""
+    lines = [f"# {doc.title}", "", f"**{doc.status}**", ""]
+    lines += [f"- {s}" for s in doc.summary] + [""]
+    files: dict[str, bytes] = {}
+    for section in doc.sections:
+        lines += [f"## {section.title}", ""]
+        for block in section.blocks:
+            if isinstance(block, Paragraph):
+                lines += [block.text, ""]
+            elif isinstance(block, Table):
+                if block.caption:
+                    lines += [f"*{block.caption}*", ""]
+                lines.append("| " + " | ".join(_cell(h) for h in block.headers) + " |")
+                lines.append("|" + "---|" * len(block.headers))
+                lines += ["| " + " | ".join(_cell(c) for c in row) + " |" for row in block.rows]
+                lines.append("")
+            else:
+                ext, data = ("png", block.png) if block.png is not None else (
+                    "svg", block.svg.encode())
+                rel = f"{figure_dir}/{block.name}.{ext}"
+                files[rel] = data
+                lines += [f"![{block.caption}]({rel})", "", f"*{block.caption}*", ""]
+    return "\n".join(lines).rstrip() + "\n", files
