@@ -1,6 +1,9 @@
 # Xiaomi Mi A2 (2018), the phone of the paper "Catadioptric stereo on a smartphone".
 # Data from ../shared/data/phones-research.yaml; every number says where it came from.
 # Lengths in mm, angles in degrees. Camera positions: phone upright, seen from that camera's face.
+# Shared targets and the mirror stock come from base/common.yaml.
+
+extends: base/common.yaml
 
 phone:
   name: Xiaomi Mi A2
@@ -48,16 +51,9 @@ cameras:
       image: {status: estimated, note: "20 MP 4:3; not verified"}
 
 design:
-  # The paper's design: beta 55 deg, b_m 25 mm, 30 mm square mirrors.
+  # The paper's design: beta 55 deg, b_m 25 mm, 30 mm square mirrors (kind and thickness from
+  # the base). A later optimizer will choose these per phone.
   mirror:
     side_mm: 30
-    thickness_mm: 2.0
-    kind: first_surface
     angle_deg: 55
     distance_mm: 25
-
-targets:
-  subject_height_m: 1.8       # the paper's average person
-  max_d_min_m: 4.0            # a 4 m deep room
-  min_common_fov_pct: 25
-  min_baseline_mm: 30
