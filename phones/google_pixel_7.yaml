@@ -1,0 +1,57 @@
+# Google Pixel 7 (2022). Data from shared/data/phones-research.yaml; every number says whether it
+# is sourced (with the source) or estimated (with how). Lengths in mm, angles in degrees.
+# Camera positions: phone upright, seen from that camera's face. Shared targets and the mirror
+# stock come from base/common.yaml.
+
+extends: base/common.yaml
+
+phone:
+  name: Google Pixel 7
+  body:
+    height_mm: 155.6
+    width_mm: 73.2
+    thickness_mm: 8.7
+    corner_radius_mm: 9
+    provenance:
+      default: {status: sourced, note: "makeoverarena.com/google-pixel-7-2/ (newmiphone.com gives width 73.1)"}
+      corner_radius_mm: {status: estimated, note: "not found in any source; about 9 mm judged from product photos"}
+  keep_out:
+    # Not covered by provenance in the schema: all estimated from product photos.
+    # Seen from the screen: power button above the volume rocker on the right edge.
+    - {name: power button and volume rocker, side: right, start_mm: 35, length_mm: 50}
+    # Top edge: a microphone hole near the middle.
+    - {name: top microphone, side: top, start_mm: 32, length_mm: 8}
+
+cameras:
+  back:
+    # 50 MP main camera (Samsung GN1, 1/1.31"), the left lens of the full-width camera bar
+    # seen from the back.
+    optical_centre: {from_top_mm: 15, from_left_mm: 20}
+    # The camera bar spans the full width; modelled as a 73 x 20 mm rounded rectangle.
+    bump: {centre_from_top_mm: 16, centre_from_left_mm: 36.6, width_mm: 73, length_mm: 20, height_mm: 2.8, corner_radius_mm: 6}
+    fov: {diagonal_deg: 82}
+    image: {width_px: 4080, height_px: 3072}
+    provenance:
+      optical_centre: {status: estimated, note: "lens in the camera bar, left of centre seen from the back; offsets guessed (phones-research.yaml)"}
+      bump: {status: estimated, note: "full-width bar; size and height (about 2.8 mm proud) judged from product photos"}
+      fov: {status: sourced, note: "82 deg diagonal, review mirror prod-news.global.ssl.fastly.net/article/20221013-2479395/2 (its f35 = 24 mm would give 84 deg)"}
+      image: {status: estimated, note: "50 MP binned 4:1 to 12.5 MP, 4080 x 3072 (the default photo size, from memory)"}
+  front:
+    # 10.8 MP front camera in a centred punch hole; flush lens.
+    optical_centre: {from_top_mm: 6, from_left_mm: 36.6}
+    bump: null
+    fov: {diagonal_deg: 92.8}
+    image: {width_px: 3840, height_px: 2880}
+    provenance:
+      optical_centre.from_top_mm: {status: estimated, note: "punch hole near the top edge; guessed (phones-research.yaml)"}
+      optical_centre.from_left_mm: {status: estimated, note: "centred punch hole: half the sourced body width"}
+      fov: {status: sourced, note: "92.8 deg diagonal, makeoverarena.com/google-pixel-7-2/"}
+      image: {status: estimated, note: "10.8 MP taken as 4:3 3840 x 2880; not verified"}
+
+design:
+  # The paper's design (beta 55 deg, b_m 25 mm, 30 mm mirrors) as a starting point; it passes
+  # the mirror rules with the 2.8 mm bar. A later optimizer will choose these per phone.
+  mirror:
+    side_mm: 30
+    angle_deg: 55
+    distance_mm: 25
