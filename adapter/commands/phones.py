@@ -11,17 +11,20 @@ HELP = "list the phone profiles with their status and how much of each is estima
 def register(sub) -> None:
     p = sub.add_parser("phones", help=HELP, description=HELP.capitalize() + ".",
                        epilog="examples:\n  python -m adapter phones\n"
+                              "  python -m adapter phones --verbose\n"
                               "  python -m adapter phones my_phones/",
                        formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("folder", nargs="?", default="phones", help="folder of profiles "
                                                                "(default: phones)")
+    p.add_argument("-v", "--verbose", action="store_true",
+                   help="also list each profile's estimated numbers (their YAML paths)")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
     from adapter.errors import ProfileError
     from adapter.profile import load_profile
-    from adapter.profile.summary import estimated_pct
+    from adapter.profile.summary import estimated_fields, estimated_pct
 
     folder = Path(args.folder)
     files = sorted(folder.glob("*.yaml"))
@@ -38,4 +41,9 @@ def run(args) -> int:
             continue
         p = loaded.profile
         print(f"{path.stem:24s} {p.phone.name:28s} {estimated_pct(p):8.0f}%  valid")
+        if args.verbose:
+            # Indented under its profile so the table stays readable; one path a line so the
+            # list can be grepped.
+            for field in estimated_fields(p):
+                print(f"    estimated: {field}")
     return 1 if bad else 0
