@@ -16,13 +16,14 @@ import sys
 
 from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, CheckFailed, ProfileError
 
-COMMANDS = ("analyze", "schema", "phones")
+COMMANDS = ("analyze", "schema", "phones", "new-phone")
 
 EPILOG = """examples:
   python -m adapter analyze phones/mi_a2.yaml
   python -m adapter analyze phones/mi_a2.yaml --set design.mirror.angle_deg=50 --json
   python -m adapter schema > profile.schema.json
-  python -m adapter phones
+  python -m adapter phones --verbose
+  python -m adapter new-phone google_pixel_9
 """
 
 
@@ -41,7 +42,8 @@ def build_parser() -> argparse.ArgumentParser:
                         help="show the full traceback of an error")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMANDS:
-        importlib.import_module(f"adapter.commands.{name}").register(sub)
+        # a command's module is its name with '-' as '_' (new-phone -> new_phone)
+        importlib.import_module(f"adapter.commands.{name.replace('-', '_')}").register(sub)
     return parser
 
 
