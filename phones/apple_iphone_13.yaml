@@ -16,11 +16,10 @@ phone:
       default: {status: sourced, note: "ARHeadsetKit DeviceMeasurements.swift (github philipturner/ARHeadsetKit), from Apple's Accessory Design Guidelines; Apple lists 146.7 x 71.5 x 7.65"}
       corner_radius_mm: {status: estimated, note: "body radius not found; the display's 47.33 pt corner (about 7.8 mm) plus the bezel gives about 10 mm"}
   keep_out:
-    # Not covered by provenance in the schema: all estimated from product photos.
     # Seen from the screen: ring/silent switch and volume buttons on the left edge, the side
     # button on the right edge.
-    - {name: ring/silent switch and volume buttons, side: left, start_mm: 24, length_mm: 42}
-    - {name: side button, side: right, start_mm: 34, length_mm: 22}
+    - {name: ring/silent switch and volume buttons, side: left, start_mm: 24, length_mm: 42, provenance: {status: estimated, note: "estimated from product photos"}}
+    - {name: side button, side: right, start_mm: 34, length_mm: 22, provenance: {status: estimated, note: "estimated from product photos"}}
 
 cameras:
   back:

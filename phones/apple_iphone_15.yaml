@@ -16,11 +16,11 @@ phone:
       default: {status: sourced, note: "appledevice.in/iphone-15-full-specification/"}
       corner_radius_mm: {status: estimated, note: "not found; the iPhone 15's edges are rounder than the iPhone 13's (estimated 10 mm), so 11 mm"}
   keep_out:
-    # Not covered by provenance in the schema: all estimated from product photos (the iPhone 15
+    # The iPhone 15
     # keeps the ring/silent switch; the Pro models have an Action button instead).
     # Seen from the screen: switch and volume buttons on the left edge, side button on the right.
-    - {name: ring/silent switch and volume buttons, side: left, start_mm: 24, length_mm: 42}
-    - {name: side button, side: right, start_mm: 34, length_mm: 22}
+    - {name: ring/silent switch and volume buttons, side: left, start_mm: 24, length_mm: 42, provenance: {status: estimated, note: "estimated from product photos"}}
+    - {name: side button, side: right, start_mm: 34, length_mm: 22, provenance: {status: estimated, note: "estimated from product photos"}}
 
 cameras:
   back:

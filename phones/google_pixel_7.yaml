@@ -16,11 +16,10 @@ phone:
       default: {status: sourced, note: "makeoverarena.com/google-pixel-7-2/ (newmiphone.com gives width 73.1)"}
       corner_radius_mm: {status: estimated, note: "not found in any source; about 9 mm judged from product photos"}
   keep_out:
-    # Not covered by provenance in the schema: all estimated from product photos.
     # Seen from the screen: power button above the volume rocker on the right edge.
-    - {name: power button and volume rocker, side: right, start_mm: 35, length_mm: 50}
+    - {name: power button and volume rocker, side: right, start_mm: 35, length_mm: 50, provenance: {status: estimated, note: "estimated from product photos"}}
     # Top edge: a microphone hole near the middle.
-    - {name: top microphone, side: top, start_mm: 32, length_mm: 8}
+    - {name: top microphone, side: top, start_mm: 32, length_mm: 8, provenance: {status: estimated, note: "estimated from product photos"}}
 
 cameras:
   back:

@@ -16,11 +16,10 @@ phone:
       default: {status: sourced, note: "nextpit.com/google-pixel-8-hands-on-check-mate-tensor; device tree README github Libra420T/android_device_google_shusky"}
       corner_radius_mm: {status: estimated, note: "not found; nextpit says 'noticeably more rounded corners' than the Pixel 7, so 11 mm against the Pixel 7's estimated 9 mm"}
   keep_out:
-    # Not covered by provenance in the schema: all estimated from product photos.
     # Seen from the screen: power button above the volume rocker on the right edge.
-    - {name: power button and volume rocker, side: right, start_mm: 33, length_mm: 48}
+    - {name: power button and volume rocker, side: right, start_mm: 33, length_mm: 48, provenance: {status: estimated, note: "estimated from product photos"}}
     # Top edge: a microphone hole near the middle.
-    - {name: top microphone, side: top, start_mm: 31, length_mm: 8}
+    - {name: top microphone, side: top, start_mm: 31, length_mm: 8, provenance: {status: estimated, note: "estimated from product photos"}}
 
 cameras:
   back:

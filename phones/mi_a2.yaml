@@ -18,9 +18,9 @@ phone:
   clamp_end: top
   keep_out:
     # Seen from the screen: power button and volume rocker on the right edge.
-    - {name: volume rocker and power button, side: right, start_mm: 28, length_mm: 62}
+    - {name: volume rocker and power button, side: right, start_mm: 28, length_mm: 62, provenance: {status: estimated, note: "guessed from product photos"}}
     # Top edge: IR blaster and noise-cancelling microphone near the middle.
-    - {name: IR blaster and microphone, side: top, start_mm: 22, length_mm: 32}
+    - {name: IR blaster and microphone, side: top, start_mm: 22, length_mm: 32, provenance: {status: estimated, note: "guessed from product photos"}}
 
 cameras:
   back:

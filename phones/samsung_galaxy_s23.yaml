@@ -16,11 +16,10 @@ phone:
       default: {status: sourced, note: "gtlast.com/samsung-galaxy-s23-full-review-now/; relliw.com/?p=9444"}
       corner_radius_mm: {status: estimated, note: "not found; about 9 mm judged from product photos"}
   keep_out:
-    # Not covered by provenance in the schema: all estimated from product photos.
     # Seen from the screen: volume rocker above the side key on the right edge.
-    - {name: volume rocker and side key, side: right, start_mm: 45, length_mm: 40}
+    - {name: volume rocker and side key, side: right, start_mm: 45, length_mm: 40, provenance: {status: estimated, note: "estimated from product photos"}}
     # Top edge: a microphone hole.
-    - {name: top microphone, side: top, start_mm: 45, length_mm: 8}
+    - {name: top microphone, side: top, start_mm: 45, length_mm: 8, provenance: {status: estimated, note: "estimated from product photos"}}
 
 cameras:
   back:

@@ -95,12 +95,13 @@ def test_set_is_validated_like_the_file():
 def test_provenance_covers_every_number():
     loaded = load_profile(MI_A2)
     counts = provenance_counts(loaded.profile)
-    body_numbers, camera_numbers = 4, (2 + 6 + 3 + 2) + (2 + 3 + 2)
-    assert sum(counts.values()) == body_numbers + camera_numbers
+    body_numbers, camera_numbers, keep_out_numbers = 4, (2 + 6 + 3 + 2) + (2 + 3 + 2), 2 * 2
+    assert sum(counts.values()) == body_numbers + camera_numbers + keep_out_numbers
     assert counts["sourced"] == 3 + 1 + 1  # body (3), both focal lengths
     fields = estimated_fields(loaded.profile)
     assert "phone.body.corner_radius_mm" in fields
     assert "cameras.back.fov.focal_length_mm" not in fields
+    assert "phone.keep_out[1].length_mm" in fields
     assert 0 < estimated_pct(loaded.profile) < 100
 
 

@@ -69,7 +69,11 @@ phone:
   # measured from the top edge on the left and right sides, from the left edge on the top and
   # bottom. One line per zone; write `keep_out: []` if there is none.
   keep_out:
-    - {name: null, side: null, start_mm: null, length_mm: null}
+    - name: null
+      side: null
+      start_mm: null
+      length_mm: null
+      provenance: {status: null, note: null}
 
 cameras:
   back:

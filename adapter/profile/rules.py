@@ -43,6 +43,9 @@ def _camera_problems(name: str, cam: Camera, profile: Profile, say) -> None:
         say(f"{base}.fov", None, f"gives {h_deg:.1f} x {v_deg:.1f} deg, which is not a camera "
             "field of view (5 to 170 deg, horizontal >= vertical)")
 
+
+def _mirror_problems(profile: Profile, say) -> None:
+    """The mirror must stay in front of the lens it faces (the same stock for both cameras)."""
     mirror = profile.design.mirror
     beta = math.radians(mirror.angle_deg)
     half_rise = mirror.side_mm * math.sin(beta) / 2
@@ -52,14 +55,15 @@ def _camera_problems(name: str, cam: Camera, profile: Profile, say) -> None:
             f"mirror at {mirror.angle_deg:g} deg would reach behind the camera; increase "
             "distance_mm, lower angle_deg or use a smaller mirror")
         return
+    # b_m is measured from the lens (on the bump's top); a back-surface mirror's glass stands in
+    # front of its reflecting plane, toward the camera.
     glass = mirror.thickness_mm * math.cos(beta) if mirror.kind == "back_surface" else 0.0
     near_edge = mirror.distance_mm - half_rise - glass
-    bump_height = bump.height_mm if bump else 0.0
-    if near_edge <= bump_height:
+    if near_edge <= 0:
         say("design.mirror.distance_mm", mirror.distance_mm,
-            f"the mirror's near edge would be {near_edge:.2f} mm from the {name} camera's face, "
-            f"inside its lens bump ({bump_height:g} mm high); increase distance_mm, lower "
-            "angle_deg or use a smaller mirror")
+            f"the {mirror.thickness_mm:g} mm back-surface glass would reach {-near_edge:.2f} mm "
+            "behind the lens; increase distance_mm, lower angle_deg or use a smaller or thinner "
+            "mirror")
 
 
 def buildability_problems(profile: Profile, origin_of: Callable[[str], str]) -> list[Problem]:
@@ -85,4 +89,5 @@ def buildability_problems(profile: Profile, origin_of: Callable[[str], str]) -> 
                 f"({zone.start_mm:g} + {zone.length_mm:g} > {edge:g} mm)")
     for name in ("front", "back"):
         _camera_problems(name, getattr(profile.cameras, name), profile, say)
+    _mirror_problems(profile, say)
     return problems

@@ -12,7 +12,7 @@ from typing import Literal
 from pydantic import Field, model_validator
 
 from adapter.profile.fields import Strict, choice, quantity
-from adapter.profile.provenance import Sourced
+from adapter.profile.provenance import Provenance, Sourced
 
 
 class Body(Sourced):
@@ -35,6 +35,8 @@ class KeepOut(Strict):
                                "from the left edge (seen from the screen) on top and bottom.",
                                ge=0, le=260)
     length_mm: float = quantity("Its length along the edge.", gt=0, le=260)
+    provenance: Provenance = Field(description="Where the zone's position and length came "
+                                               "from.")
 
 
 class Phone(Strict):

@@ -14,6 +14,8 @@ def provenance_counts(profile: Profile) -> Counter:
     for group in groups:
         for entry in group.statuses().values():
             counts[entry.status] += 1
+    for zone in profile.phone.keep_out:  # two numbers each: start and length
+        counts[zone.provenance.status] += 2
     return counts
 
 
@@ -32,4 +34,7 @@ def estimated_fields(profile: Profile) -> list[str]:
                           ("cameras.back", profile.cameras.back)):
         out += [f"{prefix}.{leaf}" for leaf, entry in group.statuses().items()
                 if entry.status == "estimated"]
+    for i, zone in enumerate(profile.phone.keep_out):
+        if zone.provenance.status == "estimated":
+            out += [f"phone.keep_out[{i}].start_mm", f"phone.keep_out[{i}].length_mm"]
     return out

@@ -9,7 +9,7 @@ phone:
     provenance:
       default: {status: measured, note: "test data"}
   keep_out:
-    - {name: power button, side: right, start_mm: 40, length_mm: 20}
+    - {name: power button, side: right, start_mm: 40, length_mm: 20, provenance: {status: measured, note: calipers}}
 cameras:
   back:
     optical_centre: {from_top_mm: 12, from_left_mm: 12}
