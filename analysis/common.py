@@ -97,8 +97,9 @@ def centred_dmin(a, f, tol_mm: float = 1e-7) -> CentredBatch:
     lower = np.where(pos, bound, -np.inf)
     upper = np.where(neg, bound, np.inf)
     never_rows = ~pos & ~neg & (f < -tol_mm)
-    lo_row = np.argmax(lower, axis=-1)
-    d_lo = np.take_along_axis(lower, lo_row[..., None], -1)[..., 0]
+    d_lo = np.max(lower, axis=-1)
+    # Ties (a symmetric rig binds in both views) go to the first row, whatever the rounding.
+    lo_row = np.argmax(lower >= d_lo[..., None] - tol_mm, axis=-1)
     lo_row = np.where(d_lo > 0, lo_row, -1)
     d_lo = np.maximum(d_lo, 0.0)
     up_row = np.argmin(upper, axis=-1)
