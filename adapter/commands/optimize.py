@@ -1,0 +1,91 @@
+"""`optimize`: search beta, b_m and the mirror size for the smallest d_min (no CAD)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import sys
+from pathlib import Path
+
+from adapter.commands.common import add_profile_args, output_dir, write_json
+
+HELP = "search the mirror angle, distance and size for the smallest d_min that meets the targets"
+EXAMPLES = """examples:
+  python -m adapter optimize phones/mi_a2.yaml
+  python -m adapter optimize phones/mi_a2.yaml --sizes 20,25,30,40 --top 3
+  python -m adapter optimize phones/mi_a2.yaml --write-overlay phones/mi_a2_optimized.yaml
+  python -m adapter analyze phones/mi_a2_optimized.yaml
+
+The search uses the 3D model (analysis/): the subject must fit in both views, bounded by the
+inner and outer rays, the real fields of view and the mirror edges. Every reported candidate is
+re-validated by the profile's rules. out/<name>/optimized.yaml extends the profile by file name:
+copy it next to the profile (or use --write-overlay there), or pass the printed --set flags.
+"""
+DEFAULT_SIZES = "20,25,30,40,50"
+
+
+def register(sub) -> None:
+    p = sub.add_parser("optimize", help=HELP, description=HELP.capitalize() + ".",
+                       epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
+    add_profile_args(p)
+    p.add_argument("--sizes", default=DEFAULT_SIZES, metavar="MM,MM,...",
+                   help=f"stock square mirror sides to choose from (default {DEFAULT_SIZES})")
+    p.add_argument("--top", type=int, default=5, metavar="N",
+                   help="how many candidates to show (default 5)")
+    p.add_argument("--write-overlay", metavar="PATH", default=None,
+                   help="also write the overlay at PATH (in the profile's folder, so that its "
+                        "`extends` is accepted) and check that it loads")
+    p.add_argument("--json", action="store_true", help="also print the JSON to stdout")
+    p.set_defaults(run=run)
+
+
+def run(args) -> int:
+    from adapter.errors import ProfileError
+    from adapter.optimize import (
+        format_report,
+        mirror_overrides,
+        parse_sizes,
+        run_search,
+        write_overlay,
+    )
+
+    sizes = parse_sizes(args.sizes, "optimize")
+    if args.top < 1:
+        raise ProfileError.single("optimize", "--top", "must be at least 1", value=args.top,
+                                  has_value=True)
+    current, chosen, sens, loaded = run_search(args.profile, args.overrides, sizes, args.top)
+    folder = output_dir(args.out, loaded.name)
+    command = "python -m adapter optimize " + shlex.join(sys.argv[2:] if len(sys.argv) > 2
+                                                         else [args.profile])
+    result = {
+        "profile": loaded.shown, "profile_sha256": loaded.digest(),
+        "overrides": list(loaded.overrides), "sizes_mm": sizes,
+        "current": {"angle_deg": current.angle_deg, "distance_mm": current.distance_mm,
+                    "side_mm": current.side_mm, "meets_targets": current.meets_targets,
+                    **current.result.as_dict()},
+        "candidates": [{"angle_deg": c.angle_deg, "distance_mm": c.distance_mm,
+                        "side_mm": c.side_mm, "meets_targets": c.meets_targets,
+                        **c.result.as_dict()} for c in chosen],
+        "sensitivity": sens,
+    }
+    write_json(folder / "optimize.json", result)
+    if args.json:
+        print(json.dumps(result, indent=2, sort_keys=True))
+    else:
+        print(format_report(loaded.profile.phone.name, current, chosen, sens, sizes))
+    if not chosen:
+        return 0
+    best = chosen[0]
+    overlay = write_overlay(folder / "optimized.yaml", args.profile, best, command, False)
+    flags = " ".join(f"--set {s}" for s in mirror_overrides(best.angle_deg, best.distance_mm,
+                                                            best.side_mm))
+    out = sys.stderr if args.json else sys.stdout
+    print(f"\nwritten: {folder / 'optimize.json'}", file=out)
+    print(f"written: {overlay} (extends: {Path(args.profile).name}; copy it next to "
+          f"{args.profile} to use it)", file=out)
+    if args.write_overlay:
+        placed = write_overlay(Path(args.write_overlay), args.profile, best, command, True)
+        print(f"written: {placed}\napply it: python -m adapter analyze {placed}", file=out)
+    print(f"or apply #1 directly: python -m adapter analyze {args.profile} {flags}", file=out)
+    return 0

@@ -1,0 +1,188 @@
+"""The `optimize` logic: search the mirror layout for a profile, validate the winners against
+the profile's own rules, compare them with the current design, and write a profile overlay.
+
+No CAD. The search screens with `analysis.optimize` (vectorised full model) and a buildability
+mask that mirrors `adapter.profile.rules`; every reported candidate is then loaded through
+`load_profile` with `--set` overrides (so the real rules decide) and evaluated one at a time
+with the full model.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from adapter.design import CAMERA_NAMES, ResolvedDesign, resolve
+from adapter.errors import ProfileError
+from adapter.optics import camera_pose, design_rig
+from adapter.profile.loader import LoadedProfile, load_profile
+from analysis import model, optimize
+
+ANGLE_KEY, DISTANCE_KEY, SIDE_KEY = ("design.mirror.angle_deg", "design.mirror.distance_mm",
+                                     "design.mirror.side_mm")
+SIDE_LIMITS_MM = (10.0, 60.0)  # the schema's range for design.mirror.side_mm
+
+
+def parse_sizes(text: str, shown: str) -> list[float]:
+    """'20,25,30' -> [20.0, 25.0, 30.0]. Raises ProfileError for anything else."""
+    try:
+        sizes = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        sizes = []
+    lo, hi = SIDE_LIMITS_MM
+    if not sizes or any(not lo <= s <= hi for s in sizes):
+        raise ProfileError.single(shown, "--sizes", f"expected mirror sides in mm between "
+                                  f"{lo:g} and {hi:g}, separated by commas (e.g. 20,25,30,40)",
+                                  value=text, has_value=True)
+    return sorted(set(sizes))
+
+
+def buildable_mask(design: ResolvedDesign):
+    """Vectorised pre-screen equal to the mirror rules of adapter/profile/rules.py: 2 b_m >
+    l_m sin(beta), and the near edge clears each camera's bump (glass counted for a back-surface
+    mirror). The real rules re-check every reported candidate."""
+    mirror = design.mirrors["front"]
+    bumps = [design.cameras[n].bump.height_mm if design.cameras[n].bump else 0.0
+             for n in CAMERA_NAMES]
+
+    def mask(a, d, s):
+        sb = np.sin(np.radians(a))
+        glass = mirror.thickness_mm * np.cos(np.radians(a)) \
+            if mirror.kind == "back_surface" else 0.0
+        near = d - s * sb / 2 - glass
+        return (2 * d > s * sb) & (near > max(bumps))
+    return mask
+
+
+@dataclass(frozen=True)
+class Evaluated:
+    """A design as the full model sees it."""
+
+    label: str
+    angle_deg: float
+    distance_mm: float
+    side_mm: float
+    overrides: tuple[str, ...]
+    result: model.ModelResult
+    meets_targets: bool
+
+
+def _evaluate(label: str, loaded: LoadedProfile) -> Evaluated:
+    design = resolve(loaded)
+    r = model.evaluate(design_rig(design))
+    t = design.targets
+    meets = (r.d_min_m is not None and r.d_min_m <= t.max_d_min_m
+             and r.baseline_mm >= t.min_baseline_mm
+             and (r.common_fov_pct or 0) >= t.min_common_fov_pct)
+    m = design.mirrors["front"]
+    return Evaluated(label, design.mirror_angle_deg, design.mirror_distance_mm, m.side_mm,
+                     loaded.overrides, r, meets)
+
+
+def mirror_overrides(angle_deg: float, distance_mm: float, side_mm: float) -> list[str]:
+    return [f"{ANGLE_KEY}={angle_deg:g}", f"{DISTANCE_KEY}={distance_mm:g}",
+            f"{SIDE_KEY}={side_mm:g}"]
+
+
+def run_search(path: str, overrides: list[str], sizes: list[float], top: int
+               ) -> tuple[Evaluated, list[Evaluated], dict, LoadedProfile]:
+    """(current design, validated candidates best first, sensitivity at the best, profile)."""
+    loaded = load_profile(path, overrides)
+    design = resolve(loaded)
+    cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
+    t = design.targets
+    found = optimize.search(cams, t.subject_height_m, sizes, min_baseline_mm=t.min_baseline_mm,
+                            min_common_fov_pct=t.min_common_fov_pct,
+                            mask=buildable_mask(design))
+    current = _evaluate("current", loaded)
+    chosen: list[Evaluated] = []
+    for cand in found:
+        extra = mirror_overrides(cand.angle_deg, cand.distance_mm, cand.side_mm)
+        try:
+            cand_loaded = load_profile(path, [*overrides, *extra])
+        except ProfileError:
+            continue  # the pre-screen let through something the real rules refuse
+        chosen.append(_evaluate(f"#{len(chosen) + 1}", cand_loaded))
+        if len(chosen) >= top:
+            break
+    sens = {}
+    if chosen:
+        b = chosen[0]
+        sens = optimize.sensitivity(cams, t.subject_height_m, b.angle_deg, b.distance_mm,
+                                    b.side_mm)
+    return current, chosen, sens, loaded
+
+
+def overlay_text(extends: str, best: Evaluated, command: str) -> str:
+    """A profile overlay that `build`/`analyze` accept, setting the optimized mirror."""
+    return (f"# Written by `{command}`.\n"
+            f"# d_min {best.result.d_min_m:.3f} m ({best.result.d_min_bound}), baseline "
+            f"{best.result.baseline_mm:.1f} mm.\n"
+            f"extends: {extends}\n"
+            "design:\n"
+            "  mirror:\n"
+            f"    angle_deg: {best.angle_deg:g}\n"
+            f"    distance_mm: {best.distance_mm:g}\n"
+            f"    side_mm: {best.side_mm:g}\n")
+
+
+def write_overlay(target: Path, profile_path: str, best: Evaluated, command: str,
+                  must_load: bool) -> Path:
+    """Write the overlay at `target`, extending the profile by a relative path. With
+    `must_load`, the overlay must be loadable where it is (its `extends` stays inside its own
+    folder) and is loaded back as a check; raises ProfileError if it cannot be."""
+    profile = Path(profile_path).resolve()
+    target.parent.mkdir(parents=True, exist_ok=True)
+    rel = os.path.relpath(profile, target.parent.resolve())
+    if must_load and rel.startswith(".."):
+        raise ProfileError.single(str(target), "extends", f"the overlay must be in the folder of "
+                                  f"{profile_path} (or below it) to extend it: the loader "
+                                  "refuses an `extends` that leaves the overlay's folder")
+    extends = rel if must_load else profile.name
+    target.write_text(overlay_text(extends, best, command))
+    if must_load:
+        load_profile(target)
+    return target
+
+
+def _f(x, digits=3, unit=""):
+    return "never" if x is None else f"{x:.{digits}f}{unit}"
+
+
+def format_report(name: str, current: Evaluated, chosen: list[Evaluated], sens: dict,
+                  sizes: list[float]) -> str:
+    """The comparison table and the sensitivity, as text."""
+    head = (f"{'design':8s} {'beta':>6s} {'b_m':>6s} {'l_m':>5s} {'d_min':>8s} "
+            f"{'free':>7s} {'baseline':>9s} {'common':>7s} {'targets':>7s}  bound")
+    units = (f"{'':8s} {'deg':>6s} {'mm':>6s} {'mm':>5s} {'m':>8s} {'m':>7s} {'mm':>9s} "
+             f"{'%':>7s} {'':>7s}")
+    lines = [f"{name}: mirror sizes searched {', '.join(f'{s:g}' for s in sizes)} mm", "",
+             head, units]
+    for e in [current, *chosen]:
+        r = e.result
+        lines.append(f"{e.label:8s} {e.angle_deg:6.1f} {e.distance_mm:6.1f} {e.side_mm:5g} "
+                     f"{_f(r.d_min_m, 3):>8s} {_f(r.d_min_free_m, 2):>7s} "
+                     f"{r.baseline_mm:9.1f} {_f(r.common_fov_pct, 1):>7s} "
+                     f"{'yes' if e.meets_targets else 'no':>7s}  "
+                     f"{r.d_min_bound or r.d_min_reason}")
+    if not chosen:
+        lines.append("\nno layout meets the targets and the profile's rules with these sizes")
+        return "\n".join(lines)
+    b = chosen[0]
+    a, d = sens["angle"], sens["distance"]
+    lines += [
+        "",
+        f"sensitivity at #1 (beta {b.angle_deg:g} deg, b_m {b.distance_mm:g} mm):",
+        f"  per deg of beta: d_min {_f(a['d_min_m_per_deg'], 3)} m "
+        f"({_f(a['d_min_pct_per_deg'], 1)} %), baseline {a['baseline_mm_per_deg']:.2f} mm; "
+        f"at -1/+1 deg d_min {_f(a['d_min_m_at_minus_1deg'])} / "
+        f"{_f(a['d_min_m_at_plus_1deg'])} m",
+        f"  per mm of b_m:   d_min {_f(d['d_min_m_per_mm'], 3)} m "
+        f"({_f(d['d_min_pct_per_mm'], 1)} %), baseline {d['baseline_mm_per_mm']:.2f} mm; "
+        f"at -1/+1 mm d_min {_f(d['d_min_m_at_minus_1mm'])} / "
+        f"{_f(d['d_min_m_at_plus_1mm'])} m",
+    ]
+    return "\n".join(lines)

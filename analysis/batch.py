@@ -1,0 +1,86 @@
+"""The full model's d_min for many mirror layouts at once (vectorised numpy).
+
+Same geometry as `analysis.views` and `analysis.common` (nine half-spaces per view, exact
+centred d_min), over arrays of (beta, b_m, l_m) with both mirrors laid out by
+`analysis.layout.folded_mirror2phone`. The optimizer screens thousands of candidates with it;
+tests check it against `analysis.model.evaluate` one rig at a time.
+Lengths mm, angles degrees; d_min in m (inf where the subject never fits).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from analysis.common import centred_dmin, segment_rows, stereo_frame
+from analysis.layout import FOLD, folded_mirror2phone
+from analysis.rig import CameraPose
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """Arrays of shape (N,): d_min (m, inf if never), baseline (mm), the paper's common %FOV at
+    d_min (the smaller of the two cameras; 0 where d_min is inf) and the binding row."""
+
+    d_min_m: np.ndarray
+    baseline_mm: np.ndarray
+    common_fov_pct: np.ndarray
+    row: np.ndarray
+
+
+def _unit(v):
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def layout_rows(cam: CameraPose, angle_deg, distance_mm, side_mm, fold=FOLD):
+    """(rows (N, 9, 4), virtual centre (N, 3), virtual axis (N, 3), mirror normal (N, 3),
+    camera in front of its mirror (N,) bool) for square mirrors of side `side_mm`."""
+    m2p = folded_mirror2phone(cam.centre_mm, cam.axis, angle_deg, distance_mm, fold)
+    u, v, n, m = m2p[:, :3, 0], m2p[:, :3, 1], m2p[:, :3, 2], m2p[:, :3, 3]
+    c = cam.centre_mm
+    side = np.asarray(side_mm, float)[:, None] / 2
+    cv = c - 2 * ((c - m) * n).sum(-1, keepdims=True) * n
+    corners = np.stack([m + side * (u + v), m + side * (-u + v), m - side * (u + v),
+                        m + side * (u - v)], axis=1)
+    rel = corners - cv[:, None]
+    en = np.cross(rel, np.roll(rel, -1, axis=1))
+    flip = np.where(((m - cv)[:, None] * en).sum(-1) >= 0, 1.0, -1.0)
+    en = _unit(en * flip[..., None])
+    fr = cam.frustum_normals()
+    fr_r = fr[None] - 2 * (fr[None] * n[:, None]).sum(-1)[..., None] * n[:, None]
+    fr_r = _unit(fr_r)
+    normals = np.concatenate([en, fr_r, n[:, None]], axis=1)
+    offs = -(normals[:, :8] * cv[:, None]).sum(-1)
+    offs = np.concatenate([offs, -(n * m).sum(-1)[:, None]], axis=1)
+    rows = np.concatenate([normals, offs[..., None]], axis=-1)
+    ax = cam.axis - 2 * (cam.axis * n).sum(-1, keepdims=True) * n
+    in_front = ((c - m) * n).sum(-1) > 1e-9
+    return rows, cv, ax, n, in_front
+
+
+def evaluate_layouts(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
+                     angle_deg, distance_mm, side_mm, fold=FOLD) -> BatchResult:
+    """d_min and friends for each layout (arrays broadcast to (N,)); both mirrors share beta,
+    b_m and l_m, as in the profile's design.mirror."""
+    a, d, s = np.broadcast_arrays(np.atleast_1d(np.asarray(angle_deg, float)),
+                                  np.atleast_1d(np.asarray(distance_mm, float)),
+                                  np.atleast_1d(np.asarray(side_mm, float)))
+    per = [layout_rows(cam, a, d, s, fold) for cam in cameras]
+    rows = np.stack([p[0] for p in per], axis=1)
+    c0, c1 = per[0][1], per[1][1]
+    o, w, e, k, ok = stereo_frame(c0, c1, per[0][2], per[1][2])
+    h_mm = subject_height_m * 1000
+    ca, _, _, cf = segment_rows(rows, o, w, e, k, h_mm)
+    res = centred_dmin(ca, cf)
+    good = ok & per[0][4] & per[1][4]
+    d_m = np.where(good, res.d_mm / 1000, np.inf)
+    tan_half = []
+    for cam, p in zip(cameras, per, strict=True):
+        back = e - 2 * (e * p[3]).sum(-1, keepdims=True) * p[3]
+        use_h = np.abs(back @ cam.image_x) >= np.abs(back @ cam.image_y)
+        tan_half.append(np.tan(np.radians(np.where(use_h, cam.hfov_deg, cam.vfov_deg)) / 2))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pct = 100 * subject_height_m / (2 * d_m[None] * np.stack(tan_half))
+    pct = np.where(np.isfinite(d_m) & (d_m > 0), pct.min(axis=0), 0.0)
+    return BatchResult(d_m, np.linalg.norm(c0 - c1, axis=-1), pct, res.row)
