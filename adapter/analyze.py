@@ -10,8 +10,11 @@ from __future__ import annotations
 import numpy as np
 
 from adapter.design import CAMERA_NAMES, ResolvedDesign
-from analysis import paper
+from adapter.optics import design_rig
+from analysis import model, paper
 from analysis.reflection import reflect_points
+
+PHONE_NORMAL = np.array([0.0, 0.0, 1.0])
 
 
 def virtual_centres_mm(design: ResolvedDesign) -> dict[str, np.ndarray]:
@@ -51,6 +54,20 @@ def closed_form_analysis(design: ResolvedDesign) -> dict:
     }
 
 
+def model_analysis(design: ResolvedDesign) -> dict:
+    """The 3D model's numbers for this design (JSON-ready), plus d_min with the subject along
+    the phone's normal instead of the baseline direction (they differ when the cameras sit at
+    different places across the phone)."""
+    rig = design_rig(design)
+    result = model.evaluate(rig)
+    normal = model.evaluate(rig, subject_direction=PHONE_NORMAL)
+    return {**result.as_dict(),
+            "subject_along_phone_normal": {"d_min_m": normal.d_min_m,
+                                           "d_min_bound": normal.d_min_bound,
+                                           "d_min_detail": normal.d_min_detail,
+                                           "d_min_reason": normal.d_min_reason}}
+
+
 def _fmt(x: float, digits: int = 3) -> str:
     return "n/a" if x is None or not np.isfinite(x) else f"{x:.{digits}f}"
 
@@ -80,4 +97,47 @@ def format_table(name: str, result: dict) -> str:
     for label, unit, key, digits in rows:
         lines.append(f"{label:32s} {unit:>4s} {_fmt(cf['front'][key], digits):>10s} "
                      f"{_fmt(cf['back'][key], digits):>10s}")
+    if "model" in result:
+        lines += ["", *format_model(result["model"])]
     return "\n".join(lines)
+
+
+def format_model(m: dict) -> list[str]:
+    """The 3D model's section of the `analyze` table."""
+    v = {x["name"]: x for x in m["views"]}
+    rows = [
+        ("real FOV in the figure plane", "deg", "real_figure_plane_fov_deg", 2),
+        ("alpha_virtual", "deg", "alpha_virtual_deg", 3),
+        ("inner ray (toward the other)", "deg", "inner_ray_deg", 3),
+        ("outer ray (away)", "deg", "outer_ray_deg", 3),
+        ("extent across the figure plane", "deg", "across_deg", 2),
+        ("real image filled by the mirror", "%", "image_fill_pct", 1),
+    ]
+    lines = [f"{'3D model':32s} {'unit':>4s} {'front':>10s} {'back':>10s}"]
+    for label, unit, key, digits in rows:
+        lines.append(f"{label:32s} {unit:>4s} {_fmt(v['front'][key], digits):>10s} "
+                     f"{_fmt(v['back'][key], digits):>10s}")
+    for name in ("front", "back"):
+        if v[name]["inner_set_by"]:
+            lines.append(f"  {name}: inner ray set by {v[name]['inner_set_by']}, outer by "
+                         f"{v[name]['outer_set_by']}")
+    lines.append(f"baseline {m['baseline_mm']:.2f} mm, angle between the virtual axes "
+                 f"{m['axis_angle_deg']:.2f} deg; images are mirror-flipped (flip image x)")
+    if m["d_min_m"] is None:
+        lines.append(f"d_min: never ({m['d_min_reason']})")
+    else:
+        dz = m["dz_per_px_mm"]
+        lines += [
+            f"d_min {m['d_min_m']:.4f} m (subject centred), set by the {m['d_min_bound']}: "
+            f"{m['d_min_detail']}",
+            f"d_min placed freely {_fmt(m['d_min_free_m'], 4)} m; common FOV at d_min "
+            f"{_fmt(m['common_fov_pct'], 2)} % (paper's metric, smaller camera)",
+            f"depth per pixel of disparity (f {m['focal_px']:.0f} px): {_fmt(dz['1m'], 1)} mm "
+            f"at 1 m, {_fmt(dz['2m'], 1)} mm at 2 m, {_fmt(dz['d_min'], 1)} mm at d_min: "
+            f"{_fmt(m['segment_40cm_error_pct'], 1)} % of a 40 cm body segment",
+        ]
+    n = m["subject_along_phone_normal"]
+    lines.append("subject along the phone's normal instead of the baseline: d_min "
+                 + (f"{n['d_min_m']:.4f} m ({n['d_min_bound']})" if n["d_min_m"] is not None
+                    else f"never ({n['d_min_reason']})"))
+    return lines

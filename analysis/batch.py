@@ -60,16 +60,18 @@ def layout_rows(cam: CameraPose, angle_deg, distance_mm, side_mm, fold=FOLD):
 
 
 def evaluate_layouts(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
-                     angle_deg, distance_mm, side_mm, fold=FOLD) -> BatchResult:
+                     angle_deg, distance_mm, side_mm, fold=FOLD, subject_direction=None
+                     ) -> BatchResult:
     """d_min and friends for each layout (arrays broadcast to (N,)); both mirrors share beta,
-    b_m and l_m, as in the profile's design.mirror."""
+    b_m and l_m, as in the profile's design.mirror. `subject_direction` as in
+    `analysis.model.evaluate`."""
     a, d, s = np.broadcast_arrays(np.atleast_1d(np.asarray(angle_deg, float)),
                                   np.atleast_1d(np.asarray(distance_mm, float)),
                                   np.atleast_1d(np.asarray(side_mm, float)))
     per = [layout_rows(cam, a, d, s, fold) for cam in cameras]
     rows = np.stack([p[0] for p in per], axis=1)
     c0, c1 = per[0][1], per[1][1]
-    o, w, e, k, ok = stereo_frame(c0, c1, per[0][2], per[1][2])
+    o, w, e, k, ok = stereo_frame(c0, c1, per[0][2], per[1][2], subject_direction)
     h_mm = subject_height_m * 1000
     ca, _, _, cf = segment_rows(rows, o, w, e, k, h_mm)
     res = centred_dmin(ca, cf)

@@ -19,23 +19,34 @@ def register(sub) -> None:
                        epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_profile_args(p)
     p.add_argument("--json", action="store_true", help="also print the JSON to stdout")
+    p.add_argument("--no-plots", action="store_true",
+                   help="skip ray_diagram.svg/png and dmin_vs_beta.svg/png")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
-    from adapter.analyze import closed_form_analysis, format_table
+    from adapter.analyze import closed_form_analysis, format_table, model_analysis
     from adapter.design import resolve
     from adapter.profile import load_profile
 
     loaded = load_profile(args.profile, args.overrides)
     design = resolve(loaded)
     result = {"profile": loaded.shown, "profile_sha256": loaded.digest(),
-              "overrides": list(loaded.overrides), **closed_form_analysis(design)}
-    target = output_dir(args.out, loaded.name) / "analysis.json"
+              "overrides": list(loaded.overrides), **closed_form_analysis(design),
+              "model": model_analysis(design)}
+    folder = output_dir(args.out, loaded.name)
+    target = folder / "analysis.json"
     write_json(target, result)
+    written = [target]
+    if not args.no_plots:
+        from adapter.pictures import write_pictures
+
+        written += write_pictures(design, folder)
     if args.json:
         print(json.dumps(result, indent=2, sort_keys=True))
     else:
         print(format_table(design.phone_name, result))
-        print(f"\nwritten: {target}")
+        print()
+        for path in written:
+            print(f"written: {path}")
     return 0
