@@ -1,0 +1,97 @@
+"""The vectorised model and the optimizer against the one-rig model (seeded)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from analysis.batch import evaluate_layouts
+from analysis.layout import folded_mirror, folded_mirror2phone, paper_rig, phone_camera
+from analysis.model import evaluate
+from analysis.optimize import search, sensitivity
+from analysis.rig import Rig
+
+
+def cameras():
+    front = phone_camera("front", [10.0, -8.0, 3.65], +1, 67.8, 52.3, 5184, 3880)
+    back = phone_camera("back", [27.7, -10.0, -4.45], -1, 63.1, 49.4)
+    return front, back
+
+
+def test_batch_agrees_with_the_one_rig_model():
+    rng = np.random.default_rng(10)
+    cams = cameras()
+    a = rng.uniform(30, 75, 300)
+    d = rng.uniform(5, 60, 300)
+    s = rng.choice([10.0, 20.0, 30.0, 50.0], 300)
+    batch = evaluate_layouts(cams, 1.8, a, d, s)
+    n_finite = 0
+    for i in range(300):
+        rig = Rig(cams, tuple(folded_mirror(c, a[i], d[i], s[i]) for c in cams), 1.8)
+        r = evaluate(rig)
+        assert batch.baseline_mm[i] == pytest.approx(r.baseline_mm, rel=1e-12)
+        if r.d_min_m is None:
+            assert not np.isfinite(batch.d_min_m[i])
+        else:
+            n_finite += 1
+            assert batch.d_min_m[i] == pytest.approx(r.d_min_m, rel=1e-9)
+            assert batch.common_fov_pct[i] == pytest.approx(r.common_fov_pct, rel=1e-9)
+    assert 50 < n_finite < 300
+
+
+def test_layout_matches_the_adapters_design_mirror():
+    from adapter.design import CameraDesign, design_mirror
+
+    for sign in (1.0, -1.0):
+        axis = np.array([0, 0, sign])
+        image_x = np.array([0.0, 1.0, 0.0])
+        cam = CameraDesign("front" if sign > 0 else "back", np.array([3.0, -9.0, 4.0 * sign]),
+                           axis, image_x, np.cross(axis, image_x), 60, 45, 4000, 3000,
+                           3.65 * sign, None)
+        for beta in (40.0, 55.0, 70.0):
+            md = design_mirror(cam, beta, 22.0, 30.0, 2.0, "first_surface")
+            ours = folded_mirror2phone(cam.centre_mm, axis, beta, 22.0)
+            assert np.allclose(md.mirror2phone(), ours)
+
+
+def test_search_meets_targets_and_is_a_local_optimum():
+    cams = cameras()
+
+    def mask(a, d, s):
+        return (2 * d > s * np.sin(np.radians(a))) & (d - s * np.sin(np.radians(a)) / 2 > 0.8)
+
+    found = search(cams, 1.8, [20.0, 30.0], min_baseline_mm=30.0, min_common_fov_pct=25.0,
+                   mask=mask)
+    assert found and found == sorted(found, key=lambda c: c.d_min_m)
+    for c in found:
+        assert c.baseline_mm >= 30.0 and c.common_fov_pct >= 25.0
+        assert mask(np.array([c.angle_deg]), np.array([c.distance_mm]), c.side_mm)[0]
+        ga, gd = np.meshgrid(c.angle_deg + np.arange(-5, 6) * 0.1,
+                             c.distance_mm + np.arange(-5, 6) * 0.1)
+        ga, gd = ga.ravel(), gd.ravel()
+        r = evaluate_layouts(cams, 1.8, ga, gd, c.side_mm)
+        ok = (r.baseline_mm >= 30.0) & (r.common_fov_pct >= 25.0) & mask(ga, gd, c.side_mm)
+        assert np.all(r.d_min_m[ok] >= c.d_min_m - 1e-9)
+    # Beats the paper's own design on the same rig.
+    paper_d = evaluate_layouts(cams, 1.8, 55.0, 25.0, 30.0).d_min_m[0]
+    assert found[0].d_min_m < paper_d
+
+
+def test_sensitivity_matches_finite_differences_of_the_closed_form():
+    # Where the closed form holds, d(d_min)/d(beta) has an independent numeric derivative.
+    from analysis import paper
+
+    rig = paper_rig(55.0, 25.0, 30.0, baseline_mm=None, fov_deg=150.0)
+    sens = sensitivity(rig.cameras, 1.8, 55.0, 25.0, 30.0)
+    def cf(beta, dist):
+        b = 7.3 + 4 * dist * math.cos(math.radians(beta)) ** 2
+        return float(paper.d_min_m(30.0, beta, dist, b, 1.8))
+    h = 1e-4
+    assert sens["angle"]["d_min_m_per_deg"] == pytest.approx(
+        (cf(55 + h, 25) - cf(55 - h, 25)) / (2 * h), rel=1e-4)
+    assert sens["distance"]["d_min_m_per_mm"] == pytest.approx(
+        (cf(55, 25 + h) - cf(55, 25 - h)) / (2 * h), rel=1e-4)
+    assert sens["distance"]["baseline_mm_per_mm"] == pytest.approx(
+        4 * math.cos(math.radians(55)) ** 2, rel=1e-6)

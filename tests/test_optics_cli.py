@@ -1,0 +1,89 @@
+"""The optics commands end to end (files only under tmp_path)."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import yaml
+
+from adapter.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+PROFILE = ROOT / "phones" / "mi_a2.yaml"
+
+
+def run(*args, cwd=ROOT):
+    return subprocess.run([sys.executable, *args], cwd=cwd, capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_analyze_does_not_import_build123d_and_writes_pictures(tmp_path):
+    p = run("-X", "importtime", "-m", "adapter", "analyze", str(PROFILE), "--out", str(tmp_path))
+    assert p.returncode == 0, p.stderr
+    assert "build123d" not in p.stderr
+    folder = tmp_path / "mi_a2"
+    for name in ("analysis.json", "ray_diagram.svg", "ray_diagram.png", "dmin_vs_beta.svg",
+                 "dmin_vs_beta.png"):
+        assert (folder / name).stat().st_size > 0
+    data = json.loads((folder / "analysis.json").read_text())
+    assert data["model"]["d_min_bound"] in ("inner rays", "outer rays", "real FOV",
+                                            "side rays", "mirror plane")
+    assert "closed_form" in data and "3D model" in p.stdout
+
+
+def test_analysis_package_imports_neither_adapter_nor_matplotlib():
+    code = ("import sys, analysis.model, analysis.optimize, analysis.batch, analysis.plots; "
+            "bad = [m for m in sys.modules if m.split('.')[0] in "
+            "('adapter', 'build123d', 'matplotlib')]; print(bad); assert not bad")
+    p = run("-c", code)
+    assert p.returncode == 0, p.stdout + p.stderr
+
+
+def test_svg_is_reproducible(tmp_path):
+    for out in ("a", "b"):
+        assert main(["analyze", str(PROFILE), "--out", str(tmp_path / out)]) == 0
+    for name in ("ray_diagram.svg", "dmin_vs_beta.svg"):
+        assert (tmp_path / "a/mi_a2" / name).read_bytes() == \
+            (tmp_path / "b/mi_a2" / name).read_bytes()
+
+
+def test_optimize_writes_an_overlay_that_loads(tmp_path, capsys):
+    from adapter.profile import load_profile
+
+    phones = tmp_path / "phones"
+    phones.mkdir()
+    shutil.copy(PROFILE, phones / "mi_a2.yaml")
+    overlay = phones / "mi_a2_optimized.yaml"
+    code = main(["optimize", str(phones / "mi_a2.yaml"), "--sizes", "20,30", "--out",
+                 str(tmp_path / "out"), "--write-overlay", str(overlay)])
+    assert code == 0
+    text = capsys.readouterr().out
+    assert "current" in text and "#1" in text and "--set design.mirror.angle_deg=" in text
+    result = json.loads((tmp_path / "out/mi_a2/optimize.json").read_text())
+    best = result["candidates"][0]
+    assert best["meets_targets"] and best["d_min_m"] < result["current"]["d_min_m"]
+    assert best["side_mm"] in (20.0, 30.0)
+    loaded = load_profile(overlay)
+    assert loaded.profile.design.mirror.angle_deg == best["angle_deg"]
+    assert loaded.profile.design.mirror.distance_mm == best["distance_mm"]
+    side = yaml.safe_load((tmp_path / "out/mi_a2/optimized.yaml").read_text())
+    assert side["extends"] == "mi_a2.yaml"
+    assert side["design"]["mirror"]["side_mm"] == best["side_mm"]
+
+
+def test_optimize_bad_input_exits_2(tmp_path, capsys):
+    assert main(["optimize", str(PROFILE), "--sizes", "abc", "--out", str(tmp_path)]) == 2
+    assert main(["optimize", str(PROFILE), "--sizes", "5,30", "--out", str(tmp_path)]) == 2
+    assert main(["optimize", str(PROFILE), "--out", str(tmp_path), "--write-overlay",
+                 str(tmp_path / "elsewhere.yaml")]) == 2
+    err = capsys.readouterr().err
+    assert "--sizes" in err and "extends" in err
+
+
+def test_optimize_help_has_examples():
+    p = run("-m", "adapter", "optimize", "--help")
+    assert p.returncode == 0 and "examples:" in p.stdout and "--sizes" in p.stdout
