@@ -20,6 +20,7 @@ Everything is vectorised over leading batch axes where noted; lengths in mm.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from itertools import combinations
 
 import numpy as np
@@ -111,6 +112,11 @@ def centred_dmin(a, f, tol_mm: float = 1e-7) -> CentredBatch:
                         d_lo, d_hi)
 
 
+@lru_cache(maxsize=16)
+def _combos(n: int, k: int) -> np.ndarray:
+    return np.array(list(combinations(range(n), k)))
+
+
 def free_dmin(a, b, c, f, tol_mm: float = 1e-6) -> tuple[float, float, float, list[int]]:
     """Smallest d >= 0 over free offsets (s, r) with a d + b s + c r + f >= 0 for every row
     (one rig: arrays (V, R, 2)). Returns (d, s, r, tight flat row indices; -1 is d >= 0), or
@@ -121,17 +127,15 @@ def free_dmin(a, b, c, f, tol_mm: float = 1e-6) -> tuple[float, float, float, li
     rhs = -f.ravel()
     m = np.vstack([m, [1.0, 0.0, 0.0]])
     rhs = np.append(rhs, 0.0)
-    idx = np.array(list(combinations(range(len(m)), 3)))
-    mats = m[idx]
-    det = np.linalg.det(mats)
+    idx = _combos(len(m), 3)
+    r0, r1, r2 = m[idx[:, 0]], m[idx[:, 1]], m[idx[:, 2]]
+    c12, c20, c01 = np.cross(r1, r2), np.cross(r2, r0), np.cross(r0, r1)
+    det = np.einsum("ij,ij->i", r0, c12)
     good = np.abs(det) > 1e-12
-    mats, idx, det = mats[good], idx[good], det[good]
+    idx, det = idx[good], det[good]
     r = rhs[idx]
-    sol = np.empty((len(idx), 3))
-    for j in range(3):
-        mj = mats.copy()
-        mj[:, :, j] = r
-        sol[:, j] = np.linalg.det(mj) / det
+    # Cramer's rule with the rows' cross products: x = sum_i rhs_i (r_j x r_k) / det.
+    sol = (r[:, :1] * c12[good] + r[:, 1:2] * c20[good] + r[:, 2:] * c01[good]) / det[:, None]
     slack = sol @ m.T - rhs
     feasible = np.all(slack >= -tol_mm, axis=1)
     if not np.any(feasible):
@@ -140,7 +144,7 @@ def free_dmin(a, b, c, f, tol_mm: float = 1e-6) -> tuple[float, float, float, li
     # The optimal face is often an edge (e.g. any sideways offset works at d_min); report the
     # mean of its vertices, a point inside it, rather than an arbitrary far corner.
     fixed = rhs - m[:, 0] * (d + tol_mm)
-    pairs = np.array(list(combinations(range(len(m)), 2)))
+    pairs = _combos(len(m), 2)
     m2 = m[:, 1:][pairs]
     det2 = m2[:, 0, 0] * m2[:, 1, 1] - m2[:, 0, 1] * m2[:, 1, 0]
     keep = np.abs(det2) > 1e-12

@@ -23,8 +23,16 @@ import numpy as np
 
 from analysis.common import centred_dmin, free_dmin, segment_rows, stereo_frame
 from analysis.metrics import axis_angle_deg, depth_resolution, figure_plane_fov_deg
+from analysis.reflection import householder
 from analysis.rig import Rig
-from analysis.views import HALFSPACE_LABELS, View, image_fill_fraction, make_view, wedge_deg
+from analysis.views import (
+    HALFSPACE_LABELS,
+    View,
+    halfspace_rows,
+    image_fill_fraction,
+    make_view,
+    wedge_deg,
+)
 
 N_ROWS = len(HALFSPACE_LABELS)
 
@@ -196,3 +204,21 @@ def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
     seg = None if dz["d_min"] is None else 100 * dz["d_min"] / 400.0
     return ModelResult(vr, baseline, angle, direction, d_m, cat, detail, None,
                        _finite(free_d / 1000), (s_off, r_off), free_bounds, pct, f_px, dz, seg)
+
+
+def d_min_only_m(rig: Rig, subject_direction=None) -> float:
+    """Just the centred d_min (m, inf where the subject never fits), with the same nine
+    half-spaces per view as `evaluate` but without the angles, the polygon or the LP."""
+    rows, centres, axes = [], [], []
+    for cam, mirror in zip(rig.cameras, rig.mirrors, strict=True):
+        if (cam.centre_mm - mirror.centre_mm) @ mirror.normal <= 1e-9:
+            return float("inf")
+        r, cv = halfspace_rows(cam, mirror)
+        rows.append(r)
+        centres.append(cv)
+        axes.append(householder(mirror.normal) @ cam.axis)
+    o, w, e, k, ok = stereo_frame(centres[0], centres[1], axes[0], axes[1], subject_direction)
+    if not ok:
+        return float("inf")
+    a, _, _, f = segment_rows(np.stack(rows), o, w, e, k, rig.subject_height_m * 1000)
+    return float(centred_dmin(a, f).d_mm) / 1000

@@ -9,7 +9,7 @@ import pytest
 
 from analysis.batch import evaluate_layouts
 from analysis.layout import folded_mirror, folded_mirror2phone, paper_rig, phone_camera
-from analysis.model import evaluate
+from analysis.model import d_min_only_m, evaluate
 from analysis.optimize import search, sensitivity
 from analysis.rig import Rig
 
@@ -32,11 +32,13 @@ def test_batch_agrees_with_the_one_rig_model():
         rig = Rig(cams, tuple(folded_mirror(c, a[i], d[i], s[i]) for c in cams), 1.8)
         r = evaluate(rig)
         assert batch.baseline_mm[i] == pytest.approx(r.baseline_mm, rel=1e-12)
+        only = d_min_only_m(rig)
         if r.d_min_m is None:
-            assert not np.isfinite(batch.d_min_m[i])
+            assert not np.isfinite(batch.d_min_m[i]) and not np.isfinite(only)
         else:
             n_finite += 1
             assert batch.d_min_m[i] == pytest.approx(r.d_min_m, rel=1e-9)
+            assert only == pytest.approx(r.d_min_m, rel=1e-12)
             assert batch.common_fov_pct[i] == pytest.approx(r.common_fov_pct, rel=1e-9)
     assert 50 < n_finite < 300
 
