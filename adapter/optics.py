@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from adapter.design import CAMERA_NAMES, CameraDesign, ResolvedDesign
-from analysis.rig import CameraPose, MirrorPose, Rig
+from analysis.rig import CameraPose, MirrorPose, Occluder, Rig
 
 
 def camera_pose(cam: CameraDesign) -> CameraPose:
@@ -21,13 +21,27 @@ def camera_pose(cam: CameraDesign) -> CameraPose:
     return CameraPose(cam.name, m, cam.hfov_deg, cam.vfov_deg, cam.width_px, cam.height_px)
 
 
+def body_edge_occluders(design: ResolvedDesign) -> tuple[tuple[Occluder, ...], ...]:
+    """For each view, the edge where its camera's face meets the clamped end face (y = 0):
+    reflected rays heading back toward the phone's face must clear it."""
+    out = []
+    for n in CAMERA_NAMES:
+        z = design.cameras[n].face_z_mm
+        inward = -np.sign(z)
+        out.append((Occluder(f"phone edge at the clamped end ({n} face)",
+                             np.array([0.0, 0.0, z]), np.array([1.0, 0.0, 0.0]),
+                             np.array([0.0, -1.0, z + inward * 1.0])),))
+    return tuple(out)
+
+
 def design_rig(design: ResolvedDesign, slider_offset_mm: float = 0.0) -> Rig:
     """The optical rig of a resolved design, both sliders moved `slider_offset_mm` along their
-    camera's optical axis (0: as designed)."""
+    camera's optical axis (0: as designed). Each view is cut by the phone's clamped end edge on
+    its camera's face (`body_edge_occluders`); the adapter's own parts are not modelled."""
     cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
     mirrors = tuple(
         MirrorPose(f"{n} mirror", design.mirrors[n].mirror2phone(
             slider_offset_mm, design.cameras[n].axis), design.mirrors[n].side_mm,
             design.mirrors[n].side_mm)
         for n in CAMERA_NAMES)
-    return Rig(cams, mirrors, design.targets.subject_height_m)
+    return Rig(cams, mirrors, design.targets.subject_height_m, body_edge_occluders(design))

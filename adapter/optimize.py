@@ -17,7 +17,7 @@ import numpy as np
 
 from adapter.design import CAMERA_NAMES, ResolvedDesign, resolve
 from adapter.errors import ProfileError
-from adapter.optics import camera_pose, design_rig
+from adapter.optics import body_edge_occluders, camera_pose, design_rig
 from adapter.profile.loader import LoadedProfile, load_profile
 from analysis import model, optimize
 
@@ -96,7 +96,7 @@ def run_search(path: str, overrides: list[str], sizes: list[float], top: int
     t = design.targets
     found = optimize.search(cams, t.subject_height_m, sizes, min_baseline_mm=t.min_baseline_mm,
                             min_common_fov_pct=t.min_common_fov_pct,
-                            mask=buildable_mask(design))
+                            mask=buildable_mask(design), occluders=body_edge_occluders(design))
     current = _evaluate("current", loaded)
     chosen: list[Evaluated] = []
     for cand in found:
@@ -112,7 +112,7 @@ def run_search(path: str, overrides: list[str], sizes: list[float], top: int
     if chosen:
         b = chosen[0]
         sens = optimize.sensitivity(cams, t.subject_height_m, b.angle_deg, b.distance_mm,
-                                    b.side_mm)
+                                    b.side_mm, occluders=body_edge_occluders(design))
     return current, chosen, sens, loaded
 
 

@@ -27,7 +27,8 @@ def write_pictures(design: ResolvedDesign, folder: Path) -> list[Path]:
     cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
     best = optimize.search(cams, t.subject_height_m, [m.side_mm],
                            min_baseline_mm=t.min_baseline_mm,
-                           min_common_fov_pct=t.min_common_fov_pct, mask=buildable_mask(design))
+                           min_common_fov_pct=t.min_common_fov_pct, mask=buildable_mask(design),
+                           occluders=rig.occluders)
     optimum = (best[0].angle_deg, best[0].distance_mm, best[0].side_mm) if best else None
     paths += plots.dmin_vs_beta(rig, design.mirror_angle_deg, design.mirror_distance_mm,
                                 m.side_mm, folder / "dmin_vs_beta", title, optimum)

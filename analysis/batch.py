@@ -15,7 +15,7 @@ import numpy as np
 
 from analysis.common import centred_dmin, segment_rows, stereo_frame
 from analysis.layout import FOLD, folded_mirror2phone
-from analysis.rig import CameraPose
+from analysis.rig import CameraPose, Occluder
 
 
 @dataclass(frozen=True)
@@ -33,9 +33,11 @@ def _unit(v):
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
-def layout_rows(cam: CameraPose, angle_deg, distance_mm, side_mm, fold=FOLD):
-    """(rows (N, 9, 4), virtual centre (N, 3), virtual axis (N, 3), mirror normal (N, 3),
-    camera in front of its mirror (N,) bool) for square mirrors of side `side_mm`."""
+def layout_rows(cam: CameraPose, angle_deg, distance_mm, side_mm, fold=FOLD,
+                occluders: tuple[Occluder, ...] = ()):
+    """(rows (N, 9 + len(occluders), 4), virtual centre (N, 3), virtual axis (N, 3), mirror
+    normal (N, 3), camera in front of its mirror (N,) bool) for square mirrors of side
+    `side_mm`."""
     m2p = folded_mirror2phone(cam.centre_mm, cam.axis, angle_deg, distance_mm, fold)
     u, v, n, m = m2p[:, :3, 0], m2p[:, :3, 1], m2p[:, :3, 2], m2p[:, :3, 3]
     c = cam.centre_mm
@@ -54,22 +56,37 @@ def layout_rows(cam: CameraPose, angle_deg, distance_mm, side_mm, fold=FOLD):
     offs = -(normals[:, :8] * cv[:, None]).sum(-1)
     offs = np.concatenate([offs, -(n * m).sum(-1)[:, None]], axis=1)
     rows = np.concatenate([normals, offs[..., None]], axis=-1)
+    if occluders:
+        occ = []
+        for o in occluders:
+            on = np.cross(o.point_mm - cv, o.direction)
+            norm = np.linalg.norm(on, axis=-1, keepdims=True)
+            on = np.where(norm > 1e-12, on / np.where(norm > 1e-12, norm, 1), 0.0)
+            on = np.where(((o.blocked_mm - cv) * on).sum(-1, keepdims=True) > 0, -on, on)
+            oc = np.where(norm[:, 0] > 1e-12, -(on * cv).sum(-1), 1.0)
+            occ.append(np.concatenate([on, oc[:, None]], axis=-1))
+        rows = np.concatenate([rows, np.stack(occ, axis=1)], axis=1)
     ax = cam.axis - 2 * (cam.axis * n).sum(-1, keepdims=True) * n
     in_front = ((c - m) * n).sum(-1) > 1e-9
     return rows, cv, ax, n, in_front
 
 
 def evaluate_layouts(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
-                     angle_deg, distance_mm, side_mm, fold=FOLD, subject_direction=None
+                     angle_deg, distance_mm, side_mm, fold=FOLD, subject_direction=None,
+                     occluders: tuple[tuple[Occluder, ...], tuple[Occluder, ...]] = ((), ())
                      ) -> BatchResult:
     """d_min and friends for each layout (arrays broadcast to (N,)); both mirrors share beta,
     b_m and l_m, as in the profile's design.mirror. `subject_direction` as in
-    `analysis.model.evaluate`."""
+    `analysis.model.evaluate`; `occluders` as in `analysis.rig.Rig`."""
     a, d, s = np.broadcast_arrays(np.atleast_1d(np.asarray(angle_deg, float)),
                                   np.atleast_1d(np.asarray(distance_mm, float)),
                                   np.atleast_1d(np.asarray(side_mm, float)))
-    per = [layout_rows(cam, a, d, s, fold) for cam in cameras]
-    rows = np.stack([p[0] for p in per], axis=1)
+    per = [layout_rows(cam, a, d, s, fold, occ)
+           for cam, occ in zip(cameras, occluders, strict=True)]
+    n_rows = max(p[0].shape[1] for p in per)
+    pad = np.array([0.0, 0.0, 0.0, 1.0])
+    rows = np.stack([np.concatenate([p[0], np.broadcast_to(
+        pad, (len(a), n_rows - p[0].shape[1], 4))], axis=1) for p in per], axis=1)
     c0, c1 = per[0][1], per[1][1]
     o, w, e, k, ok = stereo_frame(c0, c1, per[0][2], per[1][2], subject_direction)
     h_mm = subject_height_m * 1000

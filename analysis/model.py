@@ -26,15 +26,12 @@ from analysis.metrics import axis_angle_deg, depth_resolution, figure_plane_fov_
 from analysis.reflection import householder
 from analysis.rig import Rig
 from analysis.views import (
-    HALFSPACE_LABELS,
     View,
     halfspace_rows,
     image_fill_fraction,
-    make_view,
+    rig_views,
     wedge_deg,
 )
-
-N_ROWS = len(HALFSPACE_LABELS)
 
 
 def _finite(x):
@@ -97,14 +94,23 @@ class ModelResult:
         return {k: conv(getattr(self, k)) for k in self.__dataclass_fields__}
 
 
+def stacked_rows(views) -> np.ndarray:
+    """(2, R, 4): both views' rows, the shorter padded with rows that always hold."""
+    n = max(len(v.halfspaces) for v in views)
+    pad = np.array([0.0, 0.0, 0.0, 1.0])
+    return np.stack([np.vstack([v.halfspaces, np.tile(pad, (n - len(v.halfspaces), 1))])
+                     for v in views])
+
+
 def row_bound(views: tuple[View, View], flat: int, e: np.ndarray, k: np.ndarray,
               o: np.ndarray) -> tuple[str, str]:
     """(category, detail) of the flat row index (view, row, endpoint) of `segment_rows`."""
     if flat < 0:
         return "virtual cameras", "the subject must be in front of the virtual cameras"
-    v, r = divmod(flat // 2, N_ROWS)
+    n_rows = max(len(v.halfspaces) for v in views)
+    v, r = divmod(flat // 2, n_rows)
     view = views[v]
-    label = HALFSPACE_LABELS[r]
+    label = view.labels[r]
     end = "top" if flat % 2 else "bottom"
     n = view.halfspaces[r, :3]
     sigma = 1.0 if (view.centre_mm - o) @ e >= 0 else -1.0
@@ -114,7 +120,8 @@ def row_bound(views: tuple[View, View], flat: int, e: np.ndarray, k: np.ndarray,
         side = "side rays"
         if abs(n @ e) >= abs(n @ k):
             side = "inner rays" if np.sign(n @ e) == sigma else "outer rays"
-        cat = "real FOV" if label.startswith("real FOV") else side
+        cat = ("real FOV" if label.startswith("real FOV") else
+               "occluder" if r >= 9 else side)
         label = f"{label}, {side}"
     return cat, f"{view.name} view: {label} (subject's {end} end)"
 
@@ -155,7 +162,7 @@ def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
     """The full model for one rig. Never raises for a bad layout (ValueError only for bad
     poses, from the rig's own checks). `subject_direction` (3,) optionally replaces the
     baseline as the direction of the subject's segment (projected perpendicular to w)."""
-    views = tuple(make_view(c, m) for c, m in zip(rig.cameras, rig.mirrors, strict=True))
+    views = rig_views(rig)
     c0, c1 = views[0].centre_mm, views[1].centre_mm
     baseline = float(np.linalg.norm(c0 - c1))
     angle = axis_angle_deg(views[0].axis, views[1].axis)
@@ -183,7 +190,7 @@ def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
         return ModelResult(vr, baseline, angle, direction, d_min_reason="; ".join(empty),
                            focal_px=f_px, dz_per_px_mm=depth_resolution(f_px, baseline, None),
                            **none)
-    hs = np.stack([v.halfspaces for v in views])
+    hs = stacked_rows(views)
     a, b, c, f = segment_rows(hs, o, w, e, k, h_mm)
     batch = centred_dmin(a, f)
     d_mm = float(batch.d_mm)
@@ -210,15 +217,17 @@ def d_min_only_m(rig: Rig, subject_direction=None) -> float:
     """Just the centred d_min (m, inf where the subject never fits), with the same nine
     half-spaces per view as `evaluate` but without the angles, the polygon or the LP."""
     rows, centres, axes = [], [], []
-    for cam, mirror in zip(rig.cameras, rig.mirrors, strict=True):
+    for cam, mirror, occ in zip(rig.cameras, rig.mirrors, rig.occluders, strict=True):
         if (cam.centre_mm - mirror.centre_mm) @ mirror.normal <= 1e-9:
             return float("inf")
-        r, cv = halfspace_rows(cam, mirror)
+        r, cv = halfspace_rows(cam, mirror, occ)
         rows.append(r)
         centres.append(cv)
         axes.append(householder(mirror.normal) @ cam.axis)
     o, w, e, k, ok = stereo_frame(centres[0], centres[1], axes[0], axes[1], subject_direction)
     if not ok:
         return float("inf")
+    n = max(len(r) for r in rows)
+    rows = [np.vstack([r, np.tile([0.0, 0.0, 0.0, 1.0], (n - len(r), 1))]) for r in rows]
     a, _, _, f = segment_rows(np.stack(rows), o, w, e, k, rig.subject_height_m * 1000)
     return float(centred_dmin(a, f).d_mm) / 1000

@@ -60,9 +60,10 @@ def search(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
            sizes_mm: Sequence[float], *, min_baseline_mm: float = 0.0,
            min_common_fov_pct: float = 0.0, mask: Mask | None = None,
            space: SearchSpace = SearchSpace(), fold=FOLD, seeds_per_size: int = 3,
-           subject_direction=None) -> list[Candidate]:
+           subject_direction=None, occluders=((), ())) -> list[Candidate]:
     """The best layout for each stock size that has a feasible one, best first. `mask(a, d, s)`
-    returns True where a layout is buildable. Raises ValueError for an empty size list."""
+    returns True where a layout is buildable; `occluders` as in `analysis.rig.Rig`. Raises
+    ValueError for an empty size list."""
     if not sizes_mm:
         raise ValueError("no mirror sizes to search")
     sp = space
@@ -73,7 +74,8 @@ def search(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
     out: list[Candidate] = []
 
     def run(a, d, s):
-        res = evaluate_layouts(cameras, subject_height_m, a, d, s, fold, subject_direction)
+        res = evaluate_layouts(cameras, subject_height_m, a, d, s, fold, subject_direction,
+                               occluders)
         return res, _score(res, a, d, s, min_baseline_mm, min_common_fov_pct, mask)
 
     for size in sizes_mm:
@@ -113,12 +115,13 @@ def search(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
 
 def sensitivity(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
                 angle_deg: float, distance_mm: float, side_mm: float, fold=FOLD,
-                subject_direction=None) -> dict:
+                subject_direction=None, occluders=((), ())) -> dict:
     """How d_min (m) and the baseline (mm) move with beta and b_m around a layout: central
     derivatives (per deg, per mm) and the values at -1/+1 deg and -1/+1 mm (the derivative can
     jump where the binding bound changes). Infinite values become None."""
     def at(a, d):
-        r = evaluate_layouts(cameras, subject_height_m, a, d, side_mm, fold, subject_direction)
+        r = evaluate_layouts(cameras, subject_height_m, a, d, side_mm, fold, subject_direction,
+                             occluders)
         return float(r.d_min_m[0]), float(r.baseline_mm[0])
 
     def fin(x):
@@ -145,8 +148,9 @@ def sensitivity(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
 
 def beta_sweep(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
                distance_mm: float, side_mm: float, angles_deg, fold=FOLD,
-               subject_direction=None) -> np.ndarray:
+               subject_direction=None, occluders=((), ())) -> np.ndarray:
     """d_min (m, inf where never) over `angles_deg` at fixed b_m and l_m."""
     a = np.asarray(angles_deg, float)
     return evaluate_layouts(cameras, subject_height_m, a, np.full_like(a, distance_mm),
-                            np.full_like(a, side_mm), fold, subject_direction).d_min_m
+                            np.full_like(a, side_mm), fold, subject_direction,
+                            occluders).d_min_m

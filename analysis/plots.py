@@ -16,7 +16,7 @@ from analysis.common import stereo_frame
 from analysis.model import ModelResult
 from analysis.optimize import beta_sweep
 from analysis.rig import Rig
-from analysis.views import make_view
+from analysis.views import rig_views
 
 _SALT = "catadioptric-adapter"
 
@@ -73,7 +73,7 @@ def ray_diagram(rig: Rig, result: ModelResult, stem: Path, title: str = "",
     """Side view: phone (the box (min corner, max corner) if given), mirrors, real and virtual
     cameras, both views, their common region and a subject at d_min. Writes stem.svg/.png."""
     plt = _pyplot()
-    views = [make_view(c, m) for c, m in zip(rig.cameras, rig.mirrors, strict=True)]
+    views = rig_views(rig)
     o, w, e, _, ok = stereo_frame(views[0].centre_mm, views[1].centre_mm, views[0].axis,
                                   views[1].axis)
     if not ok:
@@ -177,7 +177,7 @@ def dmin_vs_beta(rig: Rig, angle_deg: float, distance_mm: float, side_mm: float,
     fig, ax = plt.subplots(figsize=(8, 5))
 
     def curve(dist, side, label, style):
-        d = beta_sweep(rig.cameras, h, dist, side, a)
+        d = beta_sweep(rig.cameras, h, dist, side, a, occluders=rig.occluders)
         ax.plot(a, np.where(np.isfinite(d), d, np.nan), style, label=label)
         return d
 
@@ -188,7 +188,8 @@ def dmin_vs_beta(rig: Rig, angle_deg: float, distance_mm: float, side_mm: float,
     cf = paper.d_min_m(side_mm, a, distance_mm, base, h)
     ax.plot(a, np.where(np.isfinite(cf) & (cf > 0), cf, np.nan), "--", color="0.4",
             label="paper's closed form (same baseline)")
-    here = float(beta_sweep(rig.cameras, h, distance_mm, side_mm, [angle_deg])[0])
+    here = float(beta_sweep(rig.cameras, h, distance_mm, side_mm, [angle_deg],
+                            occluders=rig.occluders)[0])
     if np.isfinite(here):
         ax.plot(angle_deg, here, "o", color="tab:red", label=f"design: {here:.2f} m")
     if np.any(np.isfinite(d)):
@@ -198,7 +199,7 @@ def dmin_vs_beta(rig: Rig, angle_deg: float, distance_mm: float, side_mm: float,
     if optimum is not None:
         ob, od, os_ = optimum
         curve(od, os_, f"3D model, b_m {od:g} mm, l_m {os_:g} mm (optimum)", "-")
-        best = float(beta_sweep(rig.cameras, h, od, os_, [ob])[0])
+        best = float(beta_sweep(rig.cameras, h, od, os_, [ob], occluders=rig.occluders)[0])
         ax.plot(ob, best, "*", ms=12, color="tab:purple",
                 label=f"optimizer: beta {ob:g} deg, {best:.2f} m")
     finite = d[np.isfinite(d)]

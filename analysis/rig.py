@@ -132,19 +132,43 @@ MIRROR_EDGE_LABELS = ("mirror edge +v", "mirror edge -u", "mirror edge -v", "mir
 
 
 @dataclass(frozen=True)
+class Occluder:
+    """A straight edge of an opaque body that reflected rays must pass: the line through
+    `point_mm` along `direction` (treated as infinitely long), with `blocked_mm` a point just
+    inside the body next to it. A ray from the virtual centre is kept iff it passes the edge on
+    the side away from `blocked_mm`. Exact for a convex body whose silhouette, seen from the
+    virtual centre, is that edge, with the mirror outside the body (the phone's clamped end
+    edge on the camera's face)."""
+
+    name: str
+    point_mm: np.ndarray
+    direction: np.ndarray
+    blocked_mm: np.ndarray
+
+    def moved(self, motion: np.ndarray) -> Occluder:
+        r, t = motion[:3, :3], motion[:3, 3]
+        return Occluder(self.name, r @ self.point_mm + t, r @ self.direction,
+                        r @ self.blocked_mm + t)
+
+
+@dataclass(frozen=True)
 class Rig:
-    """Two cameras, each seen in its own mirror (views[i] = cameras[i] in mirrors[i]), and the
-    height of the subject that must fit in both views, in metres."""
+    """Two cameras, each seen in its own mirror (views[i] = cameras[i] in mirrors[i]), the
+    height of the subject that must fit in both views, in metres, and for each view the edges
+    that can block its reflected rays (`occluders[i]`; none by default)."""
 
     cameras: tuple[CameraPose, CameraPose]
     mirrors: tuple[MirrorPose, MirrorPose]
     subject_height_m: float
+    occluders: tuple[tuple[Occluder, ...], tuple[Occluder, ...]] = ((), ())
 
     def __post_init__(self):
         if len(self.cameras) != 2 or len(self.mirrors) != 2:
             raise ValueError("a rig has exactly two cameras and two mirrors")
         if not self.subject_height_m > 0:
             raise ValueError("the subject height must be positive")
+        if len(self.occluders) != 2:
+            raise ValueError("occluders: one tuple per view")
 
     def moved(self, motion: np.ndarray) -> Rig:
         """The same rig after the rigid motion `motion` (4x4, new-frame-from-old)."""
@@ -152,4 +176,5 @@ class Rig:
                                 c.width_px, c.height_px) for c in self.cameras)
         mirs = tuple(MirrorPose(m.name, motion @ m.mirror2phone, m.size_u_mm, m.size_v_mm)
                      for m in self.mirrors)
-        return Rig(cams, mirs, self.subject_height_m)
+        occ = tuple(tuple(o.moved(motion) for o in per) for per in self.occluders)
+        return Rig(cams, mirs, self.subject_height_m, occ)

@@ -10,8 +10,9 @@ The usable view is the set of rays from C' that (a) pass through the mirror rect
 from rays the real camera actually sees (the reflected real frustum) and (c) continue on the
 mirror's reflective side. (a) and (b) are half-spaces through C' (four mirror-edge planes and
 four reflected frustum planes); (c) is the mirror's own plane. A point is in the view iff it
-satisfies all nine (`View.halfspaces`). Occlusion by the phone, the adapter or the other mirror
-is not modelled.
+satisfies all nine (`View.halfspaces`), plus one half-space per occluding edge given with the
+rig (the phone's clamped end edge: rays that would hit the phone's face are cut off). Occlusion
+by the adapter's own parts and by the other mirror is not modelled.
 
 Units: mm, phone frame (or whatever rigid frame the rig is given in).
 """
@@ -24,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from analysis.reflection import householder, reflect_points, virtual_camera
-from analysis.rig import FRUSTUM_LABELS, MIRROR_EDGE_LABELS, CameraPose, MirrorPose
+from analysis.rig import FRUSTUM_LABELS, MIRROR_EDGE_LABELS, CameraPose, MirrorPose, Occluder, Rig
 
 MIRROR_PLANE_LABEL = "mirror plane (reflective side)"
 HALFSPACE_LABELS = (*MIRROR_EDGE_LABELS, *FRUSTUM_LABELS, MIRROR_PLANE_LABEL)
@@ -98,9 +99,10 @@ class View:
     `virtual2phone` is the proper virtual camera (columns image x, image y, axis, centre) after
     flipping image axis `flip_axis`. `polygon_mm` is the usable part of the mirror (the mirror
     clipped by the real FOV), with `polygon_labels[i]` naming the edge from vertex i to i+1.
-    `halfspaces` is (9, 4): rows (n, c) with n unit, and a point p is in the view iff
-    n . p + c >= 0 for every row, in the order of `HALFSPACE_LABELS`. `empty_reason` is None for
-    a usable view, else why there is none (then `polygon_mm` is empty).
+    `halfspaces` is (9 + occluders, 4): rows (n, c) with n unit, and a point p is in the view
+    iff n . p + c >= 0 for every row, named by `labels` (`HALFSPACE_LABELS`, then the
+    occluders). `empty_reason` is None for a usable view, else why there is none (then
+    `polygon_mm` is empty).
     """
 
     name: str
@@ -112,6 +114,7 @@ class View:
     polygon_labels: tuple[str, ...]
     halfspaces: np.ndarray
     empty_reason: str | None
+    labels: tuple[str, ...] = HALFSPACE_LABELS
 
     @property
     def centre_mm(self) -> np.ndarray:
@@ -130,8 +133,23 @@ class View:
         return np.all(vals >= -tol, axis=-1)
 
 
-def halfspace_rows(camera: CameraPose, mirror: MirrorPose) -> tuple[np.ndarray, np.ndarray]:
-    """(9, 4) half-space rows of the view (see `View`) and the virtual centre (3,)."""
+def occluder_row(occ: Occluder, c_virtual: np.ndarray) -> np.ndarray:
+    """The half-space row (4,) through the virtual centre and the edge, keeping the side away
+    from the blocked point. An edge through the centre itself gives the trivial row."""
+    n = np.cross(occ.point_mm - c_virtual, occ.direction)
+    norm = np.linalg.norm(n)
+    if norm <= 1e-12:
+        return np.array([0.0, 0.0, 0.0, 1.0])
+    n = n / norm
+    if n @ (occ.blocked_mm - c_virtual) > 0:
+        n = -n
+    return np.array([*n, -n @ c_virtual])
+
+
+def halfspace_rows(camera: CameraPose, mirror: MirrorPose, occluders: tuple[Occluder, ...] = ()
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """(9 + len(occluders), 4) half-space rows of the view (see `View`) and the virtual centre
+    (3,)."""
     m, nrm = mirror.centre_mm, mirror.normal
     c_virtual = reflect_points(camera.centre_mm, m, nrm)
     corners = mirror.corners_mm()
@@ -147,18 +165,29 @@ def halfspace_rows(camera: CameraPose, mirror: MirrorPose) -> tuple[np.ndarray, 
         n = _unit(h @ n)
         rows[4 + i, :3], rows[4 + i, 3] = n, -n @ c_virtual
     rows[8, :3], rows[8, 3] = nrm, -nrm @ m
+    if occluders:
+        rows = np.vstack([rows, [occluder_row(o, c_virtual) for o in occluders]])
     return rows, c_virtual
 
 
-def make_view(camera: CameraPose, mirror: MirrorPose) -> View:
+def rig_views(rig: Rig) -> tuple[View, View]:
+    """Both views of a rig, with their occluders."""
+    return tuple(make_view(c, m, o) for c, m, o in
+                 zip(rig.cameras, rig.mirrors, rig.occluders, strict=True))
+
+
+def make_view(camera: CameraPose, mirror: MirrorPose, occluders: tuple[Occluder, ...] = ()
+              ) -> View:
     """The usable view of `camera` through `mirror` (never raises for a bad layout: an unusable
     view comes back with `empty_reason` set)."""
     virtual2phone, flip = virtual_camera(camera.camera2phone, mirror.centre_mm, mirror.normal)
-    rows, _ = halfspace_rows(camera, mirror)
+    rows, _ = halfspace_rows(camera, mirror, occluders)
     name = camera.name
+    labels_all = (*HALFSPACE_LABELS, *(o.name for o in occluders))
     if (camera.centre_mm - mirror.centre_mm) @ mirror.normal <= _EPS:
         return View(name, camera, mirror, virtual2phone, flip, np.zeros((0, 3)), (), rows,
-                    f"the {name} camera is behind its mirror (on the non-reflective side)")
+                    f"the {name} camera is behind its mirror (on the non-reflective side)",
+                    labels_all)
     poly, labels = mirror.corners_mm(), list(MIRROR_EDGE_LABELS)
     for n, label in zip(camera.frustum_normals(), FRUSTUM_LABELS, strict=True):
         poly, labels = clip_polygon(poly, labels, n, camera.centre_mm, label)
@@ -166,8 +195,9 @@ def make_view(camera: CameraPose, mirror: MirrorPose) -> View:
     if len(poly) < 3 or polygon_area(poly, mirror.normal) <= min_area:
         return View(name, camera, mirror, virtual2phone, flip, np.zeros((0, 3)), (), rows,
                     f"the {name} camera does not see its mirror (the mirror is outside its "
-                    "field of view)")
-    return View(name, camera, mirror, virtual2phone, flip, poly, tuple(labels), rows, None)
+                    "field of view)", labels_all)
+    return View(name, camera, mirror, virtual2phone, flip, poly, tuple(labels), rows, None,
+                labels_all)
 
 
 def wedge_deg(view: View, forward: np.ndarray, side: np.ndarray
@@ -196,8 +226,22 @@ def wedge_deg(view: View, forward: np.ndarray, side: np.ndarray
         return None
     rel = np.array(pts) - c
     ang = np.degrees(np.arctan2(rel @ side, rel @ forward))
-    lo, hi = int(np.argmin(ang)), int(np.argmax(ang))
-    return float(ang[lo]), float(ang[hi]), labs[lo], labs[hi]
+    i_lo, i_hi = int(np.argmin(ang)), int(np.argmax(ang))
+    lo, hi, lab_lo, lab_hi = float(ang[i_lo]), float(ang[i_hi]), labs[i_lo], labs[i_hi]
+    # Occluders are half-spaces through the centre: in the plane, arcs of 180 deg.
+    for row, label in zip(view.halfspaces[9:], view.labels[9:], strict=True):
+        a, b = float(row[:3] @ forward), float(row[:3] @ side)
+        if abs(a) + abs(b) <= 1e-15:
+            continue
+        psi = math.degrees(math.atan2(b, a))
+        psi += 360 * round(((lo + hi) / 2 - psi) / 360)
+        if psi - 90 > lo:
+            lo, lab_lo = psi - 90, label
+        if psi + 90 < hi:
+            hi, lab_hi = psi + 90, label
+        if lo >= hi:
+            return None
+    return lo, hi, lab_lo, lab_hi
 
 
 def image_fill_fraction(view: View) -> float:

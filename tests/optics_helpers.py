@@ -53,3 +53,30 @@ def explicit_visible(cam, mirror, points: np.ndarray) -> np.ndarray:
         t = ((m - c) @ n) / denom
     hit = c + t[:, None] * d
     return (side > 0) & (t > 0) & (t < 1) & on_mirror(mirror, hit) & in_real_fov(cam, d)
+
+
+def segment_hits_box(p0: np.ndarray, p1: np.ndarray, lo, hi) -> np.ndarray:
+    """Does each segment p0[i] -> p1[i] pass through the open box (lo, hi)? Slab method."""
+    d = p1 - p0
+    t0 = np.zeros(len(p0))
+    t1 = np.ones(len(p0))
+    for ax in range(3):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            a = (lo[ax] - p0[:, ax]) / d[:, ax]
+            b = (hi[ax] - p0[:, ax]) / d[:, ax]
+        near, far = np.minimum(a, b), np.maximum(a, b)
+        parallel = np.abs(d[:, ax]) < 1e-15
+        inside = (p0[:, ax] > lo[ax]) & (p0[:, ax] < hi[ax])
+        near = np.where(parallel, np.where(inside, -np.inf, np.inf), near)
+        far = np.where(parallel, np.where(inside, np.inf, -np.inf), far)
+        t0, t1 = np.maximum(t0, near), np.minimum(t1, far)
+    return t0 < t1
+
+
+def mirror_hit(cam, mirror, points: np.ndarray) -> np.ndarray:
+    """Where the real ray toward each point's mirror image meets the mirror plane."""
+    n, m = mirror.normal, mirror.centre_mm
+    p_star = points - 2 * ((points - m) @ n)[:, None] * n
+    d = p_star - cam.centre_mm
+    t = ((m - cam.centre_mm) @ n) / (d @ n)
+    return cam.centre_mm + t[:, None] * d

@@ -11,7 +11,12 @@ from analysis.batch import evaluate_layouts
 from analysis.layout import folded_mirror, folded_mirror2phone, paper_rig, phone_camera
 from analysis.model import d_min_only_m, evaluate
 from analysis.optimize import search, sensitivity
-from analysis.rig import Rig
+from analysis.rig import Occluder, Rig
+
+OCC = ((Occluder("front edge", np.array([0, 0, 3.65]), np.array([1.0, 0, 0]),
+                 np.array([0, -1.0, 2.65])),),
+       (Occluder("back edge", np.array([0, 0, -3.65]), np.array([1.0, 0, 0]),
+                 np.array([0, -1.0, -2.65])),))
 
 
 def cameras():
@@ -20,16 +25,17 @@ def cameras():
     return front, back
 
 
-def test_batch_agrees_with_the_one_rig_model():
+@pytest.mark.parametrize("occ", [((), ()), OCC, (OCC[0], ())])
+def test_batch_agrees_with_the_one_rig_model(occ):
     rng = np.random.default_rng(10)
     cams = cameras()
     a = rng.uniform(30, 75, 300)
     d = rng.uniform(5, 60, 300)
     s = rng.choice([10.0, 20.0, 30.0, 50.0], 300)
-    batch = evaluate_layouts(cams, 1.8, a, d, s)
+    batch = evaluate_layouts(cams, 1.8, a, d, s, occluders=occ)
     n_finite = 0
     for i in range(300):
-        rig = Rig(cams, tuple(folded_mirror(c, a[i], d[i], s[i]) for c in cams), 1.8)
+        rig = Rig(cams, tuple(folded_mirror(c, a[i], d[i], s[i]) for c in cams), 1.8, occ)
         r = evaluate(rig)
         assert batch.baseline_mm[i] == pytest.approx(r.baseline_mm, rel=1e-12)
         only = d_min_only_m(rig)
