@@ -67,19 +67,27 @@ class Evaluated:
     side_mm: float
     overrides: tuple[str, ...]
     result: model.ModelResult
-    meets_targets: bool
+    failed_targets: tuple[str, ...]
+
+    @property
+    def meets_targets(self) -> bool:
+        return not self.failed_targets
 
 
 def _evaluate(label: str, loaded: LoadedProfile) -> Evaluated:
     design = resolve(loaded)
     r = model.evaluate(design_rig(design))
     t = design.targets
-    meets = (r.d_min_m is not None and r.d_min_m <= t.max_d_min_m
-             and r.baseline_mm >= t.min_baseline_mm
-             and (r.common_fov_pct or 0) >= t.min_common_fov_pct)
+    failed = []
+    if r.d_min_m is None or r.d_min_m > t.max_d_min_m:
+        failed.append(f"d_min > {t.max_d_min_m:g} m")
+    if r.baseline_mm < t.min_baseline_mm:
+        failed.append(f"baseline < {t.min_baseline_mm:g} mm")
+    if (r.common_fov_pct or 0) < t.min_common_fov_pct:
+        failed.append(f"common FOV < {t.min_common_fov_pct:g} %")
     m = design.mirrors["front"]
     return Evaluated(label, design.mirror_angle_deg, design.mirror_distance_mm, m.side_mm,
-                     loaded.overrides, r, meets)
+                     loaded.overrides, r, tuple(failed))
 
 
 def mirror_overrides(angle_deg: float, distance_mm: float, side_mm: float) -> list[str]:
@@ -89,7 +97,9 @@ def mirror_overrides(angle_deg: float, distance_mm: float, side_mm: float) -> li
 
 def run_search(path: str, overrides: list[str], sizes: list[float], top: int
                ) -> tuple[Evaluated, list[Evaluated], dict, LoadedProfile]:
-    """(current design, validated candidates best first, sensitivity at the best, profile)."""
+    """(current design, validated candidates best first (the best layout of each stock size),
+    sensitivity {"current": ..., "best": ...}, profile). Raises ProfileError for a bad
+    profile."""
     loaded = load_profile(path, overrides)
     design = resolve(loaded)
     cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
@@ -108,11 +118,14 @@ def run_search(path: str, overrides: list[str], sizes: list[float], top: int
         chosen.append(_evaluate(f"#{len(chosen) + 1}", cand_loaded))
         if len(chosen) >= top:
             break
-    sens = {}
+    occ = body_edge_occluders(design)
+    sens = {"current": optimize.sensitivity(cams, t.subject_height_m, current.angle_deg,
+                                            current.distance_mm, current.side_mm,
+                                            occluders=occ)}
     if chosen:
         b = chosen[0]
-        sens = optimize.sensitivity(cams, t.subject_height_m, b.angle_deg, b.distance_mm,
-                                    b.side_mm, occluders=body_edge_occluders(design))
+        sens["best"] = optimize.sensitivity(cams, t.subject_height_m, b.angle_deg,
+                                            b.distance_mm, b.side_mm, occluders=occ)
     return current, chosen, sens, loaded
 
 
@@ -168,21 +181,30 @@ def format_report(name: str, current: Evaluated, chosen: list[Evaluated], sens: 
                      f"{r.baseline_mm:9.1f} {_f(r.common_fov_pct, 1):>7s} "
                      f"{'yes' if e.meets_targets else 'no':>7s}  "
                      f"{r.d_min_bound or r.d_min_reason}")
+        if e.failed_targets:
+            lines.append(f"{'':8s} misses: {', '.join(e.failed_targets)}")
     if not chosen:
         lines.append("\nno layout meets the targets and the profile's rules with these sizes")
         return "\n".join(lines)
-    b = chosen[0]
-    a, d = sens["angle"], sens["distance"]
-    lines += [
-        "",
-        f"sensitivity at #1 (beta {b.angle_deg:g} deg, b_m {b.distance_mm:g} mm):",
-        f"  per deg of beta: d_min {_f(a['d_min_m_per_deg'], 3)} m "
-        f"({_f(a['d_min_pct_per_deg'], 1)} %), baseline {a['baseline_mm_per_deg']:.2f} mm; "
-        f"at -1/+1 deg d_min {_f(a['d_min_m_at_minus_1deg'])} / "
-        f"{_f(a['d_min_m_at_plus_1deg'])} m",
-        f"  per mm of b_m:   d_min {_f(d['d_min_m_per_mm'], 3)} m "
-        f"({_f(d['d_min_pct_per_mm'], 1)} %), baseline {d['baseline_mm_per_mm']:.2f} mm; "
-        f"at -1/+1 mm d_min {_f(d['d_min_m_at_minus_1mm'])} / "
-        f"{_f(d['d_min_m_at_plus_1mm'])} m",
-    ]
+    lines.append("")
+    for label, e, key in (("#1", chosen[0], "best"), ("current", current, "current")):
+        lines += _sensitivity_lines(label, e, sens[key])
     return "\n".join(lines)
+
+
+def _sensitivity_lines(label: str, e: Evaluated, s: dict) -> list[str]:
+    out = [f"sensitivity at {label} (beta {e.angle_deg:g} deg, b_m {e.distance_mm:g} mm), "
+           "for printing errors:"]
+    for key, unit, what in (("angle", "deg", "deg of beta"), ("distance", "mm", "mm of b_m")):
+        x = s[key]
+        below, above = x[f"d_min_m_per_{unit}_below"], x[f"d_min_m_per_{unit}_above"]
+        if x["kink"] and below is not None and above is not None:
+            rate = (f"d_min changes {-below:+.3f} m per {unit} lower, {above:+.3f} m per {unit} "
+                    "higher (a kink: the binding bound changes here)")
+        else:
+            rate = (f"d_min {_f(x[f'd_min_m_per_{unit}'], 3)} m "
+                    f"({_f(x[f'd_min_pct_per_{unit}'], 1)} %)")
+        out.append(f"  per {what}: {rate}, baseline {x[f'baseline_mm_per_{unit}']:.2f} mm; "
+                   f"at -1/+1 {unit}: d_min {_f(x[f'd_min_m_at_minus_1{unit}'])} / "
+                   f"{_f(x[f'd_min_m_at_plus_1{unit}'])} m")
+    return out

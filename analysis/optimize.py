@@ -116,29 +116,36 @@ def search(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
 def sensitivity(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
                 angle_deg: float, distance_mm: float, side_mm: float, fold=FOLD,
                 subject_direction=None, occluders=((), ())) -> dict:
-    """How d_min (m) and the baseline (mm) move with beta and b_m around a layout: central
-    derivatives (per deg, per mm) and the values at -1/+1 deg and -1/+1 mm (the derivative can
-    jump where the binding bound changes). Infinite values become None."""
+    """How d_min (m) and the baseline (mm) move with beta and b_m around a layout: one-sided
+    differences over 0.1 deg / 0.1 mm below and above (per deg, per mm; they differ at a kink,
+    where the binding bound changes, e.g. at an optimum), their mean, and the values at -1/+1
+    deg and -1/+1 mm. Infinite values become None."""
     def at(a, d):
         r = evaluate_layouts(cameras, subject_height_m, a, d, side_mm, fold, subject_direction,
                              occluders)
         return float(r.d_min_m[0]), float(r.baseline_mm[0])
 
     def fin(x):
-        return x if np.isfinite(x) else None
+        return float(x) if np.isfinite(x) else None
 
     d0, b0 = at(angle_deg, distance_mm)
-    h = 1e-3
+    h = 0.1  # the printing resolution: an optimum's kink lies within one grid step
     out = {"d_min_m": fin(d0), "baseline_mm": b0}
     for name, da, dd, unit in (("angle", 1.0, 0.0, "deg"), ("distance", 0.0, 1.0, "mm")):
         dp, bp = at(angle_deg + h * da, distance_mm + h * dd)
         dm, bm = at(angle_deg - h * da, distance_mm - h * dd)
         d_lo, b_lo = at(angle_deg - da, distance_mm - dd)
         d_hi, b_hi = at(angle_deg + da, distance_mm + dd)
-        deriv = (dp - dm) / (2 * h) if np.isfinite(dp) and np.isfinite(dm) else float("inf")
+        with np.errstate(invalid="ignore"):
+            below, above = (d0 - dm) / h, (dp - d0) / h
+        kink = bool(np.isfinite(below) and np.isfinite(above)
+                    and abs(above - below) > 0.1 * max(abs(above), abs(below), 1e-9))
         out[name] = {
-            f"d_min_m_per_{unit}": fin(deriv),
-            f"d_min_pct_per_{unit}": fin(100 * deriv / d0) if np.isfinite(d0) else None,
+            f"d_min_m_per_{unit}": fin((below + above) / 2),
+            f"d_min_m_per_{unit}_below": fin(below), f"d_min_m_per_{unit}_above": fin(above),
+            f"d_min_pct_per_{unit}": fin(100 * (below + above) / 2 / d0)
+            if np.isfinite(d0) else None,
+            "kink": kink,
             f"baseline_mm_per_{unit}": (bp - bm) / (2 * h),
             f"d_min_m_at_minus_1{unit}": fin(d_lo), f"d_min_m_at_plus_1{unit}": fin(d_hi),
             f"baseline_mm_at_minus_1{unit}": b_lo, f"baseline_mm_at_plus_1{unit}": b_hi,

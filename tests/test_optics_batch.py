@@ -98,8 +98,9 @@ def test_sensitivity_matches_finite_differences_of_the_closed_form():
         return float(paper.d_min_m(30.0, beta, dist, b, 1.8))
     h = 1e-4
     assert sens["angle"]["d_min_m_per_deg"] == pytest.approx(
-        (cf(55 + h, 25) - cf(55 - h, 25)) / (2 * h), rel=1e-4)
+        (cf(55 + h, 25) - cf(55 - h, 25)) / (2 * h), rel=2e-2)
     assert sens["distance"]["d_min_m_per_mm"] == pytest.approx(
-        (cf(55, 25 + h) - cf(55, 25 - h)) / (2 * h), rel=1e-4)
+        (cf(55, 25 + h) - cf(55, 25 - h)) / (2 * h), rel=2e-2)
+    assert not sens["angle"]["kink"] and not sens["distance"]["kink"]
     assert sens["distance"]["baseline_mm_per_mm"] == pytest.approx(
         4 * math.cos(math.radians(55)) ** 2, rel=1e-6)

@@ -19,7 +19,8 @@ EXAMPLES = """examples:
 
 The search uses the 3D model (analysis/): the subject must fit in both views, bounded by the
 inner and outer rays, the real fields of view and the mirror edges. Every reported candidate is
-re-validated by the profile's rules. out/<name>/optimized.yaml extends the profile by file name:
+re-validated by the profile's rules. The table shows the best layout of each stock size.
+out/<name>/optimized.yaml extends the profile by file name:
 copy it next to the profile (or use --write-overlay there), or pass the printed --set flags.
 """
 DEFAULT_SIZES = "20,25,30,40,50"
@@ -38,6 +39,12 @@ def register(sub) -> None:
                         "`extends` is accepted) and check that it loads")
     p.add_argument("--json", action="store_true", help="also print the JSON to stdout")
     p.set_defaults(run=run)
+
+
+def _entry(e) -> dict:
+    return {"angle_deg": e.angle_deg, "distance_mm": e.distance_mm, "side_mm": e.side_mm,
+            "meets_targets": e.meets_targets, "failed_targets": list(e.failed_targets),
+            **e.result.as_dict()}
 
 
 def run(args) -> int:
@@ -61,12 +68,8 @@ def run(args) -> int:
     result = {
         "profile": loaded.shown, "profile_sha256": loaded.digest(),
         "overrides": list(loaded.overrides), "sizes_mm": sizes,
-        "current": {"angle_deg": current.angle_deg, "distance_mm": current.distance_mm,
-                    "side_mm": current.side_mm, "meets_targets": current.meets_targets,
-                    **current.result.as_dict()},
-        "candidates": [{"angle_deg": c.angle_deg, "distance_mm": c.distance_mm,
-                        "side_mm": c.side_mm, "meets_targets": c.meets_targets,
-                        **c.result.as_dict()} for c in chosen],
+        "current": _entry(current),
+        "candidates": [_entry(c) for c in chosen],
         "sensitivity": sens,
     }
     write_json(folder / "optimize.json", result)
