@@ -34,7 +34,9 @@ def closed_form_analysis(design: ResolvedDesign) -> dict:
         result = paper.evaluate(mirror.side_mm, design.mirror_angle_deg,
                                 design.mirror_distance_mm, baseline, cam.figure_plane_fov_deg,
                                 design.targets.subject_height_m)
-        per_camera[name] = {"real_fov_deg": cam.figure_plane_fov_deg, **result.as_dict()}
+        # The closed forms give NaN where they have no answer; JSON gets null instead.
+        values = {k: (v if np.isfinite(v) else None) for k, v in result.as_dict().items()}
+        per_camera[name] = {"real_fov_deg": cam.figure_plane_fov_deg, **values}
     return {
         "inputs": {
             "mirror_side_mm": mirror.side_mm,

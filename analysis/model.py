@@ -146,16 +146,26 @@ def _view_result(view: View, w, e, o, fig_fov: float) -> ViewResult:
                       across_deg=None if across is None else across[1] - across[0], **common)
 
 
-def _infinite_reason(views, batch, e, k, o) -> str:
+def _infinite_reason(views, vr, batch, e, k, o) -> str:
+    """Why no distance works, in words."""
+    diverging = [v for v in vr if v.inner_ray_deg is not None and v.inner_ray_deg <= 0]
+    if diverging:
+        v = diverging[0]
+        return (f"the views never overlap: the {v.name} view's inner ray turns "
+                f"{-v.inner_ray_deg:.1f} deg away from the other camera (set by "
+                f"{v.inner_set_by}), so the inner rays never cross")
     flat = int(batch.row[()])
     if bool(batch.never[()]):
         _, detail = row_bound(views, flat, e, k, o)
-        return f"the views never hold the subject at any distance: {detail} is parallel to it"
+        return f"the views never hold the subject at any distance: {detail} rules it out"
     _, lo = row_bound(views, flat, e, k, o)
     _, hi = row_bound(views, int(batch.upper_row[()]), e, k, o)
+    upper = float(batch.d_upper_mm[()]) / 1000
+    if upper <= 0:
+        return f"the views never hold the subject together: {hi} excludes it at every distance"
     return (f"the views never hold the subject together: {lo} needs d >= "
             f"{float(batch.d_lower_mm[()]) / 1000:.3g} m, but {hi} loses it beyond "
-            f"{float(batch.d_upper_mm[()]) / 1000:.3g} m")
+            f"{upper:.3g} m (the outer rays converge before the inner rays cross)")
 
 
 def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
@@ -197,7 +207,7 @@ def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
     free_d, s_off, r_off, tight = free_dmin(a, b, c, f)
     free_bounds = tuple(sorted({row_bound(views, t, e, k, o)[1] for t in tight}))
     if not np.isfinite(d_mm):
-        reason = _infinite_reason(views, batch, e, k, o)
+        reason = _infinite_reason(views, vr, batch, e, k, o)
         return ModelResult(vr, baseline, angle, direction, d_min_reason=reason, focal_px=f_px,
                            dz_per_px_mm=depth_resolution(f_px, baseline, None),
                            **{**none, "d_min_free_m": _finite(free_d / 1000),

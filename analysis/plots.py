@@ -154,7 +154,8 @@ def ray_diagram(rig: Rig, result: ModelResult, stem: Path, title: str = "",
             title=result.d_min_bound and f"d_min set by: {result.d_min_bound}"
             or (result.d_min_reason or "")[:80])
     ax2.set_xlim(-0.1, reach_m)
-    ax2.legend(fontsize=7, loc="upper left")
+    if ax2.get_legend_handles_labels()[0]:
+        ax2.legend(fontsize=7, loc="upper left")
     if title:
         fig.suptitle(title)
     fig.tight_layout()

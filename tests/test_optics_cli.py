@@ -87,3 +87,26 @@ def test_optimize_bad_input_exits_2(tmp_path, capsys):
 def test_optimize_help_has_examples():
     p = run("-m", "adapter", "optimize", "--help")
     assert p.returncode == 0 and "examples:" in p.stdout and "--sizes" in p.stdout
+
+
+def _strict_json(path: Path) -> dict:
+    def refuse(token):
+        raise AssertionError(f"{path.name} contains {token}")
+    return json.loads(path.read_text(), parse_constant=refuse)
+
+
+def test_impossible_design_is_answered_in_words_without_nan(tmp_path, capsys):
+    assert main(["analyze", str(PROFILE), "--set", "design.mirror.angle_deg=68", "--out",
+                 str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "d_min: never (the views never overlap" in out
+    data = _strict_json(tmp_path / "mi_a2" / "analysis.json")
+    assert data["model"]["d_min_m"] is None and "never" in data["model"]["d_min_reason"]
+    assert data["closed_form"]["front"]["d_min_m"] is None
+
+
+def test_optimize_json_is_strict(tmp_path):
+    assert main(["optimize", str(PROFILE), "--sizes", "30", "--out", str(tmp_path)]) == 0
+    data = _strict_json(tmp_path / "mi_a2" / "optimize.json")
+    assert data["current"]["failed_targets"] == ["d_min > 4 m"]
+    assert set(data["sensitivity"]) == {"current", "best"}
