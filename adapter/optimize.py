@@ -129,9 +129,12 @@ def run_search(path: str, overrides: list[str], sizes: list[float], top: int
     return current, chosen, sens, loaded
 
 
-def overlay_text(extends: str, best: Evaluated, command: str) -> str:
-    """A profile overlay that `build`/`analyze` accept, setting the optimized mirror."""
-    return (f"# Written by `{command}`.\n"
+def overlay_text(extends: str, best: Evaluated, command: str,
+                 overrides: tuple[str, ...] = ()) -> str:
+    """A profile overlay that `build`/`analyze` accept, setting the optimized mirror. The
+    search's own --set overrides are listed in a comment (the overlay sets only the mirror)."""
+    note = "".join(f"# searched with --set {o} (not part of this overlay)\n" for o in overrides)
+    return (f"# Written by `{command}`.\n{note}"
             f"# d_min {best.result.d_min_m:.3f} m ({best.result.d_min_bound}), baseline "
             f"{best.result.baseline_mm:.1f} mm.\n"
             f"extends: {extends}\n"
@@ -143,7 +146,7 @@ def overlay_text(extends: str, best: Evaluated, command: str) -> str:
 
 
 def write_overlay(target: Path, profile_path: str, best: Evaluated, command: str,
-                  must_load: bool) -> Path:
+                  must_load: bool, overrides=()) -> Path:
     """Write the overlay at `target`, extending the profile by a relative path. With
     `must_load`, the overlay must be loadable where it is (its `extends` stays inside its own
     folder) and is loaded back as a check; raises ProfileError if it cannot be."""
@@ -155,7 +158,7 @@ def write_overlay(target: Path, profile_path: str, best: Evaluated, command: str
                                   f"{profile_path} (or below it) to extend it: the loader "
                                   "refuses an `extends` that leaves the overlay's folder")
     extends = rel if must_load else profile.name
-    target.write_text(overlay_text(extends, best, command))
+    target.write_text(overlay_text(extends, best, command, tuple(overrides)))
     if must_load:
         load_profile(target)
     return target

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analysis.reflection import householder, reflect_points, virtual_camera
+from analysis.reflection import virtual_camera
 from analysis.rig import FRUSTUM_LABELS, MIRROR_EDGE_LABELS, CameraPose, MirrorPose, Occluder, Rig
 
 MIRROR_PLANE_LABEL = "mirror plane (reflective side)"
@@ -151,19 +151,21 @@ def halfspace_rows(camera: CameraPose, mirror: MirrorPose, occluders: tuple[Occl
     """(9 + len(occluders), 4) half-space rows of the view (see `View`) and the virtual centre
     (3,)."""
     m, nrm = mirror.centre_mm, mirror.normal
-    c_virtual = reflect_points(camera.centre_mm, m, nrm)
-    corners = mirror.corners_mm()
-    rows = np.zeros((9, 4))
-    rel = corners - c_virtual
-    centre_rel = m - c_virtual
-    for i in range(4):
-        n = np.cross(rel[i], rel[(i + 1) % 4])
-        n = _unit(n if n @ centre_rel >= 0 else -n)
-        rows[i, :3], rows[i, 3] = n, -n @ c_virtual
-    h = householder(nrm)
-    for i, n in enumerate(camera.frustum_normals()):
-        n = _unit(h @ n)
-        rows[4 + i, :3], rows[4 + i, 3] = n, -n @ c_virtual
+    c_virtual = camera.centre_mm - 2.0 * ((camera.centre_mm - m) @ nrm) * nrm
+    rel = mirror.corners_mm() - c_virtual
+    nxt = rel[[1, 2, 3, 0]]
+    # Edge planes: cross products of consecutive corner rays, written out (np.cross is slow
+    # on tiny arrays and this runs in the optimizer's one-rig path).
+    edges = np.stack([rel[:, 1] * nxt[:, 2] - rel[:, 2] * nxt[:, 1],
+                      rel[:, 2] * nxt[:, 0] - rel[:, 0] * nxt[:, 2],
+                      rel[:, 0] * nxt[:, 1] - rel[:, 1] * nxt[:, 0]], axis=1)
+    edges *= np.where(edges @ (m - c_virtual) >= 0, 1.0, -1.0)[:, None]
+    fr = camera.frustum_normals()
+    fr = fr - 2.0 * (fr @ nrm)[:, None] * nrm
+    normals = np.vstack([edges, fr])
+    normals /= np.sqrt(np.einsum("ij,ij->i", normals, normals))[:, None]
+    rows = np.empty((9, 4))
+    rows[:8, :3], rows[:8, 3] = normals, -(normals @ c_virtual)
     rows[8, :3], rows[8, 3] = nrm, -nrm @ m
     if occluders:
         rows = np.vstack([rows, [occluder_row(o, c_virtual) for o in occluders]])

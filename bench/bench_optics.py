@@ -26,7 +26,7 @@ from analysis import paper  # noqa: E402
 from analysis.batch import evaluate_layouts  # noqa: E402
 from analysis.layout import folded_mirror, phone_camera  # noqa: E402
 from analysis.model import d_min_only_m, evaluate  # noqa: E402
-from analysis.rig import Rig  # noqa: E402
+from analysis.rig import Occluder, Rig  # noqa: E402
 
 
 def median_time(fn, repeats: int) -> float:
@@ -58,15 +58,19 @@ def main() -> None:
     front = phone_camera("front", [10.0, -8.0, 3.65], +1, 67.8, 52.3, 5184, 3880)
     back = phone_camera("back", [27.7, -10.0, -4.45], -1, 63.1, 49.4)
     cams = (front, back)
+    occ = tuple((Occluder(f"{c.name} edge", np.array([0.0, 0.0, z]), np.array([1.0, 0, 0]),
+                          np.array([0.0, -1.0, z - np.sign(z)])),)
+                for c, z in ((front, 3.65), (back, -3.65)))
     m = 20_000
-    t = median_time(lambda: evaluate_layouts(cams, 1.8, beta[:m], dist[:m], side[:m]),
-                    args.repeats)
+    t = median_time(lambda: evaluate_layouts(cams, 1.8, beta[:m], dist[:m], side[:m],
+                                             occluders=occ), args.repeats)
     print(f"full 3D model d_min, vectorised (analysis.batch): {m / t:,.0f} evaluations/s "
           f"(median of {args.repeats}, {m:,} layouts per call)")
 
     k = 200
     rigs = [Rig(cams, (folded_mirror(front, beta[i], dist[i], side[i]),
-                       folded_mirror(back, beta[i], dist[i], side[i])), 1.8) for i in range(k)]
+                       folded_mirror(back, beta[i], dist[i], side[i])), 1.8, occ)
+            for i in range(k)]
     t = median_time(lambda: [d_min_only_m(r) for r in rigs], args.repeats)
     print(f"full 3D model d_min, one rig per call (analysis.model.d_min_only_m): "
           f"{k / t:,.0f} evaluations/s")

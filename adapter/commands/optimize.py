@@ -18,7 +18,8 @@ EXAMPLES = """examples:
   python -m adapter analyze phones/mi_a2_optimized.yaml
 
 The search uses the 3D model (analysis/): the subject must fit in both views, bounded by the
-inner and outer rays, the real fields of view and the mirror edges. Every reported candidate is
+inner and outer rays, the real fields of view, the mirror edges and the phone's clamped end
+edge (which can block the inner rays of a mirror close to the face). Every reported candidate is
 re-validated by the profile's rules. The table shows the best layout of each stock size.
 out/<name>/optimized.yaml extends the profile by file name:
 copy it next to the profile (or use --write-overlay there), or pass the printed --set flags.
@@ -80,7 +81,8 @@ def run(args) -> int:
     if not chosen:
         return 0
     best = chosen[0]
-    overlay = write_overlay(folder / "optimized.yaml", args.profile, best, command, False)
+    overlay = write_overlay(folder / "optimized.yaml", args.profile, best, command, False,
+                            args.overrides)
     flags = " ".join(f"--set {s}" for s in mirror_overrides(best.angle_deg, best.distance_mm,
                                                             best.side_mm))
     out = sys.stderr if args.json else sys.stdout
@@ -88,7 +90,10 @@ def run(args) -> int:
     print(f"written: {overlay} (extends: {Path(args.profile).name}; copy it next to "
           f"{args.profile} to use it)", file=out)
     if args.write_overlay:
-        placed = write_overlay(Path(args.write_overlay), args.profile, best, command, True)
+        placed = write_overlay(Path(args.write_overlay), args.profile, best, command, True,
+                               args.overrides)
         print(f"written: {placed}\napply it: python -m adapter analyze {placed}", file=out)
-    print(f"or apply #1 directly: python -m adapter analyze {args.profile} {flags}", file=out)
+    extra = " ".join(f"--set {shlex.quote(o)}" for o in args.overrides)
+    print(f"or apply #1 directly: python -m adapter analyze {args.profile} "
+          f"{(extra + ' ') if extra else ''}{flags}", file=out)
     return 0
