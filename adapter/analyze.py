@@ -60,10 +60,15 @@ def model_analysis(design: ResolvedDesign) -> dict:
     """The 3D model's numbers for this design (JSON-ready), plus d_min with the subject along
     the phone's normal instead of the baseline direction (they differ when the cameras sit at
     different places across the phone)."""
+    from analysis.optimize import sensitivity
+
     rig = design_rig(design)
     result = model.evaluate(rig)
     normal = model.evaluate(rig, subject_direction=PHONE_NORMAL)
-    return {**result.as_dict(),
+    sens = sensitivity(rig.cameras, rig.subject_height_m, design.mirror_angle_deg,
+                       design.mirror_distance_mm, design.mirrors["front"].side_mm,
+                       occluders=rig.occluders)
+    return {**result.as_dict(), "sensitivity": sens,
             "subject_along_phone_normal": {"d_min_m": normal.d_min_m,
                                            "d_min_bound": normal.d_min_bound,
                                            "d_min_detail": normal.d_min_detail,
@@ -138,6 +143,11 @@ def format_model(m: dict) -> list[str]:
             f"at 1 m, {_fmt(dz['2m'], 1)} mm at 2 m, {_fmt(dz['d_min'], 1)} mm at d_min: "
             f"{_fmt(m['segment_40cm_error_pct'], 1)} % of a 40 cm body segment",
         ]
+    for key, unit, what in (("angle", "deg", "deg of beta"), ("distance", "mm", "mm of b_m")):
+        x = m["sensitivity"][key]
+        lines.append(f"per {what} (printing error): d_min {_fmt(x[f'd_min_m_at_minus_1{unit}'])}"
+                     f" / {_fmt(x[f'd_min_m_at_plus_1{unit}'])} m at -1 / +1 {unit}, baseline "
+                     f"{x[f'baseline_mm_per_{unit}']:+.2f} mm per {unit}")
     n = m["subject_along_phone_normal"]
     lines.append("subject along the phone's normal instead of the baseline: d_min "
                  + (f"{n['d_min_m']:.4f} m ({n['d_min_bound']})" if n["d_min_m"] is not None

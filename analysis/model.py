@@ -11,6 +11,11 @@ Conventions (see `analysis.common` for the stereo frame O, w, e, k):
   the figure plane (spanned by w and e through the virtual centre).
 - d_min_m: from O along w, for a subject segment of the rig's height along e centred on the
   line O + d w ("centred"), and for the best placement ("free").
+- d_min_bound, the kind of limit that sets d_min: "inner rays" / "outer rays" (a mirror edge
+  on the side toward / away from the other camera), "side rays" (a mirror edge across the
+  figure plane), "real FOV" (an edge of the real camera's frustum, reflected), "occluder" (an
+  edge of the phone body), "mirror plane" (the subject would be behind a mirror) or "virtual
+  cameras" (d >= 0). d_min_detail names the view, the edge, the side and the subject's end.
 Lengths in mm unless named _m; angles in degrees.
 """
 

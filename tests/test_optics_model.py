@@ -250,3 +250,30 @@ def test_views_that_never_overlap_are_answered():
     _no_nan(r)
     for beta in np.linspace(30, 75, 31):
         _no_nan(evaluate(paper_rig(float(beta), baseline_mm=None)))
+
+
+def _reflect_rig_across_phone_plane(rig: Rig) -> Rig:
+    """The rig mirrored across z = 0, cameras swapped; frames made proper again by flipping
+    the image x axis (cameras) and u (mirrors)."""
+    from analysis.rig import CameraPose
+
+    s = np.diag([1.0, 1.0, -1.0, 1.0])
+    flip = np.diag([-1.0, 1.0, 1.0, 1.0])
+    cams = tuple(CameraPose(c.name, s @ c.camera2phone @ flip, c.hfov_deg, c.vfov_deg,
+                            c.width_px, c.height_px) for c in rig.cameras[::-1])
+    mirs = tuple(MirrorPose(m.name, s @ m.mirror2phone @ flip, m.size_u_mm, m.size_v_mm)
+                 for m in rig.mirrors[::-1])
+    return Rig(cams, mirs, rig.subject_height_m)
+
+
+def test_mirror_image_rig_gives_swapped_results():
+    rig = asymmetric_rig()
+    a, b = evaluate(rig), evaluate(_reflect_rig_across_phone_plane(rig))
+    for key in SCALARS:
+        assert getattr(b, key) == pytest.approx(getattr(a, key), rel=1e-9), key
+    for va, vb in zip(a.views, b.views[::-1], strict=True):
+        for key in VIEW_SCALARS:
+            assert getattr(vb, key) == pytest.approx(getattr(va, key), rel=1e-9), key
+    # The same physical camera (names travel with the cameras) sets d_min the same way.
+    assert a.d_min_bound == b.d_min_bound
+    assert a.d_min_detail.split(" view")[0] == b.d_min_detail.split(" view")[0]
