@@ -156,6 +156,6 @@ def free_dmin(a, b, c, f, tol_mm: float = 1e-6) -> tuple[float, float, float, li
     best = int(np.argmin(sol[feasible, 0]))
     s, rr = pts[ok].mean(axis=0) if np.any(ok) else sol[feasible][best, 1:]
     slack = m @ np.array([d, s, rr]) - rhs
-    tight = np.nonzero(np.abs(slack) <= 1e-6 * max(1.0, abs(d)) + 10 * tol_mm)[0]
+    tight = np.nonzero(np.abs(slack) <= 1e-9 * max(1.0, abs(d)) + 10 * tol_mm)[0]
     n_rows = len(m) - 1
     return d, float(s), float(rr), [int(t) if t < n_rows else -1 for t in tight]

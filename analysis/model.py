@@ -210,7 +210,13 @@ def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
     batch = centred_dmin(a, f)
     d_mm = float(batch.d_mm)
     free_d, s_off, r_off, tight = free_dmin(a, b, c, f)
-    free_bounds = tuple(sorted({row_bound(views, t, e, k, o)[1] for t in tight}))
+    n_rows = max(len(v.halfspaces) for v in views)
+
+    def real_row(t: int) -> bool:  # padding rows always hold; never name them
+        return t < 0 or (t // 2) % n_rows < len(views[t // 2 // n_rows].labels)
+
+    free_bounds = tuple(sorted({row_bound(views, t, e, k, o)[1] for t in tight
+                                if real_row(t)}))
     if not np.isfinite(d_mm):
         reason = _infinite_reason(views, vr, batch, e, k, o)
         return ModelResult(vr, baseline, angle, direction, d_min_reason=reason, focal_px=f_px,

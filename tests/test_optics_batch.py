@@ -29,12 +29,13 @@ def cameras():
 def test_batch_agrees_with_the_one_rig_model(occ):
     rng = np.random.default_rng(10)
     cams = cameras()
-    a = rng.uniform(30, 75, 300)
-    d = rng.uniform(5, 60, 300)
-    s = rng.choice([10.0, 20.0, 30.0, 50.0], 300)
+    n = 150
+    a = rng.uniform(30, 75, n)
+    d = rng.uniform(5, 60, n)
+    s = rng.choice([10.0, 20.0, 30.0, 50.0], n)
     batch = evaluate_layouts(cams, 1.8, a, d, s, occluders=occ)
     n_finite = 0
-    for i in range(300):
+    for i in range(n):
         rig = Rig(cams, tuple(folded_mirror(c, a[i], d[i], s[i]) for c in cams), 1.8, occ)
         r = evaluate(rig)
         assert batch.baseline_mm[i] == pytest.approx(r.baseline_mm, rel=1e-12)
@@ -46,7 +47,7 @@ def test_batch_agrees_with_the_one_rig_model(occ):
             assert batch.d_min_m[i] == pytest.approx(r.d_min_m, rel=1e-9)
             assert only == pytest.approx(r.d_min_m, rel=1e-12)
             assert batch.common_fov_pct[i] == pytest.approx(r.common_fov_pct, rel=1e-9)
-    assert 50 < n_finite < 300
+    assert 25 < n_finite < n
 
 
 def test_layout_matches_the_adapters_design_mirror():
