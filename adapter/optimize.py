@@ -40,10 +40,11 @@ def parse_sizes(text: str, shown: str) -> list[float]:
     return sorted(set(sizes))
 
 
-def buildable_mask(design: ResolvedDesign):
+def buildable_mask(design: ResolvedDesign, gap_mm: float = 0.0):
     """Vectorised pre-screen equal to the mirror rules of adapter/profile/rules.py: 2 b_m >
     l_m sin(beta), and the near edge clears each camera's bump (glass counted for a back-surface
-    mirror). The real rules re-check every reported candidate."""
+    mirror) by more than `gap_mm` extra (0: the rules exactly). The real rules re-check every
+    reported candidate."""
     mirror = design.mirrors["front"]
     bumps = [design.cameras[n].bump.height_mm if design.cameras[n].bump else 0.0
              for n in CAMERA_NAMES]
@@ -53,7 +54,7 @@ def buildable_mask(design: ResolvedDesign):
         glass = mirror.thickness_mm * np.cos(np.radians(a)) \
             if mirror.kind == "back_surface" else 0.0
         near = d - s * sb / 2 - glass
-        return (2 * d > s * sb) & (near > max(bumps))
+        return (2 * d > s * sb) & (near > max(bumps) + gap_mm)
     return mask
 
 
@@ -74,9 +75,9 @@ class Evaluated:
         return not self.failed_targets
 
 
-def _evaluate(label: str, loaded: LoadedProfile) -> Evaluated:
+def _evaluate(label: str, loaded: LoadedProfile, subject_direction=None) -> Evaluated:
     design = resolve(loaded)
-    r = model.evaluate(design_rig(design))
+    r = model.evaluate(design_rig(design), subject_direction)
     t = design.targets
     failed = []
     if r.d_min_m is None or r.d_min_m > t.max_d_min_m:
@@ -95,10 +96,13 @@ def mirror_overrides(angle_deg: float, distance_mm: float, side_mm: float) -> li
             f"{SIDE_KEY}={side_mm:g}"]
 
 
-def run_search(path: str, overrides: list[str], sizes: list[float], top: int
+def run_search(path: str, overrides: list[str], sizes: list[float], top: int,
+               gap_mm: float = 0.0, subject_direction=None
                ) -> tuple[Evaluated, list[Evaluated], dict, LoadedProfile]:
     """(current design, validated candidates best first (the best layout of each stock size),
-    sensitivity {"current": ..., "best": ...}, profile). Raises ProfileError for a bad
+    sensitivity {"current": ..., "best": ...}, profile). `gap_mm`: extra clearance between the
+    mirror's near edge and the camera (beyond the rules); `subject_direction`: as in
+    `analysis.model.evaluate` (None: along the baseline). Raises ProfileError for a bad
     profile."""
     loaded = load_profile(path, overrides)
     design = resolve(loaded)
@@ -106,8 +110,10 @@ def run_search(path: str, overrides: list[str], sizes: list[float], top: int
     t = design.targets
     found = optimize.search(cams, t.subject_height_m, sizes, min_baseline_mm=t.min_baseline_mm,
                             min_common_fov_pct=t.min_common_fov_pct,
-                            mask=buildable_mask(design), occluders=body_edge_occluders(design))
-    current = _evaluate("current", loaded)
+                            mask=buildable_mask(design, gap_mm),
+                            occluders=body_edge_occluders(design),
+                            subject_direction=subject_direction)
+    current = _evaluate("current", loaded, subject_direction)
     chosen: list[Evaluated] = []
     for cand in found:
         extra = mirror_overrides(cand.angle_deg, cand.distance_mm, cand.side_mm)
@@ -115,17 +121,18 @@ def run_search(path: str, overrides: list[str], sizes: list[float], top: int
             cand_loaded = load_profile(path, [*overrides, *extra])
         except ProfileError:
             continue  # the pre-screen let through something the real rules refuse
-        chosen.append(_evaluate(f"#{len(chosen) + 1}", cand_loaded))
+        chosen.append(_evaluate(f"#{len(chosen) + 1}", cand_loaded, subject_direction))
         if len(chosen) >= top:
             break
     occ = body_edge_occluders(design)
     sens = {"current": optimize.sensitivity(cams, t.subject_height_m, current.angle_deg,
                                             current.distance_mm, current.side_mm,
-                                            occluders=occ)}
+                                            occluders=occ, subject_direction=subject_direction)}
     if chosen:
         b = chosen[0]
         sens["best"] = optimize.sensitivity(cams, t.subject_height_m, b.angle_deg,
-                                            b.distance_mm, b.side_mm, occluders=occ)
+                                            b.distance_mm, b.side_mm, occluders=occ,
+                                            subject_direction=subject_direction)
     return current, chosen, sens, loaded
 
 

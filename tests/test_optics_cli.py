@@ -110,3 +110,21 @@ def test_optimize_json_is_strict(tmp_path):
     data = _strict_json(tmp_path / "mi_a2" / "optimize.json")
     assert data["current"]["failed_targets"] == ["d_min > 4 m"]
     assert set(data["sensitivity"]) == {"current", "best"}
+
+
+def test_optimize_min_gap_and_subject_direction(tmp_path):
+    import math
+
+    assert main(["optimize", str(PROFILE), "--sizes", "20,30", "--min-gap-mm", "2",
+                 "--out", str(tmp_path / "gap")]) == 0
+    data = _strict_json(tmp_path / "gap/mi_a2/optimize.json")
+    assert data["candidates"]
+    for c in data["candidates"]:
+        near = c["distance_mm"] - c["side_mm"] * math.sin(math.radians(c["angle_deg"])) / 2
+        assert near > 0.8 + 2.0  # the back camera's 0.8 mm bump, plus the gap
+    assert main(["optimize", str(PROFILE), "--sizes", "30", "--subject-along", "normal",
+                 "--out", str(tmp_path / "n")]) == 0
+    normal = _strict_json(tmp_path / "n/mi_a2/optimize.json")
+    for c in normal["candidates"]:
+        assert abs(abs(c["subject_direction"][2]) - 1) < 1e-12
+    assert main(["optimize", str(PROFILE), "--min-gap-mm", "-1", "--out", str(tmp_path)]) == 2
