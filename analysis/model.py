@@ -62,6 +62,9 @@ class ViewResult:
     outer_set_by: str | None
     across_deg: float | None
     image_fill_pct: float
+    virtual_camera2phone: tuple[tuple[float, ...], ...] = ()
+    """The proper virtual camera (4x4 rows: image x, image y, axis, centre as columns), valid
+    after flipping each recorded image along `flip_image_axis`."""
 
 
 @dataclass(frozen=True)
@@ -139,7 +142,9 @@ def _view_result(view: View, w, e, o, fig_fov: float) -> ViewResult:
     common = dict(name=view.name, virtual_centre_mm=tuple(float(x) for x in view.centre_mm),
                   virtual_axis=tuple(float(x) for x in view.axis), flip_image_axis="x",
                   real_figure_plane_fov_deg=fig_fov,
-                  image_fill_pct=100 * image_fill_fraction(view))
+                  image_fill_pct=100 * image_fill_fraction(view),
+                  virtual_camera2phone=tuple(tuple(float(x) for x in row)
+                                             for row in view.virtual2phone))
     if fig is None:
         reason = view.empty_reason or f"the {view.name} view misses the figure plane"
         return ViewResult(usable=view.empty_reason is None, reason=reason, alpha_virtual_deg=None,

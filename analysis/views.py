@@ -34,11 +34,6 @@ HALFSPACE_LABELS = (*MIRROR_EDGE_LABELS, *FRUSTUM_LABELS, MIRROR_PLANE_LABEL)
 _EPS = 1e-9
 
 
-def _unit(v: np.ndarray) -> np.ndarray:
-    n = np.linalg.norm(v)
-    return v / n if n > 0 else v
-
-
 def clip_polygon(vertices: np.ndarray, labels: list[str], normal: np.ndarray,
                  point: np.ndarray, label: str, tol: float = 1e-9
                  ) -> tuple[np.ndarray, list[str]]:

@@ -83,6 +83,10 @@ def test_paper_case_matches_the_closed_form():
     assert r.d_min_m == pytest.approx(3.6855, abs=5e-5)
     assert r.d_min_bound == "inner rays"
     for v in r.views:
+        m = np.array(v.virtual_camera2phone)
+        assert np.linalg.det(m[:3, :3]) == pytest.approx(1.0)
+        assert np.allclose(m[:3, 3], v.virtual_centre_mm) and np.allclose(m[:3, 2],
+                                                                          v.virtual_axis)
         assert v.alpha_virtual_deg == pytest.approx(47.082, abs=5e-4)
         assert v.inner_ray_deg == pytest.approx(14.089, abs=5e-4)
     assert r.common_fov_pct == pytest.approx(29.10, abs=5e-3)
