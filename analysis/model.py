@@ -240,8 +240,9 @@ def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
 
 
 def d_min_only_m(rig: Rig, subject_direction=None) -> float:
-    """Just the centred d_min (m, inf where the subject never fits), with the same nine
-    half-spaces per view as `evaluate` but without the angles, the polygon or the LP."""
+    """Just the centred d_min (m, inf where the subject never fits), with the same half-spaces
+    per view as `evaluate` (occluders included) but without the angles, the polygon or the
+    LP: the optimizer's one-rig path."""
     rows, centres, axes = [], [], []
     for cam, mirror, occ in zip(rig.cameras, rig.mirrors, rig.occluders, strict=True):
         if (cam.centre_mm - mirror.centre_mm) @ mirror.normal <= 1e-9:

@@ -53,5 +53,11 @@ def test_occlusion_only_ever_increases_d_min_and_is_named():
     assert d_min_only_m(low_rig(True)) == pytest.approx(cut.d_min_m, rel=1e-12)
     for a, b in zip(free.views, cut.views, strict=True):
         assert b.inner_ray_deg < a.inner_ray_deg
+        # Independent: the ray from the virtual centre grazing the edge (y = 0, z = +-t/2);
+        # the mean viewing direction is +y and the subject direction z for this rig.
+        cy, cz = b.virtual_centre_mm[1], b.virtual_centre_mm[2]
+        edge_z = T / 2 if cz > 0 else -T / 2
+        assert b.inner_ray_deg == pytest.approx(
+            np.degrees(np.arctan2(abs(cz - edge_z), -cy)), abs=1e-9)
         assert b.inner_set_by.endswith("edge")
         assert b.outer_ray_deg == pytest.approx(a.outer_ray_deg)
