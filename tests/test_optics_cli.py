@@ -57,6 +57,7 @@ def test_optimize_writes_an_overlay_that_loads(tmp_path, capsys):
     phones = tmp_path / "phones"
     phones.mkdir()
     shutil.copy(PROFILE, phones / "mi_a2.yaml")
+    shutil.copytree(PROFILE.parent / "base", phones / "base")  # mi_a2 extends base/common.yaml
     overlay = phones / "mi_a2_optimized.yaml"
     code = main(["optimize", str(phones / "mi_a2.yaml"), "--sizes", "20,30", "--out",
                  str(tmp_path / "out"), "--write-overlay", str(overlay)])
