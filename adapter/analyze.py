@@ -10,11 +10,9 @@ from __future__ import annotations
 import numpy as np
 
 from adapter.design import CAMERA_NAMES, ResolvedDesign
-from adapter.optics import design_rig
+from adapter.optics import PHONE_NORMAL, design_rig, subject_direction
 from analysis import model, paper
 from analysis.reflection import reflect_points
-
-PHONE_NORMAL = np.array([0.0, 0.0, 1.0])
 
 
 def virtual_centres_mm(design: ResolvedDesign) -> dict[str, np.ndarray]:
@@ -56,23 +54,29 @@ def closed_form_analysis(design: ResolvedDesign) -> dict:
     }
 
 
+OTHER_SUBJECT_ALONG = {"phone_normal": "baseline", "baseline": "phone_normal"}
+
+
 def model_analysis(design: ResolvedDesign) -> dict:
-    """The 3D model's numbers for this design (JSON-ready), plus d_min with the subject along
-    the phone's normal instead of the baseline direction (they differ when the cameras sit at
-    different places across the phone)."""
+    """The 3D model's numbers for this design (JSON-ready), with the subject along the
+    profile's `targets.subject_along`, plus d_min with the subject along the other direction
+    (they differ when the cameras sit at different places across the phone)."""
     from analysis.optimize import sensitivity
 
     rig = design_rig(design)
-    result = model.evaluate(rig)
-    normal = model.evaluate(rig, subject_direction=PHONE_NORMAL)
+    direction = subject_direction(design)
+    result = model.evaluate(rig, direction)
+    other_name = OTHER_SUBJECT_ALONG[design.targets.subject_along]
+    other = model.evaluate(rig, PHONE_NORMAL if direction is None else None)
     sens = sensitivity(rig.cameras, rig.subject_height_m, design.mirror_angle_deg,
                        design.mirror_distance_mm, design.mirrors["front"].side_mm,
-                       occluders=rig.occluders)
+                       occluders=rig.occluders, subject_direction=direction)
     return {**result.as_dict(), "sensitivity": sens,
-            "subject_along_phone_normal": {"d_min_m": normal.d_min_m,
-                                           "d_min_bound": normal.d_min_bound,
-                                           "d_min_detail": normal.d_min_detail,
-                                           "d_min_reason": normal.d_min_reason}}
+            "subject_along": design.targets.subject_along,
+            "subject_along_other": {"along": other_name, "d_min_m": other.d_min_m,
+                                    "d_min_bound": other.d_min_bound,
+                                    "d_min_detail": other.d_min_detail,
+                                    "d_min_reason": other.d_min_reason}}
 
 
 def _fmt(x: float, digits: int = 3) -> str:
@@ -135,7 +139,8 @@ def format_model(m: dict) -> list[str]:
     else:
         dz = m["dz_per_px_mm"]
         lines += [
-            f"d_min {m['d_min_m']:.4f} m (subject centred), set by the {m['d_min_bound']}: "
+            f"d_min {m['d_min_m']:.4f} m (subject centred, along {m['subject_along']}), set by "
+            f"the {m['d_min_bound']}: "
             f"{m['d_min_detail']}",
             f"d_min placed freely {_fmt(m['d_min_free_m'], 4)} m; common FOV at d_min "
             f"{_fmt(m['common_fov_pct'], 2)} % (paper's metric, smaller camera)",
@@ -148,8 +153,9 @@ def format_model(m: dict) -> list[str]:
         lines.append(f"per {what} (printing error): d_min {_fmt(x[f'd_min_m_at_minus_1{unit}'])}"
                      f" / {_fmt(x[f'd_min_m_at_plus_1{unit}'])} m at -1 / +1 {unit}, baseline "
                      f"{x[f'baseline_mm_per_{unit}']:+.2f} mm per {unit}")
-    n = m["subject_along_phone_normal"]
-    lines.append("subject along the phone's normal instead of the baseline: d_min "
-                 + (f"{n['d_min_m']:.4f} m ({n['d_min_bound']})" if n["d_min_m"] is not None
-                    else f"never ({n['d_min_reason']})"))
+    n = m["subject_along_other"]
+    words = {"phone_normal": "the phone's normal", "baseline": "the baseline"}
+    lines.append(f"subject along {words[n['along']]} instead of {words[m['subject_along']]}: "
+                 "d_min " + (f"{n['d_min_m']:.4f} m ({n['d_min_bound']})"
+                             if n["d_min_m"] is not None else f"never ({n['d_min_reason']})"))
     return lines

@@ -34,6 +34,15 @@ def body_edge_occluders(design: ResolvedDesign) -> tuple[tuple[Occluder, ...], .
     return tuple(out)
 
 
+PHONE_NORMAL = np.array([0.0, 0.0, 1.0])
+
+
+def subject_direction(design: ResolvedDesign) -> np.ndarray | None:
+    """The subject's height direction the profile asks for (phone frame), or None for the
+    model's own choice: the baseline projected across the mean view."""
+    return PHONE_NORMAL if design.targets.subject_along == "phone_normal" else None
+
+
 def design_rig(design: ResolvedDesign, slider_offset_mm: float = 0.0) -> Rig:
     """The optical rig of a resolved design, both sliders moved `slider_offset_mm` along their
     camera's optical axis (0: as designed). Each view is cut by the phone's clamped end edge on

@@ -17,7 +17,7 @@ import numpy as np
 
 from adapter.design import CAMERA_NAMES, ResolvedDesign, resolve
 from adapter.errors import ProfileError
-from adapter.optics import body_edge_occluders, camera_pose, design_rig
+from adapter.optics import body_edge_occluders, camera_pose, design_rig, subject_direction
 from adapter.profile.loader import LoadedProfile, load_profile
 from analysis import model, optimize
 
@@ -75,9 +75,9 @@ class Evaluated:
         return not self.failed_targets
 
 
-def _evaluate(label: str, loaded: LoadedProfile, subject_direction=None) -> Evaluated:
+def _evaluate(label: str, loaded: LoadedProfile) -> Evaluated:
     design = resolve(loaded)
-    r = model.evaluate(design_rig(design), subject_direction)
+    r = model.evaluate(design_rig(design), subject_direction(design))
     t = design.targets
     failed = []
     if r.d_min_m is None or r.d_min_m > t.max_d_min_m:
@@ -97,23 +97,23 @@ def mirror_overrides(angle_deg: float, distance_mm: float, side_mm: float) -> li
 
 
 def run_search(path: str, overrides: list[str], sizes: list[float], top: int,
-               gap_mm: float = 0.0, subject_direction=None
+               gap_mm: float = 0.0
                ) -> tuple[Evaluated, list[Evaluated], dict, LoadedProfile]:
     """(current design, validated candidates best first (the best layout of each stock size),
     sensitivity {"current": ..., "best": ...}, profile). `gap_mm`: extra clearance between the
-    mirror's near edge and the camera (beyond the rules); `subject_direction`: as in
-    `analysis.model.evaluate` (None: along the baseline). Raises ProfileError for a bad
-    profile."""
+    mirror's near edge and the camera (beyond the rules). The subject's direction is the
+    profile's `targets.subject_along`. Raises ProfileError for a bad profile."""
     loaded = load_profile(path, overrides)
     design = resolve(loaded)
+    direction = subject_direction(design)
     cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
     t = design.targets
     found = optimize.search(cams, t.subject_height_m, sizes, min_baseline_mm=t.min_baseline_mm,
                             min_common_fov_pct=t.min_common_fov_pct,
                             mask=buildable_mask(design, gap_mm),
                             occluders=body_edge_occluders(design),
-                            subject_direction=subject_direction)
-    current = _evaluate("current", loaded, subject_direction)
+                            subject_direction=direction)
+    current = _evaluate("current", loaded)
     chosen: list[Evaluated] = []
     for cand in found:
         extra = mirror_overrides(cand.angle_deg, cand.distance_mm, cand.side_mm)
@@ -121,18 +121,18 @@ def run_search(path: str, overrides: list[str], sizes: list[float], top: int,
             cand_loaded = load_profile(path, [*overrides, *extra])
         except ProfileError:
             continue  # the pre-screen let through something the real rules refuse
-        chosen.append(_evaluate(f"#{len(chosen) + 1}", cand_loaded, subject_direction))
+        chosen.append(_evaluate(f"#{len(chosen) + 1}", cand_loaded))
         if len(chosen) >= top:
             break
     occ = body_edge_occluders(design)
     sens = {"current": optimize.sensitivity(cams, t.subject_height_m, current.angle_deg,
                                             current.distance_mm, current.side_mm,
-                                            occluders=occ, subject_direction=subject_direction)}
+                                            occluders=occ, subject_direction=direction)}
     if chosen:
         b = chosen[0]
         sens["best"] = optimize.sensitivity(cams, t.subject_height_m, b.angle_deg,
                                             b.distance_mm, b.side_mm, occluders=occ,
-                                            subject_direction=subject_direction)
+                                            subject_direction=direction)
     return current, chosen, sens, loaded
 
 

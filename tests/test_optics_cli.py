@@ -123,9 +123,13 @@ def test_optimize_min_gap_and_subject_direction(tmp_path):
     for c in data["candidates"]:
         near = c["distance_mm"] - c["side_mm"] * math.sin(math.radians(c["angle_deg"])) / 2
         assert near > 0.8 + 2.0  # the back camera's 0.8 mm bump, plus the gap
-    assert main(["optimize", str(PROFILE), "--sizes", "30", "--subject-along", "normal",
-                 "--out", str(tmp_path / "n")]) == 0
-    normal = _strict_json(tmp_path / "n/mi_a2/optimize.json")
-    for c in normal["candidates"]:
-        assert abs(abs(c["subject_direction"][2]) - 1) < 1e-12
+    for along, check in (("phone_normal", lambda e: abs(abs(e[2]) - 1) < 1e-12),
+                         ("baseline", lambda e: abs(abs(e[2]) - 1) > 1e-3)):
+        out = tmp_path / along
+        assert main(["optimize", str(PROFILE), "--sizes", "30", "--set",
+                     f"targets.subject_along={along}", "--out", str(out)]) == 0
+        data = _strict_json(out / "mi_a2/optimize.json")
+        assert data["subject_along"] == along
+        for c in data["candidates"]:
+            assert check(c["subject_direction"])  # the Mi A2's cameras are offset across
     assert main(["optimize", str(PROFILE), "--min-gap-mm", "-1", "--out", str(tmp_path)]) == 2

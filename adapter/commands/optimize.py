@@ -41,9 +41,6 @@ def register(sub) -> None:
     p.add_argument("--min-gap-mm", type=float, default=0.0, metavar="MM",
                    help="extra clearance between each mirror's near edge and its camera, beyond "
                         "the profile's rules (e.g. room for the pocket's lip; default 0)")
-    p.add_argument("--subject-along", choices=("baseline", "normal"), default="baseline",
-                   help="direction of the subject's height: the baseline projected across the "
-                        "view (default) or the phone's normal")
     p.add_argument("--json", action="store_true", help="also print the JSON to stdout")
     p.set_defaults(run=run)
 
@@ -71,16 +68,15 @@ def run(args) -> int:
     if not 0 <= args.min_gap_mm <= 50:
         raise ProfileError.single("optimize", "--min-gap-mm", "must be between 0 and 50 mm",
                                   value=args.min_gap_mm, has_value=True)
-    direction = None if args.subject_along == "baseline" else (0.0, 0.0, 1.0)
     current, chosen, sens, loaded = run_search(args.profile, args.overrides, sizes, args.top,
-                                               args.min_gap_mm, direction)
+                                               args.min_gap_mm)
     folder = output_dir(args.out, loaded.name)
     command = "python -m adapter optimize " + shlex.join(sys.argv[2:] if len(sys.argv) > 2
                                                          else [args.profile])
     result = {
         "profile": loaded.shown, "profile_sha256": loaded.digest(),
         "overrides": list(loaded.overrides), "sizes_mm": sizes,
-        "min_gap_mm": args.min_gap_mm, "subject_along": args.subject_along,
+        "min_gap_mm": args.min_gap_mm, "subject_along": loaded.profile.targets.subject_along,
         "current": _entry(current),
         "candidates": [_entry(c) for c in chosen],
         "sensitivity": sens,

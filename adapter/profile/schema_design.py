@@ -103,6 +103,13 @@ class Targets(Strict):
 
     subject_height_m: float = quantity("Height of the subject that must fit in both views.",
                                        gt=0.01, le=5)
+    subject_along: Literal["phone_normal", "baseline"] = choice(
+        "Direction of the subject's height: along the phone's normal, or along the baseline "
+        "between the virtual cameras (projected across the view; they differ when the two "
+        "cameras sit at different places across the phone).",
+        default="phone_normal",
+        reason="the paper's rig lies flat, its normal vertical, and a standing subject is "
+               "vertical whatever the cameras' offsets.")
     max_d_min_m: float = quantity("Largest acceptable d_min: the subject must fit in both "
                                   "views from this distance on.", gt=0.05, le=50)
     min_common_fov_pct: float = quantity("Smallest acceptable common FOV, the paper's %FOV "
