@@ -19,6 +19,7 @@ from adapter.design import CAMERA_NAMES, ResolvedDesign, resolve
 from adapter.errors import ProfileError
 from adapter.optics import body_edge_occluders, camera_pose, design_rig, subject_direction
 from adapter.profile.loader import LoadedProfile, load_profile
+from adapter.targets import target_checks
 from analysis import model, optimize
 
 ANGLE_KEY, DISTANCE_KEY, SIDE_KEY = ("design.mirror.angle_deg", "design.mirror.distance_mm",
@@ -78,14 +79,7 @@ class Evaluated:
 def _evaluate(label: str, loaded: LoadedProfile) -> Evaluated:
     design = resolve(loaded)
     r = model.evaluate(design_rig(design), subject_direction(design))
-    t = design.targets
-    failed = []
-    if r.d_min_m is None or r.d_min_m > t.max_d_min_m:
-        failed.append(f"d_min > {t.max_d_min_m:g} m")
-    if r.baseline_mm < t.min_baseline_mm:
-        failed.append(f"baseline < {t.min_baseline_mm:g} mm")
-    if (r.common_fov_pct or 0) < t.min_common_fov_pct:
-        failed.append(f"common FOV < {t.min_common_fov_pct:g} %")
+    failed = [c.line() for c in target_checks(r, design.targets) if not c.passed]
     m = design.mirrors["front"]
     return Evaluated(label, design.mirror_angle_deg, design.mirror_distance_mm, m.side_mm,
                      loaded.overrides, r, tuple(failed))

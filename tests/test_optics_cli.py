@@ -109,7 +109,8 @@ def test_impossible_design_is_answered_in_words_without_nan(tmp_path, capsys):
 def test_optimize_json_is_strict(tmp_path):
     assert main(["optimize", str(PROFILE), "--sizes", "30", "--out", str(tmp_path)]) == 0
     data = _strict_json(tmp_path / "mi_a2" / "optimize.json")
-    assert data["current"]["failed_targets"] == ["d_min > 4 m"]
+    [failed] = data["current"]["failed_targets"]
+    assert failed.startswith("optics.d_min: ") and "(target <= 4 m)" in failed
     assert set(data["sensitivity"]) == {"current", "best"}
 
 
