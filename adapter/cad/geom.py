@@ -1,0 +1,90 @@
+"""Small build123d helpers shared by the part builders: boxes between corners, locations
+from 4x4 matrices, batched booleans, and the screw clamp (boss + cutters)."""
+
+from __future__ import annotations
+
+import numpy as np
+from build123d import (
+    Align,
+    Box,
+    Cylinder,
+    Location,
+    Plane,
+    Pos,
+    Shape,
+    Solid,
+)
+
+from adapter.cad.dims import CUTTER_OVERLAP_MM, ClampDims
+
+MIN = (Align.MIN, Align.MIN, Align.MIN)
+
+
+def box(lo, hi) -> Solid:
+    """A box between corners `lo` and `hi` (mm) in the current frame."""
+    lo, hi = np.asarray(lo, float), np.asarray(hi, float)
+    size = hi - lo
+    if np.any(size <= 0):
+        raise ValueError(f"empty box {lo} .. {hi}")
+    return Pos(*lo) * Box(*size, align=MIN)
+
+
+def loc(matrix: np.ndarray) -> Location:
+    """The Location of a rigid 4x4 transform (rotation columns x, y, z and translation)."""
+    m = np.asarray(matrix, float)
+    return Location(Plane(origin=tuple(m[:3, 3]), x_dir=tuple(m[:3, 0]),
+                          z_dir=tuple(m[:3, 2])))
+
+
+def frame(origin, x_dir, y_dir) -> np.ndarray:
+    """4x4 with the given origin and x, y axes (z = x cross y)."""
+    out = np.eye(4)
+    x, y = np.asarray(x_dir, float), np.asarray(y_dir, float)
+    out[:3, 0], out[:3, 1], out[:3, 2] = x, y, np.cross(x, y)
+    out[:3, 3] = origin
+    return out
+
+
+def one_solid(shape: Shape, what: str) -> Solid:
+    """The single solid of a boolean result; raises ValueError if there is not exactly one."""
+    solids = shape.solids()
+    if len(solids) != 1:
+        raise ValueError(f"{what}: the boolean gave {len(solids)} solids, not 1")
+    return solids[0]
+
+
+def fuse_all(base: Shape, tools: list[Shape], what: str) -> Solid:
+    """One batched fuse (much faster than sequential ones)."""
+    return one_solid(base.fuse(*tools).clean(), what) if tools else base
+
+
+def cut_all(base: Shape, tools: list[Shape], what: str) -> Solid:
+    """One batched cut."""
+    return one_solid(base.cut(*tools).clean(), what) if tools else base
+
+
+def clamp_solids(c: ClampDims, clamp2part: np.ndarray, boss_y: tuple[float, float] | None = None
+                 ) -> tuple[Solid, list[Solid]]:
+    """(boss, cutters) of a screw clamp placed by `clamp2part` (see `ClampDims` for the clamp
+    frame). `boss_y` overrides the boss's extent along the clamp's y axis."""
+    ov = CUTTER_OVERLAP_MM
+    y0, y1 = boss_y if boss_y is not None else (-c.boss_half_y_mm, c.boss_half_y_mm)
+    boss = box((c.wall_mm - ov, y0, -c.boss_half_z_mm),
+               (c.boss_length_mm, y1, c.boss_half_z_mm))
+    along_x = Location(Plane(origin=(0, 0, 0), x_dir=(0, 1, 0), z_dir=(1, 0, 0)))
+    cutters: list[Solid] = []
+    if c.kind == "nut":
+        cutters.append(along_x * Pos(0, 0, -ov) * Cylinder(
+            c.screw_hole_mm / 2, c.boss_length_mm + 2 * ov, align=(Align.CENTER, Align.CENTER,
+                                                                   Align.MIN)))
+        cutters.append(box((c.nut_slot_x_mm[0], y0 - ov, -c.nut_slot_width_mm / 2),
+                           (c.nut_slot_x_mm[1], c.nut_slot_reach_mm, c.nut_slot_width_mm / 2)))
+    else:
+        x_ins = c.boss_length_mm - c.insert_length_mm
+        cutters.append(along_x * Pos(0, 0, -ov) * Cylinder(
+            c.screw_hole_mm / 2, x_ins + 2 * ov, align=(Align.CENTER, Align.CENTER, Align.MIN)))
+        cutters.append(along_x * Pos(0, 0, x_ins) * Cylinder(
+            c.insert_hole_mm / 2, c.insert_length_mm + ov,
+            align=(Align.CENTER, Align.CENTER, Align.MIN)))
+    place = loc(clamp2part)
+    return place * boss, [place * t for t in cutters]
