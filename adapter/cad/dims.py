@@ -139,6 +139,20 @@ class Box3:
 
 
 @dataclass(frozen=True)
+class ViewCut:
+    """Cradle material outside the phone's face plane and past the mirror's near edge that the
+    reflected view would graze is cut away: the half-space z_frame >= 0 of `frame` (phone
+    frame, its x-y plane the reflected bundle's lower face moved `camera_window_margin_mm`
+    toward the cradle), limited to y >= y_min and to the camera's side of the phone
+    (sign * z >= face_z)."""
+
+    frame: np.ndarray
+    y_min_mm: float
+    sign: float
+    face_z_mm: float
+
+
+@dataclass(frozen=True)
 class CradleDims:
     """The cradle in the phone frame (mm)."""
 
@@ -155,6 +169,7 @@ class CradleDims:
     windows: dict[CameraName, Box3]
     keep_out_cuts: tuple[Box3, ...]
     bed_side: float  # phone x sign of the side wall the cradle prints on
+    view_cuts: tuple[ViewCut, ...]
     clamp: ClampDims
     clamp_y_mm: float
     genus: int
@@ -324,6 +339,28 @@ def _section_bbox(arm: ArmDims, side_mm: float, z_levels: list[float]) -> np.nda
     return np.array([a[:, 0].min(), a[:, 1].min(), a[:, 0].max(), a[:, 1].max()])
 
 
+def _view_cuts(d: ResolvedDesign, half_z: float) -> tuple[ViewCut, ...]:
+    out = []
+    for n in CAMERA_NAMES:
+        cam, mirror = d.cameras[n], d.mirrors[n]
+        for off in (-d.slider_travel_mm, d.slider_travel_mm):
+            m = mirror.mirror2phone(off, cam.axis)
+            u, v, nrm, centre = m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3]
+            c_virtual = cam.centre_mm - 2 * np.dot(cam.centre_mm - centre, nrm) * nrm
+            q1 = centre - mirror.side_mm / 2 * v - mirror.side_mm / 2 * u
+            q2 = centre - mirror.side_mm / 2 * v + mirror.side_mm / 2 * u
+            normal = np.cross(q1 - c_virtual, q2 - c_virtual)
+            normal /= np.linalg.norm(normal)
+            if np.dot(normal, centre + mirror.side_mm / 2 * v - q1) < 0:
+                normal = -normal  # toward the bundle (its far edge)
+            x = (q2 - q1) / np.linalg.norm(q2 - q1)
+            frame = np.eye(4)
+            frame[:3, 0], frame[:3, 1], frame[:3, 2] = x, np.cross(normal, x), normal
+            frame[:3, 3] = q1 - d.camera_window_margin_mm * normal
+            out.append(ViewCut(frame, float(min(q1[1], q2[1])), float(cam.axis[2]), half_z))
+    return tuple(out)
+
+
 def resolve_dims(d: ResolvedDesign) -> PartDims:
     """All derived sizes of the parts. Raises ProfileError when a size cannot be met."""
     w, c = d.wall_thickness_mm, d.fits.phone_clearance_mm
@@ -423,6 +460,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         outer_y_max_mm=outer_y, wall_mm=w, inner_radius_mm=inner_r, outer_radius_mm=outer_r,
         plate_z_mm=(-(half_z + plate_t["back"]), half_z + plate_t["front"]),
         bump_recesses=tuple(recesses), windows=windows, keep_out_cuts=tuple(cuts),
-        bed_side=bed_side, clamp=clamp, clamp_y_mm=clamp_y, genus=genus)
+        bed_side=bed_side, view_cuts=_view_cuts(d, half_z), clamp=clamp, clamp_y_mm=clamp_y,
+        genus=genus)
     return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)
 

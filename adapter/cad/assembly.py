@@ -1,0 +1,126 @@
+"""Build every part from the resolved design, place them (assembled pose for any slider
+offset, print pose on the bed) and tessellate each once.
+
+Frames: each part is built in its own frame (cradle and phone dummy: the phone frame; arms:
+their camera frame K); `part2phone(name, offset)` places it in the phone frame and
+`part2print[name]` lays it on z = 0 in its print orientation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import trimesh
+from build123d import Solid
+
+from adapter.cad.arm import BuiltArm, build_arm, print2part_arm
+from adapter.cad.cradle import build_cradle, print2part_cradle
+from adapter.cad.dims import PartDims, resolve_dims
+from adapter.cad.export import tessellate, transformed
+from adapter.cad.geom import loc
+from adapter.cad.phone_dummy import build_phone_dummy
+from adapter.design import CAMERA_NAMES, ResolvedDesign
+
+PRINTED_PARTS = ("cradle", "arm_front", "arm_back")
+BED_GAP_MM = 10.0
+"""Gap between parts on the 3MF plate (and to the bed's edge): room for a brim."""
+
+SUPPORTS = {
+    "cradle": (False, "prints on its bed-side wall: plates, end wall and rail webs stand up, "
+                      "the far wall, windows and nut slot are short bridges"),
+    "arm_front": (False, "prints on its flat back: the pocket opens upward; only short "
+                         "overhangs (pocket's near wall and lip tabs, a few mm)"),
+    "arm_back": (False, "as arm_front"),
+}
+"""Whether each printed part needs supports in its print orientation, and why."""
+
+
+@dataclass
+class BuiltAdapter:
+    """All parts of one adapter, built and tessellated (build frames)."""
+
+    design: ResolvedDesign
+    dims: PartDims
+    cradle: Solid
+    arms: dict[str, BuiltArm]
+    phone: Solid
+    meshes: dict[str, trimesh.Trimesh] = field(default_factory=dict)
+
+    def solid(self, name: str) -> Solid:
+        if name == "cradle":
+            return self.cradle
+        if name == "phone_dummy":
+            return self.phone
+        return self.arms[name].part
+
+    def genus(self, name: str) -> int:
+        """The designed genus of a printed part."""
+        if name == "cradle":
+            return self.dims.cradle.genus
+        return self.arms[name].dims.genus
+
+    def part2phone(self, name: str, slider_offset_mm: float = 0.0) -> np.ndarray:
+        if name in ("cradle", "phone_dummy"):
+            return np.eye(4)
+        return self.arms[name].dims.arm2phone(slider_offset_mm)
+
+    def part2print(self, name: str) -> np.ndarray:
+        """Build frame -> print frame: on z = 0, centred on x = y = 0."""
+        if name == "cradle":
+            base = print2part_cradle(self.dims)
+        else:
+            base = print2part_arm(self.arms[name].dims)
+        lo, hi = transformed(self.meshes[name], base).bounds
+        shift = np.eye(4)
+        shift[:3, 3] = (-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2])
+        return shift @ base
+
+    def placed_meshes(self, slider_offset_mm: float, with_phone: bool = True
+                      ) -> dict[str, trimesh.Trimesh]:
+        names = [*PRINTED_PARTS, "phone_dummy"] if with_phone else list(PRINTED_PARTS)
+        return {n: transformed(self.meshes[n], self.part2phone(n, slider_offset_mm))
+                for n in names}
+
+    def assembly_solids(self, slider_offset_mm: float = 0.0) -> list[Solid]:
+        """Labelled solids in the phone frame (the phone dummy included)."""
+        out = [self.cradle.moved(loc(np.eye(4)))]
+        out[0].label = "cradle"
+        for n in CAMERA_NAMES:
+            out.append(self.arms[f"arm_{n}"].placed(slider_offset_mm))
+        phone = self.phone.moved(loc(np.eye(4)))
+        phone.label = "phone_dummy"
+        out.append(phone)
+        return out
+
+
+def build_parts(design: ResolvedDesign) -> BuiltAdapter:
+    """Build (not yet tessellate) every part. Raises ProfileError for sizes that cannot be met
+    and ValueError for a failed boolean."""
+    dims = resolve_dims(design)
+    arms = {f"arm_{n}": build_arm(dims, n) for n in CAMERA_NAMES}
+    return BuiltAdapter(design, dims, build_cradle(dims), arms, build_phone_dummy(design))
+
+
+def tessellate_all(built: BuiltAdapter) -> None:
+    """Tessellate every part once, in its build frame."""
+    for n in (*PRINTED_PARTS, "phone_dummy"):
+        built.meshes[n] = tessellate(built.solid(n))
+
+
+def bed_layout(sizes: dict[str, tuple[float, float]], bed_xy_mm: tuple[float, float]
+               ) -> dict[str, tuple[float, float]] | None:
+    """Centres (x, y) of parts of the given footprints on the bed, in rows, left to right,
+    `BED_GAP_MM` apart; None if they do not fit."""
+    bx, by = bed_xy_mm
+    x, y, row_h = BED_GAP_MM, BED_GAP_MM, 0.0
+    out = {}
+    for name, (sx, sy) in sizes.items():
+        if x + sx > bx - BED_GAP_MM and x > BED_GAP_MM:
+            x, y, row_h = BED_GAP_MM, y + row_h + BED_GAP_MM, 0.0
+        if x + sx > bx - BED_GAP_MM or y + sy > by - BED_GAP_MM:
+            return None
+        out[name] = (x + sx / 2, y + sy / 2)
+        x += sx + BED_GAP_MM
+        row_h = max(row_h, sy)
+    return out

@@ -1,0 +1,122 @@
+"""Cradle: a cap over the clamped end of the phone that carries the two slider rails.
+
+Built in the phone frame. The cavity is the body + `phone_clearance_mm` per side with the
+body's corner radius followed; the front and back plates cover the faces (the lip that keeps
+the phone from moving along z), the end wall stops it along +y, and a screw clamp in a side
+wall presses the phone's edge against the opposite wall so it cannot slide out. Each plate has
+a window sized from its camera's ray bundle toward its mirror (both slider ends) plus
+`camera_window_margin_mm`, a recess lets a camera bump slide in, keep-out zones are cut free.
+Each rail stands on its plate behind its mirror, with a web down to the bed side so the cradle
+prints on that side wall without supports; tick marks on the rail's -y face read the slider.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from build123d import (
+    Plane,
+    Polygon,
+    Pos,
+    Rectangle,
+    RectangleRounded,
+    Solid,
+    extrude,
+)
+
+from adapter.cad.dims import CUTTER_OVERLAP_MM, ArmDims, PartDims
+from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc
+from adapter.design import CAMERA_NAMES
+
+VIEW_CUT_SIZE_MM = 1000.0
+"""Half-size of the boxes that stand for half-spaces in the view cuts: larger than any phone."""
+
+
+def _rounded_slab(width: float, y0: float, y1: float, radius: float, z0: float, z1: float
+                  ) -> Solid:
+    """A slab x in +-width/2, y in [y0, y1], z in [z0, z1] with its vertical edges rounded."""
+    h = y1 - y0
+    shape = RectangleRounded(width, h, radius) if radius > 0 else Rectangle(width, h)
+    return Pos(0, (y0 + y1) / 2, z0) * extrude(shape, amount=z1 - z0)
+
+
+def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid]]:
+    """(rail head + web, tick cutters) of one rail, in the phone frame."""
+    ov = CUTTER_OVERLAP_MM
+    hx, (y0, y1), ch = d.rail_half_x_mm, d.rail_y_mm, d.rail_chamfer_mm
+    wd = d.web_dir_x
+    # head outline in (X, Y), chamfered at 45 deg toward the web so it prints unsupported
+    head = [(-wd * hx, y0), (-wd * hx, y1), (wd * (hx - ch), y1), (wd * hx, y1 - ch),
+            (wd * hx, y0 + ch), (wd * (hx - ch), y0)]
+    if wd < 0:
+        head.reverse()
+    z0, z1 = d.rail_z_mm
+    rail = extrude(Plane.XY.offset(z0) * Polygon(*head, align=None), amount=z1 - z0)
+    yc = (y0 + y1) / 2
+    xs = sorted((wd * (hx - ch - ov), d.web_x_end_mm))
+    web = box((xs[0], yc - d.web_half_y_mm, z0), (xs[1], yc + d.web_half_y_mm, z1))
+    ticks = []
+    for i, z in enumerate(d.tick_z_mm):
+        # the zero tick runs across the face, the others half way: readable by eye
+        xs = ((-hx - ov, hx + ov) if i == d.tick_zero_index
+              else sorted((-wd * (hx + ov), 0.0)))
+        ticks.append(box((xs[0], y0 - ov, z - d.tick_width_mm / 2),
+                         (xs[1], y0 + d.tick_depth_mm, z + d.tick_width_mm / 2)))
+    place = loc(d.k2phone)
+    return [place * rail, place * web], [place * t for t in ticks]
+
+
+def build_cradle(dims: PartDims) -> Solid:
+    """The cradle with both rails, in the phone frame (mm). Raises ValueError if a boolean
+    does not give one valid solid."""
+    c = dims.cradle
+    w = c.wall_mm
+    z0, z1 = c.plate_z_mm
+    out_w = 2 * (c.inner_half_x_mm + w)
+    hidden = c.outer_radius_mm + 1.0  # the lower rounded corners lie past the open end
+    outer = _rounded_slab(out_w, -c.length_mm - hidden, c.outer_y_max_mm, c.outer_radius_mm,
+                          z0, z1)
+    outer = outer.intersect(box((-out_w, -c.length_mm, z0 - 1), (out_w, c.outer_y_max_mm + 1,
+                                                                  z1 + 1))).solids()[0]
+    adds, cuts = [], []
+    for n in CAMERA_NAMES:
+        solids, ticks = rail_solids(dims.arms[n])
+        adds += solids
+        cuts += ticks
+    clamp2phone = frame((-c.bed_side * c.inner_half_x_mm, c.clamp_y_mm, 0.0),
+                        (-c.bed_side, 0, 0), (0, 1, 0))
+    boss, clamp_cut = clamp_solids(c.clamp, clamp2phone)
+    adds.append(boss)
+    solid = fuse_all(outer, adds, "cradle body")
+    cavity = _rounded_slab(2 * c.inner_half_x_mm, -c.length_mm - hidden, c.inner_y_max_mm,
+                           c.inner_radius_mm, -c.inner_half_z_mm, c.inner_half_z_mm)
+    cuts.append(cavity)
+    for b in (*c.bump_recesses, *c.windows.values(), *c.keep_out_cuts):
+        cuts.append(box(b.lo, b.hi))
+    cuts += clamp_cut
+    for vc in c.view_cuts:
+        half = loc(vc.frame) * box((-VIEW_CUT_SIZE_MM, -VIEW_CUT_SIZE_MM, 0),
+                                   (VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM))
+        zs = sorted((vc.sign * vc.face_z_mm, vc.sign * VIEW_CUT_SIZE_MM))
+        region = box((-VIEW_CUT_SIZE_MM, vc.y_min_mm, zs[0]),
+                     (VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM, zs[1]))
+        cuts += half.intersect(region).solids()
+    solid = cut_all(solid, cuts, "cradle cuts")
+    if not solid.is_valid:
+        raise ValueError("cradle: invalid solid")
+    solid.label = "cradle"
+    return solid
+
+
+def print2part_cradle(dims: PartDims) -> np.ndarray:
+    """4x4 from the phone frame to the cradle's print frame: lying on its bed-side wall
+    (z_print = distance from that wall's outer face), the rails' webs standing on the bed."""
+    c = dims.cradle
+    s = c.bed_side
+    out = np.zeros((4, 4))
+    out[3, 3] = 1.0
+    # x_print = s z, y_print = y, z_print = -s x + (half width): a proper rotation
+    out[0, 2] = s
+    out[1, 1] = 1.0
+    out[2, 0] = -s
+    out[2, 3] = c.inner_half_x_mm + c.wall_mm
+    return out

@@ -1,0 +1,136 @@
+"""Tessellation and file writers: binary STL, 3MF (own minimal writer: fixed ids, fixed zip
+timestamps, so byte-identical from build to build) and STEP (fixed timestamp).
+
+All lengths in mm.
+"""
+
+from __future__ import annotations
+
+import copy
+import io
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from build123d import Compound, Shape, export_step
+from OCP.BRep import BRep_Tool
+from OCP.BRepMesh import BRepMesh_IncrementalMesh
+from OCP.BRepTools import BRepTools
+from OCP.TopAbs import TopAbs_REVERSED
+from OCP.TopLoc import TopLoc_Location
+
+from adapter.cad.dims import ANGULAR_TOLERANCE_RAD, CHORD_TOLERANCE_MM
+
+STEP_TIMESTAMP = "2000-01-01T00:00:00"
+"""Fixed STEP header time stamp: the writer would put the clock in, making every build differ."""
+ZIP_DATE_TIME = (1980, 1, 1, 0, 0, 0)
+"""Fixed zip member time (the earliest zip allows), for byte-identical 3MF files."""
+_NS_3MF = "http://schemas.microsoft.com/3dmanufacturing/core/2015/02"
+
+
+def tessellate(shape: Shape, chord_mm: float = CHORD_TOLERANCE_MM,
+               angular_rad: float = ANGULAR_TOLERANCE_RAD) -> trimesh.Trimesh:
+    """Triangles of `shape` with an absolute chord error `chord_mm` (not the library's relative
+    default), from a fresh copy so a cached finer or coarser triangulation is never reused."""
+    s = copy.deepcopy(shape)
+    BRepTools.Clean_s(s.wrapped)
+    BRepMesh_IncrementalMesh(s.wrapped, chord_mm, False, angular_rad, False)
+    verts, tris, offset = [], [], 0
+    for face in s.faces():
+        location = TopLoc_Location()
+        poly = BRep_Tool.Triangulation_s(face.wrapped, location)
+        if poly is None:
+            raise ValueError("a face has no triangulation")
+        trsf = location.Transformation()
+        for i in range(1, poly.NbNodes() + 1):
+            p = poly.Node(i).Transformed(trsf)
+            verts.append((p.X(), p.Y(), p.Z()))
+        reverse = face.wrapped.Orientation() == TopAbs_REVERSED
+        for i in range(1, poly.NbTriangles() + 1):
+            a, b, c = poly.Triangle(i).Get()
+            tri = (a, c, b) if reverse else (a, b, c)
+            tris.append(tuple(offset + k - 1 for k in tri))
+        offset += poly.NbNodes()
+    mesh = trimesh.Trimesh(np.array(verts), np.array(tris, dtype=np.int64), process=True)
+    mesh.remove_unreferenced_vertices()
+    return mesh
+
+
+def transformed(mesh: trimesh.Trimesh, matrix: np.ndarray) -> trimesh.Trimesh:
+    """A copy of `mesh` moved by the rigid 4x4 `matrix`."""
+    out = mesh.copy()
+    out.apply_transform(matrix)
+    return out
+
+
+def write_stl(mesh: trimesh.Trimesh, path: Path) -> None:
+    """Binary STL in mm."""
+    path.write_bytes(mesh.export(file_type="stl"))
+
+
+def write_3mf(parts: list[tuple[str, trimesh.Trimesh]], path: Path) -> None:
+    """A 3MF plate: one named object per part, already placed on the bed (mm), identity build
+    transforms. Written by hand so ids and timestamps are fixed."""
+    out = io.StringIO()
+    out.write('<?xml version="1.0" encoding="UTF-8"?>\n')
+    out.write(f'<model unit="millimeter" xml:lang="en-US" xmlns="{_NS_3MF}">\n')
+    out.write(' <metadata name="Application">catadioptric-adapter</metadata>\n <resources>\n')
+    for i, (name, mesh) in enumerate(parts, start=1):
+        out.write(f'  <object id="{i}" name="{name}" type="model">\n   <mesh>\n    <vertices>\n')
+        for x, y, z in mesh.vertices:
+            out.write(f'     <vertex x="{x:.6f}" y="{y:.6f}" z="{z:.6f}"/>\n')
+        out.write('    </vertices>\n    <triangles>\n')
+        for a, b, c in mesh.faces:
+            out.write(f'     <triangle v1="{a}" v2="{b}" v3="{c}"/>\n')
+        out.write('    </triangles>\n   </mesh>\n  </object>\n')
+    out.write(' </resources>\n <build>\n')
+    for i in range(1, len(parts) + 1):
+        out.write(f'  <item objectid="{i}"/>\n')
+    out.write(' </build>\n</model>\n')
+    content_types = (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        '<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
+        '<Default Extension="rels" '
+        'ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
+        '<Default Extension="model" '
+        'ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/></Types>\n')
+    rels = ('<?xml version="1.0" encoding="UTF-8"?>\n'
+            '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
+            '<Relationship Target="/3D/3dmodel.model" Id="rel0" '
+            'Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/>'
+            '</Relationships>\n')
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w") as z:
+        for name, text in (("[Content_Types].xml", content_types), ("_rels/.rels", rels),
+                           ("3D/3dmodel.model", out.getvalue())):
+            info = zipfile.ZipInfo(name, date_time=ZIP_DATE_TIME)
+            info.compress_type = zipfile.ZIP_DEFLATED
+            z.writestr(info, text)
+    path.write_bytes(buf.getvalue())
+
+
+def write_step(parts: list[Shape], path: Path) -> None:
+    """STEP assembly of the labelled `parts` (deep copies, which keep their labels)."""
+    children = [copy.deepcopy(p) for p in parts]
+    for child, p in zip(children, parts, strict=True):
+        child.label = p.label
+    assembly = Compound(children=children, label="adapter")
+    export_step(assembly, str(path), timestamp=STEP_TIMESTAMP)
+
+
+def read_3mf_objects(path: Path) -> dict[str, trimesh.Trimesh]:
+    """Name -> mesh of each object in a 3MF written by `write_3mf` (for the checks)."""
+    import xml.etree.ElementTree as ET
+
+    with zipfile.ZipFile(path) as z:
+        root = ET.fromstring(z.read("3D/3dmodel.model"))
+    ns = {"m": _NS_3MF}
+    out = {}
+    for obj in root.iterfind("m:resources/m:object", ns):
+        v = np.array([[float(e.get(k)) for k in "xyz"]
+                      for e in obj.iterfind("m:mesh/m:vertices/m:vertex", ns)])
+        f = np.array([[int(e.get(k)) for k in ("v1", "v2", "v3")]
+                      for e in obj.iterfind("m:mesh/m:triangles/m:triangle", ns)])
+        out[obj.get("name")] = trimesh.Trimesh(v, f, process=True)
+    return out

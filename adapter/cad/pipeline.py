@@ -1,0 +1,192 @@
+"""The build: resolved design -> parts -> checks -> exports, each step timed.
+
+Files are written to a staging folder, reloaded and checked there, and moved into the output
+folder only when every check passes; otherwise `CheckFailed` is raised and no printable file
+is left behind.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import trimesh
+
+from adapter.cad.assembly import (
+    PRINTED_PARTS,
+    SUPPORTS,
+    BuiltAdapter,
+    bed_layout,
+    build_parts,
+    tessellate_all,
+)
+from adapter.cad.export import (
+    read_3mf_objects,
+    transformed,
+    write_3mf,
+    write_step,
+    write_stl,
+)
+from adapter.cad.validity import (
+    bundle_failures,
+    interference_failures,
+    mesh_failures,
+    overhang_area_mm2,
+)
+from adapter.design import ResolvedDesign
+from adapter.errors import CheckFailed
+
+
+class Timer:
+    """Wall-clock seconds per named step."""
+
+    def __init__(self) -> None:
+        self.seconds: dict[str, float] = {}
+
+    def run(self, name: str, fn: Callable, *args):
+        t0 = time.perf_counter()
+        out = fn(*args)
+        self.seconds[name] = self.seconds.get(name, 0.0) + time.perf_counter() - t0
+        return out
+
+
+def print_meshes(built: BuiltAdapter) -> dict[str, trimesh.Trimesh]:
+    """Each printed part's mesh in its print orientation (on z = 0)."""
+    return {n: transformed(built.meshes[n], built.part2print(n)) for n in PRINTED_PARTS}
+
+
+def part_failures(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> list[str]:
+    p = built.design.printer
+    out = []
+    for n in PRINTED_PARTS:
+        out += mesh_failures(n, meshes[n], built.solid(n).volume, built.genus(n),
+                             (p.bed_x_mm, p.bed_y_mm), p.max_height_mm)
+    return out
+
+
+def assembly_failures(built: BuiltAdapter) -> list[str]:
+    """Interference (parts and phone dummy) and bundle intrusion at both slider ends."""
+    t = built.design.slider_travel_mm
+    out = []
+    placed = {}
+    for off in (-t, t):
+        placed[off] = built.placed_meshes(off)
+        out += interference_failures(placed[off], f"at-{off:+g}mm")
+    printed = {off: {n: m for n, m in meshes.items() if n != "phone_dummy"}
+               for off, meshes in placed.items()}
+    arms = {n: built.arms[f"arm_{n}"].dims for n in ("front", "back")}
+    out += bundle_failures(built.design, arms, printed, built.dims.cradle.inner_half_z_mm)
+    return out
+
+
+def plate(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]
+          ) -> list[tuple[str, trimesh.Trimesh]]:
+    """Printed parts arranged on the bed (3MF coordinates: bed corner at the origin)."""
+    p = built.design.printer
+    sizes = {n: tuple(meshes[n].extents[:2]) for n in PRINTED_PARTS}
+    centres = bed_layout(sizes, (p.bed_x_mm, p.bed_y_mm))
+    if centres is None:
+        raise CheckFailed([f"bed-layout: parts {sizes} vs bed {p.bed_x_mm:g} x "
+                           f"{p.bed_y_mm:g} mm"])
+    out = []
+    for n in PRINTED_PARTS:
+        m = meshes[n].copy()
+        m.apply_translation((centres[n][0], centres[n][1], 0.0))
+        out.append((n, m))
+    return out
+
+
+def _file_failures(built: BuiltAdapter, stage: Path) -> list[str]:
+    """The checks on the written files, reloaded."""
+    from build123d import import_step
+
+    out = []
+    p = built.design.printer
+    for n in PRINTED_PARTS:
+        mesh = trimesh.load_mesh(stage / f"{n}.stl", file_type="stl")
+        out += [f"file-{f}" for f in mesh_failures(
+            n, mesh, built.solid(n).volume, built.genus(n), (p.bed_x_mm, p.bed_y_mm),
+            p.max_height_mm)]
+    objects = read_3mf_objects(stage / "plate.3mf")
+    if sorted(objects) != sorted(PRINTED_PARTS):
+        out.append(f"3mf-names: {sorted(objects)} vs {sorted(PRINTED_PARTS)}")
+    for n, mesh in objects.items():
+        lo, hi = mesh.bounds
+        if lo[0] < 0 or lo[1] < 0 or hi[0] > p.bed_x_mm or hi[1] > p.bed_y_mm:
+            out.append(f"3mf-{n}-on-bed: {lo[:2]}..{hi[:2]} vs 0..({p.bed_x_mm:g}, "
+                       f"{p.bed_y_mm:g}) mm")
+        if n in PRINTED_PARTS:
+            out += [f"3mf-{f}" for f in mesh_failures(n, mesh, built.solid(n).volume,
+                                                      built.genus(n), None, None)]
+    step = import_step(stage / "assembly.step")
+    names = sorted(c.label for c in step.children)
+    want = sorted([*PRINTED_PARTS, "phone_dummy"])
+    if names != want:
+        out.append(f"step-names: {names} vs {want}")
+    return out
+
+
+def run_build(design: ResolvedDesign, out_dir: Path, timer: Timer | None = None) -> dict:
+    """Build, check and export the adapter for `design` into `out_dir`. Returns the build
+    report (also written as build.json). Raises CheckFailed (nothing printable written) or
+    ProfileError."""
+    timer = timer or Timer()
+    built = timer.run("parts", build_parts, design)
+    timer.run("tessellate", tessellate_all, built)
+    meshes = print_meshes(built)
+    failures = timer.run("check-parts", part_failures, built, meshes)
+    failures += timer.run("check-assembly", assembly_failures, built)
+    if failures:
+        raise CheckFailed(failures)
+    laid = plate(built, meshes)
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    stage = out_dir / ".staging"
+    shutil.rmtree(stage, ignore_errors=True)
+    stage.mkdir()
+    try:
+        for n in PRINTED_PARTS:
+            timer.run("export-stl", write_stl, meshes[n], stage / f"{n}.stl")
+        timer.run("export-3mf", write_3mf, laid, stage / "plate.3mf")
+        timer.run("export-step", write_step, built.assembly_solids(0.0), stage / "assembly.step")
+        failures = timer.run("check-files", _file_failures, built, stage)
+        if failures:
+            raise CheckFailed(failures)
+        report = build_report(built, meshes)
+        for f in sorted(stage.iterdir()):
+            f.replace(out_dir / f.name)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+    (out_dir / "build.json").write_text(json.dumps(report, indent=2, sort_keys=True) + "\n")
+    return report
+
+
+def build_report(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> dict:
+    """Per part: volume, triangles, genus, print size, supports; per mirror: the reflecting
+    plane read back off the built arm at offset 0."""
+    from adapter.cad.arm import reflecting_plane_pose
+
+    parts = {}
+    for n in PRINTED_PARTS:
+        m = meshes[n]
+        parts[n] = {"volume_mm3": round(built.solid(n).volume, 3),
+                    "triangles": int(len(m.faces)), "genus": built.genus(n),
+                    "print_size_mm": [round(float(x), 2) for x in m.extents],
+                    "supports_needed": SUPPORTS[n][0], "supports_note": SUPPORTS[n][1],
+                    "overhang_area_mm2_gt45deg": round(overhang_area_mm2(m), 1)}
+    mirrors = {}
+    for cam in ("front", "back"):
+        pose = reflecting_plane_pose(built.arms[f"arm_{cam}"], 0.0)
+        mirrors[cam] = {"centre_mm": [round(float(x), 6) for x in pose[:3, 3]],
+                        "normal": [round(float(x), 9) for x in pose[:3, 2]]}
+    return {"phone": built.design.phone_name, "profile_sha256": built.design.profile_digest,
+            "parts": parts, "mirrors_at_design_b_m": mirrors,
+            "slider_travel_mm": built.design.slider_travel_mm,
+            "cradle_length_mm": round(built.dims.cradle.length_mm, 3),
+            "chord_tolerance_mm": built.dims.chord_tolerance_mm}
+
+
+
