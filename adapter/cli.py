@@ -16,11 +16,12 @@ import sys
 
 from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, CheckFailed, ProfileError
 
-COMMANDS = ("analyze", "schema", "phones")
+COMMANDS = ("analyze", "build", "schema", "phones")
 
 EPILOG = """examples:
   python -m adapter analyze phones/mi_a2.yaml
   python -m adapter analyze phones/mi_a2.yaml --set design.mirror.angle_deg=50 --json
+  python -m adapter build phones/mi_a2.yaml
   python -m adapter schema > profile.schema.json
   python -m adapter phones
 """
