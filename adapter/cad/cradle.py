@@ -47,10 +47,10 @@ def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid]]:
     # head outline in (X, Y), chamfered at 45 deg toward the web so it prints unsupported
     head = [(-wd * hx, y0), (-wd * hx, y1), (wd * (hx - ch), y1), (wd * hx, y1 - ch),
             (wd * hx, y0 + ch), (wd * (hx - ch), y0)]
-    if wd < 0:
-        head.reverse()
     z0, z1 = d.rail_z_mm
-    rail = extrude(Plane.XY.offset(z0) * Polygon(*head, align=None), amount=z1 - z0)
+    # an explicit direction: the outline's winding flips with the web side
+    rail = extrude(Plane.XY.offset(z0) * Polygon(*head, align=None), amount=z1 - z0,
+                   dir=(0, 0, 1))
     yc = (y0 + y1) / 2
     xs = sorted((wd * (hx - ch - ov), d.web_x_end_mm))
     web = box((xs[0], yc - d.web_half_y_mm, z0), (xs[1], yc + d.web_half_y_mm, z1))
@@ -94,12 +94,9 @@ def build_cradle(dims: PartDims) -> Solid:
         cuts.append(box(b.lo, b.hi))
     cuts += clamp_cut
     for vc in c.view_cuts:
-        half = loc(vc.frame) * box((-VIEW_CUT_SIZE_MM, -VIEW_CUT_SIZE_MM, 0),
-                                   (VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM))
         zs = sorted((vc.sign * vc.face_z_mm, vc.sign * VIEW_CUT_SIZE_MM))
-        region = box((-VIEW_CUT_SIZE_MM, vc.y_min_mm, zs[0]),
-                     (VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM, zs[1]))
-        cuts += half.intersect(region).solids()
+        cuts.append(box((-VIEW_CUT_SIZE_MM, vc.y_start_mm, zs[0]),
+                        (VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM, zs[1])))
     solid = cut_all(solid, cuts, "cradle cuts")
     if not solid.is_valid:
         raise ValueError("cradle: invalid solid")

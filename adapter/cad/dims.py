@@ -140,14 +140,12 @@ class Box3:
 
 @dataclass(frozen=True)
 class ViewCut:
-    """Cradle material outside the phone's face plane and past the mirror's near edge that the
-    reflected view would graze is cut away: the half-space z_frame >= 0 of `frame` (phone
-    frame, its x-y plane the reflected bundle's lower face moved `camera_window_margin_mm`
-    toward the cradle), limited to y >= y_min and to the camera's side of the phone
-    (sign * z >= face_z)."""
+    """Past y = `y_start_mm`, the cradle is cut flat to the phone's face plane on one side
+    (sign * z >= `face_z_mm`, all x): there the view reflected off that side's mirror would
+    graze the plate (its lower edge moved `camera_window_margin_mm` toward the cradle). A flat
+    step, not a chamfer, keeps the topology simple: it only ever opens the end."""
 
-    frame: np.ndarray
-    y_min_mm: float
+    y_start_mm: float
     sign: float
     face_z_mm: float
 
@@ -322,7 +320,24 @@ def _arm_dims(d: ResolvedDesign, name: CameraName, bed_side: float, plate_outer_
         min_z_mm=min_z, genus=genus)
 
 
-def _section_bbox(arm: ArmDims, side_mm: float, z_levels: list[float]) -> np.ndarray:
+@dataclass(frozen=True)
+class _MirrorInK:
+    mirror_in_k: np.ndarray
+    travel_mm: float
+
+
+def _arm_end(d: ResolvedDesign, name: CameraName) -> _MirrorInK:
+    """The mirror frame in K (the same matrix `_arm_dims` builds), for the windows."""
+    cam, mirror = d.cameras[name], d.mirrors[name]
+    beta = math.radians(d.mirror_angle_deg)
+    cb, sb = math.cos(beta), math.sin(beta)
+    m = np.eye(4)
+    m[:3, 0], m[:3, 1], m[:3, 2] = (-1, 0, 0), (0, cb, sb), (0, sb, -cb)
+    m[:3, 3] = (0, 0, float(np.dot(mirror.centre_mm - cam.centre_mm, cam.axis)))
+    return _MirrorInK(m, d.slider_travel_mm)
+
+
+def _section_bbox(arm: ArmDims | _MirrorInK, side_mm: float, z_levels: list[float]) -> np.ndarray:
     """(xmin, ymin, xmax, ymax) in K of the camera-to-mirror ray bundle (apex at the camera,
     base the whole mirror) crossing the planes Z = z_levels, at both slider ends."""
     pts = [(0.0, 0.0)]
@@ -339,26 +354,28 @@ def _section_bbox(arm: ArmDims, side_mm: float, z_levels: list[float]) -> np.nda
     return np.array([a[:, 0].min(), a[:, 1].min(), a[:, 0].max(), a[:, 1].max()])
 
 
-def _view_cuts(d: ResolvedDesign, half_z: float) -> tuple[ViewCut, ...]:
-    out = []
-    for n in CAMERA_NAMES:
-        cam, mirror = d.cameras[n], d.mirrors[n]
-        for off in (-d.slider_travel_mm, d.slider_travel_mm):
-            m = mirror.mirror2phone(off, cam.axis)
-            u, v, nrm, centre = m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3]
-            c_virtual = cam.centre_mm - 2 * np.dot(cam.centre_mm - centre, nrm) * nrm
-            q1 = centre - mirror.side_mm / 2 * v - mirror.side_mm / 2 * u
-            q2 = centre - mirror.side_mm / 2 * v + mirror.side_mm / 2 * u
-            normal = np.cross(q1 - c_virtual, q2 - c_virtual)
-            normal /= np.linalg.norm(normal)
-            if np.dot(normal, centre + mirror.side_mm / 2 * v - q1) < 0:
-                normal = -normal  # toward the bundle (its far edge)
-            x = (q2 - q1) / np.linalg.norm(q2 - q1)
-            frame = np.eye(4)
-            frame[:3, 0], frame[:3, 1], frame[:3, 2] = x, np.cross(normal, x), normal
-            frame[:3, 3] = q1 - d.camera_window_margin_mm * normal
-            out.append(ViewCut(frame, float(min(q1[1], q2[1])), float(cam.axis[2]), half_z))
-    return tuple(out)
+def _view_cut_start(d: ResolvedDesign, name: CameraName, z_out: float) -> float:
+    """y from which the reflected view of `name`'s mirror (either slider end) passes below the
+    plate's outer face z = `z_out` (phone frame), with the window margin; +inf if never."""
+    cam, mirror = d.cameras[name], d.mirrors[name]
+    out = math.inf
+    for off in (-d.slider_travel_mm, d.slider_travel_mm):
+        m = mirror.mirror2phone(off, cam.axis)
+        v, nrm, centre = m[:3, 1], m[:3, 2], m[:3, 3]
+        c_virtual = cam.centre_mm - 2 * np.dot(cam.centre_mm - centre, nrm) * nrm
+        q = centre - mirror.side_mm / 2 * v  # the near edge (the plane holds the x axis)
+        ray = q - c_virtual
+        # the lower face of the bundle is the line q + t ray in (y, z); lower it by the margin
+        normal = np.array([-ray[2], ray[1]])
+        normal /= np.linalg.norm(normal)
+        if np.dot(normal, (m[1, 1], m[2, 1])) < 0:
+            normal = -normal  # toward the bundle
+        qy, qz = q[1] - d.camera_window_margin_mm * normal[0], q[2] - d.camera_window_margin_mm * \
+            normal[1]
+        if abs(ray[2]) < 1e-12 or (z_out - qz) / ray[2] < 0:
+            continue  # never comes down to the plate
+        out = min(out, qy + (z_out - qz) / ray[2] * ray[1])
+    return out
 
 
 def resolve_dims(d: ResolvedDesign) -> PartDims:
@@ -374,16 +391,49 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
     plate_outer_k = c + w  # in K: -bump (face) + bump + c + w, the same for both cameras
     clamp = _clamp_dims(d)
 
+    outer_y = c + w
+    margin = d.camera_window_margin_mm
+    ends = {n: _arm_end(d, n) for n in CAMERA_NAMES}
+
+    # camera windows (phone frame), from the bundle at both slider ends, plus the margin
+    win_xy = {}
+    for n in CAMERA_NAMES:
+        cam, s = d.cameras[n], float(d.cameras[n].axis[2])
+        bb = _section_bbox(ends[n], d.mirrors[n].side_mm,
+                           [max(0.0, -bump_h[n] + c), plate_outer_k])
+        xs = sorted((cam.centre_mm[0] + s * bb[0], cam.centre_mm[0] + s * bb[2]))
+        win_xy[n] = (xs[0] - margin, cam.centre_mm[1] + bb[1] - margin, xs[1] + margin,
+                     cam.centre_mm[1] + bb[3] + margin)
+
+    # where the reflected view would graze a plate, the cradle is cut flat to the face plane;
+    # a step that starts in or near the window takes the window in (one opening, no sliver)
+    steps, merged_window = {}, {}
+    for n in CAMERA_NAMES:
+        s_n = float(d.cameras[n].axis[2])
+        y0 = _view_cut_start(d, n, s_n * (half_z + plate_t[n]))
+        wy1 = win_xy[n][3]
+        merged_window[n] = y0 < wy1 + w
+        if merged_window[n]:
+            y0 = min(y0, wy1 - ov)
+        if y0 < outer_y:
+            steps[n] = ViewCut(y0, s_n, half_z)
+        else:
+            merged_window[n] = False
+    step_y = min((v.y_start_mm for v in steps.values()), default=math.inf)
+
     # the phone clamp: on +x unless a keep-out zone is in the way, then on -x
     r = d.body_corner_radius_mm
     hb = clamp.boss_half_y_mm
+    top = -r - hb
+    if clamp.boss_half_z_mm > half_z:  # the boss stands proud of the face: keep off the steps
+        top = min(top, step_y - w - hb)
     chosen = None
     for side_sign in (1.0, -1.0):
         edge = "+x" if side_sign > 0 else "-x"
         zones = [z for z in d.keep_out if z.edge == edge]
-        candidates = [-r - hb] + [z.span_mm[0] - KEEP_OUT_MARGIN_MM - hb for z in zones]
+        candidates = [top] + [z.span_mm[0] - KEEP_OUT_MARGIN_MM - hb for z in zones]
         for y in sorted(candidates, reverse=True):
-            if y > -r - hb + 1e-9 or y - hb < -d.body_height_mm / 2:
+            if y > top + 1e-9 or y - hb < -d.body_height_mm / 2:
                 continue
             if all(y + hb < z.span_mm[0] - KEEP_OUT_MARGIN_MM
                    or y - hb > z.span_mm[1] + KEEP_OUT_MARGIN_MM for z in zones):
@@ -403,56 +453,78 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
     if length > d.body_height_mm / 2:
         raise _fail(d, "phone.body.height_mm", f"the cradle would be {length:.1f} mm long, more "
                     "than half the phone; the cameras sit too far from the clamped end")
-    outer_y = c + w
 
-    recesses = []
-    windows = {}
-    margin = d.camera_window_margin_mm
+    # openings of the cavity, merged where they meet: genus = openings - 1 (+ the clamp's)
+    parent: dict[str, str] = {"rim": "rim"}
+
+    def find(k: str) -> str:
+        while parent[k] != k:
+            k = parent[k]
+        return k
+
+    def union(a: str, b: str) -> None:
+        parent[find(a)] = find(b)
+
+    recesses, windows = [], {}
     for n in CAMERA_NAMES:
         cam, arm = d.cameras[n], arms[n]
         s = arm.sign
         inner_face = s * half_z
-        if cam.bump is not None and cam.bump.centre_mm[1] + cam.bump.size_y_mm / 2 + c > -length:
-            b = cam.bump
-            z0, z1 = sorted((inner_face - s * ov, inner_face + s * (b.height_mm)))
-            recesses.append(Box3(
-                (b.centre_mm[0] - b.size_x_mm / 2 - c, -length - ov, z0),
-                (b.centre_mm[0] + b.size_x_mm / 2 + c, b.centre_mm[1] + b.size_y_mm / 2 + c, z1)))
-        z_in_k = max(0.0, -bump_h[n] + c)
-        bb = _section_bbox(arm, d.mirrors[n].side_mm, [z_in_k, plate_outer_k])
-        xs = sorted((cam.centre_mm[0] + s * bb[0], cam.centre_mm[0] + s * bb[2]))
-        x0, x1 = xs[0] - margin, xs[1] + margin
-        y0, y1 = cam.centre_mm[1] + bb[1] - margin, cam.centre_mm[1] + bb[3] + margin
+        x0, y0, x1, y1 = win_xy[n]
         if x0 < -half_x or x1 > half_x or y1 > c or y0 < -length + w:
             raise _fail(d, f"cameras.{n}.optical_centre",
                         f"the {n} camera's window ({x0:.1f}..{x1:.1f}, {y0:.1f}..{y1:.1f} mm) "
                         "reaches the cradle's walls; the camera is too close to an edge")
         rail_y1 = cam.centre_mm[1] + arm.rail_y_mm[1]
-        if y0 < rail_y1 + w:
+        if y0 < rail_y1 + w or (n in steps and steps[n].y_start_mm < rail_y1 + w):
             raise _fail(d, f"cameras.{n}", f"the {n} camera's window reaches under its rail")
         zs = sorted((inner_face - s * ov, s * (half_z + plate_t[n] + ov)))
         windows[n] = Box3((x0, y0, zs[0]), (x1, y1, zs[1]))
+        parent[f"window-{n}"] = f"window-{n}"
+        if n in steps:
+            parent[f"step-{n}"] = f"step-{n}"
+            if merged_window[n]:
+                union(f"window-{n}", f"step-{n}")
+        if cam.bump is not None and cam.bump.centre_mm[1] + cam.bump.size_y_mm / 2 + c > -length:
+            b = cam.bump
+            z0, z1 = sorted((inner_face - s * ov, inner_face + s * (b.height_mm)))
+            recesses.append(Box3(  # a groove open to the cavity: no new opening
+                (b.centre_mm[0] - b.size_x_mm / 2 - c, -length - ov, z0),
+                (b.centre_mm[0] + b.size_x_mm / 2 + c, b.centre_mm[1] + b.size_y_mm / 2 + c, z1)))
 
     cuts = []
-    genus = len(windows) + clamp.genus
-    for zone in d.keep_out:
+    for i, zone in enumerate(d.keep_out):
+        key = f"keep-out-{i}"
         a, b = zone.span_mm[0] - KEEP_OUT_MARGIN_MM, zone.span_mm[1] + KEEP_OUT_MARGIN_MM
+        z0, z1 = -half_z, half_z
         if zone.edge in ("+x", "-x"):
             if b < -length:
                 continue
+            parent[key] = key
             sx = 1.0 if zone.edge == "+x" else -1.0
             if a < -length + w:
                 a = -length - ov  # runs out of the open end: a notch, no sliver
-            else:
-                genus += 1
+                union(key, "rim")
+            for n, cut in steps.items():
+                if b + w > cut.y_start_mm:  # the step opens its top: cut it through
+                    b = max(b, cut.y_start_mm + ov)
+                    z0, z1 = min(z0, cut.sign * (half_z + plate_t[n] + ov)), max(
+                        z1, cut.sign * (half_z + plate_t[n] + ov))
+                    union(key, f"step-{n}")
             xs = sorted((sx * (half_x - ov), sx * (half_x + w + ov)))
-            cuts.append(Box3((xs[0], a, -half_z), (xs[1], b, half_z)))
+            cuts.append(Box3((xs[0], a, z0), (xs[1], b, z1)))
         elif zone.edge == "+y":
             a, b = max(a, -half_x + w), min(b, half_x - w)
             if b <= a:
                 continue
-            genus += 1
-            cuts.append(Box3((a, c - ov, -half_z), (b, outer_y + ov, half_z)))
+            parent[key] = key
+            for n, cut in steps.items():  # a step opens the end wall's top: cut it through
+                z0, z1 = min(z0, cut.sign * (half_z + plate_t[n] + ov)), max(
+                    z1, cut.sign * (half_z + plate_t[n] + ov))
+                union(key, f"step-{n}")
+            cuts.append(Box3((a, c - ov, z0), (b, outer_y + ov, z1)))
+    openings = {find(k) for k in parent}
+    genus = len(openings) - 1 + clamp.genus
     inner_r = r + c if r > 0 else 0.0
     outer_r = inner_r + w if r > 0 else 0.0
     cradle = CradleDims(
@@ -460,7 +532,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         outer_y_max_mm=outer_y, wall_mm=w, inner_radius_mm=inner_r, outer_radius_mm=outer_r,
         plate_z_mm=(-(half_z + plate_t["back"]), half_z + plate_t["front"]),
         bump_recesses=tuple(recesses), windows=windows, keep_out_cuts=tuple(cuts),
-        bed_side=bed_side, view_cuts=_view_cuts(d, half_z), clamp=clamp, clamp_y_mm=clamp_y,
-        genus=genus)
+        bed_side=bed_side, view_cuts=tuple(steps[n] for n in sorted(steps)), clamp=clamp,
+        clamp_y_mm=clamp_y, genus=genus)
     return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)
 
