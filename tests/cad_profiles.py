@@ -46,10 +46,11 @@ EXTREMES: dict[str, dict] = {
                               "corner_radius_mm": 5},
         "cameras.front.optical_centre": {"from_top_mm": 10, "from_left_mm": 100},
     },
-    # smallest mirror and thinnest glass at the shallowest angle; b_m 12 mm
+    # smallest mirror and thinnest glass at the shallowest angle; b_m 14 mm, the nearest to the
+    # schema's 5 mm at which the arm clears the cradle at -travel
     "small_mirror_30deg": {
         "design.mirror": {"side_mm": 10, "thickness_mm": 0.5, "kind": "first_surface",
-                          "angle_deg": 30, "distance_mm": 12},
+                          "angle_deg": 30, "distance_mm": 14},
     },
     # largest mirror, thickest glass, steepest angle, back-surface: b_m raised to 60 mm, the
     # nearest distance at which the arm clears the cradle at -travel
@@ -58,19 +59,21 @@ EXTREMES: dict[str, dict] = {
                           "angle_deg": 75, "distance_mm": 60},
     },
     # longest slider travel at the finest tick pitch, heat-set inserts, thinnest walls, widest
-    # clearances and margins
+    # clearances; window margin 4 mm (10, the schema's top, makes the front window reach the
+    # end wall on the Mi A2)
     "long_travel_inserts": {
         "design.slider": {"travel_mm": 20, "tick_pitch_mm": 0.5},
         "design.mirror.distance_mm": 45,
         "design.fasteners": {"clamp": "heat_set_insert", "screw_length_mm": 12},
         "design.wall_thickness_mm": 1.2,
         "design.mirror_lip_mm": 1.5,
-        "design.camera_window_margin_mm": 10,
+        "design.camera_window_margin_mm": 4,
         "design.fits": {"phone_clearance_mm": 1.5, "mirror_pocket_clearance_mm": 1.0,
                         "slider_clearance_mm": 1.0},
     },
-    # thickest walls, bottom end clamped
+    # thickest walls, bottom end clamped; b_m 34 mm so the thicker arm clears the cradle
     "thick_walls_bottom_clamp": {
+        "design.mirror.distance_mm": 34,
         "design.wall_thickness_mm": 6,
         "design.fasteners": {"screw_length_mm": 20},
         "phone.clamp_end": "bottom",

@@ -427,24 +427,20 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
     top = -r - hb
     if clamp.boss_half_z_mm > half_z:  # the boss stands proud of the face: keep off the steps
         top = min(top, step_y - w - hb)
-    chosen = None
+    options = []  # (y, side): the free place nearest the clamped end wins, +x on a tie
     for side_sign in (1.0, -1.0):
         edge = "+x" if side_sign > 0 else "-x"
         zones = [z for z in d.keep_out if z.edge == edge]
-        candidates = [top] + [z.span_mm[0] - KEEP_OUT_MARGIN_MM - hb for z in zones]
-        for y in sorted(candidates, reverse=True):
+        for y in [top] + [z.span_mm[0] - KEEP_OUT_MARGIN_MM - hb for z in zones]:
             if y > top + 1e-9 or y - hb < -d.body_height_mm / 2:
                 continue
             if all(y + hb < z.span_mm[0] - KEEP_OUT_MARGIN_MM
                    or y - hb > z.span_mm[1] + KEEP_OUT_MARGIN_MM for z in zones):
-                chosen = (side_sign, y)
-                break
-        if chosen:
-            break
-    if chosen is None:
+                options.append((y, side_sign))
+    if not options:
         raise _fail(d, "phone.keep_out", "no room for the phone clamp screw on either side edge "
                     "near the clamped end")
-    clamp_side, clamp_y = chosen
+    clamp_y, clamp_side = max(options)
     bed_side = -clamp_side
 
     arms = {n: _arm_dims(d, n, bed_side, plate_outer_k, clamp) for n in CAMERA_NAMES}
@@ -511,7 +507,8 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
                     z0, z1 = min(z0, cut.sign * (half_z + plate_t[n] + ov)), max(
                         z1, cut.sign * (half_z + plate_t[n] + ov))
                     union(key, f"step-{n}")
-            xs = sorted((sx * (half_x - ov), sx * (half_x + w + ov)))
+            # deep enough to follow the wall round a rounded corner (inside is cavity anyway)
+            xs = sorted((sx * (half_x - max(ov, r)), sx * (half_x + w + ov)))
             cuts.append(Box3((xs[0], a, z0), (xs[1], b, z1)))
         elif zone.edge == "+y":
             a, b = max(a, -half_x + w), min(b, half_x - w)
@@ -522,7 +519,8 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
                 z0, z1 = min(z0, cut.sign * (half_z + plate_t[n] + ov)), max(
                     z1, cut.sign * (half_z + plate_t[n] + ov))
                 union(key, f"step-{n}")
-            cuts.append(Box3((a, c - ov, z0), (b, outer_y + ov, z1)))
+            # from deep enough to follow the wall round a rounded corner
+            cuts.append(Box3((a, c - max(ov, r), z0), (b, outer_y + ov, z1)))
     openings = {find(k) for k in parent}
     genus = len(openings) - 1 + clamp.genus
     inner_r = r + c if r > 0 else 0.0

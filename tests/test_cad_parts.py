@@ -1,0 +1,211 @@
+"""CAD parts over every profile in phones/ and the schema-range extremes: valid solids, the
+mirror pose read back off the built geometry, mesh validity and genus, no interference and
+clear ray bundles at both slider ends, the slider engaging its rail, fits, keep-outs, walls."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import trimesh
+from cad_profiles import EXTREMES, PHONES, write_extreme
+
+from adapter.cad.arm import JOINT_LABEL, reflecting_plane_pose, seat_pose_from_brep
+from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
+from adapter.cad.export import transformed
+from adapter.cad.pipeline import assembly_failures, part_failures, print_meshes
+from adapter.cad.validity import genus, intersection_volume
+from adapter.design import CAMERA_NAMES, resolve
+from adapter.profile import load_profile
+
+CASES = [p.stem for p in PHONES] + sorted(EXTREMES)
+PROBE_MM = 0.05
+
+
+def _probe(centre, axes=None, size=(PROBE_MM, PROBE_MM, PROBE_MM)) -> trimesh.Trimesh:
+    """A small box centred at `centre` with edges along `axes` (rows) and the given sizes."""
+    m = np.eye(4)
+    m[:3, :3] = np.eye(3) if axes is None else np.asarray(axes, float).T
+    m[:3, 3] = centre
+    return trimesh.creation.box(extents=size, transform=m)
+
+
+def _inside(mesh: trimesh.Trimesh, point) -> bool:
+    probe = _probe(point)
+    return intersection_volume(probe, mesh) > 0.99 * probe.volume
+
+
+def _outside(mesh: trimesh.Trimesh, point) -> bool:
+    return intersection_volume(_probe(point), mesh) < 1e-12
+
+
+@pytest.fixture(scope="module", params=CASES)
+def built(request, tmp_path_factory):
+    name = request.param
+    path = (next(p for p in PHONES if p.stem == name) if name not in EXTREMES
+            else write_extreme(name, tmp_path_factory.mktemp("profiles")))
+    design = resolve(load_profile(path))
+    b = build_parts(design)
+    tessellate_all(b)
+    return b
+
+
+def test_parts_are_one_valid_solid_each(built):
+    for n in (*PRINTED_PARTS, "phone_dummy"):
+        s = built.solid(n)
+        assert s.is_valid, n
+        assert len(s.solids()) == 1, n
+        assert s.volume > 0, n
+
+
+@pytest.mark.parametrize("camera", CAMERA_NAMES)
+def test_reflecting_plane_read_back_matches_design(built, camera):
+    arm = built.arms[f"arm_{camera}"]
+    mirror, cam = built.design.mirrors[camera], built.design.cameras[camera]
+    t = built.design.slider_travel_mm
+    assert JOINT_LABEL in arm.part.joints
+    for off in (-t, 0.0, t):
+        want = mirror.mirror2phone(off, cam.axis)
+        centre, normal = seat_pose_from_brep(arm, off)  # the seat face's own B-rep
+        assert np.allclose(centre, want[:3, 3], atol=1e-6), (off, centre, want[:3, 3])
+        assert np.allclose(normal, want[:3, 2], atol=1e-9), (off, normal, want[:3, 2])
+        pose = reflecting_plane_pose(arm, off)  # the joint a later design gate reads
+        assert np.allclose(pose[:3, 3], want[:3, 3], atol=1e-6)
+        assert np.allclose(pose[:3, :3], want[:3, :3], atol=1e-9)
+    # the seat is where the glass's rear face lies: the reflecting plane is in front of it by
+    # the glass thickness for a first-surface mirror, on it for a back-surface one
+    face = arm.seat_face
+    c = np.array(tuple(face.center()))
+    n = np.array(tuple(face.normal_at(face.center())))
+    refl = arm.dims.mirror_in_k
+    offset = np.dot(refl[:3, 3] - c, n)
+    expected = mirror.thickness_mm if mirror.kind == "first_surface" else 0.0
+    assert offset == pytest.approx(expected, abs=1e-9)
+
+
+def test_printed_meshes_valid_with_designed_genus(built):
+    meshes = print_meshes(built)
+    assert part_failures(built, meshes) == []
+    for n in PRINTED_PARTS:
+        assert genus(meshes[n]) == built.genus(n), n
+        assert meshes[n].bounds[0][2] == pytest.approx(0.0, abs=1e-9), n
+
+
+def test_no_interference_and_bundles_clear_at_both_slider_ends(built):
+    assert assembly_failures(built) == []
+
+
+def test_front_and_back_arms_are_the_same_shape(built):
+    f, b = built.arms["arm_front"], built.arms["arm_back"]
+    assert f.volume_mm3 == pytest.approx(b.volume_mm3, rel=1e-6)
+    assert built.genus("arm_front") == built.genus("arm_back")
+
+
+@pytest.mark.parametrize("camera", CAMERA_NAMES)
+def test_slider_rides_on_its_rail(built, camera):
+    """Along the travel, the rail's axis lies in the cradle and in the carriage's cavity, and
+    the carriage's wall beside it is solid arm."""
+    arm = built.arms[f"arm_{camera}"]
+    d = arm.dims
+    yc = sum(d.rail_y_mm) / 2
+    z_mid = sum(d.z_carriage_mm) / 2
+    for off in (-d.travel_mm, 0.0, d.travel_mm):
+        placed = built.placed_meshes(off, with_phone=False)
+        k2p = d.k2phone
+        rail_pt = (k2p @ np.array([0.0, yc, z_mid + off, 1.0]))[:3]
+        wall_pt = (k2p @ np.array([0.0, d.cavity_y_mm[0] - d.clamp.wall_mm / 2, z_mid + off,
+                                   1.0]))[:3]
+        assert _inside(placed["cradle"], rail_pt), off
+        assert _outside(placed[f"arm_{camera}"], rail_pt), off
+        assert _inside(placed[f"arm_{camera}"], wall_pt), off
+
+
+def test_cradle_fits_the_body(built):
+    d, c = built.design, built.dims.cradle
+    clearance = d.fits.phone_clearance_mm
+    assert c.inner_half_x_mm == pytest.approx(d.body_width_mm / 2 + clearance)
+    assert c.inner_half_z_mm == pytest.approx(d.body_thickness_mm / 2 + clearance)
+    assert c.inner_y_max_mm == pytest.approx(clearance)
+    if d.body_corner_radius_mm > 0:
+        assert c.inner_radius_mm == pytest.approx(d.body_corner_radius_mm + clearance)
+    # the side walls hold the body: just past the body's edge (beyond the clearance) is cradle
+    mesh = built.meshes["cradle"]
+    for s in (-1, 1):
+        edge = "+x" if s > 0 else "-x"
+        free = [y for y in np.linspace(-c.length_mm + c.wall_mm, -d.body_corner_radius_mm - 1, 7)
+                if all(not (z.span_mm[0] - 2 < y < z.span_mm[1] + 2) for z in d.keep_out
+                       if z.edge == edge) and abs(y - c.clamp_y_mm) > c.clamp.boss_half_y_mm]
+        for y in free:
+            assert _inside(mesh, (s * (c.inner_half_x_mm + c.wall_mm / 2), y, 0.0)), (edge, y)
+            assert _outside(mesh, (s * (c.inner_half_x_mm - PROBE_MM), y, 0.0)), (edge, y)
+
+
+def test_keep_out_zones_are_free(built):
+    d, c = built.design, built.dims.cradle
+    mesh = built.meshes["cradle"]
+    depth = c.wall_mm + 1.0
+    for zone in d.keep_out:
+        lo, hi = zone.span_mm
+        if zone.edge in ("+x", "-x"):
+            if hi < -c.length_mm:
+                continue
+            s = 1.0 if zone.edge == "+x" else -1.0
+            x0, x1 = sorted((s * d.body_width_mm / 2, s * (d.body_width_mm / 2 + depth)))
+            box = trimesh.creation.box(bounds=[(x0, max(lo, -c.length_mm), -d.body_thickness_mm
+                                                / 2), (x1, hi, d.body_thickness_mm / 2)])
+        elif zone.edge == "+y":
+            box = trimesh.creation.box(bounds=[(lo, 0.0, -d.body_thickness_mm / 2),
+                                               (hi, depth, d.body_thickness_mm / 2)])
+        else:
+            continue
+        assert intersection_volume(box, mesh) <= 1e-3, zone.name
+
+
+def test_walls_at_least_the_minimum(built):
+    d = built.design
+    w = d.wall_thickness_mm
+    c = built.dims.cradle
+    assert c.wall_mm >= w
+    assert c.plate_z_mm[1] - c.inner_half_z_mm >= w - 1e-9
+    assert -c.plate_z_mm[0] - c.inner_half_z_mm >= w - 1e-9
+    for n in CAMERA_NAMES:
+        a = built.dims.arms[n]
+        assert a.seat_n_mm - a.rear_n_mm >= w - 1e-9  # seat plate
+        assert a.rim_half_mm - a.pocket_half_mm >= w - 1e-9  # rim
+        assert a.lip_top_n_mm - a.lip_under_n_mm >= w - 1e-9  # lips
+        assert a.carriage_half_x_mm - a.cavity_half_x_mm >= w - 1e-9
+        assert a.web_half_y_mm * 2 >= w
+        # on the geometry: behind the seat (off the push-out hole) there is at least a wall of
+        # solid arm
+        m = a.mirror_in_k
+        q = m[:3, 3] + a.seat_n_mm * m[:3, 2] + 0.7 * a.lip_inner_half_mm * m[:3, 0]
+        probe = _probe(q - (w / 2) * m[:3, 2], m[:3, :3].T, (0.1, 0.1, w - 0.02))
+        assert intersection_volume(probe, built.meshes[f"arm_{n}"]) > 0.99 * probe.volume
+
+
+def test_lips_cover_at_most_the_lip_width(built):
+    d = built.design
+    for n in CAMERA_NAMES:
+        a = built.dims.arms[n]
+        covered = d.mirrors[n].side_mm / 2 - a.lip_inner_half_mm
+        assert covered == pytest.approx(d.mirror_lip_mm)
+        assert covered <= 1.5
+
+
+def test_seat_faces_up_when_printed(built):
+    for n in CAMERA_NAMES:
+        arm = built.arms[f"arm_{n}"]
+        m = built.part2print(f"arm_{n}")
+        normal = m[:3, :3] @ arm.dims.mirror_in_k[:3, 2]
+        assert normal[2] > 0
+
+
+def test_cradle_prints_on_its_bed_side_with_the_rail_webs_on_the_bed(built):
+    m = built.part2print("cradle")
+    mesh = transformed(built.meshes["cradle"], m)
+    assert mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-9)
+    for n in CAMERA_NAMES:
+        a = built.dims.arms[n]
+        yc = sum(a.rail_y_mm) / 2
+        for z in a.rail_z_mm:
+            end = m @ a.k2phone @ np.array([a.web_x_end_mm, yc, z, 1.0])
+            assert end[2] == pytest.approx(0.0, abs=1e-9), n
