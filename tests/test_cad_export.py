@@ -1,0 +1,190 @@
+"""The written files: STL per part (print orientation, validity on the reloaded file), the 3MF
+plate, the STEP assembly and its names, byte-identical rebuilds, tessellation settings, the
+CLI, and that a failed check writes nothing printable."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+import trimesh
+
+from adapter.cad import pipeline
+from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
+from adapter.cad.dims import CHORD_TOLERANCE_MM
+from adapter.cad.export import read_3mf_objects, tessellate
+from adapter.cad.validity import genus, mesh_failures
+from adapter.design import resolve
+from adapter.errors import CheckFailed
+from adapter.profile import load_profile
+
+ROOT = Path(__file__).resolve().parents[1]
+MI_A2 = ROOT / "phones" / "mi_a2.yaml"
+FILES = [*(f"{n}.stl" for n in PRINTED_PARTS), "plate.3mf", "assembly.step", "build.json"]
+
+
+@pytest.fixture(scope="module")
+def design():
+    return resolve(load_profile(MI_A2))
+
+
+@pytest.fixture(scope="module")
+def built(design):
+    b = build_parts(design)
+    tessellate_all(b)
+    return b
+
+
+@pytest.fixture(scope="module")
+def out(design, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("build") / "mi_a2"
+    pipeline.run_build(design, folder)
+    return folder
+
+
+def _cli_build(out_root: Path) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "adapter", "build", str(MI_A2), "--out",
+                           str(out_root)], cwd=ROOT, capture_output=True, text=True, check=False)
+
+
+def test_all_files_written(out):
+    assert sorted(p.name for p in out.iterdir()) == sorted(FILES)
+
+
+@pytest.mark.parametrize("name", PRINTED_PARTS)
+def test_reloaded_stl_is_a_valid_print(out, built, name):
+    mesh = trimesh.load_mesh(out / f"{name}.stl", file_type="stl")
+    p = built.design.printer
+    assert mesh_failures(name, mesh, built.solid(name).volume, built.genus(name),
+                         (p.bed_x_mm, p.bed_y_mm), p.max_height_mm) == []
+    assert mesh.is_watertight and mesh.is_winding_consistent and mesh.is_volume
+    assert mesh.volume == pytest.approx(built.solid(name).volume, rel=0.005)
+    assert genus(mesh) == built.genus(name)
+    assert mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-6)
+    assert (out / f"{name}.stl").read_bytes()[:5] != b"solid"  # binary, not ASCII
+
+
+def test_3mf_names_every_part_and_fits_the_bed(out, built):
+    with zipfile.ZipFile(out / "plate.3mf") as z:
+        model = z.read("3D/3dmodel.model").decode()
+    assert 'unit="millimeter"' in model
+    objects = read_3mf_objects(out / "plate.3mf")
+    assert sorted(objects) == sorted(PRINTED_PARTS)
+    p = built.design.printer
+    for name, mesh in objects.items():
+        lo, hi = mesh.bounds
+        assert lo[0] >= 0 and lo[1] >= 0 and hi[0] <= p.bed_x_mm and hi[1] <= p.bed_y_mm
+        assert lo[2] == pytest.approx(0.0, abs=1e-6)
+        assert mesh.is_watertight and genus(mesh) == built.genus(name)
+    # parts do not overlap on the plate
+    boxes = [m.bounds for m in objects.values()]
+    for i in range(len(boxes)):
+        for j in range(i + 1, len(boxes)):
+            a, b = boxes[i], boxes[j]
+            assert a[1][0] <= b[0][0] or b[1][0] <= a[0][0] or a[1][1] <= b[0][1] \
+                or b[1][1] <= a[0][1]
+
+
+def test_step_reimports_with_named_parts_in_the_assembled_pose(out, built):
+    from build123d import import_step
+
+    step = import_step(out / "assembly.step")
+    names = {c.label: c for c in step.children}
+    assert sorted(names) == sorted([*PRINTED_PARTS, "phone_dummy"])
+    for n in PRINTED_PARTS:
+        assert names[n].volume == pytest.approx(built.solid(n).volume, rel=1e-6)
+        want = built.placed_meshes(0.0)[n].bounds
+        bb = names[n].bounding_box()
+        assert tuple(bb.min) == pytest.approx(tuple(want[0]), abs=0.05)
+        assert tuple(bb.max) == pytest.approx(tuple(want[1]), abs=0.05)
+
+
+def test_build_report(out, built):
+    report = json.loads((out / "build.json").read_text())
+    assert set(report["parts"]) == set(PRINTED_PARTS)
+    for n in PRINTED_PARTS:
+        assert report["parts"][n]["genus"] == built.genus(n)
+        assert isinstance(report["parts"][n]["supports_needed"], bool)
+    front = report["mirrors_at_design_b_m"]["front"]
+    assert front["centre_mm"] == pytest.approx(list(built.design.mirrors["front"].centre_mm),
+                                               abs=1e-6)
+
+
+def test_tessellation_is_set_for_fdm(built):
+    """An absolute 0.02 mm chord error: far fewer triangles than the library default, with the
+    volume still within a few hundredths of a percent."""
+    cradle = built.solid("cradle")
+    ours = tessellate(cradle)
+    fine = tessellate(cradle, chord_mm=1e-3, angular_rad=0.1)
+    assert CHORD_TOLERANCE_MM == 0.02
+    assert len(ours.faces) < 0.5 * len(fine.faces)
+    assert ours.volume == pytest.approx(cradle.volume, rel=5e-4)
+    assert tessellate(cradle).faces.tolist() == ours.faces.tolist()  # no stale cached mesh
+
+
+def test_rebuild_in_another_process_is_byte_identical(out, tmp_path):
+    done = _cli_build(tmp_path)
+    assert done.returncode == 0, done.stderr
+    for name in FILES:
+        if name == "build.json":
+            continue
+        a = hashlib.sha256((out / name).read_bytes()).hexdigest()
+        b = hashlib.sha256((tmp_path / "mi_a2" / name).read_bytes()).hexdigest()
+        assert a == b, name
+
+
+def test_cli_build_prints_parts_and_exit_0(tmp_path):
+    done = _cli_build(tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert "cradle" in done.stdout and "arm_front" in done.stdout
+    assert (tmp_path / "mi_a2" / "cradle.stl").is_file()
+
+
+def test_cli_bad_input_exit_2(tmp_path):
+    done = subprocess.run([sys.executable, "-m", "adapter", "build", str(MI_A2), "--out",
+                           str(tmp_path), "--set", "design.mirror.distance_mm=12"], cwd=ROOT,
+                          capture_output=True, text=True, check=False)
+    assert done.returncode == 2
+    assert "distance_mm" in done.stderr
+    assert not (tmp_path / "mi_a2").exists()
+
+
+def test_help_and_analyze_do_not_import_build123d():
+    code = ("import sys; from adapter.cli import build_parser; build_parser(); "
+            "import adapter.commands.build; print('build123d' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                          text=True, check=True)
+    assert done.stdout.strip() == "False"
+
+
+def test_failed_check_writes_no_printable_file(design, tmp_path, monkeypatch):
+    monkeypatch.setattr(pipeline, "part_failures",
+                        lambda built, meshes: ["cradle-genus: 7 vs 3"])
+    with pytest.raises(CheckFailed) as info:
+        pipeline.run_build(design, tmp_path / "mi_a2")
+    assert info.value.failures == ["cradle-genus: 7 vs 3"]
+    written = list((tmp_path / "mi_a2").glob("*")) if (tmp_path / "mi_a2").exists() else []
+    assert written == []
+
+
+def test_failed_file_check_leaves_nothing(design, tmp_path, monkeypatch):
+    monkeypatch.setattr(pipeline, "_file_failures", lambda built, stage: ["file-x: 1 vs 0"])
+    with pytest.raises(CheckFailed):
+        pipeline.run_build(design, tmp_path / "mi_a2")
+    assert list((tmp_path / "mi_a2").iterdir()) == []
+
+
+def test_cli_failed_check_exit_1(tmp_path):
+    code = ("import sys; from adapter.cad import pipeline; "
+            "pipeline.part_failures = lambda b, m: ['cradle-genus: 7 vs 3']; "
+            "from adapter.cli import main; sys.exit(main(sys.argv[1:]))")
+    done = subprocess.run([sys.executable, "-c", code, "build", str(MI_A2), "--out",
+                           str(tmp_path)], cwd=ROOT, capture_output=True, text=True, check=False)
+    assert done.returncode == 1
+    assert "FAILED cradle-genus: 7 vs 3" in done.stderr
+    assert not list(tmp_path.rglob("*.stl"))
