@@ -209,3 +209,31 @@ def test_cradle_prints_on_its_bed_side_with_the_rail_webs_on_the_bed(built):
         for z in a.rail_z_mm:
             end = m @ a.k2phone @ np.array([a.web_x_end_mm, yc, z, 1.0])
             assert end[2] == pytest.approx(0.0, abs=1e-9), n
+
+
+@pytest.mark.parametrize("overrides, path", [
+    (["design.mirror.side_mm=10", "design.mirror.angle_deg=75"], "design.mirror.angle_deg"),
+    (["design.mirror.side_mm=60", "design.mirror.angle_deg=30", "design.mirror.distance_mm=40"],
+     "phone.keep_out"),
+    (["design.mirror.side_mm=60", "design.mirror.angle_deg=30"], "design.mirror.distance_mm"),
+    (["design.fasteners.screw_length_mm=5"], "design.fasteners.screw_length_mm"),
+])
+def test_sizes_that_cannot_be_met_raise_a_clear_profile_error(overrides, path):
+    from adapter.cad.dims import resolve_dims
+    from adapter.errors import ProfileError
+
+    design = resolve(load_profile(PHONES[0].parent / "mi_a2.yaml", overrides))
+    with pytest.raises(ProfileError) as info:
+        resolve_dims(design)
+    assert info.value.problems[0].path == path
+
+
+def test_views_crossing_over_the_other_arm_fail_the_bundle_check():
+    """At beta = 30 deg the Mi A2's two reflected views fold back across the phone and hit the
+    other arm: the build must refuse rather than export."""
+    design = resolve(load_profile(PHONES[0].parent / "mi_a2.yaml",
+                                  ["design.mirror.angle_deg=30"]))
+    b = build_parts(design)
+    tessellate_all(b)
+    failures = assembly_failures(b)
+    assert any(f.startswith("bundle-back-mirror-to-scene-arm_front") for f in failures)

@@ -378,6 +378,28 @@ def _view_cut_start(d: ResolvedDesign, name: CameraName, z_out: float) -> float:
     return out
 
 
+def _check_end_attached(d: ResolvedDesign, gaps: list[tuple[str, float, float]],
+                        y_band: float, outer_y: float, half_x: float) -> None:
+    """With both plates cut back, the end wall hangs on the side walls' band |z| < t/2 + c
+    beyond y = `y_band`. Walk that band (left wall up, end wall across, right wall down): with
+    two or more keep-out gaps on it, the piece between them would come loose."""
+    on_path = []
+    for where, a, b in gaps:
+        if where == "end":
+            on_path.append((a, b))
+        elif b > y_band:
+            lo, hi = max(a, y_band), b
+            if where == "left":
+                on_path.append((-half_x - (outer_y - lo), -half_x - (outer_y - hi)))
+            else:
+                on_path.append((half_x + (outer_y - hi), half_x + (outer_y - lo)))
+    if len(on_path) >= 2:
+        raise _fail(d, "phone.keep_out",
+                    "with both plates cut back for the reflected views, the keep-out cuts would "
+                    "cut a piece of the cradle's end loose; move the mirrors further out "
+                    "(design.mirror.distance_mm) or drop a keep-out near the clamped end")
+
+
 def resolve_dims(d: ResolvedDesign) -> PartDims:
     """All derived sizes of the parts. Raises ProfileError when a size cannot be met."""
     w, c = d.wall_thickness_mm, d.fits.phone_clearance_mm
@@ -415,8 +437,8 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         merged_window[n] = y0 < wy1 + w
         if merged_window[n]:
             y0 = min(y0, wy1 - ov)
-        if y0 < outer_y:
-            steps[n] = ViewCut(y0, s_n, half_z)
+        if y0 < outer_y:  # starts before the end wall, never in it (no sliver)
+            steps[n] = ViewCut(min(y0, c - ov), s_n, half_z)
         else:
             merged_window[n] = False
     step_y = min((v.y_start_mm for v in steps.values()), default=math.inf)
@@ -488,7 +510,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
                 (b.centre_mm[0] - b.size_x_mm / 2 - c, -length - ov, z0),
                 (b.centre_mm[0] + b.size_x_mm / 2 + c, b.centre_mm[1] + b.size_y_mm / 2 + c, z1)))
 
-    cuts = []
+    cuts, gaps = [], []
     for i, zone in enumerate(d.keep_out):
         key = f"keep-out-{i}"
         a, b = zone.span_mm[0] - KEEP_OUT_MARGIN_MM, zone.span_mm[1] + KEEP_OUT_MARGIN_MM
@@ -502,11 +524,10 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
                 a = -length - ov  # runs out of the open end: a notch, no sliver
                 union(key, "rim")
             for n, cut in steps.items():
-                if b + w > cut.y_start_mm:  # the step opens its top: cut it through
+                if b > cut.y_start_mm - ov:  # nothing above it there: one opening
                     b = max(b, cut.y_start_mm + ov)
-                    z0, z1 = min(z0, cut.sign * (half_z + plate_t[n] + ov)), max(
-                        z1, cut.sign * (half_z + plate_t[n] + ov))
                     union(key, f"step-{n}")
+            gaps.append((("left" if sx < 0 else "right"), a, b))
             # deep enough to follow the wall round a rounded corner (inside is cavity anyway)
             xs = sorted((sx * (half_x - max(ov, r)), sx * (half_x + w + ov)))
             cuts.append(Box3((xs[0], a, z0), (xs[1], b, z1)))
@@ -515,12 +536,14 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
             if b <= a:
                 continue
             parent[key] = key
-            for n, cut in steps.items():  # a step opens the end wall's top: cut it through
-                z0, z1 = min(z0, cut.sign * (half_z + plate_t[n] + ov)), max(
-                    z1, cut.sign * (half_z + plate_t[n] + ov))
+            for n in steps:  # a step opens the end wall's top above the cut
                 union(key, f"step-{n}")
+            gaps.append(("end", a, b))
             # from deep enough to follow the wall round a rounded corner
             cuts.append(Box3((a, c - max(ov, r), z0), (b, outer_y + ov, z1)))
+    if len(steps) == 2:
+        _check_end_attached(d, gaps, max(v.y_start_mm for v in steps.values()), outer_y,
+                            half_x)
     openings = {find(k) for k in parent}
     genus = len(openings) - 1 + clamp.genus
     inner_r = r + c if r > 0 else 0.0

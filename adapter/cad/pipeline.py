@@ -134,7 +134,10 @@ def run_build(design: ResolvedDesign, out_dir: Path, timer: Timer | None = None)
     report (also written as build.json). Raises CheckFailed (nothing printable written) or
     ProfileError."""
     timer = timer or Timer()
-    built = timer.run("parts", build_parts, design)
+    try:
+        built = timer.run("parts", build_parts, design)
+    except ValueError as exc:  # a boolean that did not give one valid solid
+        raise CheckFailed([f"solid: {exc} vs one valid solid"]) from exc
     timer.run("tessellate", tessellate_all, built)
     meshes = print_meshes(built)
     failures = timer.run("check-parts", part_failures, built, meshes)
