@@ -17,7 +17,6 @@ back-surface mirror, the seat + glass thickness for a first-surface one).
 from __future__ import annotations
 
 import copy
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -171,6 +170,3 @@ def print2part_arm(d: ArmDims) -> np.ndarray:
     out[2, 3] = d.z_top_mm
     return out
 
-
-__all__ = ["BuiltArm", "build_arm", "reflecting_plane_pose", "seat_pose_from_brep",
-           "print2part_arm", "JOINT_LABEL", "math"]
