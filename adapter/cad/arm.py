@@ -122,7 +122,11 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     hole = Pos(0, hy, d.push_hole_z0_mm) * Cylinder(
         d.push_hole_mm / 2, d.z_top_mm + ov - d.push_hole_z0_mm,
         align=(Align.CENTER, Align.CENTER, Align.MIN))
-    solid = cut_all(solid, [pocket, cavity, slot, hole, *clamp_cut], f"{camera} arm cuts")
+    cuts = [pocket, cavity, slot, hole, *clamp_cut]
+    if d.hollow_yz_mm is not None:
+        cuts.append(extrude(Plane.YZ * Polygon(*d.hollow_yz_mm, align=None),
+                            amount=d.hollow_half_x_mm, both=True))
+    solid = cut_all(solid, cuts, f"{camera} arm cuts")
     solid = fuse_all(solid, _tabs(d), f"{camera} arm lips")
     if not solid.is_valid:
         raise ValueError(f"{camera} arm: invalid solid")

@@ -23,6 +23,9 @@ PUSH_OUT_HOLE_MIN_MM = 1.5
 LIP_TAB_FRACTION = 1.0 / 3.0
 """Each of the four lip tabs spans this fraction of the mirror's side, so the rim flexes when
 the glass is snapped in (a continuous lip would not let it in)."""
+HOLLOW_MIN_BETA_DEG = 45.0
+"""The wedge behind the seat is hollowed from the bed face only when beta >= this: the hollow's
+ceiling (the seat plate's rear) then overhangs at most 45 deg and prints without support."""
 MIN_CARRIAGE_LENGTH_FACTOR = 2.0
 """A carriage at least this many rail widths long does not rock on its rail."""
 
@@ -69,6 +72,8 @@ class ArmDims:
     lip_inner_half_mm: float
     lip_tab_length_mm: float
     profile_yz_mm: tuple[tuple[float, float], ...]  # arm body outline in (Y, Z), extruded on X
+    hollow_yz_mm: tuple[tuple[float, float], ...] | None  # the wedge's hollow, open at the bed
+    hollow_half_x_mm: float
     z_top_mm: float  # the print bed face of the arm
     y_wedge_mm: float  # the vertical face the carriage sits on
     z_carriage_mm: tuple[float, float]
@@ -225,13 +230,25 @@ def arm_dims(d: ResolvedDesign, name: CameraName, bed_side: float, plate_outer_k
         raise _fail(d, "design.mirror.side_mm", "no room for the push-out hole behind the mirror")
     push_z0 = seat_c[1] - (hole / 2) * math.tan(beta) - CUTTER_OVERLAP_MM
 
-    genus = 1 + clamp.genus  # push-out hole + clamp
+    genus = 1 + clamp.genus  # push-out hole + clamp (the hollow opens at the bed: no handle)
+
+    # the hollow: behind the seat plate's rear face, a wall's width inside the carriage face,
+    # out through the bed face; the push-out hole then runs seat -> hollow
+    hollow = None
+    if d.mirror_angle_deg >= HOLLOW_MIN_BETA_DEG:
+        ya = y_w + w
+        za = b_m + (ya * sb - rear) / cb  # on the rear face n = rear
+        zb = z_top + CUTTER_OVERLAP_MM
+        yb = ((zb - b_m) * cb + rear) / sb
+        if zb - za > 2 * w and yb - ya > 2 * w and yb < f2[0] - w:
+            hollow = ((ya, za), (yb, zb), (ya, zb))
     return ArmDims(
         camera=name, sign=s, k2phone=k2p, mirror_in_k=m_in_k, beta_rad=beta, b_m_mm=b_m,
         travel_mm=travel, kind=mirror.kind, seat_n_mm=seat_n, reflect_offset_mm=reflect_offset,
         pocket_half_mm=a_p, lip_top_n_mm=lip_top, lip_under_n_mm=lip_under, rear_n_mm=rear,
         rim_half_mm=rim, lip_inner_half_mm=side / 2 - lip,
-        lip_tab_length_mm=side * LIP_TAB_FRACTION, profile_yz_mm=profile, z_top_mm=z_top,
+        lip_tab_length_mm=side * LIP_TAB_FRACTION, profile_yz_mm=profile,
+        hollow_yz_mm=hollow, hollow_half_x_mm=rim - w, z_top_mm=z_top,
         y_wedge_mm=y_w, z_carriage_mm=(z_lo, z_top), carriage_half_x_mm=car_half_x,
         carriage_y_mm=car_y, cavity_half_x_mm=rail / 2 + c_s, cavity_y_mm=cav_y,
         web_dir_x=web_dir, web_half_y_mm=w / 2, slot_half_y_mm=w / 2 + c_s,
