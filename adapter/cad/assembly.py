@@ -26,14 +26,23 @@ PRINTED_PARTS = ("cradle", "arm_front", "arm_back")
 BED_GAP_MM = 10.0
 """Gap between parts on the 3MF plate (and to the bed's edge): room for a brim."""
 
-SUPPORTS = {
-    "cradle": (False, "prints on its bed-side wall: plates, end wall and rail webs stand up, "
-                      "the far wall, windows and nut slot are short bridges"),
-    "arm_front": (False, "prints on its flat back: the pocket opens upward; only short "
-                         "overhangs (pocket's near wall and lip tabs, a few mm)"),
-    "arm_back": (False, "as arm_front"),
-}
-"""Whether each printed part needs supports in its print orientation, and why."""
+FDM_OVERHANG_LIMIT_DEG = 55.0
+"""Steepest overhang (from vertical) taken as printable without supports: PrusaSlicer's auto
+threshold is about 60 deg at 0.2 mm layers; 55 leaves some margin."""
+
+
+def supports(name: str, design: ResolvedDesign) -> tuple[bool, str]:
+    """Whether a printed part needs supports in its print orientation, and why."""
+    if name == "cradle":
+        return False, ("prints on its bed-side wall: plates, end wall and rail webs stand up; "
+                       "the far wall, windows and nut slot are bridges under 25 mm")
+    beta = design.mirror_angle_deg
+    wall, lips = beta, 90.0 - beta  # the pocket's near wall, the lip tabs' undersides
+    steepest = max(wall, lips)
+    need = steepest > FDM_OVERHANG_LIMIT_DEG
+    return need, (f"prints on its flat back, pocket up; steepest overhangs: the pocket's near "
+                  f"wall at {wall:.0f} deg and the lip tabs ({design.mirror_lip_mm:g} mm) at "
+                  f"{lips:.0f} deg from vertical (limit {FDM_OVERHANG_LIMIT_DEG:g})")
 
 
 @dataclass

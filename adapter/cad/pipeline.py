@@ -17,10 +17,10 @@ import trimesh
 
 from adapter.cad.assembly import (
     PRINTED_PARTS,
-    SUPPORTS,
     BuiltAdapter,
     bed_layout,
     build_parts,
+    supports,
     tessellate_all,
 )
 from adapter.cad.export import (
@@ -178,7 +178,8 @@ def build_report(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> dic
         parts[n] = {"volume_mm3": round(built.solid(n).volume, 3),
                     "triangles": int(len(m.faces)), "genus": built.genus(n),
                     "print_size_mm": [round(float(x), 2) for x in m.extents],
-                    "supports_needed": SUPPORTS[n][0], "supports_note": SUPPORTS[n][1],
+                    "supports_needed": supports(n, built.design)[0],
+                    "supports_note": supports(n, built.design)[1],
                     "overhang_area_mm2_gt45deg": round(overhang_area_mm2(m), 1)}
     mirrors = {}
     for cam in ("front", "back"):
