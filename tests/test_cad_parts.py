@@ -237,3 +237,48 @@ def test_views_crossing_over_the_other_arm_fail_the_bundle_check():
     tessellate_all(b)
     failures = assembly_failures(b)
     assert any(f.startswith("bundle-back-mirror-to-scene-arm_front") for f in failures)
+
+
+@pytest.mark.parametrize("camera", CAMERA_NAMES)
+def test_rail_ticks_every_pitch_over_the_travel(built, camera):
+    d = built.dims.arms[camera]
+    design = built.design
+    n = int(np.floor(design.slider_travel_mm / design.slider_tick_pitch_mm + 1e-9))
+    z = np.array(d.tick_z_mm)
+    assert len(z) == 2 * n + 1
+    assert np.allclose(np.diff(z), design.slider_tick_pitch_mm)
+    # tick 0 is where the carriage's lower end sits at the design b_m
+    assert z[d.tick_zero_index] == pytest.approx(d.z_carriage_mm[0])
+    mesh = built.meshes["cradle"]
+    y_face = d.rail_y_mm[0]
+    x_half = -d.web_dir_x * d.rail_half_x_mm / 2  # on the half every tick crosses
+    for k in (0, d.tick_zero_index, len(z) - 1):
+        groove = (d.k2phone @ np.array([x_half, y_face + d.tick_depth_mm / 2, z[k], 1.0]))[:3]
+        assert _outside(mesh, groove), k
+    if len(z) > 1:
+        between = (z[0] + z[1]) / 2
+        solid = (d.k2phone @ np.array([x_half, y_face + d.tick_depth_mm / 2, between, 1.0]))[:3]
+        assert _inside(mesh, solid)
+
+
+def test_clamp_holes_match_the_fasteners(built):
+    """The arm's clamp screw hole (along X_K at the clamp height, on the side away from the
+    web) is the screw's clearance size, and the nut slot or insert hole is there."""
+    f = built.design.fasteners
+    for camera in CAMERA_NAMES:
+        d = built.dims.arms[camera]
+        mesh = built.meshes[f"arm_{camera}"]
+        yc = sum(d.rail_y_mm) / 2
+        out = -d.web_dir_x
+        x_wall = out * (d.cavity_half_x_mm + d.clamp.wall_mm / 2)  # in the carriage wall
+        r_in = f.screw_clearance_hole_mm / 2 - 0.1
+        r_out = f.screw_clearance_hole_mm / 2 + 0.1
+        assert _outside(mesh, (x_wall, yc + r_in, d.clamp_z_mm))
+        assert _inside(mesh, (x_wall, yc + r_out, d.clamp_z_mm))
+        if f.clamp == "nut":
+            x_nut = out * (d.cavity_half_x_mm + sum(d.clamp.nut_slot_x_mm) / 2)
+            assert _outside(mesh, (x_nut, yc + f.nut_across_flats_mm / 2 - 0.1, d.clamp_z_mm))
+        else:
+            x_ins = out * (d.cavity_half_x_mm + d.clamp.boss_length_mm - f.insert_length_mm / 2)
+            assert _outside(mesh, (x_ins, yc + f.insert_hole_mm / 2 - 0.1, d.clamp_z_mm))
+            assert _inside(mesh, (x_ins, yc + f.insert_hole_mm / 2 + 0.1, d.clamp_z_mm))
