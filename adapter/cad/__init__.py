@@ -1,3 +1,12 @@
-"""Part builders, assembly, checks and exports (build123d). Import only from CAD code paths:
-`analyze`, `--help` and profile validation never import this package's submodules that pull
-in build123d (`dims` alone is pure arithmetic)."""
+"""Printable parts of the adapter (build123d), their checks and their exports.
+
+Data flow: `ResolvedDesign` -> `dims.resolve_dims` (every derived size, once; ProfileError when
+a size cannot be met) -> builders (`cradle`, `arm`, `phone_dummy`; each reads only its dims) ->
+`assembly` (placements: `part2phone` for any slider offset, `part2print` on the bed) ->
+`validity` (mesh checks, interference, ray bundles) -> `export` (STL, 3MF, STEP), run by
+`pipeline.run_build`. The mirror's reflecting plane is a RigidJoint "reflecting_plane" on each
+arm (`arm.reflecting_plane_pose`).
+
+Only the CAD code paths import these modules; `analyze`, `--help` and profile validation never
+import build123d.
+"""
