@@ -156,7 +156,8 @@ def test_cli_bad_input_exit_2(tmp_path):
 
 def test_help_and_analyze_do_not_import_build123d():
     code = ("import sys; from adapter.cli import build_parser; build_parser(); "
-            "import adapter.commands.build; print('build123d' in sys.modules)")
+            "import adapter.commands.build; "
+            "print('build123d' in sys.modules or 'OCP' in sys.modules)")
     done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                           text=True, check=True)
     assert done.stdout.strip() == "False"
