@@ -282,3 +282,28 @@ def test_clamp_holes_match_the_fasteners(built):
             x_ins = out * (d.cavity_half_x_mm + d.clamp.boss_length_mm - f.insert_length_mm / 2)
             assert _outside(mesh, (x_ins, yc + f.insert_hole_mm / 2 - 0.1, d.clamp_z_mm))
             assert _inside(mesh, (x_ins, yc + f.insert_hole_mm / 2 + 0.1, d.clamp_z_mm))
+
+
+@pytest.mark.parametrize("camera", CAMERA_NAMES)
+def test_mirror_glass_sits_in_its_pocket_with_the_fit_clearance(built, camera):
+    """The glass (side x side x thickness, on the reflecting plane's correct side for its kind)
+    fits the pocket at both slider ends; the same glass grown past the clearance does not."""
+    mirror = built.design.mirrors[camera]
+    cam = built.design.cameras[camera]
+    c = built.design.fits.mirror_pocket_clearance_mm
+    t = built.design.slider_travel_mm
+    n0 = -mirror.thickness_mm if mirror.kind == "first_surface" else 0.0
+
+    def glass(grow: float, off: float) -> trimesh.Trimesh:
+        m = mirror.mirror2phone(off, cam.axis)
+        side = mirror.side_mm + 2 * grow
+        g = trimesh.creation.box(bounds=[(-side / 2, -side / 2, n0 + 1e-3),
+                                         (side / 2, side / 2, n0 + mirror.thickness_mm)])
+        g.apply_transform(m)
+        return g
+
+    for off in (-t, t):
+        arm = built.placed_meshes(off, with_phone=False)[f"arm_{camera}"]
+        assert intersection_volume(glass(0.0, off), arm) <= 1e-3
+        assert intersection_volume(glass(0.9 * c, off), arm) <= 1e-3
+        assert intersection_volume(glass(c + 0.05, off), arm) > 1e-3
