@@ -1,0 +1,217 @@
+"""Every derived size of the printed parts, computed once from the resolved design.
+
+Pure arithmetic (no build123d). Builders only read `PartDims`; a size that cannot be met raises
+`ProfileError` naming the profile value to change.
+
+Frames (mm):
+- phone frame: see `adapter.design` (origin at the centre of the clamped end face, +y out of
+  the clamped end, +z the screen normal).
+- camera frame K of a camera: origin at the camera centre (lens surface on the axis), Z_K along
+  the optical axis, Y_K = phone +y, X_K = Y_K x Z_K (= +x for the front camera, -x for the back).
+  In K both arms are the same shape, so one builder makes both. `k2phone` maps K to phone.
+- mirror frame (u, v, n): `MirrorDesign`'s; in K, u = -X, v = (0, cos b, sin b),
+  n = (0, sin b, -cos b) with b = beta, centred at (0, 0, b_m).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from adapter.cad.dims_arm import (  # noqa: F401  (re-exported)
+    INSERT_WALL_MM,
+    LIP_TAB_FRACTION,
+    MIN_CARRIAGE_LENGTH_FACTOR,
+    NUT_SLOT_CLEARANCE_MM,
+    PUSH_OUT_HOLE_MAX_MM,
+    PUSH_OUT_HOLE_MIN_MM,
+    ArmDims,
+    ClampDims,
+    arm_dims,
+    bundle_section_bbox,
+    clamp_dims,
+    mirror_frame_in_k,
+)
+from adapter.cad.dims_base import (  # noqa: F401  (re-exported)
+    ANGULAR_TOLERANCE_RAD,
+    CHORD_TOLERANCE_MM,
+    CUTTER_OVERLAP_MM,
+)
+from adapter.cad.dims_base import fail as _fail
+from adapter.cad.dims_cradle import (  # noqa: F401  (re-exported)
+    KEEP_OUT_MARGIN_MM,
+    Box3,
+    CradleDims,
+    ViewCut,
+    check_end_attached,
+    view_cut_start,
+)
+from adapter.design import CAMERA_NAMES, CameraName, ResolvedDesign
+
+
+@dataclass(frozen=True)
+class PartDims:
+    """All derived sizes: the two arms (with rails) and the cradle."""
+
+    arms: dict[CameraName, ArmDims]
+    cradle: CradleDims
+    chord_tolerance_mm: float
+
+
+def resolve_dims(d: ResolvedDesign) -> PartDims:
+    """All derived sizes of the parts. Raises ProfileError when a size cannot be met."""
+    w, c = d.wall_thickness_mm, d.fits.phone_clearance_mm
+    ov = CUTTER_OVERLAP_MM
+    if w < 1.2:  # the schema's floor; kept here so the builders never see a thinner wall
+        raise _fail(d, "design.wall_thickness_mm", "walls must be at least 1.2 mm")
+    half_x, half_z = d.body_width_mm / 2 + c, d.body_thickness_mm / 2 + c
+    bump_h = {n: (d.cameras[n].bump.height_mm if d.cameras[n].bump else 0.0)
+              for n in CAMERA_NAMES}
+    plate_t = {n: w + bump_h[n] for n in CAMERA_NAMES}
+    plate_outer_k = c + w  # in K: -bump (face) + bump + c + w, the same for both cameras
+    clamp = clamp_dims(d)
+
+    outer_y = c + w
+    margin = d.camera_window_margin_mm
+    ends = {n: mirror_frame_in_k(d, n) for n in CAMERA_NAMES}
+
+    # camera windows (phone frame), from the bundle at both slider ends, plus the margin
+    win_xy = {}
+    for n in CAMERA_NAMES:
+        cam, s = d.cameras[n], float(d.cameras[n].axis[2])
+        bb = bundle_section_bbox(ends[n], d.mirrors[n].side_mm,
+                           [max(0.0, -bump_h[n] + c), plate_outer_k])
+        xs = sorted((cam.centre_mm[0] + s * bb[0], cam.centre_mm[0] + s * bb[2]))
+        win_xy[n] = (xs[0] - margin, cam.centre_mm[1] + bb[1] - margin, xs[1] + margin,
+                     cam.centre_mm[1] + bb[3] + margin)
+
+    # where the reflected view would graze a plate, the cradle is cut flat to the face plane;
+    # a step that starts in or near the window takes the window in (one opening, no sliver)
+    steps, merged_window = {}, {}
+    for n in CAMERA_NAMES:
+        s_n = float(d.cameras[n].axis[2])
+        y0 = view_cut_start(d, n, s_n * (half_z + plate_t[n]))
+        wy1 = win_xy[n][3]
+        merged_window[n] = y0 < wy1 + w
+        if merged_window[n]:
+            y0 = min(y0, wy1 - ov)
+        if y0 < outer_y:  # starts before the end wall, never in it (no sliver)
+            steps[n] = ViewCut(min(y0, c - ov), s_n, half_z)
+        else:
+            merged_window[n] = False
+    step_y = min((v.y_start_mm for v in steps.values()), default=math.inf)
+
+    # the phone clamp: on +x unless a keep-out zone is in the way, then on -x
+    r = d.body_corner_radius_mm
+    hb = clamp.boss_half_y_mm
+    top = -r - hb
+    if clamp.boss_half_z_mm > half_z:  # the boss stands proud of the face: keep off the steps
+        top = min(top, step_y - w - hb)
+    options = []  # (y, side): the free place nearest the clamped end wins, +x on a tie
+    for side_sign in (1.0, -1.0):
+        edge = "+x" if side_sign > 0 else "-x"
+        zones = [z for z in d.keep_out if z.edge == edge]
+        for y in [top] + [z.span_mm[0] - KEEP_OUT_MARGIN_MM - hb for z in zones]:
+            if y > top + 1e-9 or y - hb < -d.body_height_mm / 2:
+                continue
+            if all(y + hb < z.span_mm[0] - KEEP_OUT_MARGIN_MM
+                   or y - hb > z.span_mm[1] + KEEP_OUT_MARGIN_MM for z in zones):
+                options.append((y, side_sign))
+    if not options:
+        raise _fail(d, "phone.keep_out", "no room for the phone clamp screw on either side edge "
+                    "near the clamped end")
+    clamp_y, clamp_side = max(options)
+    bed_side = -clamp_side
+
+    arms = {n: arm_dims(d, n, bed_side, plate_outer_k, clamp) for n in CAMERA_NAMES}
+    length = max(-(d.cameras[n].centre_mm[1] + arms[n].rail_y_mm[0]) + w for n in CAMERA_NAMES)
+    length = max(length, -(clamp_y - hb))
+    if length > d.body_height_mm / 2:
+        raise _fail(d, "phone.body.height_mm", f"the cradle would be {length:.1f} mm long, more "
+                    "than half the phone; the cameras sit too far from the clamped end")
+
+    # openings of the cavity, merged where they meet: genus = openings - 1 (+ the clamp's)
+    parent: dict[str, str] = {"rim": "rim"}
+
+    def find(k: str) -> str:
+        while parent[k] != k:
+            k = parent[k]
+        return k
+
+    def union(a: str, b: str) -> None:
+        parent[find(a)] = find(b)
+
+    recesses, windows = [], {}
+    for n in CAMERA_NAMES:
+        cam, arm = d.cameras[n], arms[n]
+        s = arm.sign
+        inner_face = s * half_z
+        x0, y0, x1, y1 = win_xy[n]
+        if x0 < -half_x or x1 > half_x or y1 > c or y0 < -length + w:
+            raise _fail(d, f"cameras.{n}.optical_centre",
+                        f"the {n} camera's window ({x0:.1f}..{x1:.1f}, {y0:.1f}..{y1:.1f} mm) "
+                        "reaches the cradle's walls; the camera is too close to an edge")
+        rail_y1 = cam.centre_mm[1] + arm.rail_y_mm[1]
+        if y0 < rail_y1 + w or (n in steps and steps[n].y_start_mm < rail_y1 + w):
+            raise _fail(d, f"cameras.{n}", f"the {n} camera's window reaches under its rail")
+        zs = sorted((inner_face - s * ov, s * (half_z + plate_t[n] + ov)))
+        windows[n] = Box3((x0, y0, zs[0]), (x1, y1, zs[1]))
+        parent[f"window-{n}"] = f"window-{n}"
+        if n in steps:
+            parent[f"step-{n}"] = f"step-{n}"
+            if merged_window[n]:
+                union(f"window-{n}", f"step-{n}")
+        if cam.bump is not None and cam.bump.centre_mm[1] + cam.bump.size_y_mm / 2 + c > -length:
+            b = cam.bump
+            z0, z1 = sorted((inner_face - s * ov, inner_face + s * (b.height_mm)))
+            recesses.append(Box3(  # a groove open to the cavity: no new opening
+                (b.centre_mm[0] - b.size_x_mm / 2 - c, -length - ov, z0),
+                (b.centre_mm[0] + b.size_x_mm / 2 + c, b.centre_mm[1] + b.size_y_mm / 2 + c, z1)))
+
+    cuts, gaps = [], []
+    for i, zone in enumerate(d.keep_out):
+        key = f"keep-out-{i}"
+        a, b = zone.span_mm[0] - KEEP_OUT_MARGIN_MM, zone.span_mm[1] + KEEP_OUT_MARGIN_MM
+        z0, z1 = -half_z, half_z
+        if zone.edge in ("+x", "-x"):
+            if b < -length:
+                continue
+            parent[key] = key
+            sx = 1.0 if zone.edge == "+x" else -1.0
+            if a < -length + w:
+                a = -length - ov  # runs out of the open end: a notch, no sliver
+                union(key, "rim")
+            for n, cut in steps.items():
+                if b > cut.y_start_mm - ov:  # nothing above it there: one opening
+                    b = max(b, cut.y_start_mm + ov)
+                    union(key, f"step-{n}")
+            gaps.append((("left" if sx < 0 else "right"), a, b))
+            # deep enough to follow the wall round a rounded corner (inside is cavity anyway)
+            xs = sorted((sx * (half_x - max(ov, r)), sx * (half_x + w + ov)))
+            cuts.append(Box3((xs[0], a, z0), (xs[1], b, z1)))
+        elif zone.edge == "+y":
+            a, b = max(a, -half_x + w), min(b, half_x - w)
+            if b <= a:
+                continue
+            parent[key] = key
+            for n in steps:  # a step opens the end wall's top above the cut
+                union(key, f"step-{n}")
+            gaps.append(("end", a, b))
+            # from deep enough to follow the wall round a rounded corner
+            cuts.append(Box3((a, c - max(ov, r), z0), (b, outer_y + ov, z1)))
+    if len(steps) == 2:
+        check_end_attached(d, gaps, max(v.y_start_mm for v in steps.values()), outer_y,
+                            half_x)
+    openings = {find(k) for k in parent}
+    genus = len(openings) - 1 + clamp.genus
+    inner_r = r + c if r > 0 else 0.0
+    outer_r = inner_r + w if r > 0 else 0.0
+    cradle = CradleDims(
+        inner_half_x_mm=half_x, inner_half_z_mm=half_z, inner_y_max_mm=c, length_mm=length,
+        outer_y_max_mm=outer_y, wall_mm=w, inner_radius_mm=inner_r, outer_radius_mm=outer_r,
+        plate_z_mm=(-(half_z + plate_t["back"]), half_z + plate_t["front"]),
+        bump_recesses=tuple(recesses), windows=windows, keep_out_cuts=tuple(cuts),
+        bed_side=bed_side, view_cuts=tuple(steps[n] for n in sorted(steps)), clamp=clamp,
+        clamp_y_mm=clamp_y, genus=genus)
+    return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)
+
