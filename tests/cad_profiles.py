@@ -12,7 +12,7 @@ from pathlib import Path
 
 import yaml
 
-from adapter.profile.yaml_strict import read_yaml_file
+from adapter.profile.loader import load_profile_data
 
 ROOT = Path(__file__).resolve().parents[1]
 PHONES = sorted((ROOT / "phones").glob("*.yaml"))
@@ -87,12 +87,14 @@ EXTREMES: dict[str, dict] = {
 
 def write_extreme(name: str, folder: Path) -> Path:
     """Write the extreme profile `name` as YAML in `folder` and return its path."""
-    data = copy.deepcopy(read_yaml_file(BASE, str(BASE)))
+    data = copy.deepcopy(load_profile_data(BASE)[0])  # merged: `extends` already resolved
     for key, value in EXTREMES[name].items():
         _set(data, key, copy.deepcopy(value))
     made_up = {"default": {"status": "estimated", "note": "schema-range test profile"}}
     for group in (data["cameras"]["front"], data["cameras"]["back"], data["phone"]["body"]):
         group["provenance"] = copy.deepcopy(made_up)
+    for zone in data["phone"]["keep_out"]:
+        zone.setdefault("provenance", {"status": "estimated", "note": "schema-range test"})
     path = folder / f"{name}.yaml"
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path
