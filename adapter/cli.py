@@ -17,12 +17,13 @@ import sys
 
 from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, CheckFailed, ProfileError
 
-COMMANDS = ("build", "analyze", "optimize", "schema", "phones", "new-phone")
+COMMANDS = ("build", "check", "analyze", "optimize", "schema", "phones", "new-phone")
 
 EPILOG = """examples:
   python -m adapter analyze phones/mi_a2.yaml
   python -m adapter analyze phones/mi_a2.yaml --set design.mirror.angle_deg=50 --json
   python -m adapter build phones/mi_a2.yaml
+  python -m adapter check phones/mi_a2.yaml --set design.mirror.angle_deg=50
   python -m adapter optimize phones/mi_a2.yaml --sizes 20,25,30,40
   python -m adapter schema > profile.schema.json
   python -m adapter phones --verbose

@@ -140,6 +140,7 @@ class ResolvedDesign:
     fasteners: Fasteners
     wall_thickness_mm: float
     mirror_lip_mm: float
+    mirror_lip_thickness_mm: float
     camera_window_margin_mm: float
     targets: Targets
     printer: Printer
@@ -237,5 +238,6 @@ def resolve(loaded: LoadedProfile) -> ResolvedDesign:
         mirror_distance_mm=m.distance_mm, slider_travel_mm=d.slider.travel_mm,
         slider_tick_pitch_mm=d.slider.tick_pitch_mm, fits=d.fits, fasteners=d.fasteners,
         wall_thickness_mm=d.wall_thickness_mm, mirror_lip_mm=d.mirror_lip_mm,
+        mirror_lip_thickness_mm=d.mirror_lip_thickness_mm,
         camera_window_margin_mm=d.camera_window_margin_mm, targets=p.targets, printer=p.printer,
     )

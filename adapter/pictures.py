@@ -5,16 +5,17 @@ from __future__ import annotations
 from pathlib import Path
 
 from adapter.design import CAMERA_NAMES, ResolvedDesign
-from adapter.optics import camera_pose, design_rig
+from adapter.optics import camera_pose, design_rig, subject_direction
 
 
-def write_pictures(design: ResolvedDesign, folder: Path) -> list[Path]:
-    """Write the ray diagram and the d_min-against-beta plot; returns the files written."""
+def write_pictures(design: ResolvedDesign, folder: Path, rig=None, result=None) -> list[Path]:
+    """Write the ray diagram and the d_min-against-beta plot; returns the files written.
+    `rig` and `result` default to the design's own (the gate passes the rig as built)."""
     from adapter.optimize import buildable_mask
     from analysis import model, optimize, plots
 
-    rig = design_rig(design)
-    result = model.evaluate(rig)
+    rig = rig if rig is not None else design_rig(design)
+    result = result if result is not None else model.evaluate(rig, subject_direction(design))
     m = design.mirrors["front"]
     # The body cut at the cameras' mean x: the whole width would smear across the side view.
     x = float(sum(design.cameras[n].centre_mm[0] for n in CAMERA_NAMES) / 2)
@@ -28,8 +29,9 @@ def write_pictures(design: ResolvedDesign, folder: Path) -> list[Path]:
     best = optimize.search(cams, t.subject_height_m, [m.side_mm],
                            min_baseline_mm=t.min_baseline_mm,
                            min_common_fov_pct=t.min_common_fov_pct, mask=buildable_mask(design),
-                           occluders=rig.occluders)
+                           occluders=rig.occluders, subject_direction=subject_direction(design))
     optimum = (best[0].angle_deg, best[0].distance_mm, best[0].side_mm) if best else None
     paths += plots.dmin_vs_beta(rig, design.mirror_angle_deg, design.mirror_distance_mm,
-                                m.side_mm, folder / "dmin_vs_beta", title, optimum)
+                                m.side_mm, folder / "dmin_vs_beta", title, optimum,
+                                subject_direction=subject_direction(design))
     return paths

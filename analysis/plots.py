@@ -166,10 +166,11 @@ def ray_diagram(rig: Rig, result: ModelResult, stem: Path, title: str = "",
 
 def dmin_vs_beta(rig: Rig, angle_deg: float, distance_mm: float, side_mm: float,
                  stem: Path, title: str = "", optimum: tuple[float, float, float] | None = None,
-                 angles_deg=None) -> list[Path]:
+                 angles_deg=None, subject_direction=None) -> list[Path]:
     """d_min against beta at the design's b_m and l_m: the full model and the paper's closed
     form (with the model's baseline), the design and the best beta marked; `optimum`
-    (beta, b_m, l_m) adds the optimizer's layout as a second curve. Writes stem.svg/.png."""
+    (beta, b_m, l_m) adds the optimizer's layout as a second curve; `subject_direction` as in
+    `analysis.model.evaluate`. Writes stem.svg/.png."""
     from analysis.batch import evaluate_layouts
 
     plt = _pyplot()
@@ -178,7 +179,8 @@ def dmin_vs_beta(rig: Rig, angle_deg: float, distance_mm: float, side_mm: float,
     fig, ax = plt.subplots(figsize=(8, 5))
 
     def curve(dist, side, label, style):
-        d = beta_sweep(rig.cameras, h, dist, side, a, occluders=rig.occluders)
+        d = beta_sweep(rig.cameras, h, dist, side, a, occluders=rig.occluders,
+                       subject_direction=subject_direction)
         ax.plot(a, np.where(np.isfinite(d), d, np.nan), style, label=label)
         return d
 
@@ -190,7 +192,7 @@ def dmin_vs_beta(rig: Rig, angle_deg: float, distance_mm: float, side_mm: float,
     ax.plot(a, np.where(np.isfinite(cf) & (cf > 0), cf, np.nan), "--", color="0.4",
             label="paper's closed form (same baseline)")
     here = float(beta_sweep(rig.cameras, h, distance_mm, side_mm, [angle_deg],
-                            occluders=rig.occluders)[0])
+                            occluders=rig.occluders, subject_direction=subject_direction)[0])
     if np.isfinite(here):
         ax.plot(angle_deg, here, "o", color="tab:red", label=f"design: {here:.2f} m")
     if np.any(np.isfinite(d)):
@@ -200,7 +202,8 @@ def dmin_vs_beta(rig: Rig, angle_deg: float, distance_mm: float, side_mm: float,
     if optimum is not None:
         ob, od, os_ = optimum
         curve(od, os_, f"3D model, b_m {od:g} mm, l_m {os_:g} mm (optimum)", "-")
-        best = float(beta_sweep(rig.cameras, h, od, os_, [ob], occluders=rig.occluders)[0])
+        best = float(beta_sweep(rig.cameras, h, od, os_, [ob], occluders=rig.occluders,
+                                subject_direction=subject_direction)[0])
         ax.plot(ob, best, "*", ms=12, color="tab:purple",
                 label=f"optimizer: beta {ob:g} deg, {best:.2f} m")
     finite = d[np.isfinite(d)]

@@ -32,21 +32,20 @@ def main() -> int:
     args = ap.parse_args()
 
     imp = import_seconds(max(1, args.runs // 2 + 1))
-    from adapter.cad.pipeline import Timer, run_build
-    from adapter.design import resolve
+    from adapter.build import build_adapter
     from adapter.profile import load_profile
 
-    design = resolve(load_profile(args.profile))
+    loaded = load_profile(args.profile)
     splits: dict[str, list[float]] = {}
     totals = []
     report = None
     for _ in range(args.runs):
-        timer = Timer()
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()
-            report = run_build(design, Path(tmp) / design.name, timer)
+            outcome = build_adapter(loaded, Path(tmp) / loaded.name)
             totals.append(time.perf_counter() - t0)
-        for k, v in timer.seconds.items():
+        report = outcome.facts
+        for k, v in outcome.seconds.items():
             splits.setdefault(k, []).append(v)
 
     print(f"profile: {args.profile}   runs: {args.runs}   (medians, seconds)")
@@ -57,6 +56,8 @@ def main() -> int:
     for name, part in report["parts"].items():
         print(f"  {name:10s} {part['triangles']:6d} triangles  {part['volume_mm3']:10.1f} mm^3  "
               f"genus {part['genus']}")
+    print("  (gate, report and exports: see adapter/build.py; 'export-*' lines are inside "
+          "'exports')")
     return 0
 
 

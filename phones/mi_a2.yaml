@@ -51,9 +51,16 @@ cameras:
       image: {status: estimated, note: "20 MP 4:3; not verified"}
 
 design:
-  # The paper's design: beta 55 deg, b_m 25 mm, 30 mm square mirrors (kind and thickness from
-  # the base). A later optimizer will choose these per phone.
+  # The paper's design, kept as the reference reproduction: beta 55 deg, b_m 25 mm, 30 mm
+  # square mirrors (kind and thickness from the base). `python -m adapter optimize` finds a far
+  # better one (about 1.7 m); mi_a2_optimized.yaml is that design.
   mirror:
     side_mm: 30
     angle_deg: 55
     distance_mm: 25
+
+targets:
+  # A user of the paper's rig: its design needs the subject 4.5 m away by the 3D model (the
+  # paper's closed form says 3.69 m, but the cameras' own FOV clips the inner rays and the
+  # baseline is 45 mm, not 50), so a room about 5 m deep. The base's 4 m would fail it.
+  max_d_min_m: 5.0

@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 import trimesh
 
+from adapter.build import build_adapter
 from adapter.cad import pipeline
 from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
 from adapter.cad.dims import CHORD_TOLERANCE_MM
@@ -25,7 +26,8 @@ from adapter.profile import load_profile
 
 ROOT = Path(__file__).resolve().parents[1]
 MI_A2 = ROOT / "phones" / "mi_a2.yaml"
-FILES = [*(f"{n}.stl" for n in PRINTED_PARTS), "plate.3mf", "assembly.step", "build.json"]
+FILES = [*(f"{n}.stl" for n in PRINTED_PARTS), "plate.3mf", "assembly.step", "report.html",
+         "report.md", "report.json", "stereo_pair.yml", "report_files"]
 
 
 @pytest.fixture(scope="module")
@@ -43,7 +45,7 @@ def built(design):
 @pytest.fixture(scope="module")
 def out(design, tmp_path_factory):
     folder = tmp_path_factory.mktemp("build") / "mi_a2"
-    pipeline.run_build(design, folder)
+    build_adapter(load_profile(MI_A2), folder)
     return folder
 
 
@@ -105,14 +107,17 @@ def test_step_reimports_with_named_parts_in_the_assembled_pose(out, built):
 
 
 def test_build_report(out, built):
-    report = json.loads((out / "build.json").read_text())
+    report = json.loads((out / "report.json").read_text())
+    assert report["status"] == "PASS"
     assert set(report["parts"]) == set(PRINTED_PARTS)
     for n in PRINTED_PARTS:
         assert report["parts"][n]["genus"] == built.genus(n)
         assert isinstance(report["parts"][n]["supports_needed"], bool)
-    front = report["mirrors_at_design_b_m"]["front"]
+    front = report["mirror_poses"]["0.0"]["front"]
     assert front["centre_mm"] == pytest.approx(list(built.design.mirrors["front"].centre_mm),
                                                abs=1e-6)
+    for name, digest in report["files_sha256"].items():
+        assert hashlib.sha256((out / name).read_bytes()).hexdigest() == digest
 
 
 def test_tessellation_is_set_for_fdm(built):
@@ -130,12 +135,14 @@ def test_tessellation_is_set_for_fdm(built):
 def test_rebuild_in_another_process_is_byte_identical(out, tmp_path):
     done = _cli_build(tmp_path)
     assert done.returncode == 0, done.stderr
-    for name in FILES:
-        if name == "build.json":
-            continue
-        a = hashlib.sha256((out / name).read_bytes()).hexdigest()
-        b = hashlib.sha256((tmp_path / "mi_a2" / name).read_bytes()).hexdigest()
-        assert a == b, name
+    ours = sorted(p.relative_to(out) for p in out.rglob("*") if p.is_file())
+    theirs = sorted(p.relative_to(tmp_path / "mi_a2") for p in (tmp_path / "mi_a2").rglob("*")
+                    if p.is_file())
+    assert ours == theirs
+    for rel in ours:  # STL, 3MF, STEP and the report (no wall-clock time in any)
+        a = hashlib.sha256((out / rel).read_bytes()).hexdigest()
+        b = hashlib.sha256((tmp_path / "mi_a2" / rel).read_bytes()).hexdigest()
+        assert a == b, rel
 
 
 def test_cli_build_prints_parts_and_exit_0(tmp_path):
@@ -163,21 +170,29 @@ def test_help_and_analyze_do_not_import_build123d():
     assert done.stdout.strip() == "False"
 
 
-def test_failed_check_writes_no_printable_file(design, tmp_path, monkeypatch):
+def test_failed_check_writes_no_printable_file(tmp_path, monkeypatch):
     monkeypatch.setattr(pipeline, "part_failures",
                         lambda built, meshes: ["cradle-genus: 7 vs 3"])
     with pytest.raises(CheckFailed) as info:
-        pipeline.run_build(design, tmp_path / "mi_a2")
-    assert info.value.failures == ["cradle-genus: 7 vs 3"]
-    written = list((tmp_path / "mi_a2").glob("*")) if (tmp_path / "mi_a2").exists() else []
-    assert written == []
+        build_adapter(load_profile(MI_A2), tmp_path / "mi_a2")
+    [line] = info.value.failures
+    assert line.startswith("print.parts: ") and line.endswith("cradle-genus: 7 vs 3")
+    assert not (tmp_path / "mi_a2").exists()
+    rejected = tmp_path / "mi_a2.rejected"
+    assert (rejected / "report.html").is_file() and not list(rejected.glob("*.stl"))
+    assert json.loads((rejected / "report.json").read_text())["status"] == "FAIL"
 
 
-def test_failed_file_check_leaves_nothing(design, tmp_path, monkeypatch):
+def test_failed_file_check_leaves_the_previous_build(tmp_path, monkeypatch):
+    previous = tmp_path / "mi_a2"
+    previous.mkdir()
+    (previous / "cradle.stl").write_text("previous build")
     monkeypatch.setattr(pipeline, "_file_failures", lambda built, stage: ["file-x: 1 vs 0"])
     with pytest.raises(CheckFailed):
-        pipeline.run_build(design, tmp_path / "mi_a2")
-    assert list((tmp_path / "mi_a2").iterdir()) == []
+        build_adapter(load_profile(MI_A2), previous)
+    assert [p.name for p in tmp_path.iterdir()] == ["mi_a2"]
+    assert [p.name for p in previous.iterdir()] == ["cradle.stl"]
+    assert (previous / "cradle.stl").read_text() == "previous build"
 
 
 def test_cli_failed_check_exit_1(tmp_path):
@@ -187,5 +202,5 @@ def test_cli_failed_check_exit_1(tmp_path):
     done = subprocess.run([sys.executable, "-c", code, "build", str(MI_A2), "--out",
                            str(tmp_path)], cwd=ROOT, capture_output=True, text=True, check=False)
     assert done.returncode == 1
-    assert "FAILED cradle-genus: 7 vs 3" in done.stderr
+    assert "FAILED print.parts:" in done.stderr and "cradle-genus: 7 vs 3" in done.stderr
     assert not list(tmp_path.rglob("*.stl"))

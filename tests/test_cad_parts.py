@@ -12,9 +12,10 @@ from cad_profiles import EXTREMES, PHONES, write_extreme
 from adapter.cad.arm import JOINT_LABEL, reflecting_plane_pose, seat_pose_from_brep
 from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
 from adapter.cad.export import transformed
-from adapter.cad.pipeline import assembly_failures, part_failures, print_meshes
+from adapter.cad.pipeline import part_failures, print_meshes
 from adapter.cad.validity import genus, intersection_volume
 from adapter.design import CAMERA_NAMES, resolve
+from adapter.gate.run import run_gate
 from adapter.profile import load_profile
 
 CASES = [p.stem for p in PHONES] + sorted(EXTREMES)
@@ -90,8 +91,11 @@ def test_printed_meshes_valid_with_designed_genus(built):
         assert meshes[n].bounds[0][2] == pytest.approx(0.0, abs=1e-9), n
 
 
-def test_no_interference_and_bundles_clear_at_both_slider_ends(built):
-    assert assembly_failures(built) == []
+def test_no_interference_and_views_clear_at_both_slider_ends(built):
+    gate = run_gate(built, [])
+    checks = {c.name: c for c in gate.checks}
+    for name in ("assembly.interference", "occlusion.front", "occlusion.back"):
+        assert checks[name].passed, checks[name].line()
 
 
 def test_front_and_back_arms_are_the_same_shape(built):
@@ -171,7 +175,8 @@ def test_walls_at_least_the_minimum(built):
         a = built.dims.arms[n]
         assert a.seat_n_mm - a.rear_n_mm >= w - 1e-9  # seat plate
         assert a.rim_half_mm - a.pocket_half_mm >= w - 1e-9  # rim
-        assert a.lip_top_n_mm - a.lip_under_n_mm >= w - 1e-9  # lips
+        # the lips are tabs with their own thickness (thin on purpose: they shade the mirror)
+        assert a.lip_top_n_mm - a.lip_under_n_mm == pytest.approx(d.mirror_lip_thickness_mm)
         assert a.carriage_half_x_mm - a.cavity_half_x_mm >= w - 1e-9
         assert a.web_half_y_mm * 2 >= w
         # on the geometry: behind the seat (off the push-out hole) there is at least a wall of
@@ -235,8 +240,9 @@ def test_views_crossing_over_the_other_arm_fail_the_bundle_check():
                                   ["design.mirror.angle_deg=30"]))
     b = build_parts(design)
     tessellate_all(b)
-    failures = assembly_failures(b)
-    assert any(f.startswith("bundle-back-mirror-to-scene-arm_front") for f in failures)
+    checks = {c.name: c for c in run_gate(b, []).checks}
+    assert not checks["occlusion.back"].passed
+    assert "arm_front" in checks["occlusion.back"].detail
 
 
 @pytest.mark.parametrize("camera", CAMERA_NAMES)

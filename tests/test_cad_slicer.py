@@ -8,9 +8,8 @@ import subprocess
 import pytest
 from cad_profiles import BASE
 
-from adapter.cad import pipeline
+from adapter.build import build_adapter
 from adapter.cad.assembly import PRINTED_PARTS
-from adapter.design import resolve
 from adapter.profile import load_profile
 
 SLICER = shutil.which("prusa-slicer")
@@ -21,7 +20,7 @@ pytestmark = pytest.mark.skipif(SLICER is None, reason="prusa-slicer is not inst
 @pytest.fixture(scope="module")
 def out(tmp_path_factory):
     folder = tmp_path_factory.mktemp("slice") / "mi_a2"
-    pipeline.run_build(resolve(load_profile(BASE)), folder)
+    build_adapter(load_profile(BASE), folder)
     return folder
 
 

@@ -1,8 +1,10 @@
 """Mirror arm: a mirror pocket on a solid wedge, and the carriage that slides on its rail.
 
 Built in the camera frame K (see `adapter.cad.dims`), the same shape for both cameras:
-- the pocket holds the square glass on its seat (pocket = stock + fit clearance), four lip tabs
-  reach `mirror_lip_mm` over the glass's edge, a push-out hole runs from the seat to the bed face;
+- the pocket holds the square glass on its seat (pocket = stock + fit clearance); its rim stops
+  flush with the glass's front face, and two thin lip tabs on the +/-u edges reach
+  `mirror_lip_mm` over the glass (`mirror_lip_thickness_mm` thick); a push-out hole runs from the
+  seat to the bed face;
 - behind the seat (away from the camera) a wedge fills the corner between the seat, the
   carriage face (Y = const) and the bed face (Z = const, the highest Z), so all structure stays
   behind the mirror plane or beside the mirror, out of both ray bundles;
@@ -68,10 +70,11 @@ def _mirror_box(d: ArmDims, lo, hi) -> Solid:
 
 
 def _tabs(d: ArmDims) -> list[Solid]:
+    """The two lip tabs on the +/-u edges, standing on the rim's top (overlapping it by the
+    cutter overlap so the fuse is a clean volume) and reaching `lip` over the glass."""
     ov, t = CUTTER_OVERLAP_MM, d.lip_tab_length_mm / 2
-    a, li, n0, n1 = d.pocket_half_mm + ov, d.lip_inner_half_mm, d.lip_under_n_mm, d.lip_top_n_mm
-    return [_mirror_box(d, (-t, li, n0), (t, a, n1)), _mirror_box(d, (-t, -a, n0), (t, -li, n1)),
-            _mirror_box(d, (li, -t, n0), (a, t, n1)), _mirror_box(d, (-a, -t, n0), (-li, t, n1))]
+    a, li, n0, n1 = d.rim_half_mm, d.lip_inner_half_mm, d.lip_under_n_mm - ov, d.lip_top_n_mm
+    return [_mirror_box(d, (li, -t, n0), (a, t, n1)), _mirror_box(d, (-a, -t, n0), (-li, t, n1))]
 
 
 def find_seat_face(part: Solid, d: ArmDims) -> Face:
@@ -112,7 +115,7 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     solid = fuse_all(body, [carriage, boss], f"{camera} arm body")
 
     pocket = _mirror_box(d, (-d.pocket_half_mm, -d.pocket_half_mm, d.seat_n_mm),
-                         (d.pocket_half_mm, d.pocket_half_mm, d.lip_top_n_mm + ov))
+                         (d.pocket_half_mm, d.pocket_half_mm, d.lip_under_n_mm + ov))
     cavity = box((-d.cavity_half_x_mm, d.cavity_y_mm[0], z0 - ov),
                  (d.cavity_half_x_mm, d.cavity_y_mm[1], z1 + ov))
     sx = sorted((wd * (d.cavity_half_x_mm - ov), wd * (d.carriage_half_x_mm + ov)))

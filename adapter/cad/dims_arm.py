@@ -21,8 +21,10 @@ PUSH_OUT_HOLE_MAX_MM = 6.0
 PUSH_OUT_HOLE_MIN_MM = 1.5
 """Smallest useful push-out hole: a straightened paper clip."""
 LIP_TAB_FRACTION = 1.0 / 3.0
-"""Each of the four lip tabs spans this fraction of the mirror's side, so the rim flexes when
-the glass is snapped in (a continuous lip would not let it in)."""
+"""Each of the two lip tabs spans this fraction of the mirror's side, so the rim flexes when
+the glass is snapped in (a continuous lip would not let it in). The tabs sit on the two edges
+across the figure plane (at +/-u): there the camera looks nearly square-on, so a tab shades
+little; on the +/-v edges it would cut the figure-plane view the optics depend on."""
 HOLLOW_MIN_BETA_DEG = 45.0
 """The wedge behind the seat is hollowed from the bed face only when beta >= this: the hollow's
 ceiling (the seat plate's rear) then overhangs at most 45 deg and prints without support."""
@@ -170,8 +172,8 @@ def arm_dims(d: ResolvedDesign, name: CameraName, bed_side: float, plate_outer_k
     side, thick = mirror.side_mm, mirror.thickness_mm
     seat_n = -thick if mirror.kind == "first_surface" else 0.0
     reflect_offset = -seat_n
-    lip_under = seat_n + thick + fits.mirror_pocket_clearance_mm
-    lip_top = lip_under + w
+    lip_under = seat_n + thick + fits.mirror_pocket_clearance_mm  # the rim's top, too
+    lip_top = lip_under + d.mirror_lip_thickness_mm
     rear = seat_n - w
     a_p = side / 2 + fits.mirror_pocket_clearance_mm
     rim = a_p + w
@@ -179,7 +181,9 @@ def arm_dims(d: ResolvedDesign, name: CameraName, bed_side: float, plate_outer_k
     def yz(v: float, n: float) -> tuple[float, float]:
         return v * cb + n * sb, b_m + v * sb - n * cb
 
-    p1, f1, f2, p2 = yz(-rim, rear), yz(-rim, lip_top), yz(rim, lip_top), yz(rim, rear)
+    # The rim stops flush with the glass's front face (plus the pocket clearance): anything
+    # standing proud of the reflecting plane shades its edges. Only the lip tabs rise above it.
+    p1, f1, f2, p2 = yz(-rim, rear), yz(-rim, lip_under), yz(rim, lip_under), yz(rim, rear)
 
     c_s = fits.slider_clearance_mm
     rail = d.fasteners.screw_clearance_hole_mm + 2 * w  # the clamp screw bears on a full face

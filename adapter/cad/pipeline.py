@@ -1,14 +1,9 @@
-"""The build: resolved design -> parts -> checks -> exports, each step timed.
-
-Files are written to a staging folder, reloaded and checked there, and moved into the output
-folder only when every check passes; otherwise `CheckFailed` is raised and no printable file
-is left behind.
-"""
+"""CAD stages of the build: parts, print meshes and their validity, exports and the checks of
+the written files, each step timed. `adapter.build` runs them with the design gate in between
+and writes everything through a staging folder."""
 
 from __future__ import annotations
 
-import json
-import shutil
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -19,9 +14,7 @@ from adapter.cad.assembly import (
     PRINTED_PARTS,
     BuiltAdapter,
     bed_layout,
-    build_parts,
     supports,
-    tessellate_all,
 )
 from adapter.cad.export import (
     read_3mf_objects,
@@ -30,13 +23,7 @@ from adapter.cad.export import (
     write_step,
     write_stl,
 )
-from adapter.cad.validity import (
-    bundle_failures,
-    interference_failures,
-    mesh_failures,
-    overhang_area_mm2,
-)
-from adapter.design import ResolvedDesign
+from adapter.cad.validity import mesh_failures, overhang_area_mm2
 from adapter.errors import CheckFailed
 
 
@@ -64,21 +51,6 @@ def part_failures(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> li
     for n in PRINTED_PARTS:
         out += mesh_failures(n, meshes[n], built.solid(n).volume, built.genus(n),
                              (p.bed_x_mm, p.bed_y_mm), p.max_height_mm)
-    return out
-
-
-def assembly_failures(built: BuiltAdapter) -> list[str]:
-    """Interference (parts and phone dummy) and bundle intrusion at both slider ends."""
-    t = built.design.slider_travel_mm
-    out = []
-    placed = {}
-    for off in (-t, t):
-        placed[off] = built.placed_meshes(off)
-        out += interference_failures(placed[off], f"at-{off:+g}mm")
-    printed = {off: {n: m for n, m in meshes.items() if n != "phone_dummy"}
-               for off, meshes in placed.items()}
-    arms = {n: built.arms[f"arm_{n}"].dims for n in ("front", "back")}
-    out += bundle_failures(built.design, arms, printed, built.dims.cradle.inner_half_z_mm)
     return out
 
 
@@ -129,42 +101,21 @@ def _file_failures(built: BuiltAdapter, stage: Path) -> list[str]:
     return out
 
 
-def run_build(design: ResolvedDesign, out_dir: Path, timer: Timer | None = None) -> dict:
-    """Build, check and export the adapter for `design` into `out_dir`. Returns the build
-    report (also written as build.json). Raises CheckFailed (nothing printable written) or
-    ProfileError."""
-    timer = timer or Timer()
-    try:
-        built = timer.run("parts", build_parts, design)
-    except ValueError as exc:  # a boolean that did not give one valid solid
-        raise CheckFailed([f"solid: {exc} vs one valid solid"]) from exc
-    timer.run("tessellate", tessellate_all, built)
-    meshes = print_meshes(built)
-    failures = timer.run("check-parts", part_failures, built, meshes)
-    failures += timer.run("check-assembly", assembly_failures, built)
+def export_printables(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh], folder: Path,
+                      timer: Timer) -> list[str]:
+    """Write the STL per part, the 3MF plate and the STEP assembly into `folder`, then reload
+    and check them. Returns the names written; raises CheckFailed if a written file fails."""
+    laid = plate(built, meshes)
+    names = []
+    for n in PRINTED_PARTS:
+        timer.run("export-stl", write_stl, meshes[n], folder / f"{n}.stl")
+        names.append(f"{n}.stl")
+    timer.run("export-3mf", write_3mf, laid, folder / "plate.3mf")
+    timer.run("export-step", write_step, built.assembly_solids(0.0), folder / "assembly.step")
+    failures = timer.run("check-files", _file_failures, built, folder)
     if failures:
         raise CheckFailed(failures)
-    laid = plate(built, meshes)
-
-    out_dir.mkdir(parents=True, exist_ok=True)
-    stage = out_dir / ".staging"
-    shutil.rmtree(stage, ignore_errors=True)
-    stage.mkdir()
-    try:
-        for n in PRINTED_PARTS:
-            timer.run("export-stl", write_stl, meshes[n], stage / f"{n}.stl")
-        timer.run("export-3mf", write_3mf, laid, stage / "plate.3mf")
-        timer.run("export-step", write_step, built.assembly_solids(0.0), stage / "assembly.step")
-        failures = timer.run("check-files", _file_failures, built, stage)
-        if failures:
-            raise CheckFailed(failures)
-        report = build_report(built, meshes)
-        for f in sorted(stage.iterdir()):
-            f.replace(out_dir / f.name)
-    finally:
-        shutil.rmtree(stage, ignore_errors=True)
-    (out_dir / "build.json").write_text(json.dumps(report, indent=2, sort_keys=True) + "\n")
-    return report
+    return [*names, "plate.3mf", "assembly.step"]
 
 
 def build_report(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> dict:

@@ -1,6 +1,6 @@
-"""Mesh checks (trimesh / manifold3d): printable solids, interference between parts, and the
-ray bundles each mirror needs kept clear. Every check returns failure lines
-"check-name: number vs target" (empty when it passes)."""
+"""Mesh checks (trimesh / manifold3d): printable solids and interference between parts. Every
+check returns failure lines "check-name: number vs target" (empty when it passes). The views'
+clearance is the design gate's (`adapter.gate.occlusion`)."""
 
 from __future__ import annotations
 
@@ -10,20 +10,12 @@ import manifold3d
 import numpy as np
 import trimesh
 
-from adapter.cad.dims import ArmDims
-from adapter.design import CAMERA_NAMES, ResolvedDesign
-
 VOLUME_TOLERANCE = 0.005
 """Tessellated volume within 0.5 % of the B-rep solid's."""
 INTERFERENCE_LIMIT_MM3 = 1e-3
 """Largest intersection volume between two parts counted as no interference (mesh noise)."""
 BED_Z_TOLERANCE_MM = 1e-6
 """A print lies on z = 0 to within this."""
-REFLECTED_BUNDLE_LENGTH_MM = 300.0
-"""How far the reflected view is followed past the mirror: beyond the whole adapter."""
-BUNDLE_LIFT_MM = 0.05
-"""The bundles start this far in front of the lip plane: the pocket rim and lips (which may
-cover `mirror_lip_mm` of the glass's edge) are the only structure allowed closer."""
 
 
 def genus(mesh: trimesh.Trimesh) -> int:
@@ -92,60 +84,6 @@ def interference_failures(meshes: dict[str, trimesh.Trimesh], where: str) -> lis
         if vol > INTERFERENCE_LIMIT_MM3:
             out.append(f"interference-{na}-{nb}-{where}: {vol:.4f} mm^3 vs <= "
                        f"{INTERFERENCE_LIMIT_MM3:g} mm^3")
-    return out
-
-
-def bundles(design: ResolvedDesign, arm: ArmDims, slider_offset_mm: float
-            ) -> dict[str, trimesh.Trimesh]:
-    """The camera-to-mirror and mirror-to-scene ray bundles of one camera (phone frame), toward
-    the lip opening, starting `BUNDLE_LIFT_MM` in front of the lip plane."""
-    name = arm.camera
-    cam, mirror = design.cameras[name], design.mirrors[name]
-    m = mirror.mirror2phone(slider_offset_mm, cam.axis)
-    u, v, n, centre = m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3]
-    half = arm.lip_inner_half_mm
-    lift = arm.lip_top_n_mm + BUNDLE_LIFT_MM
-    c = cam.centre_mm
-    c_virtual = c - 2 * np.dot(c - centre, n) * n
-    corners = [centre + su * half * u + sv * half * v for su in (-1, 1) for sv in (-1, 1)]
-    near, far = [], []
-    for q in corners:
-        # camera ray C -> q, cut at the lifted plane (n = lift)
-        dc = q - c
-        t = (np.dot(c - centre, n) - lift) / np.dot(c - centre, n)
-        near.append(c + t * dc)
-        # reflected ray from the virtual camera through q, from the lifted plane on
-        dr = (q - c_virtual) / np.linalg.norm(q - c_virtual)
-        s = lift / np.dot(dr, n)
-        far.append((q + s * dr, q + (s + REFLECTED_BUNDLE_LENGTH_MM) * dr))
-    to_mirror = trimesh.convex.convex_hull(np.array([c, *near]))
-    to_scene = trimesh.convex.convex_hull(np.array([p for pair in far for p in pair]))
-    return {f"{name}-camera-to-mirror": to_mirror, f"{name}-mirror-to-scene": to_scene}
-
-
-def bundle_failures(design: ResolvedDesign, arms: dict[str, ArmDims],
-                    meshes_at: dict[float, dict[str, trimesh.Trimesh]],
-                    phone_half_z_mm: float) -> list[str]:
-    """Intrusion of any printed part into any bundle, at each slider offset in `meshes_at`.
-    The slab |z| < `phone_half_z_mm` (the phone and its clearance) is left out of the
-    mirror-to-scene bundles for the cradle: there the phone's own end blocks the view."""
-    out = []
-    big = 1e4
-    slab = to_manifold(trimesh.creation.box(bounds=[(-big, -big, -phone_half_z_mm),
-                                                    (big, big, phone_half_z_mm)]))
-    for off, meshes in meshes_at.items():
-        for n in CAMERA_NAMES:
-            for bname, b in bundles(design, arms[n], off).items():
-                for pname, mesh in sorted(meshes.items()):
-                    if pname == "cradle" and bname.endswith("mirror-to-scene"):
-                        if not _bounds_overlap(b.bounds, mesh.bounds):
-                            continue
-                        vol = float(((to_manifold(b) - slab) ^ to_manifold(mesh)).volume())
-                    else:
-                        vol = intersection_volume(b, mesh)
-                    if vol > INTERFERENCE_LIMIT_MM3:
-                        out.append(f"bundle-{bname}-{pname}-at-{off:+g}mm: {vol:.4f} mm^3 vs "
-                                   f"<= {INTERFERENCE_LIMIT_MM3:g} mm^3")
     return out
 
 

@@ -93,6 +93,12 @@ class Design(Strict):
     mirror_lip_mm: float = quantity(
         "How far the pocket's retaining lips reach over the mirror's edge.", ge=0.3, le=1.5,
         default=1.0, reason="holds the glass while covering little of it (at most 1.5 mm).")
+    mirror_lip_thickness_mm: float = quantity(
+        "Thickness of the retaining lips over the mirror's front face.", ge=0.4, le=3.0,
+        default=0.8,
+        reason="four 0.2 mm layers hold a glued mirror, and a lip stands proud of the glass by "
+               "this much: every 0.1 mm of it shades about 0.1 mm more of the mirror's edge at "
+               "the oblique angles these mirrors are seen at.")
     camera_window_margin_mm: float = quantity(
         "Extra room around each camera's ray bundle where the cradle is cut away.",
         ge=0, le=10, default=1.0, reason="covers placement error of the phone in its cradle.")

@@ -1,0 +1,201 @@
+"""The design gate: checks of the geometry that will be printed, before anything is exported.
+
+1. The mirrors' reflecting planes are read off the built arms (`adapter.gate.poses`) at the
+   design b_m and at both ends of the slider travel, and compared with the design.
+2. The full optics model runs on those poses (clear apertures as built) and is compared with
+   the targets (`adapter.targets`).
+3. Interference between all parts and the phone dummy at both ends of the slider travel.
+4. Occlusion: each view's rays against every part, the phone dummy and the other mirror
+   (`adapter.gate.occlusion`), at the design b_m and both ends of the travel.
+5. Printability: one valid solid per part, watertight meshes of the designed genus on the bed.
+
+Every check becomes a `Check`; a failed one is one line naming it, the number and the target.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import manifold3d
+import numpy as np
+
+from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
+from adapter.cad.validity import INTERFERENCE_LIMIT_MM3, interference_failures, to_manifold
+from adapter.design import CAMERA_NAMES
+from adapter.gate.occlusion import Bundle, BundleResult, trace
+from adapter.gate.poses import PoseReading, built_rig
+from adapter.optics import subject_direction
+from adapter.targets import Check, target_checks
+from analysis import model
+from analysis.model import ModelResult
+from analysis.rig import Rig
+from analysis.views import View, clip_polygon, rig_views
+
+POSE_TOLERANCE_MM = 0.01
+"""Largest allowed distance between a read-back reflecting plane centre and the design's."""
+POSE_TOLERANCE_DEG = 0.01
+"""Largest allowed angle between a read-back mirror normal and the design's."""
+SCENE_REACH_MM = 400.0
+"""How far past the mirror the view's rays are followed: well beyond the whole adapter."""
+BASE_ROWS = 9
+"""Rows 0-8 of a view's half-spaces are its mirror edges, frustum and mirror plane; the rest are
+occluders (the phone's clamped end edge), which bound the usable aperture too."""
+
+
+@dataclass(frozen=True)
+class GateResult:
+    """Everything the gate found; `checks` in the order run."""
+
+    checks: tuple[Check, ...]
+    model: ModelResult
+    model_by_offset: dict[float, ModelResult]
+    poses: dict[float, dict[str, PoseReading]]
+    occlusion: dict[float, dict[str, BundleResult]]
+    rig: Rig
+    views: tuple[View, View]
+    seconds: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def passed(self) -> bool:
+        return all(c.passed for c in self.checks)
+
+    def failures(self) -> list[str]:
+        return [c.line() for c in self.checks if not c.passed]
+
+
+def offsets(built: BuiltAdapter) -> tuple[float, float, float]:
+    t = built.design.slider_travel_mm
+    return (-t, 0.0, t)
+
+
+def _pose_checks(poses: dict[float, dict[str, PoseReading]]) -> list[Check]:
+    out = []
+    for cam in CAMERA_NAMES:
+        worst_mm = max(p[cam].offset_from_design_mm for p in poses.values())
+        worst_deg = max(p[cam].tilt_from_design_deg for p in poses.values())
+        brep_mm = max(p[cam].joint_vs_brep_mm for p in poses.values())
+        brep_deg = max(p[cam].joint_vs_brep_deg for p in poses.values())
+        ok = (worst_mm <= POSE_TOLERANCE_MM and worst_deg <= POSE_TOLERANCE_DEG
+              and brep_mm <= POSE_TOLERANCE_MM and brep_deg <= POSE_TOLERANCE_DEG)
+        out.append(Check(
+            f"geometry.mirror_pose.{cam}", ok, f"{worst_mm:.4f} mm, {worst_deg:.4f} deg off",
+            f"<= {POSE_TOLERANCE_MM:g} mm, <= {POSE_TOLERANCE_DEG:g} deg",
+            f"reflecting plane read off the built arm at the slider's ends and middle; joint vs "
+            f"seat-face B-rep {brep_mm:.1e} mm, {brep_deg:.1e} deg", worst_mm,
+            POSE_TOLERANCE_MM))
+    return out
+
+
+def usable_aperture(view: View) -> np.ndarray:
+    """The view's mirror polygon (mirror inside the real FOV) cut by its occluder planes."""
+    poly, labels = view.polygon_mm, list(view.polygon_labels)
+    for row in view.halfspaces[BASE_ROWS:]:
+        if np.linalg.norm(row[:3]) > 0:
+            poly, labels = clip_polygon(poly, labels, row[:3], view.centre_mm, "occluder")
+    return poly
+
+
+def glass_solid(pose: np.ndarray, side_mm: float, thickness_mm: float, kind: str
+                ) -> manifold3d.Manifold:
+    """The mirror's glass at a read-back pose: behind the reflecting plane for a first-surface
+    mirror, in front of it (toward the camera) for a back-surface one."""
+    n0 = -thickness_mm if kind == "first_surface" else 0.0
+    box = manifold3d.Manifold.cube([side_mm, side_mm, thickness_mm]).translate(
+        [-side_mm / 2, -side_mm / 2, n0])
+    return box.transform(pose[:3, :4])
+
+
+def _occlusion(built: BuiltAdapter, offset: float, views: tuple[View, View],
+               poses: dict[str, PoseReading], d_min_m: float | None) -> dict[str, BundleResult]:
+    design = built.design
+    placed = {n: to_manifold(m) for n, m in built.placed_meshes(offset).items()}
+    glass = {f"mirror_{n}": glass_solid(poses[n].mirror2phone, design.mirrors[n].side_mm,
+                                        design.mirrors[n].thickness_mm, design.mirrors[n].kind)
+             for n in CAMERA_NAMES}
+    out = {}
+    for i, cam in enumerate(CAMERA_NAMES):
+        view, other = views[i], views[1 - i]
+        if view.empty_reason is not None:
+            continue
+        obstacles = {**placed, **{k: v for k, v in glass.items() if k != f"mirror_{cam}"}}
+        bundle = Bundle(cam, design.cameras[cam].centre_mm, usable_aperture(view),
+                        view.centre_mm, SCENE_REACH_MM)
+        reach = 1000.0 * d_min_m if d_min_m is not None else None
+
+        def in_common(points, dirs, _c=view.centre_mm, _o=other, _r=reach):
+            if _r is None:
+                return np.ones(len(points), bool)
+            start = points - _c
+            ahead = _c + dirs * (_r + np.einsum("ij,ij->i", start, dirs))[:, None]
+            return _o.contains(ahead)
+
+        out[cam] = trace(bundle, obstacles, in_common)
+    return out
+
+
+def _occlusion_checks(occ: dict[float, dict[str, BundleResult]]) -> list[Check]:
+    out = []
+    for cam in CAMERA_NAMES:
+        results = [(off, r[cam]) for off, r in occ.items() if cam in r]
+        if not results:
+            out.append(Check(f"occlusion.{cam}", False, "no usable view", "0 % blocked"))
+            continue
+        worst_off, worst = max(results, key=lambda x: (x[1].common_blocked_fraction,
+                                                       x[1].blocked_fraction))
+        blockers = sorted({b for _, r in results for b in r.blockers()})
+        # the own arm bounds the clear aperture by construction: the nearest *other* part
+        gaps = [o.clearance_mm for _, r in results for o in r.obstructions
+                if o.obstacle != f"arm_{cam}"]
+        clear = min(gaps) if gaps else float("inf")
+        ok = not blockers
+        value = (f"{100 * worst.common_blocked_fraction:.2f} % of the common view blocked "
+                 f"(slider {worst_off:+g} mm)" if blockers else
+                 f"clear ({sum(r.rays for _, r in results)} rays; nearest part {clear:.2f} mm "
+                 "from the rays)")
+        out.append(Check(f"occlusion.{cam}", ok, value, "nothing in the view",
+                         f"blocked by {', '.join(blockers)}" if blockers else "",
+                         100 * worst.common_blocked_fraction, 0.0))
+    return out
+
+
+def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
+    """Run every check on a built (and tessellated) adapter. `print_failures` are the mesh
+    validity failures already found for the printed parts (empty when valid)."""
+    seconds: dict[str, float] = {}
+    t0 = time.perf_counter()
+    design = built.design
+    direction = subject_direction(design)
+    poses, by_offset, views_at, rigs = {}, {}, {}, {}
+    for off in offsets(built):
+        rigs[off], poses[off] = built_rig(built, off)
+        by_offset[off] = model.evaluate(rigs[off], direction)
+        views_at[off] = rig_views(rigs[off])
+    checks = _pose_checks(poses)
+    result = by_offset[0.0]
+    checks += target_checks(result, design.targets)
+    seconds["poses-and-optics"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    interference = []
+    for off in offsets(built):
+        if off != 0.0:
+            interference += interference_failures(built.placed_meshes(off), f"at-{off:+g}mm")
+    checks.append(Check("assembly.interference", not interference,
+                        "none" if not interference else f"{len(interference)} overlaps",
+                        f"<= {INTERFERENCE_LIMIT_MM3:g} mm^3 between any two parts",
+                        "; ".join(interference)))
+    seconds["interference"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    occ = {off: _occlusion(built, off, views_at[off], poses[off], by_offset[off].d_min_m)
+           for off in offsets(built)}
+    checks += _occlusion_checks(occ)
+    seconds["occlusion"] = time.perf_counter() - t0
+
+    checks.append(Check("print.parts", not print_failures,
+                        "valid" if not print_failures else f"{len(print_failures)} problems",
+                        f"one valid watertight solid of the designed genus per part "
+                        f"({', '.join(PRINTED_PARTS)}), on the bed", "; ".join(print_failures)))
+    return GateResult(tuple(checks), result, by_offset, poses, occ, rigs[0.0], views_at[0.0],
+                      seconds)
