@@ -107,9 +107,10 @@ def test_impossible_design_is_answered_in_words_without_nan(tmp_path, capsys):
 
 
 def test_optimize_json_is_strict(tmp_path):
-    assert main(["optimize", str(PROFILE), "--sizes", "30", "--out", str(tmp_path)]) == 0
+    assert main(["optimize", str(PROFILE), "--sizes", "30", "--out", str(tmp_path),
+                 "--set", "targets.max_d_min_m=4"]) == 0
     data = _strict_json(tmp_path / "mi_a2" / "optimize.json")
-    [failed] = data["current"]["failed_targets"]
+    [failed] = data["current"]["failed_targets"]  # the paper's design needs 4.5 m
     assert failed.startswith("optics.d_min: ") and "(target <= 4 m)" in failed
     assert set(data["sensitivity"]) == {"current", "best"}
 

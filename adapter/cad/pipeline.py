@@ -61,8 +61,8 @@ def plate(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]
     sizes = {n: tuple(meshes[n].extents[:2]) for n in PRINTED_PARTS}
     centres = bed_layout(sizes, (p.bed_x_mm, p.bed_y_mm))
     if centres is None:
-        raise CheckFailed([f"bed-layout: parts {sizes} vs bed {p.bed_x_mm:g} x "
-                           f"{p.bed_y_mm:g} mm"])
+        raise CheckFailed([f"print.bed_layout: parts {sizes} (target on a {p.bed_x_mm:g} x "
+                           f"{p.bed_y_mm:g} mm bed)"])
     out = []
     for n in PRINTED_PARTS:
         m = meshes[n].copy()
@@ -114,7 +114,7 @@ def export_printables(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh], f
     timer.run("export-step", write_step, built.assembly_solids(0.0), folder / "assembly.step")
     failures = timer.run("check-files", _file_failures, built, folder)
     if failures:
-        raise CheckFailed(failures)
+        raise CheckFailed([f"print.files: {f}" for f in failures])
     return [*names, "plate.3mf", "assembly.step"]
 
 

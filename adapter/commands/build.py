@@ -1,69 +1,126 @@
 """`build`: build the adapter from a profile, run the design gate, export the printable parts
-(STL per part, a 3MF plate, a STEP assembly) and the design-review report to DIR/<name>/."""
+(STL per part, a 3MF plate, a STEP assembly) and the design-review report to DIR/<name>/.
+Several profiles build in parallel processes; one failing profile does not stop the others."""
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+from concurrent.futures import ProcessPoolExecutor
 
 from adapter.commands.common import add_profile_args, output_dir
+from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED
 
 HELP = "build the adapter, check it (design gate) and export the parts and the report"
 EXAMPLES = """examples:
   python -m adapter build phones/mi_a2.yaml
   python -m adapter build phones/mi_a2.yaml --out /tmp/out --set design.mirror.angle_deg=50
   python -m adapter build phones/mi_a2.yaml --force     # export even if a check fails
+  python -m adapter build phones/*.yaml --jobs 2        # several phones in parallel
 """
 
 
 def register(sub) -> None:
     p = sub.add_parser("build", help=HELP, description=HELP.capitalize() + ".",
                        epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_profile_args(p)
+    add_profile_args(p, many=True)
     p.add_argument("--force", action="store_true",
                    help="write the printable files even when a check fails (exit status 1 "
                         "all the same)")
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, metavar="N",
+                   help="parallel processes for several profiles (default: the CPU count)")
     p.set_defaults(run=run)
 
 
-def run(args) -> int:
+def _build_one(path: str, overrides: list[str], out: str, force: bool, quiet: bool,
+               show_progress: bool, debug: bool = False) -> tuple[int, list[str]]:
+    """Build one profile; returns (exit status, the lines to print). Runs in a worker process
+    for several profiles, so it reports instead of raising (unless `debug`)."""
     from adapter.design import resolve
+    from adapter.errors import CheckFailed, ProfileError
     from adapter.profile import load_profile
 
-    loaded = load_profile(args.profile, args.overrides)
-    resolve(loaded)  # bad input is reported before the 3 s CAD import
-    target = output_dir(args.out, loaded.name)
-    show = not args.quiet and sys.stderr.isatty()
-
-    def progress(stage: str, seconds: float) -> None:
-        if show:
-            print(f"  {stage:14s} {seconds:6.2f} s", file=sys.stderr, flush=True)
-
-    if show:
-        print(f"building {loaded.shown}", file=sys.stderr, flush=True)
-    from adapter.build import build_adapter  # imports build123d
-    from adapter.errors import CheckFailed
-
+    lines: list[str] = []
     try:
-        outcome = build_adapter(loaded, target, force=args.force, progress=progress)
+        loaded = load_profile(path, overrides)
+        resolve(loaded)  # bad input is reported before the 3 s CAD import
+        target = output_dir(out, loaded.name)
+
+        def progress(stage: str, seconds: float) -> None:
+            if show_progress:
+                print(f"  {loaded.name}: {stage:14s} {seconds:6.2f} s", file=sys.stderr,
+                      flush=True)
+
+        from adapter.build import build_adapter  # imports build123d
+
+        outcome = build_adapter(loaded, target, force=force, progress=progress)
+    except ProfileError as exc:
+        if debug:
+            raise
+        return EXIT_BAD_INPUT, [p.render() for p in exc.problems]
     except CheckFailed as exc:
+        if debug:
+            raise
         rejected = target.with_name(target.name + ".rejected")
-        if not args.quiet:
-            where = target if args.force else rejected
-            print(f"design gate failed; report: {where}/report.html"
-                  + ("" if args.force else f" (nothing printable written; {target} is as it "
-                                           "was)"), file=sys.stderr)
-        raise exc
-    if not args.quiet:
+        where = target if force else rejected
+        tail = "" if force else f" (nothing printable written; {target} is as it was)"
+        return EXIT_CHECK_FAILED, [f"FAILED {f}" for f in exc.failures] + [
+            f"{loaded.name}: design gate failed; report: {where}/report.html{tail}"]
+    if not quiet:
         m = outcome.gate.model
         d_min = "never" if m.d_min_m is None else f"{m.d_min_m:.2f} m"
-        print(f"{loaded.profile.phone.name}: all {len(outcome.gate.checks)} checks pass; "
-              f"d_min {d_min}, baseline {m.baseline_mm:.1f} mm")
+        lines.append(f"{loaded.profile.phone.name}: all {len(outcome.gate.checks)} checks "
+                     f"pass; d_min {d_min}, baseline {m.baseline_mm:.1f} mm")
         for name, part in outcome.facts["parts"].items():
             supports = "needs supports" if part["supports_needed"] else "no supports"
             size = " x ".join(f"{x:g}" for x in part["print_size_mm"])
-            print(f"  {name:10s} {part['volume_mm3'] / 1000:6.2f} cm^3  "
-                  f"{outcome.facts['bom']['filament_g'][name]:5.1f} g  {size} mm  {supports}")
-        print(f"written: {outcome.folder}/ (report.html, STL, 3MF, STEP)")
-    return 0
+            lines.append(f"  {name:10s} {part['volume_mm3'] / 1000:6.2f} cm^3  "
+                         f"{outcome.facts['bom']['filament_g'][name]:5.1f} g  {size} mm  "
+                         f"{supports}")
+        lines.append(f"written: {outcome.folder}/ (report.html, STL, 3MF, STEP)")
+    return 0, lines
+
+
+def _emit(code: int, lines: list[str], quiet: bool) -> None:
+    for line in lines:
+        if code == 0:
+            print(line)
+        elif not (quiet and "design gate failed" in line):
+            print(line, file=sys.stderr)
+
+
+def run(args) -> int:
+    if args.jobs < 1:
+        from adapter.errors import ProfileError
+
+        raise ProfileError.single("build", "--jobs", "must be at least 1", value=args.jobs,
+                                  has_value=True)
+    show = not args.quiet and sys.stderr.isatty()
+    if len(args.profiles) == 1:
+        code, lines = _build_one(args.profiles[0], args.overrides, args.out, args.force,
+                                 args.quiet, show, args.debug)
+        _emit(code, lines, args.quiet)
+        return code
+    jobs = min(args.jobs, len(args.profiles))
+    results = {}
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        futures = {p: pool.submit(_build_one, p, args.overrides, args.out, args.force,
+                                  args.quiet, False) for p in args.profiles}
+        for path, future in futures.items():
+            try:
+                results[path] = future.result()
+            except Exception as exc:  # a crashed worker must not hide the other profiles
+                results[path] = (EXIT_CHECK_FAILED, [f"FAILED {path}: {type(exc).__name__}: "
+                                                     f"{exc}"])
+            _emit(*results[path], args.quiet)
+    failed = [p for p, (code, _) in results.items() if code]
+    if not args.quiet or failed:
+        print(f"built {len(results) - len(failed)} of {len(results)} profiles"
+              + (f"; failed: {', '.join(failed)}" if failed else ""),
+              file=sys.stderr if failed else sys.stdout)
+    if not failed:
+        return 0
+    return EXIT_CHECK_FAILED if any(results[p][0] == EXIT_CHECK_FAILED for p in failed) \
+        else EXIT_BAD_INPUT

@@ -1,0 +1,30 @@
+"""A small seeded sample of the design-space sweep (the full 200 run from
+bench/bench_sweep.py, or here with `-m slow`): never an exception, never an invalid file."""
+
+from __future__ import annotations
+
+import pytest
+
+from adapter.sweep import sweep
+
+SEED = 2026
+
+
+def _assert_sound(outcomes):
+    errors = [o for o in outcomes if o.kind == "error"]
+    assert not errors, "\n".join(r for o in errors for r in o.reasons)
+    for o in outcomes:
+        assert o.kind in ("pass", "gate", "refused")
+        if o.kind != "pass":
+            assert o.reasons
+
+
+def test_sweep_sample(tmp_path):
+    _assert_sound(sweep(4, SEED, tmp_path))
+
+
+@pytest.mark.slow
+def test_full_sweep(tmp_path):
+    outcomes = sweep(200, SEED, tmp_path)
+    _assert_sound(outcomes)
+    assert len(outcomes) == 200
