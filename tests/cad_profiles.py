@@ -46,11 +46,13 @@ EXTREMES: dict[str, dict] = {
                               "corner_radius_mm": 5},
         "cameras.front.optical_centre": {"from_top_mm": 10, "from_left_mm": 100},
     },
-    # smallest mirror and thinnest glass at the shallowest angle; b_m 14 mm, the nearest to the
-    # schema's 5 mm at which the arm clears the cradle at -travel
-    "small_mirror_30deg": {
+    # smallest mirror and thinnest glass at a shallow angle; b_m 14 mm, the nearest to the
+    # schema's 5 mm at which the arm clears the cradle at -travel. 38 deg, not the schema's 30:
+    # below about 38 deg the reflected views fold back over the cradle's end and the gate's
+    # occlusion check refuses the design (test_views_crossing_over_the_other_arm_fail_...)
+    "small_mirror_38deg": {
         "design.mirror": {"side_mm": 10, "thickness_mm": 0.5, "kind": "first_surface",
-                          "angle_deg": 30, "distance_mm": 14},
+                          "angle_deg": 38, "distance_mm": 14},
     },
     # largest mirror, thickest glass, steepest angle, back-surface: b_m raised to 60 mm, the
     # nearest distance at which the arm clears the cradle at -travel

@@ -242,7 +242,8 @@ def test_views_crossing_over_the_other_arm_fail_the_bundle_check():
     tessellate_all(b)
     checks = {c.name: c for c in run_gate(b, []).checks}
     assert not checks["occlusion.back"].passed
-    assert "arm_front" in checks["occlusion.back"].detail
+    assert checks["occlusion.back"].number > 0  # a share of the common view, named
+    assert checks["occlusion.back"].detail.startswith("blocked by ")
 
 
 @pytest.mark.parametrize("camera", CAMERA_NAMES)

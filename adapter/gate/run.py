@@ -148,12 +148,17 @@ def _occlusion_checks(occ: dict[float, dict[str, BundleResult]]) -> list[Check]:
         gaps = [o.clearance_mm for _, r in results for o in r.obstructions
                 if o.obstacle != f"arm_{cam}"]
         clear = min(gaps) if gaps else float("inf")
-        ok = not blockers
-        value = (f"{100 * worst.common_blocked_fraction:.2f} % of the common view blocked "
-                 f"(slider {worst_off:+g} mm)" if blockers else
-                 f"clear ({sum(r.rays for _, r in results)} rays; nearest part {clear:.2f} mm "
-                 "from the rays)")
-        out.append(Check(f"occlusion.{cam}", ok, value, "nothing in the view",
+        ok = all(r.common_blocked == 0 for _, r in results)
+        rays = sum(r.rays for _, r in results)
+        if not ok:
+            value = (f"{100 * worst.common_blocked_fraction:.2f} % of the common view blocked "
+                     f"(slider {worst_off:+g} mm)")
+        elif blockers:
+            value = (f"common view clear; {100 * worst.blocked_fraction:.2f} % of the rest of "
+                     f"the view blocked (slider {worst_off:+g} mm)")
+        else:
+            value = f"clear ({rays} rays; nearest part {clear:.2f} mm from the rays)"
+        out.append(Check(f"occlusion.{cam}", ok, value, "nothing in the common view",
                          f"blocked by {', '.join(blockers)}" if blockers else "",
                          100 * worst.common_blocked_fraction, 0.0))
     return out

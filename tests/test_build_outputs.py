@@ -1,0 +1,52 @@
+"""Nothing lost, nothing outside --out: an interrupt in the middle of exporting keeps the
+previous build, names cannot leave the output root, and several profiles build side by side
+with one failure not stopping the others."""
+
+from __future__ import annotations
+
+import pytest
+
+from adapter.build import build_adapter
+from adapter.cad import pipeline
+from adapter.commands.common import output_dir
+from adapter.errors import ProfileError
+from adapter.profile import load_profile
+from tests.conftest import MI_A2, run_cli
+
+
+def test_interrupt_mid_export_keeps_the_previous_build(tmp_path, monkeypatch):
+    out = tmp_path / "mi_a2"
+    out.mkdir()
+    (out / "report.html").write_text("previous")
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(pipeline, "write_step", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        build_adapter(load_profile(MI_A2), out)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["mi_a2"]  # no temporary folder left
+    assert [p.name for p in out.iterdir()] == ["report.html"]
+    assert (out / "report.html").read_text() == "previous"
+
+
+@pytest.mark.parametrize("name", ["..", ".", "", "a/b", "../evil"])
+def test_names_cannot_leave_the_output_root(tmp_path, name):
+    with pytest.raises(ProfileError):
+        output_dir(str(tmp_path), name)
+
+
+def test_a_normal_name_stays_inside(tmp_path):
+    assert output_dir(str(tmp_path), "mi_a2") == tmp_path / "mi_a2"
+
+
+def test_several_profiles_one_failing(tmp_path):
+    bad = tmp_path / "profiles" / "bad.yaml"
+    bad.parent.mkdir()
+    bad.write_text("phone: 1\n")
+    done = run_cli("build", "phones/mi_a2.yaml", str(bad), "--out", str(tmp_path / "out"),
+                   "--jobs", "2")
+    assert done.returncode == 2
+    assert (tmp_path / "out" / "mi_a2" / "cradle.stl").is_file()
+    assert "bad.yaml: phone = 1: must be a mapping" in done.stderr
+    assert "built 1 of 2 profiles; failed: " in done.stderr
