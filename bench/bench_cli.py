@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
 MI_A2 = ROOT / "phones" / "mi_a2.yaml"
 
 
@@ -51,7 +52,7 @@ def main() -> int:
     print(f"check, whole process                  "
           f"{med(wall([*py, 'check', str(MI_A2)], args.runs))}")
 
-    from adapter.build import build_adapter  # noqa: E402 - timed apart from the import
+    from adapter.build import build_adapter  # timed apart from the import
     from adapter.profile import load_profile
 
     loaded = load_profile(MI_A2)

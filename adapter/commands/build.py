@@ -105,6 +105,9 @@ def run(args) -> int:
         return code
     jobs = min(args.jobs, len(args.profiles))
     results = {}
+    # Import the CAD once here: forked workers inherit it instead of each paying the 3 s.
+    import adapter.build  # noqa: F401
+
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         futures = {p: pool.submit(_build_one, p, args.overrides, args.out, args.force,
                                   args.quiet, False) for p in args.profiles}
