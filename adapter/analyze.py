@@ -83,6 +83,15 @@ def _fmt(x: float, digits: int = 3) -> str:
     return "n/a" if x is None or not np.isfinite(x) else f"{x:.{digits}f}"
 
 
+def _two_camera_rows(title: str, rows, per_camera: dict) -> list[str]:
+    """A title line and one line per (label, unit, key, digits) with the front and back values."""
+    lines = [f"{title:32s} {'unit':>4s} {'front':>10s} {'back':>10s}"]
+    for label, unit, key, digits in rows:
+        lines.append(f"{label:32s} {unit:>4s} {_fmt(per_camera['front'][key], digits):>10s} "
+                     f"{_fmt(per_camera['back'][key], digits):>10s}")
+    return lines
+
+
 def format_table(name: str, result: dict) -> str:
     """A readable text table of `closed_form_analysis`."""
     rows = [
@@ -102,12 +111,8 @@ def format_table(name: str, result: dict) -> str:
         f"b_m {inp['mirror_distance_mm']:g} mm; subject {inp['subject_height_m']:g} m",
         f"baseline between the virtual cameras: {result['baseline_mm']:.2f} mm",
         "",
-        f"{'paper closed form':32s} {'unit':>4s} {'front':>10s} {'back':>10s}",
+        *_two_camera_rows("paper closed form", rows, result["closed_form"]),
     ]
-    cf = result["closed_form"]
-    for label, unit, key, digits in rows:
-        lines.append(f"{label:32s} {unit:>4s} {_fmt(cf['front'][key], digits):>10s} "
-                     f"{_fmt(cf['back'][key], digits):>10s}")
     if "model" in result:
         lines += ["", *format_model(result["model"])]
     return "\n".join(lines)
@@ -124,10 +129,7 @@ def format_model(m: dict) -> list[str]:
         ("extent across the figure plane", "deg", "across_deg", 2),
         ("real image filled by the mirror", "%", "image_fill_pct", 1),
     ]
-    lines = [f"{'3D model':32s} {'unit':>4s} {'front':>10s} {'back':>10s}"]
-    for label, unit, key, digits in rows:
-        lines.append(f"{label:32s} {unit:>4s} {_fmt(v['front'][key], digits):>10s} "
-                     f"{_fmt(v['back'][key], digits):>10s}")
+    lines = _two_camera_rows("3D model", rows, v)
     for name in ("front", "back"):
         if v[name]["inner_set_by"]:
             lines.append(f"  {name}: inner ray set by {v[name]['inner_set_by']}, outer by "
