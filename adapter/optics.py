@@ -8,10 +8,77 @@ back mirror), in that order.
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 
 from adapter.design import CAMERA_NAMES, CameraDesign, ResolvedDesign
 from analysis.rig import CameraPose, MirrorPose, Occluder, Rig
+
+
+@dataclass(frozen=True)
+class MirrorOpenings:
+    """What stands proud of a mirror's reflecting plane in its pocket (mm, in the mirror frame,
+    heights along the normal from the reflecting plane): the two lip tabs on the +/-u edges and
+    the pocket's rim on the +/-v edges. The arm is built from these (`adapter.cad.dims_arm`)."""
+
+    seat_n_mm: float
+    lip_inner_half_mm: float
+    lip_under_mm: float
+    lip_top_mm: float
+    pocket_half_mm: float
+
+    @property
+    def rim_top_mm(self) -> float:
+        return self.lip_under_mm  # the rim stops flush with the lips' underside
+
+    def bounds(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """(half-size, height) of the opening that bounds the view along u and along v."""
+        return (self.lip_inner_half_mm, self.lip_top_mm), (self.pocket_half_mm, self.rim_top_mm)
+
+
+def mirror_openings(design: ResolvedDesign) -> MirrorOpenings:
+    """The pocket's lips and rim around the reflecting plane: a first-surface mirror reflects
+    at its front face (the glass lies behind it), a back-surface one at its rear face (the glass
+    lies in front of it, toward the camera)."""
+    m = design.mirrors["front"]
+    clearance = design.fits.mirror_pocket_clearance_mm
+    seat = -m.thickness_mm if m.kind == "first_surface" else 0.0
+    under = seat + m.thickness_mm + clearance
+    return MirrorOpenings(seat, m.side_mm / 2 - design.mirror_lip_mm, under,
+                          under + design.mirror_lip_thickness_mm, m.side_mm / 2 + clearance)
+
+
+def clear_aperture(name: str, mirror2phone: np.ndarray, glass_half_mm: float,
+                   openings: tuple[tuple[float, float], tuple[float, float]],
+                   camera_mm: np.ndarray) -> MirrorPose:
+    """The rectangle of the reflecting plane that `camera_mm` sees past the pocket's openings.
+
+    `openings` gives, for the u and the v axis, (half-size, height above the reflecting plane)
+    of what bounds the view along that axis. In mirror coordinates, with the camera at height
+    c_z and k = h / c_z, a point p of the plane is seen iff the incoming ray, which crosses the
+    opening's plane at (1 - k) p + k c, and the outgoing one, at (1 + k) p - k c, both pass the
+    opening: per axis, the intersection of two intervals, and of the glass itself. Raises
+    ValueError if the camera is below an opening or nothing is clear.
+    """
+    u, v, n, m = (mirror2phone[:3, i] for i in range(4))
+    rel = camera_mm - m
+    cz = rel @ n
+    spans = []
+    for c, (a, h) in zip((rel @ u, rel @ v), openings, strict=True):
+        k = h / cz if cz > 0 else math.inf
+        if not k < 1:
+            raise ValueError(f"{name}: the camera is not above the mirror's lip opening")
+        lo = max(-glass_half_mm, (-a - k * c) / (1 - k), (-a + k * c) / (1 + k))
+        hi = min(glass_half_mm, (a - k * c) / (1 - k), (a + k * c) / (1 + k))
+        if not hi > lo:
+            raise ValueError(f"{name}: the lips leave no part of the mirror clear")
+        spans.append((lo, hi))
+    (u0, u1), (v0, v1) = spans
+    pose = mirror2phone.copy()
+    pose[:3, 3] = m + (u0 + u1) / 2 * u + (v0 + v1) / 2 * v
+    return MirrorPose(name, pose, u1 - u0, v1 - v0)
 
 
 def camera_pose(cam: CameraDesign) -> CameraPose:
@@ -43,14 +110,22 @@ def subject_direction(design: ResolvedDesign) -> np.ndarray | None:
     return PHONE_NORMAL if design.targets.subject_along == "phone_normal" else None
 
 
+def rig_from_mirror_poses(design: ResolvedDesign, mirror2phone: dict[str, np.ndarray]) -> Rig:
+    """The rig with each mirror at the given reflecting-plane pose, cut to the part its lips and
+    rim leave clear (`clear_aperture`). Raises ValueError if a mirror has no clear part."""
+    openings = mirror_openings(design).bounds()
+    cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
+    mirrors = tuple(clear_aperture(f"{n} mirror", mirror2phone[n],
+                                   design.mirrors[n].side_mm / 2, openings,
+                                   design.cameras[n].centre_mm) for n in CAMERA_NAMES)
+    return Rig(cams, mirrors, design.targets.subject_height_m, body_edge_occluders(design))
+
+
 def design_rig(design: ResolvedDesign, slider_offset_mm: float = 0.0) -> Rig:
     """The optical rig of a resolved design, both sliders moved `slider_offset_mm` along their
-    camera's optical axis (0: as designed). Each view is cut by the phone's clamped end edge on
-    its camera's face (`body_edge_occluders`); the adapter's own parts are not modelled."""
-    cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
-    mirrors = tuple(
-        MirrorPose(f"{n} mirror", design.mirrors[n].mirror2phone(
-            slider_offset_mm, design.cameras[n].axis), design.mirrors[n].side_mm,
-            design.mirrors[n].side_mm)
-        for n in CAMERA_NAMES)
-    return Rig(cams, mirrors, design.targets.subject_height_m, body_edge_occluders(design))
+    camera's optical axis (0: as designed), each mirror cut to its clear aperture. Each view is
+    cut by the phone's clamped end edge on its camera's face (`body_edge_occluders`); the
+    adapter's own parts are not modelled here (the design gate traces them)."""
+    poses = {n: design.mirrors[n].mirror2phone(slider_offset_mm, design.cameras[n].axis)
+             for n in CAMERA_NAMES}
+    return rig_from_mirror_poses(design, poses)

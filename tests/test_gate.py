@@ -13,8 +13,9 @@ from adapter.cad.arm import build_arm
 from adapter.cad.assembly import build_parts, tessellate_all
 from adapter.cad.export import tessellate
 from adapter.design import resolve
-from adapter.gate.poses import clear_aperture, read_pose
+from adapter.gate.poses import read_pose
 from adapter.gate.run import POSE_TOLERANCE_DEG, POSE_TOLERANCE_MM, run_gate
+from adapter.optics import clear_aperture
 from adapter.profile import load_profile
 from tests.conftest import MI_A2
 

@@ -39,7 +39,10 @@ def test_rig_poses_come_from_the_design(design):
 def test_slider_moves_both_mirrors_along_their_axes(design):
     base, moved = design_rig(design), design_rig(design, 2.0)
     for a, b, cam in zip(base.mirrors, moved.mirrors, base.cameras, strict=True):
-        assert np.allclose(b.centre_mm - a.centre_mm, 2.0 * cam.axis)
+        # the reflecting plane moves 2 mm along the axis (the clear aperture's centre within
+        # it shifts a little, as the camera sees the lips from another place)
+        assert np.allclose(a.normal, b.normal)
+        assert (b.centre_mm - a.centre_mm) @ a.normal == pytest.approx(2.0 * cam.axis @ a.normal)
     r0, r1 = evaluate(base), evaluate(moved)
     assert r1.baseline_mm > r0.baseline_mm
 

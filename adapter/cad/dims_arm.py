@@ -11,6 +11,7 @@ import numpy as np
 from adapter.cad.dims_base import CUTTER_OVERLAP_MM
 from adapter.cad.dims_base import fail as _fail
 from adapter.design import CameraName, ResolvedDesign
+from adapter.optics import mirror_openings
 
 NUT_SLOT_CLEARANCE_MM = 0.2
 """Extra width and depth of a nut slot so an ISO nut drops in by hand."""
@@ -169,13 +170,14 @@ def arm_dims(d: ResolvedDesign, name: CameraName, bed_side: float, plate_outer_k
 
     w, lip = d.wall_thickness_mm, d.mirror_lip_mm
     fits = d.fits
-    side, thick = mirror.side_mm, mirror.thickness_mm
-    seat_n = -thick if mirror.kind == "first_surface" else 0.0
+    side = mirror.side_mm
+    opening = mirror_openings(d)  # shared with the optics, so both see the same lips
+    seat_n = opening.seat_n_mm
     reflect_offset = -seat_n
-    lip_under = seat_n + thick + fits.mirror_pocket_clearance_mm  # the rim's top, too
-    lip_top = lip_under + d.mirror_lip_thickness_mm
+    lip_under = opening.lip_under_mm  # the rim's top, too
+    lip_top = opening.lip_top_mm
     rear = seat_n - w
-    a_p = side / 2 + fits.mirror_pocket_clearance_mm
+    a_p = opening.pocket_half_mm
     rim = a_p + w
 
     def yz(v: float, n: float) -> tuple[float, float]:
@@ -250,7 +252,7 @@ def arm_dims(d: ResolvedDesign, name: CameraName, bed_side: float, plate_outer_k
         camera=name, sign=s, k2phone=k2p, mirror_in_k=m_in_k, beta_rad=beta, b_m_mm=b_m,
         travel_mm=travel, kind=mirror.kind, seat_n_mm=seat_n, reflect_offset_mm=reflect_offset,
         pocket_half_mm=a_p, lip_top_n_mm=lip_top, lip_under_n_mm=lip_under, rear_n_mm=rear,
-        rim_half_mm=rim, lip_inner_half_mm=side / 2 - lip,
+        rim_half_mm=rim, lip_inner_half_mm=opening.lip_inner_half_mm,
         lip_tab_length_mm=side * LIP_TAB_FRACTION, profile_yz_mm=profile,
         hollow_yz_mm=hollow, hollow_half_x_mm=rim - w, z_top_mm=z_top,
         y_wedge_mm=y_w, z_carriage_mm=(z_lo, z_top), carriage_half_x_mm=car_half_x,

@@ -3,8 +3,7 @@
 The reflecting plane of each mirror is read from its arm's `reflecting_plane` joint, which the
 arm builder made on the seat face it cut (the face is kept as a handle, not picked by index),
 and cross-checked against the seat face's own B-rep (centre and normal). The mirror the optics
-see is the part of the glass the lips and rim leave clear: seen from the camera, rays must pass
-them both on the way in and on the way out (`clear_aperture`).
+see is the part of the glass the lips and rim leave clear (`adapter.optics.clear_aperture`).
 
 Frames: `mirror2phone` (columns u, v, normal toward the camera, centre of the reflecting plane)
 in the phone frame at a slider offset; mm and degrees at the API.
@@ -20,8 +19,8 @@ import numpy as np
 from adapter.cad.arm import reflecting_plane_pose, seat_pose_from_brep
 from adapter.cad.assembly import BuiltAdapter
 from adapter.design import CAMERA_NAMES, CameraName
-from adapter.optics import body_edge_occluders, camera_pose
-from analysis.rig import MirrorPose, Rig
+from adapter.optics import rig_from_mirror_poses
+from analysis.rig import Rig
 
 
 @dataclass(frozen=True)
@@ -55,52 +54,10 @@ def read_pose(built: BuiltAdapter, camera: CameraName, slider_offset_mm: float) 
         float(np.linalg.norm(centre - brep_centre)), _angle_deg(normal, brep_normal))
 
 
-def clear_aperture(name: str, mirror2phone: np.ndarray, glass_half_mm: float,
-                   openings: tuple[tuple[float, float], tuple[float, float]],
-                   camera_mm: np.ndarray) -> MirrorPose:
-    """The rectangle of the reflecting plane that `camera_mm` sees past the arm's openings.
-
-    `openings` gives, for the u and the v axis, (half-size, height above the reflecting plane)
-    of what bounds the view along that axis (the lip tabs on the +/-u edges, the pocket's rim
-    on the +/-v edges). In mirror coordinates, with the camera at height c_z and k = h / c_z, a
-    point p of the plane is seen iff the incoming ray, which crosses the opening's plane at
-    (1 - k) p + k c, and the outgoing one, at (1 + k) p - k c, both pass the opening: per axis,
-    the intersection of two intervals, and of the glass itself. Raises ValueError if the camera
-    is below an opening or nothing is clear.
-    """
-    u, v, n, m = (mirror2phone[:3, i] for i in range(4))
-    rel = camera_mm - m
-    cz = rel @ n
-    spans = []
-    for c, (a, h) in zip((rel @ u, rel @ v), openings, strict=True):
-        k = h / cz if cz > 0 else math.inf
-        if not k < 1:
-            raise ValueError(f"{name}: the camera is not above the mirror's lip opening")
-        lo = max(-glass_half_mm, (-a - k * c) / (1 - k), (-a + k * c) / (1 + k))
-        hi = min(glass_half_mm, (a - k * c) / (1 - k), (a + k * c) / (1 + k))
-        if not hi > lo:
-            raise ValueError(f"{name}: the lips leave no part of the mirror clear")
-        spans.append((lo, hi))
-    (u0, u1), (v0, v1) = spans
-    pose = mirror2phone.copy()
-    pose[:3, 3] = m + (u0 + u1) / 2 * u + (v0 + v1) / 2 * v
-    return MirrorPose(name, pose, u1 - u0, v1 - v0)
-
-
 def built_rig(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> tuple[Rig, dict]:
     """The optical rig of the geometry as built at a slider offset: camera poses from the
-    design (the phone is not printed), mirrors read off the arms and cut to the clear aperture.
-    Returns (rig, {camera: PoseReading})."""
-    design = built.design
+    design (the phone is not printed), mirrors read off the arms and cut to the clear aperture
+    of the arm's lips and rim. Returns (rig, {camera: PoseReading})."""
     readings = {n: read_pose(built, n, slider_offset_mm) for n in CAMERA_NAMES}
-    mirrors = []
-    for n in CAMERA_NAMES:
-        dims = built.arms[f"arm_{n}"].dims
-        openings = ((dims.lip_inner_half_mm, dims.lip_top_n_mm),
-                    (dims.pocket_half_mm, dims.lip_under_n_mm))
-        mirrors.append(clear_aperture(f"{n} mirror", readings[n].mirror2phone,
-                                      design.mirrors[n].side_mm / 2, openings,
-                                      design.cameras[n].centre_mm))
-    cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
-    rig = Rig(cams, tuple(mirrors), design.targets.subject_height_m, body_edge_occluders(design))
+    rig = rig_from_mirror_poses(built.design, {n: r.mirror2phone for n, r in readings.items()})
     return rig, readings
