@@ -11,7 +11,9 @@ from cad_profiles import EXTREMES, PHONES, write_extreme
 
 from adapter.cad.arm import JOINT_LABEL, reflecting_plane_pose, seat_pose_from_brep
 from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
+from adapter.cad.dims import CLAMP_MAX_OFFSET_FRACTION, KEEP_OUT_MARGIN_MM
 from adapter.cad.export import transformed
+from adapter.cad.geom import rounded_rectangle
 from adapter.cad.pipeline import assembly_failures, part_failures, print_meshes
 from adapter.cad.validity import genus, intersection_volume
 from adapter.design import CAMERA_NAMES, resolve
@@ -307,3 +309,46 @@ def test_mirror_glass_sits_in_its_pocket_with_the_fit_clearance(built, camera):
         assert intersection_volume(glass(0.0, off), arm) <= 1e-3
         assert intersection_volume(glass(0.9 * c, off), arm) <= 1e-3
         assert intersection_volume(glass(c + 0.05, off), arm) > 1e-3
+
+
+def test_phone_clamp_is_clear_of_keep_outs_and_view_cuts(built):
+    """The cradle's phone clamp: its boss clear of the keep-out zones on its edge (with their
+    margin) and below the rounded corner; where a plate is cut back for a view, the boss stays
+    inside the side wall's band (whole walls round the nut); its screw near the mid-plane;
+    the screw's clearance hole goes through the side wall there."""
+    d, c = built.design, built.dims.cradle
+    cl, y, z = c.clamp, c.clamp_y_mm, c.clamp_z_mm
+    side = -c.bed_side
+    edge = "+x" if side > 0 else "-x"
+    for zone in d.keep_out:
+        if zone.edge == edge:
+            assert (y + cl.boss_half_y_mm < zone.span_mm[0] - KEEP_OUT_MARGIN_MM
+                    or y - cl.boss_half_y_mm > zone.span_mm[1] + KEEP_OUT_MARGIN_MM), zone.name
+    assert y + cl.boss_half_y_mm <= -d.body_corner_radius_mm + 1e-9
+    assert abs(z) <= CLAMP_MAX_OFFSET_FRACTION * d.body_thickness_mm + 1e-9
+    for cut in c.view_cuts:
+        if cut.y_start_mm < y + cl.boss_half_y_mm + c.wall_mm - 1e-9:
+            assert cut.sign * (z + cut.sign * cl.boss_half_z_mm) <= c.inner_half_z_mm + 1e-9
+    mesh = built.meshes["cradle"]
+    x_wall = side * (c.inner_half_x_mm + c.wall_mm / 2)
+    r = d.fasteners.screw_clearance_hole_mm / 2
+    assert _outside(mesh, (x_wall, y, z))
+    assert _outside(mesh, (x_wall, y + r - 0.1, z))
+    assert _inside(mesh, (x_wall, y + r + 0.2, z))
+
+
+@pytest.mark.parametrize(("w", "h", "r", "area"), [
+    (10.5, 10.5, 5.25, np.pi * 5.25 ** 2),  # a round lens ring: a circle
+    (20.0, 10.0, 5.0, 10.0 * 10.0 + np.pi * 25.0),  # a stadium, both ways round
+    (10.0, 20.0, 5.0, 10.0 * 10.0 + np.pi * 25.0),
+    (20.0, 10.0, 2.0, 200.0 - (4 - np.pi) * 4.0),
+    (20.0, 10.0, 0.0, 200.0),
+])
+def test_rounded_rectangle_handles_fully_rounded_ends(w, h, r, area):
+    shape = rounded_rectangle(w, h, r)
+    assert shape.area == pytest.approx(area, rel=1e-6)
+    bb = shape.bounding_box()
+    assert pytest.approx(w) == bb.size.X
+    assert pytest.approx(h) == bb.size.Y
+    with pytest.raises(ValueError):
+        rounded_rectangle(w, h, min(w, h) / 2 + 0.01)

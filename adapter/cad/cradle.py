@@ -17,14 +17,12 @@ from build123d import (
     Plane,
     Polygon,
     Pos,
-    Rectangle,
-    RectangleRounded,
     Solid,
     extrude,
 )
 
 from adapter.cad.dims import CUTTER_OVERLAP_MM, ArmDims, PartDims
-from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc
+from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc, rounded_rectangle
 from adapter.design import CAMERA_NAMES
 
 VIEW_CUT_SIZE_MM = 1000.0
@@ -35,7 +33,7 @@ def _rounded_slab(width: float, y0: float, y1: float, radius: float, z0: float, 
                   ) -> Solid:
     """A slab x in +-width/2, y in [y0, y1], z in [z0, z1] with its vertical edges rounded."""
     h = y1 - y0
-    shape = RectangleRounded(width, h, radius) if radius > 0 else Rectangle(width, h)
+    shape = rounded_rectangle(width, h, radius)
     return Pos(0, (y0 + y1) / 2, z0) * extrude(shape, amount=z1 - z0)
 
 
@@ -82,7 +80,7 @@ def build_cradle(dims: PartDims) -> Solid:
         solids, ticks = rail_solids(dims.arms[n])
         adds += solids
         cuts += ticks
-    clamp2phone = frame((-c.bed_side * c.inner_half_x_mm, c.clamp_y_mm, 0.0),
+    clamp2phone = frame((-c.bed_side * c.inner_half_x_mm, c.clamp_y_mm, c.clamp_z_mm),
                         (-c.bed_side, 0, 0), (0, 1, 0))
     boss, clamp_cut = clamp_solids(c.clamp, clamp2phone)
     adds.append(boss)

@@ -15,7 +15,6 @@ Frames (mm):
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 from adapter.cad.dims_arm import (  # noqa: F401  (re-exported)
@@ -31,6 +30,7 @@ from adapter.cad.dims_arm import (  # noqa: F401  (re-exported)
     bundle_section_bbox,
     clamp_dims,
     mirror_frame_in_k,
+    rail_low_y_mm,
 )
 from adapter.cad.dims_base import (  # noqa: F401  (re-exported)
     ANGULAR_TOLERANCE_RAD,
@@ -39,11 +39,14 @@ from adapter.cad.dims_base import (  # noqa: F401  (re-exported)
 )
 from adapter.cad.dims_base import fail as _fail
 from adapter.cad.dims_cradle import (  # noqa: F401  (re-exported)
+    CLAMP_MAX_OFFSET_FRACTION,
     KEEP_OUT_MARGIN_MM,
     Box3,
+    ClampPlace,
     CradleDims,
     ViewCut,
     check_end_attached,
+    place_phone_clamp,
     view_cut_start,
 )
 from adapter.design import CAMERA_NAMES, CameraName, ResolvedDesign
@@ -99,29 +102,13 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
             steps[n] = ViewCut(min(y0, c - ov), s_n, half_z)
         else:
             merged_window[n] = False
-    step_y = min((v.y_start_mm for v in steps.values()), default=math.inf)
 
-    # the phone clamp: on +x unless a keep-out zone is in the way, then on -x
     r = d.body_corner_radius_mm
     hb = clamp.boss_half_y_mm
-    top = -r - hb
-    if clamp.boss_half_z_mm > half_z:  # the boss stands proud of the face: keep off the steps
-        top = min(top, step_y - w - hb)
-    options = []  # (y, side): the free place nearest the clamped end wins, +x on a tie
-    for side_sign in (1.0, -1.0):
-        edge = "+x" if side_sign > 0 else "-x"
-        zones = [z for z in d.keep_out if z.edge == edge]
-        for y in [top] + [z.span_mm[0] - KEEP_OUT_MARGIN_MM - hb for z in zones]:
-            if y > top + 1e-9 or y - hb < -d.body_height_mm / 2:
-                continue
-            if all(y + hb < z.span_mm[0] - KEEP_OUT_MARGIN_MM
-                   or y - hb > z.span_mm[1] + KEEP_OUT_MARGIN_MM for z in zones):
-                options.append((y, side_sign))
-    if not options:
-        raise _fail(d, "phone.keep_out", "no room for the phone clamp screw on either side edge "
-                    "near the clamped end")
-    clamp_y, clamp_side = max(options)
-    bed_side = -clamp_side
+    rails_length = max(-(d.cameras[n].centre_mm[1] + rail_low_y_mm(d, n)) + w
+                       for n in CAMERA_NAMES)
+    place = place_phone_clamp(d, clamp, steps, half_z, rails_length)
+    clamp_y, bed_side = place.y_mm, -place.side
 
     arms = {n: arm_dims(d, n, bed_side, plate_outer_k, clamp) for n in CAMERA_NAMES}
     length = max(-(d.cameras[n].centre_mm[1] + arms[n].rail_y_mm[0]) + w for n in CAMERA_NAMES)
@@ -212,6 +199,6 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         plate_z_mm=(-(half_z + plate_t["back"]), half_z + plate_t["front"]),
         bump_recesses=tuple(recesses), windows=windows, keep_out_cuts=tuple(cuts),
         bed_side=bed_side, view_cuts=tuple(steps[n] for n in sorted(steps)), clamp=clamp,
-        clamp_y_mm=clamp_y, genus=genus)
+        clamp_y_mm=clamp_y, clamp_z_mm=place.z_mm, genus=genus)
     return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)
 

@@ -143,6 +143,22 @@ def clamp_dims(d: ResolvedDesign) -> ClampDims:
                      slot_w, reach, f.insert_hole_mm, f.insert_length_mm, genus)
 
 
+def rail_width_mm(d: ResolvedDesign) -> float:
+    """Width of a slider rail: the arm's clamp screw bears on a full face of it."""
+    return d.fasteners.screw_clearance_hole_mm + 2 * d.wall_thickness_mm
+
+
+def rail_low_y_mm(d: ResolvedDesign, name: CameraName) -> float:
+    """Y_K of the rail's face nearest the cradle's open end (the same sum `arm_dims` makes):
+    the cradle must reach past it, whichever side it prints on."""
+    beta = math.radians(d.mirror_angle_deg)
+    w, c_s = d.wall_thickness_mm, d.fits.slider_clearance_mm
+    rim = d.mirrors[name].side_mm / 2 + d.fits.mirror_pocket_clearance_mm + w
+    seat_n = -d.mirrors[name].thickness_mm if d.mirrors[name].kind == "first_surface" else 0.0
+    y_w = -rim * math.cos(beta) + (seat_n - w) * math.sin(beta)
+    return y_w - w - 2 * c_s - rail_width_mm(d) + c_s
+
+
 def _k2phone(d: ResolvedDesign, name: CameraName) -> np.ndarray:
     cam = d.cameras[name]
     s = float(cam.axis[2])
@@ -182,9 +198,11 @@ def arm_dims(d: ResolvedDesign, name: CameraName, bed_side: float, plate_outer_k
     p1, f1, f2, p2 = yz(-rim, rear), yz(-rim, lip_top), yz(rim, lip_top), yz(rim, rear)
 
     c_s = fits.slider_clearance_mm
-    rail = d.fasteners.screw_clearance_hole_mm + 2 * w  # the clamp screw bears on a full face
+    rail = rail_width_mm(d)
     y_w = p1[0]
     cav_y = (y_w - w - 2 * c_s - rail, y_w - w)
+    if abs(cav_y[0] + c_s - rail_low_y_mm(d, name)) > 1e-9:
+        raise AssertionError(f"{name}: rail_low_y_mm does not match the arm")
     car_y = (cav_y[0] - w, y_w + CUTTER_OVERLAP_MM)
     rail_y = (cav_y[0] + c_s, cav_y[1] - c_s)
     car_half_x = rail / 2 + c_s + w

@@ -55,6 +55,7 @@ class CradleDims:
     view_cuts: tuple[ViewCut, ...]
     clamp: ClampDims
     clamp_y_mm: float
+    clamp_z_mm: float  # the screw axis off the phone's mid-plane (see `place_phone_clamp`)
     genus: int
 
 
@@ -104,3 +105,76 @@ def check_end_attached(d: ResolvedDesign, gaps: list[tuple[str, float, float]],
                     "(design.mirror.distance_mm) or drop a keep-out near the clamped end")
 
 
+
+
+CLAMP_MAX_OFFSET_FRACTION = 0.25
+"""The phone clamp's screw may sit off the phone's mid-plane by at most this fraction of the
+body thickness: its tip then still presses the flat middle half of the edge, clear of the
+rounded rims, and the push stays nearly square to the edge (no twist of the phone)."""
+
+
+@dataclass(frozen=True)
+class ClampPlace:
+    """Where the phone clamp sits: y of its screw axis, the side wall (phone x sign) and z of the
+    axis (0 = the phone's mid-plane)."""
+
+    y_mm: float
+    side: float
+    z_mm: float
+
+
+def _clamp_z(d: ResolvedDesign, clamp: ClampDims, y: float, steps: dict[CameraName, ViewCut],
+             half_z: float) -> float | None:
+    """z of the clamp's axis at `y`, nearest the mid-plane, so the boss stays inside the side
+    wall's band where a view cut-back has cut a plate flat to the face (beyond a wall's width of
+    the boss); None if it does not fit. Where no plate is cut the boss may stand proud of the
+    plates (it is on the side wall, out of every view)."""
+    w, hb, hz = d.wall_thickness_mm, clamp.boss_half_y_mm, clamp.boss_half_z_mm
+    lo, hi = -math.inf, math.inf
+    for cut in steps.values():
+        if cut.y_start_mm < y + hb + w - 1e-9:  # that plate is cut flat to the face here
+            if cut.sign > 0:
+                hi = half_z
+            else:
+                lo = -half_z
+    if hi - lo < 2 * hz - 1e-9:
+        return None
+    z = min(max(0.0, lo + hz), hi - hz)
+    if abs(z) > CLAMP_MAX_OFFSET_FRACTION * d.body_thickness_mm + 1e-9:
+        return None
+    return z
+
+
+def place_phone_clamp(d: ResolvedDesign, clamp: ClampDims, steps: dict[CameraName, ViewCut],
+                      half_z: float, rails_length_mm: float) -> ClampPlace:
+    """The phone clamp's place on a side wall, clear of the keep-out zones (with their margin)
+    and of the rounded corner. Candidates: just below the corner, just below each view
+    cut-back (a centred boss), just below each keep-out zone. The best one (in this order):
+    does not make the cradle longer than the rails need; has its screw on the mid-plane
+    (otherwise it is moved toward the plate that is not cut back, see `_clamp_z`); is nearest
+    the clamped end; +x on a tie. Raises ProfileError if there is none."""
+    hb, w = clamp.boss_half_y_mm, d.wall_thickness_mm
+    top = -d.body_corner_radius_mm - hb
+    ys = [top] + [cut.y_start_mm - w - hb for cut in steps.values()]
+    best, best_key = None, None
+    for side in (1.0, -1.0):
+        edge = "+x" if side > 0 else "-x"
+        zones = [z for z in d.keep_out if z.edge == edge]
+        for y in ys + [z.span_mm[0] - KEEP_OUT_MARGIN_MM - hb for z in zones]:
+            if y > top + 1e-9 or y - hb < -d.body_height_mm / 2:
+                continue
+            if not all(y + hb < z.span_mm[0] - KEEP_OUT_MARGIN_MM
+                       or y - hb > z.span_mm[1] + KEEP_OUT_MARGIN_MM for z in zones):
+                continue
+            z_axis = _clamp_z(d, clamp, y, steps, half_z)
+            if z_axis is None:
+                continue
+            longer = max(0.0, -(y - hb) - rails_length_mm)
+            key = (round(longer, 6), abs(z_axis) > 1e-9, -y, -side)
+            if best_key is None or key < best_key:
+                best, best_key = ClampPlace(y, side, z_axis), key
+    if best is None:
+        raise _fail(d, "phone.keep_out", "no room for the phone clamp screw on either side edge "
+                    "near the clamped end (clear of the buttons, the corner and the view "
+                    "cut-backs)")
+    return best

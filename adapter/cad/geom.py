@@ -7,11 +7,16 @@ import numpy as np
 from build123d import (
     Align,
     Box,
+    Circle,
     Cylinder,
     Location,
     Plane,
     Pos,
+    Rectangle,
+    RectangleRounded,
     Shape,
+    Sketch,
+    SlotOverall,
     Solid,
 )
 
@@ -27,6 +32,27 @@ def box(lo, hi) -> Solid:
     if np.any(size <= 0):
         raise ValueError(f"empty box {lo} .. {hi}")
     return Pos(*lo) * Box(*size, align=MIN)
+
+
+ROUND_END_TOLERANCE_MM = 1e-6
+"""A corner radius within this of half the short side makes a fully rounded end (a circle or a
+stadium): `RectangleRounded` needs the sides strictly longer than twice the radius."""
+
+
+def rounded_rectangle(width_mm: float, height_mm: float, radius_mm: float) -> Sketch:
+    """A width x height rectangle, centred, with corners of `radius_mm` (0: sharp; half the
+    short side: a stadium, or a circle if square). Raises ValueError for a larger radius."""
+    short = min(width_mm, height_mm)
+    if radius_mm <= 0:
+        return Rectangle(width_mm, height_mm)
+    if radius_mm > short / 2 + ROUND_END_TOLERANCE_MM:
+        raise ValueError(f"corner radius {radius_mm} mm > half of {short} mm")
+    if radius_mm < short / 2 - ROUND_END_TOLERANCE_MM:
+        return RectangleRounded(width_mm, height_mm, radius_mm)
+    if abs(width_mm - height_mm) <= 2 * ROUND_END_TOLERANCE_MM:
+        return Circle(short / 2)
+    return SlotOverall(max(width_mm, height_mm), short, rotation=0 if width_mm > height_mm
+                       else 90)
 
 
 def loc(matrix: np.ndarray) -> Location:
