@@ -17,7 +17,7 @@ import sys
 
 from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, CheckFailed, ProfileError
 
-COMMANDS = ("build", "analyze", "optimize", "schema", "phones", "new-phone")
+COMMANDS = ("build", "coupon", "analyze", "optimize", "schema", "phones", "new-phone")
 
 EPILOG = """examples:
   python -m adapter analyze phones/mi_a2.yaml

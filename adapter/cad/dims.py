@@ -46,6 +46,7 @@ from adapter.cad.dims_cradle import (  # noqa: F401  (re-exported)
     CradleDims,
     ViewCut,
     check_end_attached,
+    check_plates_attached,
     place_phone_clamp,
     view_cut_start,
 )
@@ -186,6 +187,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
             gaps.append(("end", a, b))
             # from deep enough to follow the wall round a rounded corner
             cuts.append(Box3((a, c - max(ov, r), z0), (b, outer_y + ov, z1)))
+    check_plates_attached(d, gaps, steps, length, w)
     if len(steps) == 2:
         check_end_attached(d, gaps, max(v.y_start_mm for v in steps.values()), outer_y,
                             half_x)

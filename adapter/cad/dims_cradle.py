@@ -178,3 +178,28 @@ def place_phone_clamp(d: ResolvedDesign, clamp: ClampDims, steps: dict[CameraNam
                     "near the clamped end (clear of the buttons, the corner and the view "
                     "cut-backs)")
     return best
+
+
+def check_plates_attached(d: ResolvedDesign, gaps: list[tuple[str, float, float]],
+                          steps: dict[CameraName, ViewCut], length: float, wall: float) -> None:
+    """Below its view cut-back (y < y_start) a plate hangs on the side walls there. If the
+    keep-out cuts take both side walls away over that whole stretch (but for less than a wall's
+    width), that part of the plate would come loose."""
+    for n, cut in steps.items():
+        lo, hi = -length, cut.y_start_mm
+        if hi <= lo:
+            continue
+        held = False
+        for where in ("left", "right"):
+            spans = sorted((a, b) for w_, a, b in gaps if w_ == where)
+            y, free = lo, 0.0
+            for a, b in spans:
+                free = max(free, min(a, hi) - y)
+                y = max(y, b)
+            free = max(free, hi - y)
+            held = held or free > wall
+        if not held:
+            raise _fail(d, "phone.keep_out",
+                        f"the keep-out cuts on both side edges would cut the {n} plate's part "
+                        f"below its view cut-back (y < {hi:.1f} mm) loose; move the mirrors "
+                        "further out (design.mirror.distance_mm) or narrow a keep-out")

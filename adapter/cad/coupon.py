@@ -1,0 +1,243 @@
+"""Test-fit coupon: small pieces cut out of the real parts, to print in minutes and check the
+fits before the full print.
+
+Every piece is the intersection of a full part (built by the same builders from the same
+`PartDims`) with a box, so its fits are the full part's by construction:
+- `cradle_end`: the clamped end of the cradle down to just past the window nearest the end and
+  the rounded corners (inner size, corner radius, wall, end wall, that window, whatever else
+  is there), printed open end down (a short print: the end wall is a bridge across the phone's
+  thickness, the cavity's outline lies in the bed plane, where a print is most accurate);
+- `pocket`: one mirror pocket with its lips and a seat ledge round it (the middle of the seat is
+  left out to save plastic), printed flat, seat down;
+- `rail`: a length of one rail (head, tick marks, a stub of web on a foot), as long as the
+  short carriage plus the slider travel both ways, printed like the cradle (web to the bed);
+- `slider`: that arm's carriage, cut short at its clamp end (clamp included), printed like the
+  arm (bed face down).
+
+Boxes are in the part's build frame; `coupon_pieces` returns the pieces with their print
+transforms (build frame -> bed, on z = 0).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import trimesh
+from build123d import Solid
+
+from adapter.cad.arm import print2part_arm
+from adapter.cad.assembly import BuiltAdapter, bed_layout, build_parts
+from adapter.cad.cradle import print2part_cradle
+from adapter.cad.dims import CUTTER_OVERLAP_MM, MIN_CARRIAGE_LENGTH_FACTOR, ArmDims, PartDims
+from adapter.cad.export import read_3mf_objects, tessellate, transformed, write_3mf, write_stl
+from adapter.cad.geom import box, loc, one_solid
+from adapter.cad.validity import genus, mesh_failures
+from adapter.design import CameraName, ResolvedDesign
+from adapter.errors import CheckFailed
+from adapter.outputs import staged_dir
+
+COUPON_CAMERA: CameraName = "back"
+"""The pocket, rail and slider come from the back camera's arm: the same shape as the front's
+(one builder makes both), and the back rail is the one a bump makes hardest to reach."""
+SEAT_LEDGE_BEYOND_LIP_MM = 3.0
+"""The pocket coupon keeps this much seat inside the lips' inner edge: the glass rests on a
+ledge wider than the lips, so it seats and snaps in as in the full arm."""
+WINDOW_BELOW_MM_FACTOR = 0.5
+"""The cradle slice ends this many wall thicknesses below its window: the window is whole and
+its lower edge has plastic under it, without reaching the next feature (a rail sits at least a
+wall below a window, see `resolve_dims`)."""
+STRAIGHT_SIDE_MM = 3.0
+"""The cradle slice reaches this far past the rounded corners: a straight stretch of both side
+walls, where the phone's width is gauged."""
+RAIL_STUB_WALLS = 2.0
+"""The rail coupon's web reaches this many walls past the carriage's side: one wall of free
+web, so the carriage slides past the foot, and one wall for the foot."""
+RAIL_FOOT_WALLS = 2.0
+"""The rail coupon's foot reaches this many walls past the rail on each side (along the
+cradle's y): a base on the bed for the web, which in the cradle stands on the bed face."""
+BIG_MM = 1000.0
+"""Half-size of a box side that must not cut anything: larger than any part."""
+
+
+@dataclass
+class Piece:
+    """One coupon piece: its solid in the part's build frame and the build -> print transform
+    (not yet shifted onto z = 0)."""
+
+    name: str
+    solid: Solid
+    build2print: np.ndarray
+
+
+def _cut(part: Solid, lo, hi, what: str, place: np.ndarray | None = None) -> Solid:
+    cutter = box(lo, hi)
+    if place is not None:
+        cutter = loc(place) * cutter
+    return _one(part.intersect(cutter), what)
+
+
+def _one(result, what: str) -> Solid:
+    """The single solid of a boolean's result (a shape or a list of shapes)."""
+    shapes = result if isinstance(result, list) else [result]
+    solids = [s for sh in shapes for s in sh.solids()]
+    if len(solids) != 1:
+        raise ValueError(f"coupon {what}: the boolean gave {len(solids)} solids, not 1")
+    return one_solid(solids[0].clean(), f"coupon {what}")
+
+
+def short_carriage_mm(d: ArmDims) -> float:
+    """Length of the coupon's carriage: the arm's least carriage length (it does not rock on
+    the rail) or its clamp boss, whichever is longer."""
+    rail = 2 * d.rail_half_x_mm
+    return max(2 * d.clamp.boss_half_y_mm, MIN_CARRIAGE_LENGTH_FACTOR * rail)
+
+
+def cradle_end_y_mm(dims: PartDims) -> float:
+    """y (phone frame) where the cradle slice starts: below the window nearest the end, and
+    past the rounded corners by `STRAIGHT_SIDE_MM`."""
+    c = dims.cradle
+    top_window = max(c.windows.values(), key=lambda b: b.lo[1])
+    return min(top_window.lo[1] - WINDOW_BELOW_MM_FACTOR * c.wall_mm,
+               c.inner_y_max_mm - c.inner_radius_mm - STRAIGHT_SIDE_MM)
+
+
+def pocket_box_mm(d: ArmDims) -> tuple[tuple, tuple, float]:
+    """(lo, hi) of the pocket slab in the mirror frame, and the half-size of the middle left
+    out of the seat."""
+    ov = CUTTER_OVERLAP_MM
+    lo = (-d.rim_half_mm - ov, -d.rim_half_mm - ov, d.rear_n_mm)
+    hi = (d.rim_half_mm + ov, d.rim_half_mm + ov, d.lip_top_n_mm + ov)
+    return lo, hi, d.lip_inner_half_mm - SEAT_LEDGE_BEYOND_LIP_MM
+
+
+def coupon_pieces(built: BuiltAdapter) -> list[Piece]:
+    """The coupon's pieces cut from the built parts. Raises ValueError if a cut does not give
+    one solid."""
+    dims = built.dims
+    c = dims.cradle
+    ov = CUTTER_OVERLAP_MM
+    cradle_print = print2part_cradle(dims)
+    y0 = cradle_end_y_mm(dims)
+    end = _cut(built.cradle, (-BIG_MM, y0, -BIG_MM), (BIG_MM, BIG_MM, BIG_MM), "cradle end")
+    # open end down, end wall up: a short print; the end wall bridges the phone's thickness
+    end_print = np.array([[1.0, 0, 0, 0], [0, 0, -1.0, 0], [0, 1.0, 0, 0], [0, 0, 0, 1.0]])
+
+    arm = built.arms[f"arm_{COUPON_CAMERA}"]
+    d = arm.dims
+    lo, hi, hole = pocket_box_mm(d)
+    slab = _cut(arm.part, lo, hi, "pocket slab", d.mirror_in_k)
+    if hole > 0:
+        middle = loc(d.mirror_in_k) * box((-hole, -hole, lo[2] - ov), (hole, hole, hi[2] + ov))
+        slab = _one(slab.cut(middle), "pocket")
+    # flat, seat down: mirror frame (u, v, n) -> print (x, y, z), rear face n = rear on z = 0
+    pocket_print = np.linalg.inv(d.mirror_in_k)
+
+    # a short carriage: its clamp end, as long as the arm's own least carriage length
+    z0 = d.z_carriage_mm[0]
+    z1 = z0 + short_carriage_mm(d)
+    slider = _cut(arm.part, (-BIG_MM, d.carriage_y_mm[0] - ov, z0 - ov),
+                  (BIG_MM, d.y_wedge_mm - ov, z1), "slider")
+
+    # the rail in its camera frame K where that carriage runs over the whole travel (every
+    # tick), its head and a stub of its web past the carriage, on a foot (not a fit: a base
+    # so the thin web stands up on the bed as in the cradle)
+    t, wd = d.travel_mm, d.web_dir_x
+    ry0, ry1 = d.rail_y_mm
+    stub = d.carriage_half_x_mm + RAIL_STUB_WALLS * c.wall_mm
+    xs = sorted((-wd * (d.rail_half_x_mm + ov), wd * stub))
+    rz = (z0 - t - ov, z1 + t)
+    rail = _cut(built.cradle, (xs[0], ry0 - ov, rz[0]), (xs[1], ry1 + ov, rz[1]), "rail",
+                d.k2phone)
+    fx = sorted((wd * (stub - c.wall_mm), wd * stub))
+    foot = loc(d.k2phone) * box((fx[0], ry0 - RAIL_FOOT_WALLS * c.wall_mm, rz[0]),
+                                (fx[1], ry1 + RAIL_FOOT_WALLS * c.wall_mm, rz[1]))
+    rail = _one(rail.fuse(foot), "rail foot")
+    return [Piece("cradle_end", end, end_print), Piece("pocket", slab, pocket_print),
+            Piece("rail", rail, cradle_print), Piece("slider", slider, print2part_arm(d))]
+
+
+PLA_DENSITY_G_CM3 = 1.24
+"""PLA's density: the coupon's mass is its solid volume times this (solid: an upper bound, the
+slicer's infill makes the print lighter)."""
+MAX_COUPON_MASS_G = 15.0
+"""The coupon must stay a few-minute, few-gram print."""
+
+
+def coupon_meshes(built: BuiltAdapter) -> dict[str, tuple[Piece, trimesh.Trimesh]]:
+    """Each piece with its mesh in print orientation: centred on x = y = 0, on z = 0."""
+    out = {}
+    for piece in coupon_pieces(built):
+        base = piece.build2print
+        mesh = transformed(tessellate(piece.solid), base)
+        lo, hi = mesh.bounds
+        shift = np.eye(4)
+        shift[:3, 3] = (-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2])
+        mesh.apply_transform(shift)
+        out[piece.name] = (piece, mesh)
+    return out
+
+
+def run_coupon(design: ResolvedDesign, out_dir: Path) -> dict:
+    """Build the coupon for `design`, check it and write one STL per piece, a 3MF plate and
+    coupon.json into `out_dir` (swapped in whole, or left untouched on failure). Returns the
+    report. Raises CheckFailed or ProfileError."""
+    try:
+        built = build_parts(design)
+        pieces = coupon_meshes(built)
+    except ValueError as exc:
+        raise CheckFailed([f"coupon-solid: {exc} vs one valid solid"]) from exc
+    p = design.printer
+    failures = []
+    for name, (piece, mesh) in pieces.items():
+        if not piece.solid.is_valid:
+            failures.append(f"coupon-{name}-valid: invalid solid vs valid")
+        failures += mesh_failures(f"coupon-{name}", mesh, piece.solid.volume, genus(mesh),
+                                  (p.bed_x_mm, p.bed_y_mm), p.max_height_mm)
+    volume = sum(piece.solid.volume for piece, _ in pieces.values())
+    mass = volume / 1000 * PLA_DENSITY_G_CM3
+    if mass > MAX_COUPON_MASS_G:
+        failures.append(f"coupon-mass: {mass:.1f} g vs <= {MAX_COUPON_MASS_G:g} g")
+    sizes = {n: tuple(m.extents[:2]) for n, (_, m) in pieces.items()}
+    centres = bed_layout(sizes, (p.bed_x_mm, p.bed_y_mm))
+    if centres is None:
+        failures.append(f"coupon-bed-layout: {sizes} vs bed {p.bed_x_mm:g} x {p.bed_y_mm:g} mm")
+    if failures:
+        raise CheckFailed(failures)
+    laid = []
+    for n, (_, m) in pieces.items():
+        m2 = m.copy()
+        m2.apply_translation((centres[n][0], centres[n][1], 0.0))
+        laid.append((f"coupon_{n}", m2))
+    report = {
+        "phone": design.phone_name, "profile_sha256": design.profile_digest,
+        "camera": COUPON_CAMERA, "pla_density_g_cm3": PLA_DENSITY_G_CM3,
+        "volume_mm3": round(volume, 3), "mass_g": round(mass, 3),
+        "pieces": {n: {"volume_mm3": round(piece.solid.volume, 3),
+                       "mass_g": round(piece.solid.volume / 1000 * PLA_DENSITY_G_CM3, 3),
+                       "print_size_mm": [round(float(x), 2) for x in m.extents],
+                       "genus": genus(m)}
+                   for n, (piece, m) in pieces.items()},
+        "fits": {"phone_clearance_mm": design.fits.phone_clearance_mm,
+                 "mirror_pocket_clearance_mm": design.fits.mirror_pocket_clearance_mm,
+                 "slider_clearance_mm": design.fits.slider_clearance_mm},
+    }
+    with staged_dir(out_dir) as stage:
+        for n, (_, m) in pieces.items():
+            write_stl(m, stage / f"coupon_{n}.stl")
+        write_3mf(laid, stage / "coupon.3mf")
+        failures = []
+        for n, (piece, m) in pieces.items():
+            mesh = trimesh.load_mesh(stage / f"coupon_{n}.stl", file_type="stl")
+            failures += [f"file-{f}" for f in mesh_failures(
+                f"coupon-{n}", mesh, piece.solid.volume, genus(m), (p.bed_x_mm, p.bed_y_mm),
+                p.max_height_mm)]
+        objects = read_3mf_objects(stage / "coupon.3mf")
+        if sorted(objects) != sorted(n for n, _ in laid):
+            failures.append(f"coupon-3mf-names: {sorted(objects)}")
+        if failures:
+            raise CheckFailed(failures)
+        (stage / "coupon.json").write_text(json.dumps(report, indent=2, sort_keys=True) + "\n")
+    return report
