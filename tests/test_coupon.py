@@ -1,0 +1,197 @@
+"""The test-fit coupon: pieces cut from the real parts, each a valid single solid whose written
+STL is watertight and on the bed, the 3MF sliceable, the whole under 15 g of PLA, and its fits
+the full parts' (probed on the pieces against the dims the full parts are built from)."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+import trimesh
+from cad_profiles import BASE
+
+from adapter.cad import coupon
+from adapter.cad.assembly import build_parts
+from adapter.cad.export import read_3mf_objects, tessellate
+from adapter.cad.validity import intersection_volume
+from adapter.cli import main
+from adapter.design import resolve
+from adapter.errors import CheckFailed
+from adapter.profile import load_profile
+
+SLICER = shutil.which("prusa-slicer")
+PROBE_MM = 0.05
+PIECES = ("cradle_end", "pocket", "rail", "slider")
+
+
+def _probe(centre) -> trimesh.Trimesh:
+    m = np.eye(4)
+    m[:3, 3] = centre
+    return trimesh.creation.box(extents=(PROBE_MM,) * 3, transform=m)
+
+
+def _inside(mesh, point) -> bool:
+    probe = _probe(point)
+    return intersection_volume(probe, mesh) > 0.99 * probe.volume
+
+
+def _outside(mesh, point) -> bool:
+    return intersection_volume(_probe(point), mesh) < 1e-12
+
+
+@pytest.fixture(scope="module")
+def design():
+    return resolve(load_profile(BASE))
+
+
+@pytest.fixture(scope="module")
+def written(design, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("coupon") / "mi_a2" / "coupon"
+    report = coupon.run_coupon(design, folder)
+    return folder, report
+
+
+@pytest.fixture(scope="module")
+def pieces(design):
+    built = build_parts(design)
+    return built, {p.name: (p, tessellate(p.solid)) for p in coupon.coupon_pieces(built)}
+
+
+def test_files_are_watertight_single_bodies_on_the_bed(written):
+    folder, report = written
+    assert sorted(p.name for p in folder.iterdir()) == sorted(
+        [*(f"coupon_{n}.stl" for n in PIECES), "coupon.3mf", "coupon.json"])
+    for n in PIECES:
+        mesh = trimesh.load_mesh(folder / f"coupon_{n}.stl", file_type="stl")
+        assert mesh.is_watertight and mesh.is_winding_consistent and mesh.is_volume, n
+        assert mesh.body_count == 1, n
+        assert mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-6), n
+        assert mesh.volume == pytest.approx(report["pieces"][n]["volume_mm3"], rel=5e-3), n
+    objects = read_3mf_objects(folder / "coupon.3mf")
+    assert sorted(objects) == sorted(f"coupon_{n}" for n in PIECES)
+
+
+def test_pieces_are_valid_solids_cut_from_the_parts(pieces):
+    built, got = pieces
+    full = {"cradle_end": built.cradle, "rail": built.cradle,
+            "pocket": built.arms["arm_back"].part, "slider": built.arms["arm_back"].part}
+    for n, (piece, _) in got.items():
+        assert piece.solid.is_valid, n
+        assert len(piece.solid.solids()) == 1, n
+        assert 0 < piece.solid.volume < full[n].volume, n
+
+
+def test_mass_is_under_15_g(written):
+    folder, report = written
+    volume = sum(trimesh.load_mesh(folder / f"coupon_{n}.stl").volume for n in PIECES)
+    mass = volume / 1000 * coupon.PLA_DENSITY_G_CM3
+    assert mass == pytest.approx(report["mass_g"], rel=5e-3)
+    assert mass < 15.0
+
+
+def test_cradle_end_has_the_cradles_inner_size_and_wall(pieces):
+    built, got = pieces
+    c = built.dims.cradle
+    mesh = got["cradle_end"][1]
+    y = coupon.cradle_end_y_mm(built.dims) + 1.0  # on the straight stretch past the corners
+    assert y < c.inner_y_max_mm - c.inner_radius_mm
+    for s in (-1, 1):
+        assert _outside(mesh, (s * (c.inner_half_x_mm - PROBE_MM), y, 0.0))
+        assert _inside(mesh, (s * (c.inner_half_x_mm + PROBE_MM), y, 0.0))
+        assert _inside(mesh, (s * (c.inner_half_x_mm + c.wall_mm - PROBE_MM), y, 0.0))
+        assert _outside(mesh, (s * (c.inner_half_x_mm + c.wall_mm + PROBE_MM), y, 0.0))
+    # the end wall (away from keep-outs on the end), and the window nearest the end is whole
+    zones = [z.span_mm for z in built.design.keep_out if z.edge == "+y"]
+    xs = [x for x in np.linspace(-c.inner_half_x_mm + c.inner_radius_mm,
+                                 c.inner_half_x_mm - c.inner_radius_mm, 9)
+          if all(not (a - 2 < x < b + 2) for a, b in zones)]
+    assert xs
+    for x in xs:
+        assert _inside(mesh, (x, c.inner_y_max_mm + c.wall_mm / 2, 0.0)), x
+    w = max(c.windows.values(), key=lambda b: b.lo[1])
+    centre = [(a + b) / 2 for a, b in zip(w.lo, w.hi, strict=True)]
+    assert w.lo[1] > coupon.cradle_end_y_mm(built.dims)
+    assert _outside(mesh, centre)
+
+
+def test_pocket_fits_the_glass_with_the_pocket_clearance(pieces, design):
+    built, got = pieces
+    d = built.arms["arm_back"].dims
+    mesh = got["pocket"][1]
+    mirror = design.mirrors["back"]
+    c = design.fits.mirror_pocket_clearance_mm
+
+    def glass(grow: float) -> trimesh.Trimesh:
+        side = mirror.side_mm + 2 * grow
+        g = trimesh.creation.box(bounds=[(-side / 2, -side / 2, d.seat_n_mm + 1e-3),
+                                         (side / 2, side / 2, d.seat_n_mm + mirror.thickness_mm)])
+        g.apply_transform(d.mirror_in_k)
+        return g
+
+    assert intersection_volume(glass(0.9 * c), mesh) <= 1e-3
+    assert intersection_volume(glass(c + 0.05), mesh) > 1e-3
+    # the glass rests on the seat ledge, under the lips
+    seat = (d.mirror_in_k @ np.array([0.0, d.lip_inner_half_mm - 1.0, d.seat_n_mm - 0.5, 1]))
+    lip = (d.mirror_in_k @ np.array([0.0, d.lip_inner_half_mm + 0.2,
+                                     (d.lip_under_n_mm + d.lip_top_n_mm) / 2, 1]))
+    assert _inside(mesh, seat[:3])
+    assert _inside(mesh, lip[:3])
+
+
+def test_rail_and_slider_have_the_slider_fit(pieces, design):
+    built, got = pieces
+    d = built.arms["arm_back"].dims
+    rail, slider = got["rail"][1], got["slider"][1]
+    yc = sum(d.rail_y_mm) / 2
+    z = d.z_carriage_mm[0] + 1.0
+    # the rail's head is the full part's: its faces at +-rail_half_x (phone frame, via K)
+    k = d.k2phone
+    out = -d.web_dir_x  # the head's side away from the web
+
+    def phone(x, y, zz):
+        return (k @ np.array([x, y, zz, 1.0]))[:3]
+
+    assert _inside(rail, phone(out * (d.rail_half_x_mm - PROBE_MM), yc, z))
+    assert _outside(rail, phone(out * (d.rail_half_x_mm + PROBE_MM), yc, z))
+    assert _inside(rail, phone(0.0, d.rail_y_mm[1] - PROBE_MM, z))
+    assert _outside(rail, phone(0.0, d.rail_y_mm[1] + PROBE_MM, z))
+    # the carriage's cavity is the rail + the slider clearance (build frame K)
+    assert _outside(slider, (out * (d.cavity_half_x_mm - PROBE_MM), yc, z))
+    assert _inside(slider, (out * (d.cavity_half_x_mm + PROBE_MM), yc, z))
+    assert d.cavity_half_x_mm - d.rail_half_x_mm == pytest.approx(
+        design.fits.slider_clearance_mm)
+    # the rail runs the short carriage over the whole travel
+    rz = np.array([phone(0.0, yc, zz)[2] for zz in
+                   (d.z_carriage_mm[0] - d.travel_mm,
+                    d.z_carriage_mm[0] + coupon.short_carriage_mm(d) + d.travel_mm)])
+    lo, hi = rail.bounds[:, 2]
+    assert lo <= rz.min() + 1e-6 and hi >= rz.max() - 1e-6
+
+
+@pytest.mark.skipif(SLICER is None, reason="prusa-slicer is not installed")
+def test_coupon_slices(written, tmp_path):
+    folder, _ = written
+    gcode = tmp_path / "coupon.gcode"
+    done = subprocess.run([SLICER, "--export-gcode", str(folder / "coupon.3mf"), "--output",
+                           str(gcode)], capture_output=True, text=True, timeout=300, check=False)
+    assert done.returncode == 0, done.stdout + done.stderr
+    log = (done.stdout + done.stderr).lower()
+    assert "[error]" not in log and "error:" not in log, log
+    assert "G1" in gcode.read_text(errors="replace")
+
+
+def test_a_failed_check_leaves_nothing(design, tmp_path, monkeypatch):
+    monkeypatch.setattr(coupon, "MAX_COUPON_MASS_G", 0.1)
+    target = tmp_path / "mi_a2" / "coupon"
+    with pytest.raises(CheckFailed):
+        coupon.run_coupon(design, target)
+    assert not target.exists()
+    assert not (tmp_path / "mi_a2").exists() or not any((tmp_path / "mi_a2").iterdir())
+
+
+def test_command_writes_the_coupon(tmp_path, capsys):
+    assert main(["coupon", str(BASE), "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "mi_a2" / "coupon" / "coupon.3mf").is_file()
+    assert "g of PLA" in capsys.readouterr().out
