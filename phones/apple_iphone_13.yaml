@@ -48,9 +48,12 @@ cameras:
       image: {status: estimated, note: "12 MP 4:3, 4032 x 3024 (from memory)"}
 
 design:
-  # The paper's design (beta 55 deg, b_m 25 mm, 30 mm mirrors) as a starting point; it passes
-  # the mirror rules with the 2.5 mm island. A later optimizer will choose these per phone.
+  # Chosen by optimize (2026-12-13):
+  #   python -m adapter optimize phones/apple_iphone_13.yaml --out /tmp/opt --min-gap-mm 16
+  # its #1: d_min 1.939 m (outer rays), baseline 78.1 mm, common FOV 61.7 %.
+  # --min-gap-mm 16 is the smallest near-edge gap (of 0-8, 10, 12 ... mm) whose #1 builds:
+  # at smaller gaps there is no room for the phone clamp (both plates cut back by the corner), or the keep-out notches on both edges cut the back plate loose. (Without the gap the optimizer's best, 1.777 m, does not build.)
   mirror:
-    side_mm: 30
-    angle_deg: 55
-    distance_mm: 25
+    side_mm: 50
+    angle_deg: 48.9
+    distance_mm: 37.4

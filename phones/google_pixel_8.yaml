@@ -47,9 +47,12 @@ cameras:
       image: {status: estimated, note: "10.5 MP taken as 4:3 3712 x 2784; not verified"}
 
 design:
-  # The paper's design (beta 55 deg, b_m 25 mm, 30 mm mirrors) as a starting point; it passes
-  # the mirror rules with the 3 mm bar. A later optimizer will choose these per phone.
+  # Chosen by optimize (2026-12-13):
+  #   python -m adapter optimize phones/google_pixel_8.yaml --out /tmp/opt --min-gap-mm 10
+  # its #1: d_min 1.814 m (real FOV), baseline 69.6 mm, common FOV 56.8 %.
+  # --min-gap-mm 10 is the smallest near-edge gap (of 0-8, 10, 12 ... mm) whose #1 builds:
+  # at smaller gaps the front arm reaches into the cradle at -5 mm slider travel, or (8-9 mm) the back mirror's view grazes the front arm. (Without the gap the optimizer's best, 1.639 m, does not build.)
   mirror:
-    side_mm: 30
-    angle_deg: 55
-    distance_mm: 25
+    side_mm: 50
+    angle_deg: 48.8
+    distance_mm: 31.9

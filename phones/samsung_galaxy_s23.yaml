@@ -48,9 +48,12 @@ cameras:
       image: {status: estimated, note: "12 MP 4:3, 3968 x 2976 (from memory)"}
 
 design:
-  # The paper's design (beta 55 deg, b_m 25 mm, 30 mm mirrors) as a starting point; it passes
-  # the mirror rules with the 1.5 mm lens ring. A later optimizer will choose these per phone.
+  # Chosen by optimize (2026-12-13):
+  #   python -m adapter optimize phones/samsung_galaxy_s23.yaml --out /tmp/opt --min-gap-mm 17
+  # its #1: d_min 1.939 m (outer rays), baseline 79.2 mm, common FOV 63.3 %.
+  # --min-gap-mm 17 is the smallest near-edge gap (of 0-8, 10, 12 ... mm) whose #1 builds:
+  # at smaller gaps the front arm reaches into the cradle at -5 mm slider travel, or (10-16 mm) the back mirror's view grazes the cradle. (Without the gap the optimizer's best, 1.788 m, does not build.)
   mirror:
-    side_mm: 30
-    angle_deg: 55
-    distance_mm: 25
+    side_mm: 50
+    angle_deg: 48.9
+    distance_mm: 37.4

@@ -1,0 +1,50 @@
+"""Derived sizes (no CAD): the phone clamp's place on phones with buttons on both edges, and
+clear errors where the cuts would cut a piece of the cradle loose."""
+
+from __future__ import annotations
+
+import pytest
+from cad_profiles import ROOT
+
+from adapter.cad.dims import CLAMP_MAX_OFFSET_FRACTION, KEEP_OUT_MARGIN_MM, resolve_dims
+from adapter.design import resolve
+from adapter.errors import ProfileError
+from adapter.profile import load_profile
+
+PAPER = ["design.mirror.angle_deg=55", "design.mirror.distance_mm=25", "design.mirror.side_mm=30"]
+
+
+@pytest.mark.parametrize("phone", ["apple_iphone_13", "apple_iphone_15"])
+def test_iphone_clamp_sits_between_the_corner_and_the_buttons(phone):
+    """Buttons on both edges from 24 mm down and a tall bump whose view cut-back reaches past
+    the corner: the clamp goes between the corner and the first button, its screw moved off
+    the mid-plane toward the plate that is not cut back, the boss inside the side wall's band."""
+    d = resolve(load_profile(ROOT / "phones" / f"{phone}.yaml", PAPER))
+    c = resolve_dims(d).cradle
+    hb = c.clamp.boss_half_y_mm
+    assert c.clamp_y_mm + hb <= -d.body_corner_radius_mm + 1e-9
+    edge = "-x" if c.bed_side > 0 else "+x"
+    first = min(-z.span_mm[1] for z in d.keep_out if z.edge == edge)
+    assert c.clamp_y_mm - hb > -first + KEEP_OUT_MARGIN_MM - 1e-9
+    assert 0 < abs(c.clamp_z_mm) <= CLAMP_MAX_OFFSET_FRACTION * d.body_thickness_mm
+    cut = [v for v in c.view_cuts if v.y_start_mm < c.clamp_y_mm + hb + c.wall_mm]
+    assert len(cut) == 1  # one plate cut back there; the boss keeps off its side
+    s = cut[0].sign
+    assert s * c.clamp_z_mm < 0
+    assert s * (c.clamp_z_mm + s * c.clamp.boss_half_z_mm) <= c.inner_half_z_mm + 1e-9
+
+
+def test_phones_without_the_conflict_keep_a_centred_clamp():
+    c = resolve_dims(resolve(load_profile(ROOT / "phones" / "mi_a2.yaml"))).cradle
+    assert c.clamp_z_mm == 0.0
+
+
+def test_keep_outs_cutting_a_plate_loose_is_a_profile_error():
+    """iPhone 13 with 50 mm mirrors at b_m 31.3 mm: the cradle runs past both edges' buttons
+    (notches from the open end) while the back plate is cut back above them."""
+    d = resolve(load_profile(ROOT / "phones" / "apple_iphone_13.yaml", [
+        "design.mirror.angle_deg=48.5", "design.mirror.distance_mm=31.3",
+        "design.mirror.side_mm=50"]))
+    with pytest.raises(ProfileError, match="loose") as err:
+        resolve_dims(d)
+    assert err.value.problems[0].path == "phone.keep_out"
