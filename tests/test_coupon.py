@@ -10,7 +10,7 @@ import subprocess
 import numpy as np
 import pytest
 import trimesh
-from cad_profiles import BASE
+from cad_profiles import BASE, PHONES
 
 from adapter.cad import coupon
 from adapter.cad.assembly import build_parts
@@ -195,3 +195,18 @@ def test_command_writes_the_coupon(tmp_path, capsys):
     assert main(["coupon", str(BASE), "--out", str(tmp_path)]) == 0
     assert (tmp_path / "mi_a2" / "coupon" / "coupon.3mf").is_file()
     assert "g of PLA" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("path", PHONES, ids=lambda p: p.stem)
+def test_every_phone_has_a_coupon(path, tmp_path):
+    """Every profile in phones/ gives a coupon of single watertight bodies under 15 g."""
+    folder = tmp_path / path.stem / "coupon"
+    report = coupon.run_coupon(resolve(load_profile(path)), folder)
+    assert report["mass_g"] < 15.0
+    names = sorted(report["pieces"])
+    assert "pocket" in names and "rail" in names and "slider" in names
+    assert any(n.startswith("cradle_end") for n in names)
+    for n in names:
+        mesh = trimesh.load_mesh(folder / f"coupon_{n}.stl", file_type="stl")
+        assert mesh.is_watertight and mesh.body_count == 1, n
+        assert mesh.bounds[0][2] == pytest.approx(0.0, abs=1e-6), n

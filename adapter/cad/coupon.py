@@ -113,6 +113,27 @@ def pocket_box_mm(d: ArmDims) -> tuple[tuple, tuple, float]:
     return lo, hi, d.lip_inner_half_mm - SEAT_LEDGE_BEYOND_LIP_MM
 
 
+def _cradle_end(built: BuiltAdapter) -> list[tuple[str, Solid]]:
+    """The cradle's end slice as one solid if it can be: where both plates are cut back for the
+    views and a keep-out splits the end wall, the slice falls apart, so it is taken deeper, to
+    below each view cut-back in turn (where a plate holds the halves together). If it still
+    falls apart, each part is a piece of its own (cradle_end_1, _2, ...)."""
+    dims = built.dims
+    c = dims.cradle
+    y0 = cradle_end_y_mm(dims)
+    deeper = sorted((v.y_start_mm - c.wall_mm for v in c.view_cuts
+                     if v.y_start_mm - c.wall_mm < y0 and v.y_start_mm - c.wall_mm > -c.length_mm),
+                    reverse=True)
+    solids: list[Solid] = []
+    for y in [y0, *deeper]:
+        result = built.cradle.intersect(box((-BIG_MM, y, -BIG_MM), (BIG_MM, BIG_MM, BIG_MM)))
+        shapes = result if isinstance(result, list) else [result]
+        solids = [one_solid(s.clean(), "coupon cradle end") for sh in shapes for s in sh.solids()]
+        if len(solids) == 1:
+            return [("cradle_end", solids[0])]
+    return [(f"cradle_end_{i}", s) for i, s in enumerate(solids, start=1)]
+
+
 def coupon_pieces(built: BuiltAdapter) -> list[Piece]:
     """The coupon's pieces cut from the built parts. Raises ValueError if a cut does not give
     one solid."""
@@ -120,10 +141,9 @@ def coupon_pieces(built: BuiltAdapter) -> list[Piece]:
     c = dims.cradle
     ov = CUTTER_OVERLAP_MM
     cradle_print = print2part_cradle(dims)
-    y0 = cradle_end_y_mm(dims)
-    end = _cut(built.cradle, (-BIG_MM, y0, -BIG_MM), (BIG_MM, BIG_MM, BIG_MM), "cradle end")
     # open end down, end wall up: a short print; the end wall bridges the phone's thickness
     end_print = np.array([[1.0, 0, 0, 0], [0, 0, -1.0, 0], [0, 1.0, 0, 0], [0, 0, 0, 1.0]])
+    ends = [Piece(n, solid, end_print) for n, solid in _cradle_end(built)]
 
     arm = built.arms[f"arm_{COUPON_CAMERA}"]
     d = arm.dims
@@ -155,7 +175,7 @@ def coupon_pieces(built: BuiltAdapter) -> list[Piece]:
     foot = loc(d.k2phone) * box((fx[0], ry0 - RAIL_FOOT_WALLS * c.wall_mm, rz[0]),
                                 (fx[1], ry1 + RAIL_FOOT_WALLS * c.wall_mm, rz[1]))
     rail = _one(rail.fuse(foot), "rail foot")
-    return [Piece("cradle_end", end, end_print), Piece("pocket", slab, pocket_print),
+    return [*ends, Piece("pocket", slab, pocket_print),
             Piece("rail", rail, cradle_print), Piece("slider", slider, print2part_arm(d))]
 
 
