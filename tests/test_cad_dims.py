@@ -48,3 +48,16 @@ def test_keep_outs_cutting_a_plate_loose_is_a_profile_error():
     with pytest.raises(ProfileError, match="loose") as err:
         resolve_dims(d)
     assert err.value.problems[0].path == "phone.keep_out"
+
+
+@pytest.mark.parametrize("phone", ["mi_a2", "google_pixel_7", "google_pixel_8", "apple_iphone_13",
+                                   "apple_iphone_15", "samsung_galaxy_s23"])
+def test_library_phones_get_a_readable_label(phone):
+    """The six library phones' end walls take the traceability label at a printable size."""
+    from adapter.cad.dims_cradle import TRACE_FONT_MM, TRACE_MIN_FONT_MM
+
+    d = resolve(load_profile(ROOT / "phones" / f"{phone}.yaml"))
+    lab = resolve_dims(d).cradle.label
+    assert lab is not None
+    assert " ".join(lab.lines) == f"{d.name} {d.profile_digest[:8]}"
+    assert TRACE_MIN_FONT_MM <= lab.font_mm <= TRACE_FONT_MM

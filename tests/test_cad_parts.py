@@ -352,3 +352,36 @@ def test_rounded_rectangle_handles_fully_rounded_ends(w, h, r, area):
     assert pytest.approx(h) == bb.size.Y
     with pytest.raises(ValueError):
         rounded_rectangle(w, h, min(w, h) / 2 + 0.01)
+
+
+def test_cradle_carries_its_debossed_label(built):
+    """The profile name and digest are debossed on the end wall: a blind cut, no deeper than
+    leaves the wall's floor, only within the label's band on the end wall's outer face."""
+    import dataclasses
+
+    from adapter.cad.cradle import build_cradle
+    from adapter.cad.dims import TRACE_LABEL_ON
+    from adapter.cad.dims_cradle import TRACE_DEPTH_MM, TRACE_MIN_WALL_LEFT_MM
+
+    c = built.dims.cradle
+    lab = c.label
+    if not TRACE_LABEL_ON or c.wall_mm - TRACE_DEPTH_MM < TRACE_MIN_WALL_LEFT_MM:
+        assert lab is None
+        return
+    if lab is None:
+        pytest.skip("no stretch of the end wall fits the label at the smallest font")
+    assert " ".join(lab.lines) == f"{built.design.name} {built.design.profile_digest[:8]}"
+    assert c.wall_mm - lab.depth_mm >= TRACE_MIN_WALL_LEFT_MM
+    plain = build_cradle(dataclasses.replace(
+        built.dims, cradle=dataclasses.replace(c, label=None)))
+    removed = plain.volume - built.cradle.volume
+    assert 0 < removed < lab.max_width_mm * lab.font_mm * 2 * len(lab.lines) * lab.depth_mm
+    # everything removed lies in the label's slab on the end wall's outer face
+    band = trimesh.creation.box(bounds=[
+        (lab.x_centre_mm - lab.max_width_mm / 2 - 0.1, lab.y_face_mm - lab.depth_mm - 0.01,
+         lab.z_centre_mm - lab.font_mm * len(lab.lines)),
+        (lab.x_centre_mm + lab.max_width_mm / 2 + 0.1, lab.y_face_mm + 0.01,
+         lab.z_centre_mm + lab.font_mm * len(lab.lines))])
+    from adapter.cad.export import tessellate
+    assert intersection_volume(band, tessellate(plain)) - intersection_volume(
+        band, built.meshes["cradle"]) == pytest.approx(removed, rel=0.05)

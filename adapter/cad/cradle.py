@@ -14,14 +14,18 @@ from __future__ import annotations
 
 import numpy as np
 from build123d import (
+    Compound,
     Plane,
     Polygon,
     Pos,
+    Shape,
     Solid,
+    Text,
     extrude,
 )
 
-from adapter.cad.dims import CUTTER_OVERLAP_MM, ArmDims, PartDims
+from adapter.cad.dims import CUTTER_OVERLAP_MM, ArmDims, PartDims, TraceLabel
+from adapter.cad.dims_cradle import TRACE_LINE_PITCH
 from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc, rounded_rectangle
 from adapter.design import CAMERA_NAMES
 
@@ -63,6 +67,22 @@ def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid]]:
     return [place * rail, place * web], [place * t for t in ticks]
 
 
+def label_cutter(lab: TraceLabel) -> Shape:
+    """The debossed label's cutter: text on the end wall's outer face, read from outside (+z up),
+    `depth_mm` deep (and out past the face), shrunk to fit `max_width_mm`."""
+    font = lab.font_mm
+    width = max(Text(t, font_size=font).bounding_box().size.X for t in lab.lines)
+    if width > lab.max_width_mm:
+        font *= lab.max_width_mm / width
+    pitch = font * TRACE_LINE_PITCH
+    texts = [Pos(0, ((len(lab.lines) - 1) / 2 - i) * pitch) * Text(t, font_size=font)
+             for i, t in enumerate(lab.lines)]
+    face = Plane(origin=(lab.x_centre_mm, lab.y_face_mm - lab.depth_mm, lab.z_centre_mm),
+                 x_dir=(-1, 0, 0), z_dir=(0, 1, 0))
+    return face * Compound(children=[extrude(t, amount=lab.depth_mm + CUTTER_OVERLAP_MM)
+                                     for t in texts])
+
+
 def build_cradle(dims: PartDims) -> Solid:
     """The cradle with both rails, in the phone frame (mm). Raises ValueError if a boolean
     does not give one valid solid."""
@@ -95,6 +115,8 @@ def build_cradle(dims: PartDims) -> Solid:
         zs = sorted((vc.sign * vc.face_z_mm, vc.sign * VIEW_CUT_SIZE_MM))
         cuts.append(box((-VIEW_CUT_SIZE_MM, vc.y_start_mm, zs[0]),
                         (VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM, zs[1])))
+    if c.label is not None:
+        cuts.append(label_cutter(c.label))
     solid = cut_all(solid, cuts, "cradle cuts")
     if not solid.is_valid:
         raise ValueError("cradle: invalid solid")

@@ -41,13 +41,16 @@ from adapter.cad.dims_base import fail as _fail
 from adapter.cad.dims_cradle import (  # noqa: F401  (re-exported)
     CLAMP_MAX_OFFSET_FRACTION,
     KEEP_OUT_MARGIN_MM,
+    TRACE_LABEL_ON,
     Box3,
     ClampPlace,
     CradleDims,
+    TraceLabel,
     ViewCut,
     check_end_attached,
     check_plates_attached,
     place_phone_clamp,
+    trace_label,
     view_cut_start,
 )
 from adapter.design import CAMERA_NAMES, CameraName, ResolvedDesign
@@ -156,7 +159,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
                 (b.centre_mm[0] - b.size_x_mm / 2 - c, -length - ov, z0),
                 (b.centre_mm[0] + b.size_x_mm / 2 + c, b.centre_mm[1] + b.size_y_mm / 2 + c, z1)))
 
-    cuts, gaps = [], []
+    cuts, gaps, end_cuts = [], [], []
     for i, zone in enumerate(d.keep_out):
         key = f"keep-out-{i}"
         a, b = zone.span_mm[0] - KEEP_OUT_MARGIN_MM, zone.span_mm[1] + KEEP_OUT_MARGIN_MM
@@ -187,6 +190,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
             gaps.append(("end", a, b))
             # from deep enough to follow the wall round a rounded corner
             cuts.append(Box3((a, c - max(ov, r), z0), (b, outer_y + ov, z1)))
+            end_cuts.append((a, b))
     check_plates_attached(d, gaps, steps, length, w)
     if len(steps) == 2:
         check_end_attached(d, gaps, max(v.y_start_mm for v in steps.values()), outer_y,
@@ -201,6 +205,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         plate_z_mm=(-(half_z + plate_t["back"]), half_z + plate_t["front"]),
         bump_recesses=tuple(recesses), windows=windows, keep_out_cuts=tuple(cuts),
         bed_side=bed_side, view_cuts=tuple(steps[n] for n in sorted(steps)), clamp=clamp,
-        clamp_y_mm=clamp_y, clamp_z_mm=place.z_mm, genus=genus)
+        clamp_y_mm=clamp_y, clamp_z_mm=place.z_mm, genus=genus,
+        label=trace_label(d, half_x, half_z, outer_y, outer_r, end_cuts))
     return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)
 
