@@ -15,6 +15,73 @@ from adapter.design import CameraName, ResolvedDesign
 
 KEEP_OUT_MARGIN_MM = 1.0
 """Extra room each side of a keep-out zone (button, port) so a finger or plug reaches it."""
+TRACE_LABEL_ON = True
+"""Deboss the profile's name and the first 8 hex digits of its digest on the cradle's end wall,
+so a printed adapter says which profile (and which version of it) made it. A named constant, not
+a profile field: the schema is not this module's to change. A deboss adds no material, so it
+can never reach into a view, and a blind cut does not change the genus."""
+TRACE_DEPTH_MM = 0.4
+"""Depth of the deboss: two 0.2 mm layers' worth in a vertical wall, readable by eye."""
+TRACE_MIN_WALL_LEFT_MM = 1.2
+"""Wall left behind the deboss: the FDM wall floor (fabrication notes); thinner walls get none."""
+TRACE_FONT_MM = 4.0
+"""Cap height of the label: readable on a phone-thin end wall."""
+TRACE_MIN_FONT_MM = 2.0
+"""Smallest font worth printing with a 0.4 mm nozzle; a label that only fits smaller is left off."""
+TRACE_ADVANCE_PER_FONT = 0.6
+"""Average advance of one character per unit of font size (the CAD kernel's default sans font
+measures about 0.55): the label's font is shrunk until the text fits its stretch."""
+TRACE_LINE_PITCH = 1.3
+"""Line pitch per unit of font size when the label takes two lines (name, then digest)."""
+TRACE_EDGE_MARGIN_MM = 1.0
+"""Plain wall kept round the label (to the rounded corners, keep-out cuts and face planes)."""
+
+
+@dataclass(frozen=True)
+class TraceLabel:
+    """Debossed text on the end wall's outer face (y = `y_face_mm`, facing +y), read from
+    outside with +z up: one or two lines centred at (x_centre, z_centre), at most
+    `max_width_mm` long."""
+
+    lines: tuple[str, ...]
+    x_centre_mm: float
+    z_centre_mm: float
+    max_width_mm: float
+    font_mm: float
+    y_face_mm: float
+    depth_mm: float
+
+
+def trace_label(d: ResolvedDesign, half_x: float, half_z: float, outer_y: float,
+                outer_r: float, end_cuts: list[tuple[float, float]]) -> TraceLabel | None:
+    """The label's place on the end wall: the longest stretch between the rounded corners that
+    no keep-out cut on the end crosses, within the side band |z| < half_z (the end wall is
+    there whatever the view cut-backs take). None when off, too thin or too cramped."""
+    w = d.wall_thickness_mm
+    if not TRACE_LABEL_ON or w - TRACE_DEPTH_MM < TRACE_MIN_WALL_LEFT_MM:
+        return None
+    m = TRACE_EDGE_MARGIN_MM
+    flat = half_x + w - outer_r - m
+    free, x = [], -flat
+    for a, b in sorted(end_cuts):
+        if a - m > x:
+            free.append((x, min(a - m, flat)))
+        x = max(x, b + m)
+    if x < flat:
+        free.append((x, flat))
+    if not free:
+        return None
+    lo, hi = max(free, key=lambda ab: ab[1] - ab[0])
+    band = 2 * (half_z - m)
+    for lines in ((f"{d.name} {d.profile_digest[:8]}",), (d.name, d.profile_digest[:8])):
+        longest = max(len(t) for t in lines)
+        font = min(TRACE_FONT_MM, band / (TRACE_LINE_PITCH * len(lines)),
+                   (hi - lo) / (TRACE_ADVANCE_PER_FONT * longest))
+        if font >= TRACE_MIN_FONT_MM:
+            return TraceLabel(lines, (lo + hi) / 2, 0.0, hi - lo, font, outer_y, TRACE_DEPTH_MM)
+    return None
+
+
 @dataclass(frozen=True)
 class Box3:
     """An axis-aligned box in the phone frame: lower and upper corners (mm)."""
@@ -55,7 +122,9 @@ class CradleDims:
     view_cuts: tuple[ViewCut, ...]
     clamp: ClampDims
     clamp_y_mm: float
+    clamp_z_mm: float  # the screw axis off the phone's mid-plane (see `place_phone_clamp`)
     genus: int
+    label: TraceLabel | None = None
 
 
 def view_cut_start(d: ResolvedDesign, name: CameraName, z_out: float) -> float:
@@ -104,3 +173,101 @@ def check_end_attached(d: ResolvedDesign, gaps: list[tuple[str, float, float]],
                     "(design.mirror.distance_mm) or drop a keep-out near the clamped end")
 
 
+
+
+CLAMP_MAX_OFFSET_FRACTION = 0.25
+"""The phone clamp's screw may sit off the phone's mid-plane by at most this fraction of the
+body thickness: its tip then still presses the flat middle half of the edge, clear of the
+rounded rims, and the push stays nearly square to the edge (no twist of the phone)."""
+
+
+@dataclass(frozen=True)
+class ClampPlace:
+    """Where the phone clamp sits: y of its screw axis, the side wall (phone x sign) and z of the
+    axis (0 = the phone's mid-plane)."""
+
+    y_mm: float
+    side: float
+    z_mm: float
+
+
+def _clamp_z(d: ResolvedDesign, clamp: ClampDims, y: float, steps: dict[CameraName, ViewCut],
+             half_z: float) -> float | None:
+    """z of the clamp's axis at `y`, nearest the mid-plane, so the boss stays inside the side
+    wall's band where a view cut-back has cut a plate flat to the face (beyond a wall's width of
+    the boss); None if it does not fit. Where no plate is cut the boss may stand proud of the
+    plates (it is on the side wall, out of every view)."""
+    w, hb, hz = d.wall_thickness_mm, clamp.boss_half_y_mm, clamp.boss_half_z_mm
+    lo, hi = -math.inf, math.inf
+    for cut in steps.values():
+        if cut.y_start_mm < y + hb + w - 1e-9:  # that plate is cut flat to the face here
+            if cut.sign > 0:
+                hi = half_z
+            else:
+                lo = -half_z
+    if hi - lo < 2 * hz - 1e-9:
+        return None
+    z = min(max(0.0, lo + hz), hi - hz)
+    if abs(z) > CLAMP_MAX_OFFSET_FRACTION * d.body_thickness_mm + 1e-9:
+        return None
+    return z
+
+
+def place_phone_clamp(d: ResolvedDesign, clamp: ClampDims, steps: dict[CameraName, ViewCut],
+                      half_z: float, rails_length_mm: float) -> ClampPlace:
+    """The phone clamp's place on a side wall, clear of the keep-out zones (with their margin)
+    and of the rounded corner. Candidates: just below the corner, just below each view
+    cut-back (a centred boss), just below each keep-out zone. The best one (in this order):
+    does not make the cradle longer than the rails need; has its screw on the mid-plane
+    (otherwise it is moved toward the plate that is not cut back, see `_clamp_z`); is nearest
+    the clamped end; +x on a tie. Raises ProfileError if there is none."""
+    hb, w = clamp.boss_half_y_mm, d.wall_thickness_mm
+    top = -d.body_corner_radius_mm - hb
+    ys = [top] + [cut.y_start_mm - w - hb for cut in steps.values()]
+    best, best_key = None, None
+    for side in (1.0, -1.0):
+        edge = "+x" if side > 0 else "-x"
+        zones = [z for z in d.keep_out if z.edge == edge]
+        for y in ys + [z.span_mm[0] - KEEP_OUT_MARGIN_MM - hb for z in zones]:
+            if y > top + 1e-9 or y - hb < -d.body_height_mm / 2:
+                continue
+            if not all(y + hb < z.span_mm[0] - KEEP_OUT_MARGIN_MM
+                       or y - hb > z.span_mm[1] + KEEP_OUT_MARGIN_MM for z in zones):
+                continue
+            z_axis = _clamp_z(d, clamp, y, steps, half_z)
+            if z_axis is None:
+                continue
+            longer = max(0.0, -(y - hb) - rails_length_mm)
+            key = (round(longer, 6), abs(z_axis) > 1e-9, -y, -side)
+            if best_key is None or key < best_key:
+                best, best_key = ClampPlace(y, side, z_axis), key
+    if best is None:
+        raise _fail(d, "phone.keep_out", "no room for the phone clamp screw on either side edge "
+                    "near the clamped end (clear of the buttons, the corner and the view "
+                    "cut-backs)")
+    return best
+
+
+def check_plates_attached(d: ResolvedDesign, gaps: list[tuple[str, float, float]],
+                          steps: dict[CameraName, ViewCut], length: float, wall: float) -> None:
+    """Below its view cut-back (y < y_start) a plate hangs on the side walls there. If the
+    keep-out cuts take both side walls away over that whole stretch (but for less than a wall's
+    width), that part of the plate would come loose."""
+    for n, cut in steps.items():
+        lo, hi = -length, cut.y_start_mm
+        if hi <= lo:
+            continue
+        held = False
+        for where in ("left", "right"):
+            spans = sorted((a, b) for w_, a, b in gaps if w_ == where)
+            y, free = lo, 0.0
+            for a, b in spans:
+                free = max(free, min(a, hi) - y)
+                y = max(y, b)
+            free = max(free, hi - y)
+            held = held or free > wall
+        if not held:
+            raise _fail(d, "phone.keep_out",
+                        f"the keep-out cuts on both side edges would cut the {n} plate's part "
+                        f"below its view cut-back (y < {hi:.1f} mm) loose; move the mirrors "
+                        "further out (design.mirror.distance_mm) or narrow a keep-out")
