@@ -49,11 +49,13 @@ cameras:
 
 design:
   # Chosen by optimize (2026-12-13):
-  #   python -m adapter optimize phones/samsung_galaxy_s23.yaml --out /tmp/opt --min-gap-mm 17
-  # its #1: d_min 1.939 m (outer rays), baseline 79.2 mm, common FOV 63.3 %.
-  # --min-gap-mm 17 is the smallest near-edge gap (of 0-8, 10, 12 ... mm) whose #1 builds:
-  # at smaller gaps the front arm reaches into the cradle at -5 mm slider travel, or (10-16 mm) the back mirror's view grazes the cradle. (Without the gap the optimizer's best, 1.788 m, does not build.)
+  #   python -m adapter optimize phones/samsung_galaxy_s23.yaml --out /tmp/opt --min-gap-mm 18
+  # its #1: d_min 1.958 m (outer rays), baseline 80.6 mm, common FOV 62.7 %.
+  # --min-gap-mm 18 is the smallest near-edge gap whose #1 builds and passes the design gate:
+  # at smaller gaps the front arm reaches into the cradle at -5 mm slider travel, or (10-17 mm)
+  # the back mirror's view grazes the cradle at -5 mm (the gate's occlusion check). Without
+  # the gap the optimizer's best, 1.788 m, does not build.
   mirror:
     side_mm: 50
-    angle_deg: 48.9
-    distance_mm: 37.4
+    angle_deg: 49
+    distance_mm: 38.4

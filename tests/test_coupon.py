@@ -134,7 +134,7 @@ def test_pocket_fits_the_glass_with_the_pocket_clearance(pieces, design):
     assert intersection_volume(glass(c + 0.05), mesh) > 1e-3
     # the glass rests on the seat ledge, under the lips
     seat = (d.mirror_in_k @ np.array([0.0, d.lip_inner_half_mm - 1.0, d.seat_n_mm - 0.5, 1]))
-    lip = (d.mirror_in_k @ np.array([0.0, d.lip_inner_half_mm + 0.2,
+    lip = (d.mirror_in_k @ np.array([d.lip_inner_half_mm + 0.2, 0.0,  # tabs on the u edges
                                      (d.lip_under_n_mm + d.lip_top_n_mm) / 2, 1]))
     assert _inside(mesh, seat[:3])
     assert _inside(mesh, lip[:3])

@@ -26,7 +26,16 @@ from build123d import (
 
 from adapter.cad.dims import CUTTER_OVERLAP_MM, ArmDims, PartDims, TraceLabel
 from adapter.cad.dims_cradle import TRACE_LINE_PITCH
-from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc, rounded_rectangle
+from adapter.cad.geom import (
+    box,
+    clamp_solids,
+    cut_all,
+    frame,
+    fuse_all,
+    loc,
+    native_stderr_silenced,
+    rounded_rectangle,
+)
 from adapter.design import CAMERA_NAMES
 
 VIEW_CUT_SIZE_MM = 1000.0
@@ -71,7 +80,8 @@ def label_cutter(lab: TraceLabel) -> Shape:
     """The debossed label's cutter: text on the end wall's outer face, read from outside (+z up),
     `depth_mm` deep (and out past the face), shrunk to fit `max_width_mm`."""
     font = lab.font_mm
-    width = max(Text(t, font_size=font).bounding_box().size.X for t in lab.lines)
+    with native_stderr_silenced():  # fontconfig starts on the first text
+        width = max(Text(t, font_size=font).bounding_box().size.X for t in lab.lines)
     if width > lab.max_width_mm:
         font *= lab.max_width_mm / width
     pitch = font * TRACE_LINE_PITCH

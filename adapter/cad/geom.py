@@ -3,6 +3,10 @@ from 4x4 matrices, batched booleans, and the screw clamp (boss + cutters)."""
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
+
 import numpy as np
 from build123d import (
     Align,
@@ -114,3 +118,20 @@ def clamp_solids(c: ClampDims, clamp2part: np.ndarray, boss_y: tuple[float, floa
             align=(Align.CENTER, Align.CENTER, Align.MIN)))
     place = loc(clamp2part)
     return place * boss, [place * t for t in cutters]
+
+
+@contextlib.contextmanager
+def native_stderr_silenced():
+    """Silence the C libraries' own writes to stderr (fd 2) for the block: OCCT's font manager
+    starts fontconfig on the first text, and Debian's fontconfig warns about its own sample
+    configuration on every start, which would break `--quiet`. Python's sys.stderr is kept."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(devnull)
