@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from adapter.design import CAMERA_NAMES, CameraDesign, ResolvedDesign
+from adapter.errors import ProfileError
 from analysis.rig import CameraPose, MirrorPose, Occluder, Rig
 
 
@@ -69,11 +70,11 @@ def clear_aperture(name: str, mirror2phone: np.ndarray, glass_half_mm: float,
     for c, (a, h) in zip((rel @ u, rel @ v), openings, strict=True):
         k = h / cz if cz > 0 else math.inf
         if not k < 1:
-            raise ValueError(f"{name}: the camera is not above the mirror's lip opening")
+            raise ValueError(f"{name}: its camera sits below the top of its lips")
         lo = max(-glass_half_mm, (-a - k * c) / (1 - k), (-a + k * c) / (1 + k))
         hi = min(glass_half_mm, (a - k * c) / (1 - k), (a + k * c) / (1 + k))
         if not hi > lo:
-            raise ValueError(f"{name}: the lips leave no part of the mirror clear")
+            raise ValueError(f"{name}: its lips leave none of it clear, seen from its camera")
         spans.append((lo, hi))
     (u0, u1), (v0, v1) = spans
     pose = mirror2phone.copy()
@@ -112,12 +113,19 @@ def subject_direction(design: ResolvedDesign) -> np.ndarray | None:
 
 def rig_from_mirror_poses(design: ResolvedDesign, mirror2phone: dict[str, np.ndarray]) -> Rig:
     """The rig with each mirror at the given reflecting-plane pose, cut to the part its lips and
-    rim leave clear (`clear_aperture`). Raises ValueError if a mirror has no clear part."""
+    rim leave clear (`clear_aperture`). Raises ProfileError if a mirror has no clear part."""
     openings = mirror_openings(design).bounds()
     cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
-    mirrors = tuple(clear_aperture(f"{n} mirror", mirror2phone[n],
-                                   design.mirrors[n].side_mm / 2, openings,
-                                   design.cameras[n].centre_mm) for n in CAMERA_NAMES)
+    try:
+        mirrors = tuple(clear_aperture(f"{n} mirror", mirror2phone[n],
+                                       design.mirrors[n].side_mm / 2, openings,
+                                       design.cameras[n].centre_mm) for n in CAMERA_NAMES)
+    except ValueError as exc:  # a design that cannot work: bad input, said in words
+        raise ProfileError.single(
+            design.name, "design.mirror_lip_mm", f"the {exc}; use a larger mirror, a larger "
+            "angle_deg or distance_mm, or narrower and thinner lips (mirror_lip_mm, "
+            "mirror_lip_thickness_mm)", value=design.mirror_lip_mm,
+            has_value=True) from None
     return Rig(cams, mirrors, design.targets.subject_height_m, body_edge_occluders(design))
 
 

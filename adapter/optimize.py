@@ -113,9 +113,9 @@ def run_search(path: str, overrides: list[str], sizes: list[float], top: int,
         extra = mirror_overrides(cand.angle_deg, cand.distance_mm, cand.side_mm)
         try:
             cand_loaded = load_profile(path, [*overrides, *extra])
+            chosen.append(_evaluate(f"#{len(chosen) + 1}", cand_loaded))
         except ProfileError:
             continue  # the pre-screen let through something the real rules refuse
-        chosen.append(_evaluate(f"#{len(chosen) + 1}", cand_loaded))
         if len(chosen) >= top:
             break
     occ = body_edge_occluders(design)

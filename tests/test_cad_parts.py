@@ -93,6 +93,14 @@ def test_printed_meshes_valid_with_designed_genus(built):
         assert meshes[n].bounds[0][2] == pytest.approx(0.0, abs=1e-9), n
 
 
+def test_every_library_phone_passes_its_whole_gate(built):
+    """phones/*.yaml are the profiles users print: each meets its own targets as built."""
+    if built.design.name in EXTREMES:
+        pytest.skip("schema-range profiles must build, not meet a phone's targets")
+    gate = run_gate(built, part_failures(built, print_meshes(built)))
+    assert gate.passed, gate.failures()
+
+
 def test_no_interference_and_views_clear_at_both_slider_ends(built):
     gate = run_gate(built, [])
     checks = {c.name: c for c in gate.checks}

@@ -117,3 +117,18 @@ def test_clear_aperture_matches_traced_rays():
 
 def test_gate_is_fast_enough_to_measure(gate):
     assert set(gate.seconds) == {"poses-and-optics", "interference", "occlusion"}
+
+
+def test_a_mirror_its_lips_hide_is_refused_in_words(tmp_path):
+    # Found by the design-space sweep: a small mirror close to its camera, seen past thick lips.
+    from adapter.errors import ProfileError
+    from adapter.optics import design_rig
+
+    overrides = ["design.mirror.side_mm=10", "design.mirror_lip_mm=1.5",
+                 "design.mirror_lip_thickness_mm=3", "design.mirror.angle_deg=60",
+                 "design.mirror.distance_mm=6"]
+    with pytest.raises(ProfileError) as info:
+        design_rig(resolve(load_profile(MI_A2, overrides)))
+    problem = info.value.problems[0]
+    assert problem.path == "design.mirror_lip_mm"
+    assert "front mirror: its camera sits below the top of its lips" in problem.rule
