@@ -43,8 +43,10 @@ def main() -> int:
     seconds = time.perf_counter() - t0
     peak_mb = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss / 1024
     kinds = collections.Counter(o.kind for o in outcomes)
-    reasons = collections.Counter(r.split(":", 1)[0].split(" ", 1)[-1] for o in outcomes
-                                  for r in o.reasons if o.kind in ("gate", "refused"))
+    # a gate line starts with its check's name; a refusal with "<profile>: <YAML path>:"
+    reasons = collections.Counter(
+        r.split(":", 1)[0] if o.kind == "gate" else r.split(": ", 2)[1]
+        for o in outcomes for r in o.reasons if o.kind in ("gate", "refused"))
     print(f"{len(outcomes)} profiles, seed {args.seed}, {args.jobs} processes: "
           f"{seconds:.1f} s ({seconds / len(outcomes):.2f} s each), peak memory of a worker "
           f"{peak_mb:.0f} MB")
