@@ -83,10 +83,10 @@ def test_pieces_are_valid_solids_cut_from_the_parts(pieces):
         assert 0 < piece.solid.volume < full[n].volume, n
 
 
-def test_mass_is_under_15_g(written):
+def test_mass_is_under_15_g(written, design):
     folder, report = written
     volume = sum(trimesh.load_mesh(folder / f"coupon_{n}.stl").volume for n in PIECES)
-    mass = volume / 1000 * coupon.PLA_DENSITY_G_CM3
+    mass = volume / 1000 * design.printer.filament_density_g_cm3
     assert mass == pytest.approx(report["mass_g"], rel=5e-3)
     assert mass < 15.0
 
@@ -193,7 +193,7 @@ def test_a_failed_check_leaves_nothing(design, tmp_path, monkeypatch):
 
 def test_command_writes_the_coupon(tmp_path, capsys):
     assert main(["coupon", str(BASE), "--out", str(tmp_path)]) == 0
-    assert (tmp_path / "mi_a2" / "coupon" / "coupon.3mf").is_file()
+    assert (tmp_path / "mi_a2.coupon" / "coupon.3mf").is_file()
     assert "g of PLA" in capsys.readouterr().out
 
 

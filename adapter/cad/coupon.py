@@ -179,9 +179,6 @@ def coupon_pieces(built: BuiltAdapter) -> list[Piece]:
             Piece("rail", rail, cradle_print), Piece("slider", slider, print2part_arm(d))]
 
 
-PLA_DENSITY_G_CM3 = 1.24
-"""PLA's density: the coupon's mass is its solid volume times this (solid: an upper bound, the
-slicer's infill makes the print lighter)."""
 MAX_COUPON_MASS_G = 15.0
 """The coupon must stay a few-minute, few-gram print."""
 
@@ -217,7 +214,8 @@ def run_coupon(design: ResolvedDesign, out_dir: Path) -> dict:
         failures += mesh_failures(f"coupon-{name}", mesh, piece.solid.volume, genus(mesh),
                                   (p.bed_x_mm, p.bed_y_mm), p.max_height_mm)
     volume = sum(piece.solid.volume for piece, _ in pieces.values())
-    mass = volume / 1000 * PLA_DENSITY_G_CM3
+    density = design.printer.filament_density_g_cm3
+    mass = volume / 1000 * density
     if mass > MAX_COUPON_MASS_G:
         failures.append(f"coupon-mass: {mass:.1f} g vs <= {MAX_COUPON_MASS_G:g} g")
     sizes = {n: tuple(m.extents[:2]) for n, (_, m) in pieces.items()}
@@ -233,10 +231,10 @@ def run_coupon(design: ResolvedDesign, out_dir: Path) -> dict:
         laid.append((f"coupon_{n}", m2))
     report = {
         "phone": design.phone_name, "profile_sha256": design.profile_digest,
-        "camera": COUPON_CAMERA, "pla_density_g_cm3": PLA_DENSITY_G_CM3,
+        "camera": COUPON_CAMERA, "filament_density_g_cm3": density,
         "volume_mm3": round(volume, 3), "mass_g": round(mass, 3),
         "pieces": {n: {"volume_mm3": round(piece.solid.volume, 3),
-                       "mass_g": round(piece.solid.volume / 1000 * PLA_DENSITY_G_CM3, 3),
+                       "mass_g": round(piece.solid.volume / 1000 * density, 3),
                        "print_size_mm": [round(float(x), 2) for x in m.extents],
                        "genus": genus(m)}
                    for n, (piece, m) in pieces.items()},

@@ -1,5 +1,6 @@
 """`coupon`: a small test-fit print cut from the real parts (cradle end with a window, one
-mirror pocket, one rail and its slider), written to DIR/<profile name>/coupon/."""
+mirror pocket, one rail and its slider), written to DIR/<profile name>.coupon/ (beside the
+build's folder, which a build replaces whole)."""
 
 from __future__ import annotations
 
@@ -29,7 +30,8 @@ def run(args) -> int:
 
     loaded = load_profile(args.profile, args.overrides)
     design = resolve(loaded)
-    target = output_dir(args.out, loaded.name) / "coupon"
+    # beside out/<name>/, not in it: a build swaps that whole folder in
+    target = output_dir(args.out, f"{loaded.name}.coupon")
 
     from adapter.cad.coupon import run_coupon  # imports build123d
 
@@ -39,7 +41,7 @@ def run(args) -> int:
         print(f"coupon_{name:11s} {piece['volume_mm3'] / 1000:6.2f} cm^3  {piece['mass_g']:5.1f} g"
               f"  {size} mm")
     print(f"total {report['volume_mm3'] / 1000:.2f} cm^3, {report['mass_g']:.1f} g of PLA "
-          f"(solid, {report['pla_density_g_cm3']:g} g/cm^3)")
+          f"(solid, {report['filament_density_g_cm3']:g} g/cm^3)")
     print(f"written: {target}/ ({', '.join(f'coupon_{n}.stl' for n in report['pieces'])}, "
           "coupon.3mf, coupon.json)")
     return 0

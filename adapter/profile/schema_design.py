@@ -135,3 +135,7 @@ class Printer(Strict):
                                     reason="Prusa MK4 class printer.")
     nozzle_mm: float = quantity("Nozzle diameter.", ge=0.1, le=1.2, default=0.4,
                                 reason="the common default nozzle.")
+    filament_density_g_cm3: float = quantity(
+        "Density of the filament, for the mass of each part (from its solid volume: an upper "
+        "bound, a slicer's infill uses less).", ge=0.8, le=2.5, default=1.24,
+        reason="PLA, the usual first material.")

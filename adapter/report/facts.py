@@ -21,10 +21,6 @@ from adapter.profile.loader import LoadedProfile
 from adapter.profile.summary import estimated_fields, estimated_pct
 from analysis.stereo import Intrinsics, predicted_pair
 
-FILAMENT_DENSITY_G_CM3 = 1.24
-"""PLA, the usual first material; the mass is from the solid volume (an upper bound: a slicer's
-infill uses less)."""
-
 LIBRARIES = ("build123d", "cadquery-ocp-novtk", "trimesh", "manifold3d", "numpy", "pydantic",
              "PyYAML", "matplotlib")
 
@@ -87,7 +83,8 @@ def bom(design: ResolvedDesign, volumes_mm3: dict[str, float]) -> dict:
               if f.clamp == "nut" else
               {"item": "M3 heat-set insert", "count": clamps,
                "size": f"hole {f.insert_hole_mm:g} mm, length {f.insert_length_mm:g} mm"})
-    filament = {n: round(v / 1000 * FILAMENT_DENSITY_G_CM3, 2) for n, v in volumes_mm3.items()}
+    density = design.printer.filament_density_g_cm3
+    filament = {n: round(v / 1000 * density, 2) for n, v in volumes_mm3.items()}
     return {
         "mirrors": {"item": f"{m.kind.replace('_', '-')} mirror, square", "count": 2,
                     "size": f"{m.side_mm:g} x {m.side_mm:g} x {m.thickness_mm:g} mm"},
@@ -95,7 +92,7 @@ def bom(design: ResolvedDesign, volumes_mm3: dict[str, float]) -> dict:
                    "count": clamps, "size": f"head {f.screw_head_diameter_mm:g} mm"},
         "nuts_or_inserts": holder,
         "filament_g": filament, "filament_total_g": round(sum(filament.values()), 2),
-        "filament_density_g_cm3": FILAMENT_DENSITY_G_CM3,
+        "filament_density_g_cm3": density,
     }
 
 
