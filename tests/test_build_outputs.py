@@ -50,3 +50,40 @@ def test_several_profiles_one_failing(tmp_path):
     assert (tmp_path / "out" / "mi_a2" / "cradle.stl").is_file()
     assert "bad.yaml: phone = 1: must be a mapping" in done.stderr
     assert "built 1 of 2 profiles; failed: " in done.stderr
+
+
+def test_sigint_during_a_real_build_keeps_the_previous_build(tmp_path):
+    """Ctrl-C while `build` is exporting (held there by a slow STEP writer) leaves the previous
+    out/mi_a2/ exactly as it was and no temporary folder."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import textwrap
+
+    from tests.conftest import ROOT
+
+    out = tmp_path / "out"
+    (out / "mi_a2").mkdir(parents=True)
+    (out / "mi_a2" / "report.html").write_text("previous")
+    driver = textwrap.dedent(f"""
+        import sys, time
+        sys.path.insert(0, {str(ROOT)!r})
+        from adapter.cad import pipeline
+        def slow_step(*args, **kwargs):
+            print("exporting", flush=True)
+            time.sleep(60)
+        pipeline.write_step = slow_step
+        from adapter.cli import main
+        sys.exit(main(["build", "phones/mi_a2.yaml", "--out", {str(out)!r}, "--quiet"]))
+    """)
+    proc = subprocess.Popen([sys.executable, "-c", driver], cwd=ROOT, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().strip() == "exporting"
+    os.kill(proc.pid, signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert "Traceback" not in err
+    assert sorted(p.name for p in out.iterdir()) == ["mi_a2"]
+    assert [p.name for p in (out / "mi_a2").iterdir()] == ["report.html"]
+    assert (out / "mi_a2" / "report.html").read_text() == "previous"

@@ -1,0 +1,4 @@
+extends: _good.yaml
+phone:
+  body:
+    height_mm: [150, 160]

@@ -1,0 +1,4 @@
+extends: _good.yaml
+design:
+  mirror:
+    thickness_mm: 0
