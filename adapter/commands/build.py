@@ -105,6 +105,12 @@ def run(args) -> int:
         return code
     jobs = min(args.jobs, len(args.profiles))
     results = {}
+    if jobs > 1:
+        # One BLAS thread per worker: with as many workers as cores, OpenBLAS's own threads
+        # only spin against the other worker (measured: 1.49x -> 1.55x on 2 cores). It must
+        # be set before numpy is first imported, which is below.
+        for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+            os.environ.setdefault(var, "1")
     # Import the CAD once here: forked workers inherit it instead of each paying the 3 s.
     import adapter.build  # noqa: F401
 
