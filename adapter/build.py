@@ -24,7 +24,6 @@ from adapter.gate.run import GateResult, run_gate
 from adapter.outputs import staged_dir
 from adapter.profile.loader import LoadedProfile
 
-REPORT_FILES = ("report.html", "report.md", "report.json", "stereo_pair.yml")
 FIGURE_DIR = "report_files"
 
 
