@@ -197,6 +197,15 @@ def test_filled_in_template_validates(lib):
     assert loaded.profile.phone.body.width_mm == 73.2
     assert loaded.profile.targets.subject_height_m == 1.8  # from the copied base
     assert 0 < estimated_pct(loaded.profile) < 100
+    # ... and it builds: the CAD makes valid parts for it (the gate's optics verdict depends on
+    # the mirror design the template pre-fills, so only the CAD's own checks are asserted)
+    from adapter.cad.assembly import build_parts, tessellate_all
+    from adapter.cad.pipeline import part_failures, print_meshes
+    from adapter.design import resolve
+
+    built = build_parts(resolve(loaded))
+    tessellate_all(built)
+    assert part_failures(built, print_meshes(built)) == []
 
 
 def test_refuses_to_overwrite(lib, capsys):
