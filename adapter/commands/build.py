@@ -83,6 +83,18 @@ def _build_one(path: str, overrides: list[str], out: str, force: bool, quiet: bo
     return 0, lines
 
 
+def _expected_cost(path: str) -> float:
+    """A rough build cost for scheduling: the mirror's area (0 for a profile that does not
+    load: it fails at once)."""
+    from adapter.errors import ProfileError
+    from adapter.profile import load_profile
+
+    try:
+        return load_profile(path).profile.design.mirror.side_mm ** 2
+    except ProfileError:
+        return 0.0
+
+
 def _emit(code: int, lines: list[str], quiet: bool) -> None:
     for line in lines:
         if code == 0:
@@ -115,8 +127,12 @@ def run(args) -> int:
     import adapter.build  # noqa: F401
 
     with ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = {p: pool.submit(_build_one, p, args.overrides, args.out, args.force,
-                                  args.quiet, False) for p in args.profiles}
+        # Longest first (a larger mirror means larger arms and more to trace), so the last job
+        # left running alone is a short one; results are still shown in the order given.
+        ordered = sorted(args.profiles, key=_expected_cost, reverse=True)
+        submitted = {p: pool.submit(_build_one, p, args.overrides, args.out, args.force,
+                                    args.quiet, False) for p in ordered}
+        futures = {p: submitted[p] for p in args.profiles}
         for path, future in futures.items():
             try:
                 results[path] = future.result()
