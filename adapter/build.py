@@ -96,6 +96,24 @@ def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[
     return facts
 
 
+def _untimed(name: str, fn, *args):
+    return fn(*args)
+
+
+def build_and_gate(design, step=_untimed):
+    """Parts, their print meshes and validity, then the design gate; `step(name, fn, *args)`
+    runs (and may time) each stage. Returns (built, print meshes, gate). Raises CheckFailed
+    when a boolean does not give one valid solid, ProfileError for a size that cannot be met."""
+    try:
+        built = step("parts", build_parts, design)
+    except ValueError as exc:  # a boolean that did not give one valid solid
+        raise CheckFailed([f"print.solid: {exc} (target one valid solid per part)"]) from exc
+    step("tessellate", tessellate_all, built)
+    meshes = pipeline.print_meshes(built)
+    print_failures = step("print-checks", pipeline.part_failures, built, meshes)
+    return built, meshes, step("gate", run_gate, built, print_failures)
+
+
 def build_adapter(loaded: LoadedProfile, out_dir: Path, *, force: bool = False,
                   progress: Callable[[str, float], None] | None = None) -> BuildOutcome:
     """Build, gate, export and report one profile into `out_dir` (see the module docstring).
@@ -111,14 +129,7 @@ def build_adapter(loaded: LoadedProfile, out_dir: Path, *, force: bool = False,
         return out
 
     design = resolve(loaded)
-    try:
-        built = step("parts", build_parts, design)
-    except ValueError as exc:  # a boolean that did not give one valid solid
-        raise CheckFailed([f"print.solid: {exc} (target one valid solid per part)"]) from exc
-    step("tessellate", tessellate_all, built)
-    meshes = pipeline.print_meshes(built)
-    print_failures = step("print-checks", pipeline.part_failures, built, meshes)
-    gate = step("gate", run_gate, built, print_failures)
+    built, meshes, gate = build_and_gate(design, step)
     printed = gate.passed or force
     folder = out_dir if printed else out_dir.with_name(out_dir.name + ".rejected")
     timer = pipeline.Timer()

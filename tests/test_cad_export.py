@@ -204,3 +204,15 @@ def test_cli_failed_check_exit_1(tmp_path):
     assert done.returncode == 1
     assert "FAILED print.parts:" in done.stderr and "cradle-genus: 7 vs 3" in done.stderr
     assert not list(tmp_path.rglob("*.stl"))
+
+
+def test_two_step_exports_in_one_process_are_byte_identical(built, tmp_path):
+    """A parallel build's worker exports several assemblies in one process: OCCT's occurrence
+    counter must not leak into the file."""
+    from adapter.cad.export import write_step
+
+    a, b = tmp_path / "a.step", tmp_path / "b.step"
+    write_step(built.assembly_solids(0.0), a)
+    write_step(built.assembly_solids(0.0), b)
+    assert a.read_bytes() == b.read_bytes()
+    assert "NEXT_ASSEMBLY_USAGE_OCCURRENCE('1','cradle'" in a.read_text()

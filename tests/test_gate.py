@@ -115,8 +115,9 @@ def test_clear_aperture_matches_traced_rays():
         assert clear == inside, p
 
 
-def test_gate_is_fast_enough_to_measure(gate):
+def test_gate_times_each_of_its_parts(gate):
     assert set(gate.seconds) == {"poses-and-optics", "interference", "occlusion"}
+    assert all(v > 0 for v in gate.seconds.values())
 
 
 def test_a_mirror_its_lips_hide_is_refused_in_words(tmp_path):

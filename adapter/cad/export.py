@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import copy
 import io
+import re
 import zipfile
 from pathlib import Path
 
@@ -110,6 +111,9 @@ def write_3mf(parts: list[tuple[str, trimesh.Trimesh]], path: Path) -> None:
     path.write_bytes(buf.getvalue())
 
 
+_NAUO_ID = re.compile(r"(NEXT_ASSEMBLY_USAGE_OCCURRENCE\()'\d+'")
+
+
 def write_step(parts: list[Shape], path: Path) -> None:
     """STEP assembly of the labelled `parts` (deep copies, which keep their labels)."""
     children = [copy.deepcopy(p) for p in parts]
@@ -117,6 +121,14 @@ def write_step(parts: list[Shape], path: Path) -> None:
         child.label = p.label
     assembly = Compound(children=children, label="adapter")
     export_step(assembly, str(path), timestamp=STEP_TIMESTAMP)
+    # OCCT numbers assembly occurrences with a counter that lives as long as the process, so a
+    # second export in one process (a parallel build's worker) wrote '5'.. instead of '1'..:
+    # renumber them in file order. They are names only; entities refer to each other by #id.
+    text = path.read_text()
+    counter = iter(range(1, 1 << 30))
+    fixed = _NAUO_ID.sub(lambda m: f"{m.group(1)}'{next(counter)}'", text)
+    if fixed != text:
+        path.write_text(fixed)
 
 
 def read_3mf_objects(path: Path) -> dict[str, trimesh.Trimesh]:

@@ -26,17 +26,10 @@ def run(args) -> int:
 
     loaded = load_profile(args.profile, args.overrides)
     design = resolve(loaded)
-    from adapter.cad import pipeline  # imports build123d
-    from adapter.cad.assembly import build_parts, tessellate_all
+    from adapter.build import build_and_gate  # imports build123d
     from adapter.errors import CheckFailed
-    from adapter.gate.run import run_gate
 
-    try:
-        built = build_parts(design)
-    except ValueError as exc:
-        raise CheckFailed([f"print.solid: {exc} (target one valid solid per part)"]) from exc
-    tessellate_all(built)
-    gate = run_gate(built, pipeline.part_failures(built, pipeline.print_meshes(built)))
+    _, _, gate = build_and_gate(design)
     for c in gate.checks:
         print(f"{'pass' if c.passed else 'FAIL'}  {c.line()}")
     if not gate.passed:
