@@ -38,3 +38,15 @@ def test_ruff_clean():
     result = subprocess.run([sys.executable, "-m", "ruff", "check", str(ROOT)],
                             capture_output=True, text=True)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_analysis_never_imports_the_cad_or_adapter():
+    """`analysis/` is pure numpy: `adapter` uses it, never the reverse."""
+    offenders = []
+    for path in sorted((ROOT / "analysis").glob("*.py")):
+        for n, line in enumerate(path.read_text().splitlines(), 1):
+            words = line.strip().split()
+            if words[:1] in (["import"], ["from"]) and len(words) > 1 and (
+                    words[1].split(".")[0] in ("adapter", "build123d", "OCP")):
+                offenders.append(f"{path.name}:{n}: {line.strip()}")
+    assert not offenders
