@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
-from adapter.cad import pipeline
+from adapter.cad import stages
 from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
 from adapter.design import resolve
 from adapter.errors import CheckFailed
@@ -42,7 +42,7 @@ def _sha256(path: Path) -> str:
 
 def _figures(design, built, gate, stage: Path) -> dict:
     """Ray diagram and d_min plot (of the rig as built), part and assembly pictures."""
-    from adapter.pictures import write_pictures
+    from adapter.optics_pictures import write_pictures
     from adapter.report.document import Figure
     from adapter.report.part_pictures import render_png
 
@@ -60,7 +60,7 @@ def _figures(design, built, gate, stage: Path) -> dict:
                                    svg=(tmp / f"{name}.svg").read_text())
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    print_meshes = pipeline.print_meshes(built)
+    print_meshes = stages.print_meshes(built)
     for n in PRINTED_PARTS:
         figures[f"part_{n}"] = Figure(f"part_{n}", f"{n}, in its print orientation on the bed",
                                       png=render_png({n: print_meshes[n]}, n))
@@ -78,7 +78,7 @@ def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[
     from adapter.report.opencv_yaml import stereo_yaml
     from adapter.report.review import review_document
 
-    cad = pipeline.build_report(built, meshes)
+    cad = stages.build_report(built, meshes)
     facts, pair = collect(loaded, design, gate, gate.views, cad, files)
     figures = _figures(design, built, gate, stage)
     doc = review_document(facts, figures)
@@ -109,8 +109,8 @@ def build_and_gate(design, step=_untimed):
     except ValueError as exc:  # a boolean that did not give one valid solid
         raise CheckFailed([f"print.solid: {exc} (target one valid solid per part)"]) from exc
     step("tessellate", tessellate_all, built)
-    meshes = pipeline.print_meshes(built)
-    print_failures = step("print-checks", pipeline.part_failures, built, meshes)
+    meshes = stages.print_meshes(built)
+    print_failures = step("print-checks", stages.part_failures, built, meshes)
     return built, meshes, step("gate", run_gate, built, print_failures)
 
 
@@ -132,11 +132,11 @@ def build_adapter(loaded: LoadedProfile, out_dir: Path, *, force: bool = False,
     built, meshes, gate = build_and_gate(design, step)
     printed = gate.passed or force
     folder = out_dir if printed else out_dir.with_name(out_dir.name + ".rejected")
-    timer = pipeline.Timer()
+    timer = stages.Timer()
     with staged_dir(folder) as stage:
         files = {}
         if printed:
-            names = step("exports", pipeline.export_printables, built, meshes, stage, timer)
+            names = step("exports", stages.export_printables, built, meshes, stage, timer)
             files = {n: _sha256(stage / n) for n in names}
         facts = step("report", _write_report, stage, loaded, design, built, gate, meshes,
                      files)

@@ -22,7 +22,7 @@ from analysis.rig import CameraPose, MirrorPose, Occluder, Rig
 class MirrorOpenings:
     """What stands proud of a mirror's reflecting plane in its pocket (mm, in the mirror frame,
     heights along the normal from the reflecting plane): the two lip tabs on the +/-u edges and
-    the pocket's rim on the +/-v edges. The arm is built from these (`adapter.cad.dims_arm`)."""
+    the pocket's rim on the +/-v edges. The arm is built from these (`adapter.sizing.arm`)."""
 
     seat_n_mm: float
     lip_inner_half_mm: float

@@ -1,6 +1,6 @@
 """The full model's d_min for many mirror layouts at once (vectorised numpy).
 
-Same geometry as `analysis.views` and `analysis.common` (nine half-spaces per view, exact
+Same geometry as `analysis.views` and `analysis.common_view` (nine half-spaces per view, exact
 centred d_min), over arrays of (beta, b_m, l_m) with both mirrors laid out by
 `analysis.layout.folded_mirror2phone`. The optimizer screens thousands of candidates with it;
 tests check it against `analysis.model.evaluate` one rig at a time.
@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from analysis.common import centred_dmin, segment_rows, stereo_frame
+from analysis.common_view import centred_dmin, segment_rows, stereo_frame
 from analysis.layout import FOLD, folded_mirror2phone
 from analysis.rig import CameraPose, Occluder
 

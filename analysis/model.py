@@ -4,7 +4,7 @@
 outside the real view or views that never overlap come back with d_min None and a `reason` in
 words. No NaN or infinity reaches `as_dict()`.
 
-Conventions (see `analysis.common` for the stereo frame O, w, e, k):
+Conventions (see `analysis.common_view` for the stereo frame O, w, e, k):
 - inner_ray_deg: angle of a view's inner boundary ray (the one toward the other camera) from
   w, positive toward the other camera (the paper's alpha_in); outer_ray_deg: angle of its outer
   boundary from w, positive away from the other camera. alpha_virtual = inner + outer. All in
@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from analysis.common import centred_dmin, free_dmin, segment_rows, stereo_frame
+from analysis.common_view import centred_dmin, free_dmin, segment_rows, stereo_frame
 from analysis.metrics import axis_angle_deg, depth_resolution, figure_plane_fov_deg
 from analysis.reflection import householder
 from analysis.rig import Rig

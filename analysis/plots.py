@@ -1,6 +1,6 @@
 """Pictures of the optics (matplotlib, Agg backend; imported only here, inside the functions).
 
-Both pictures are drawn in the stereo frame of `analysis.common`: horizontal = distance along
+Both pictures are drawn in the stereo frame of `analysis.common_view`: horizontal = distance along
 the mean viewing direction w from the midpoint O of the virtual centres, vertical = along the
 subject direction e. SVGs are reproducible (fixed hash salt, no date).
 """
@@ -12,9 +12,9 @@ from pathlib import Path
 import numpy as np
 
 from analysis import paper
-from analysis.common import stereo_frame
+from analysis.common_view import stereo_frame
+from analysis.layout_search import beta_sweep
 from analysis.model import ModelResult
-from analysis.optimize import beta_sweep
 from analysis.rig import Rig
 from analysis.views import rig_views
 

@@ -7,7 +7,7 @@ from __future__ import annotations
 import pytest
 
 from adapter.build import build_adapter
-from adapter.cad import pipeline
+from adapter.cad import stages
 from adapter.commands.common import output_dir
 from adapter.errors import ProfileError
 from adapter.profile import load_profile
@@ -22,7 +22,7 @@ def test_interrupt_mid_export_keeps_the_previous_build(tmp_path, monkeypatch):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(pipeline, "write_step", interrupted)
+    monkeypatch.setattr(stages, "write_step", interrupted)
     with pytest.raises(KeyboardInterrupt):
         build_adapter(load_profile(MI_A2), out)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mi_a2"]  # no temporary folder left
@@ -69,11 +69,11 @@ def test_sigint_during_a_real_build_keeps_the_previous_build(tmp_path):
     driver = textwrap.dedent(f"""
         import sys, time
         sys.path.insert(0, {str(ROOT)!r})
-        from adapter.cad import pipeline
+        from adapter.cad import stages
         def slow_step(*args, **kwargs):
             print("exporting", flush=True)
             time.sleep(60)
-        pipeline.write_step = slow_step
+        stages.write_step = slow_step
         from adapter.cli import main
         sys.exit(main(["build", "phones/mi_a2.yaml", "--out", {str(out)!r}, "--quiet"]))
     """)

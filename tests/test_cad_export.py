@@ -15,14 +15,14 @@ import pytest
 import trimesh
 
 from adapter.build import build_adapter
-from adapter.cad import pipeline
+from adapter.cad import stages
 from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
-from adapter.cad.dims import CHORD_TOLERANCE_MM
 from adapter.cad.export import read_3mf_objects, tessellate
 from adapter.cad.validity import genus, mesh_failures
 from adapter.design import resolve
 from adapter.errors import CheckFailed
 from adapter.profile import load_profile
+from adapter.sizing.parts import CHORD_TOLERANCE_MM
 
 ROOT = Path(__file__).resolve().parents[1]
 MI_A2 = ROOT / "phones" / "mi_a2.yaml"
@@ -171,7 +171,7 @@ def test_help_and_analyze_do_not_import_build123d():
 
 
 def test_failed_check_writes_no_printable_file(tmp_path, monkeypatch):
-    monkeypatch.setattr(pipeline, "part_failures",
+    monkeypatch.setattr(stages, "part_failures",
                         lambda built, meshes: ["cradle-genus: 7 vs 3"])
     with pytest.raises(CheckFailed) as info:
         build_adapter(load_profile(MI_A2), tmp_path / "mi_a2")
@@ -187,7 +187,7 @@ def test_failed_file_check_leaves_the_previous_build(tmp_path, monkeypatch):
     previous = tmp_path / "mi_a2"
     previous.mkdir()
     (previous / "cradle.stl").write_text("previous build")
-    monkeypatch.setattr(pipeline, "_file_failures", lambda built, stage: ["file-x: 1 vs 0"])
+    monkeypatch.setattr(stages, "_file_failures", lambda built, stage: ["file-x: 1 vs 0"])
     with pytest.raises(CheckFailed):
         build_adapter(load_profile(MI_A2), previous)
     assert [p.name for p in tmp_path.iterdir()] == ["mi_a2"]
@@ -196,8 +196,8 @@ def test_failed_file_check_leaves_the_previous_build(tmp_path, monkeypatch):
 
 
 def test_cli_failed_check_exit_1(tmp_path):
-    code = ("import sys; from adapter.cad import pipeline; "
-            "pipeline.part_failures = lambda b, m: ['cradle-genus: 7 vs 3']; "
+    code = ("import sys; from adapter.cad import stages; "
+            "stages.part_failures = lambda b, m: ['cradle-genus: 7 vs 3']; "
             "from adapter.cli import main; sys.exit(main(sys.argv[1:]))")
     done = subprocess.run([sys.executable, "-c", code, "build", str(MI_A2), "--out",
                            str(tmp_path)], cwd=ROOT, capture_output=True, text=True, check=False)

@@ -11,14 +11,14 @@ from cad_profiles import EXTREMES, PHONES, write_extreme
 
 from adapter.cad.arm import JOINT_LABEL, reflecting_plane_pose, seat_pose_from_brep
 from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
-from adapter.cad.dims import CLAMP_MAX_OFFSET_FRACTION, KEEP_OUT_MARGIN_MM
 from adapter.cad.export import transformed
 from adapter.cad.geom import rounded_rectangle
-from adapter.cad.pipeline import part_failures, print_meshes
+from adapter.cad.stages import part_failures, print_meshes
 from adapter.cad.validity import genus, intersection_volume
 from adapter.design import CAMERA_NAMES, resolve
 from adapter.gate.run import run_gate
 from adapter.profile import load_profile
+from adapter.sizing.parts import CLAMP_MAX_OFFSET_FRACTION, KEEP_OUT_MARGIN_MM
 
 CASES = [p.stem for p in PHONES] + sorted(EXTREMES)
 PROBE_MM = 0.05
@@ -234,8 +234,8 @@ def test_cradle_prints_on_its_bed_side_with_the_rail_webs_on_the_bed(built):
     (["design.fasteners.screw_length_mm=5"], "design.fasteners.screw_length_mm"),
 ])
 def test_sizes_that_cannot_be_met_raise_a_clear_profile_error(overrides, path):
-    from adapter.cad.dims import resolve_dims
     from adapter.errors import ProfileError
+    from adapter.sizing.parts import resolve_dims
 
     design = resolve(load_profile(PHONES[0].parent / "mi_a2.yaml", overrides))
     with pytest.raises(ProfileError) as info:
@@ -375,8 +375,8 @@ def test_cradle_carries_its_debossed_label(built):
     import dataclasses
 
     from adapter.cad.cradle import build_cradle
-    from adapter.cad.dims import TRACE_LABEL_ON
-    from adapter.cad.dims_cradle import TRACE_DEPTH_MM, TRACE_MIN_WALL_LEFT_MM
+    from adapter.sizing.cradle import TRACE_DEPTH_MM, TRACE_MIN_WALL_LEFT_MM
+    from adapter.sizing.parts import TRACE_LABEL_ON
 
     c = built.dims.cradle
     lab = c.label

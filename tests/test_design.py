@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from adapter.analyze import virtual_centres_mm
 from adapter.design import resolve
+from adapter.optics_summary import virtual_centres_mm
 from adapter.profile import load_profile
 from analysis.reflection import reflect_directions
 from tests.conftest import MI_A2

@@ -200,7 +200,7 @@ def test_filled_in_template_validates(lib):
     # ... and it builds: the CAD makes valid parts for it (the gate's optics verdict depends on
     # the mirror design the template pre-fills, so only the CAD's own checks are asserted)
     from adapter.cad.assembly import build_parts, tessellate_all
-    from adapter.cad.pipeline import part_failures, print_meshes
+    from adapter.cad.stages import part_failures, print_meshes
     from adapter.design import resolve
 
     built = build_parts(resolve(loaded))

@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from adapter.analyze import virtual_centres_mm
 from adapter.design import resolve
 from adapter.optics import design_rig
+from adapter.optics_summary import virtual_centres_mm
 from adapter.profile import load_profile
 from analysis.batch import evaluate_layouts
 from analysis.model import evaluate

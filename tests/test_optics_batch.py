@@ -9,8 +9,8 @@ import pytest
 
 from analysis.batch import evaluate_layouts
 from analysis.layout import folded_mirror, folded_mirror2phone, paper_rig, phone_camera
+from analysis.layout_search import search, sensitivity
 from analysis.model import d_min_only_m, evaluate
-from analysis.optimize import search, sensitivity
 from analysis.rig import Occluder, Rig
 
 OCC = ((Occluder("front edge", np.array([0, 0, 3.65]), np.array([1.0, 0, 0]),

@@ -36,7 +36,7 @@ def test_analyze_does_not_import_build123d_and_writes_pictures(tmp_path):
 
 
 def test_analysis_package_imports_neither_adapter_nor_matplotlib():
-    code = ("import sys, analysis.model, analysis.optimize, analysis.batch, analysis.plots; "
+    code = ("import sys, analysis.model, analysis.layout_search, analysis.batch, analysis.plots; "
             "bad = [m for m in sys.modules if m.split('.')[0] in "
             "('adapter', 'build123d', 'matplotlib')]; print(bad); assert not bad")
     p = run("-c", code)

@@ -1,6 +1,6 @@
 """Mirror arm: a mirror pocket on a solid wedge, and the carriage that slides on its rail.
 
-Built in the camera frame K (see `adapter.cad.dims`), the same shape for both cameras:
+Built in the camera frame K (see `adapter.sizing.parts`), the same shape for both cameras:
 - the pocket holds the square glass on its seat (pocket = stock + fit clearance); its rim stops
   flush with the glass's front face, and two thin lip tabs on the +/-u edges reach
   `mirror_lip_mm` over the glass (`mirror_lip_thickness_mm` thick); a push-out hole runs from the
@@ -36,9 +36,9 @@ from build123d import (
     extrude,
 )
 
-from adapter.cad.dims import CUTTER_OVERLAP_MM, ArmDims, PartDims
 from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc
 from adapter.design import CameraName
+from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims, PartDims
 
 JOINT_LABEL = "reflecting_plane"
 

@@ -16,11 +16,11 @@ from build123d import Solid
 
 from adapter.cad.arm import BuiltArm, build_arm, print2part_arm
 from adapter.cad.cradle import build_cradle, print2part_cradle
-from adapter.cad.dims import PartDims, resolve_dims
 from adapter.cad.export import tessellate, transformed
 from adapter.cad.geom import loc
 from adapter.cad.phone_dummy import build_phone_dummy
 from adapter.design import CAMERA_NAMES, ResolvedDesign
+from adapter.sizing.parts import PartDims, resolve_dims
 
 PRINTED_PARTS = ("cradle", "arm_front", "arm_back")
 BED_GAP_MM = 10.0

@@ -31,13 +31,13 @@ from build123d import Solid
 from adapter.cad.arm import print2part_arm
 from adapter.cad.assembly import BuiltAdapter, bed_layout, build_parts
 from adapter.cad.cradle import print2part_cradle
-from adapter.cad.dims import CUTTER_OVERLAP_MM, MIN_CARRIAGE_LENGTH_FACTOR, ArmDims, PartDims
 from adapter.cad.export import read_3mf_objects, tessellate, transformed, write_3mf, write_stl
 from adapter.cad.geom import box, loc, one_solid
 from adapter.cad.validity import genus, mesh_failures
 from adapter.design import CameraName, ResolvedDesign
 from adapter.errors import CheckFailed
 from adapter.outputs import staged_dir
+from adapter.sizing.parts import CUTTER_OVERLAP_MM, MIN_CARRIAGE_LENGTH_FACTOR, ArmDims, PartDims
 
 COUPON_CAMERA: CameraName = "back"
 """The pocket, rail and slider come from the back camera's arm: the same shape as the front's

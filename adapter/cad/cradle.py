@@ -24,8 +24,6 @@ from build123d import (
     extrude,
 )
 
-from adapter.cad.dims import CUTTER_OVERLAP_MM, ArmDims, PartDims, TraceLabel
-from adapter.cad.dims_cradle import TRACE_LINE_PITCH
 from adapter.cad.geom import (
     box,
     clamp_solids,
@@ -37,6 +35,8 @@ from adapter.cad.geom import (
     rounded_rectangle,
 )
 from adapter.design import CAMERA_NAMES
+from adapter.sizing.cradle import TRACE_LINE_PITCH
+from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims, PartDims, TraceLabel
 
 VIEW_CUT_SIZE_MM = 1000.0
 """Half-size of the boxes that stand for half-spaces in the view cuts: larger than any phone."""

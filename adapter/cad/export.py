@@ -21,7 +21,7 @@ from OCP.BRepTools import BRepTools
 from OCP.TopAbs import TopAbs_REVERSED
 from OCP.TopLoc import TopLoc_Location
 
-from adapter.cad.dims import ANGULAR_TOLERANCE_RAD, CHORD_TOLERANCE_MM
+from adapter.sizing.parts import ANGULAR_TOLERANCE_RAD, CHORD_TOLERANCE_MM
 
 STEP_TIMESTAMP = "2000-01-01T00:00:00"
 """Fixed STEP header time stamp: the writer would put the clock in, making every build differ."""

@@ -24,7 +24,7 @@ from build123d import (
     Solid,
 )
 
-from adapter.cad.dims import CUTTER_OVERLAP_MM, ClampDims
+from adapter.sizing.parts import CUTTER_OVERLAP_MM, ClampDims
 
 MIN = (Align.MIN, Align.MIN, Align.MIN)
 

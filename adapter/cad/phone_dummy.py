@@ -5,9 +5,9 @@ from __future__ import annotations
 
 from build123d import Pos, Solid, extrude
 
-from adapter.cad.dims import CUTTER_OVERLAP_MM
 from adapter.cad.geom import fuse_all, rounded_rectangle
 from adapter.design import CAMERA_NAMES, ResolvedDesign
+from adapter.sizing.parts import CUTTER_OVERLAP_MM
 
 
 def build_phone_dummy(design: ResolvedDesign) -> Solid:

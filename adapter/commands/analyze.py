@@ -25,8 +25,8 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from adapter.analyze import closed_form_analysis, format_table, model_analysis
     from adapter.design import resolve
+    from adapter.optics_summary import closed_form_analysis, format_table, model_analysis
     from adapter.profile import load_profile
 
     loaded = load_profile(args.profile, args.overrides)
@@ -39,7 +39,7 @@ def run(args) -> int:
     write_json(target, result)
     written = [target]
     if not args.no_plots:
-        from adapter.pictures import write_pictures
+        from adapter.optics_pictures import write_pictures
 
         written += write_pictures(design, folder)
     if args.json:

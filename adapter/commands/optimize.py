@@ -52,14 +52,14 @@ def _entry(e) -> dict:
 
 
 def run(args) -> int:
-    from adapter.errors import ProfileError
-    from adapter.optimize import (
+    from adapter.design_search import (
         format_report,
         mirror_overrides,
         parse_sizes,
         run_search,
         write_overlay,
     )
+    from adapter.errors import ProfileError
 
     sizes = parse_sizes(args.sizes, "optimize")
     if args.top < 1:

@@ -3,7 +3,7 @@
 1. The mirrors' reflecting planes are read off the built arms (`adapter.gate.poses`) at the
    design b_m and at both ends of the slider travel, and compared with the design.
 2. The full optics model runs on those poses (clear apertures as built) and is compared with
-   the targets (`adapter.targets`).
+   the targets (`adapter.checks`).
 3. Interference between all parts and the phone dummy at both ends of the slider travel.
 4. Occlusion: each view's rays against every part, the phone dummy and the other mirror
    (`adapter.gate.occlusion`), at the design b_m and both ends of the travel.
@@ -22,11 +22,11 @@ import numpy as np
 
 from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
 from adapter.cad.validity import INTERFERENCE_LIMIT_MM3, interference_failures, to_manifold
+from adapter.checks import Check, target_checks
 from adapter.design import CAMERA_NAMES
 from adapter.gate.occlusion import Bundle, BundleResult, trace
 from adapter.gate.poses import PoseReading, built_rig
 from adapter.optics import subject_direction
-from adapter.targets import Check, target_checks
 from analysis import model
 from analysis.model import ModelResult
 from analysis.rig import Rig

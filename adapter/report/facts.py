@@ -15,8 +15,8 @@ import time
 import numpy as np
 
 from adapter import __version__
-from adapter.analyze import closed_form_analysis
 from adapter.design import CAMERA_NAMES, ResolvedDesign
+from adapter.optics_summary import closed_form_analysis
 from adapter.profile.loader import LoadedProfile
 from adapter.profile.summary import estimated_fields, estimated_pct
 from analysis.stereo import Intrinsics, predicted_pair

@@ -6,10 +6,10 @@ import dataclasses
 
 import pytest
 
+from adapter.checks import target_checks
 from adapter.design import resolve
 from adapter.optics import design_rig, subject_direction
 from adapter.profile import load_profile
-from adapter.targets import target_checks
 from analysis import model
 from tests.conftest import MI_A2
 

@@ -1,7 +1,7 @@
 """The `optimize` logic: search the mirror layout for a profile, validate the winners against
 the profile's own rules, compare them with the current design, and write a profile overlay.
 
-No CAD. The search screens with `analysis.optimize` (vectorised full model) and a buildability
+No CAD. The search screens with `analysis.layout_search` (vectorised full model) and a buildability
 mask that mirrors `adapter.profile.rules`; every reported candidate is then loaded through
 `load_profile` with `--set` overrides (so the real rules decide) and evaluated one at a time
 with the full model.
@@ -15,12 +15,12 @@ from pathlib import Path
 
 import numpy as np
 
+from adapter.checks import target_checks
 from adapter.design import CAMERA_NAMES, ResolvedDesign, resolve
 from adapter.errors import ProfileError
 from adapter.optics import body_edge_occluders, camera_pose, design_rig, subject_direction
 from adapter.profile.loader import LoadedProfile, load_profile
-from adapter.targets import target_checks
-from analysis import model, optimize
+from analysis import layout_search, model
 
 ANGLE_KEY, DISTANCE_KEY, SIDE_KEY = ("design.mirror.angle_deg", "design.mirror.distance_mm",
                                      "design.mirror.side_mm")
@@ -102,7 +102,7 @@ def run_search(path: str, overrides: list[str], sizes: list[float], top: int,
     direction = subject_direction(design)
     cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
     t = design.targets
-    found = optimize.search(cams, t.subject_height_m, sizes, min_baseline_mm=t.min_baseline_mm,
+    found = layout_search.search(cams, t.subject_height_m, sizes, min_baseline_mm=t.min_baseline_mm,
                             min_common_fov_pct=t.min_common_fov_pct,
                             mask=buildable_mask(design, gap_mm),
                             occluders=body_edge_occluders(design),
@@ -119,12 +119,12 @@ def run_search(path: str, overrides: list[str], sizes: list[float], top: int,
         if len(chosen) >= top:
             break
     occ = body_edge_occluders(design)
-    sens = {"current": optimize.sensitivity(cams, t.subject_height_m, current.angle_deg,
+    sens = {"current": layout_search.sensitivity(cams, t.subject_height_m, current.angle_deg,
                                             current.distance_mm, current.side_mm,
                                             occluders=occ, subject_direction=direction)}
     if chosen:
         b = chosen[0]
-        sens["best"] = optimize.sensitivity(cams, t.subject_height_m, b.angle_deg,
+        sens["best"] = layout_search.sensitivity(cams, t.subject_height_m, b.angle_deg,
                                             b.distance_mm, b.side_mm, occluders=occ,
                                             subject_direction=direction)
     return current, chosen, sens, loaded

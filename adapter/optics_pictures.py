@@ -11,8 +11,8 @@ from adapter.optics import camera_pose, design_rig, subject_direction
 def write_pictures(design: ResolvedDesign, folder: Path, rig=None, result=None) -> list[Path]:
     """Write the ray diagram and the d_min-against-beta plot; returns the files written.
     `rig` and `result` default to the design's own (the gate passes the rig as built)."""
-    from adapter.optimize import buildable_mask
-    from analysis import model, optimize, plots
+    from adapter.design_search import buildable_mask
+    from analysis import layout_search, model, plots
 
     rig = rig if rig is not None else design_rig(design)
     result = result if result is not None else model.evaluate(rig, subject_direction(design))
@@ -26,7 +26,7 @@ def write_pictures(design: ResolvedDesign, folder: Path, rig=None, result=None) 
     paths = plots.ray_diagram(rig, result, folder / "ray_diagram", title, box)
     t = design.targets
     cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
-    best = optimize.search(cams, t.subject_height_m, [m.side_mm],
+    best = layout_search.search(cams, t.subject_height_m, [m.side_mm],
                            min_baseline_mm=t.min_baseline_mm,
                            min_common_fov_pct=t.min_common_fov_pct, mask=buildable_mask(design),
                            occluders=rig.occluders, subject_direction=subject_direction(design))

@@ -6,10 +6,10 @@ from __future__ import annotations
 import pytest
 from cad_profiles import ROOT
 
-from adapter.cad.dims import CLAMP_MAX_OFFSET_FRACTION, KEEP_OUT_MARGIN_MM, resolve_dims
 from adapter.design import resolve
 from adapter.errors import ProfileError
 from adapter.profile import load_profile
+from adapter.sizing.parts import CLAMP_MAX_OFFSET_FRACTION, KEEP_OUT_MARGIN_MM, resolve_dims
 
 PAPER = ["design.mirror.angle_deg=55", "design.mirror.distance_mm=25", "design.mirror.side_mm=30"]
 
@@ -54,7 +54,7 @@ def test_keep_outs_cutting_a_plate_loose_is_a_profile_error():
                                    "apple_iphone_15", "samsung_galaxy_s23"])
 def test_library_phones_get_a_readable_label(phone):
     """The six library phones' end walls take the traceability label at a printable size."""
-    from adapter.cad.dims_cradle import TRACE_FONT_MM, TRACE_MIN_FONT_MM
+    from adapter.sizing.cradle import TRACE_FONT_MM, TRACE_MIN_FONT_MM
 
     d = resolve(load_profile(ROOT / "phones" / f"{phone}.yaml"))
     lab = resolve_dims(d).cradle.label

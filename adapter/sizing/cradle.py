@@ -9,9 +9,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from adapter.cad.dims_arm import ClampDims
-from adapter.cad.dims_base import fail as _fail
 from adapter.design import CameraName, ResolvedDesign
+from adapter.sizing.arm import ClampDims
+from adapter.sizing.base import fail as _fail
 
 KEEP_OUT_MARGIN_MM = 1.0
 """Extra room each side of a keep-out zone (button, port) so a finger or plug reaches it."""

@@ -61,7 +61,7 @@ def model_analysis(design: ResolvedDesign) -> dict:
     """The 3D model's numbers for this design (JSON-ready), with the subject along the
     profile's `targets.subject_along`, plus d_min with the subject along the other direction
     (they differ when the cameras sit at different places across the phone)."""
-    from analysis.optimize import sensitivity
+    from analysis.layout_search import sensitivity
 
     rig = design_rig(design)
     direction = subject_direction(design)

@@ -17,7 +17,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from adapter.cad.dims_arm import (  # noqa: F401  (re-exported)
+from adapter.design import CAMERA_NAMES, CameraName, ResolvedDesign
+from adapter.sizing.arm import (  # noqa: F401  (re-exported)
     INSERT_WALL_MM,
     LIP_TAB_FRACTION,
     MIN_CARRIAGE_LENGTH_FACTOR,
@@ -32,13 +33,13 @@ from adapter.cad.dims_arm import (  # noqa: F401  (re-exported)
     mirror_frame_in_k,
     rail_low_y_mm,
 )
-from adapter.cad.dims_base import (  # noqa: F401  (re-exported)
+from adapter.sizing.base import (  # noqa: F401  (re-exported)
     ANGULAR_TOLERANCE_RAD,
     CHORD_TOLERANCE_MM,
     CUTTER_OVERLAP_MM,
 )
-from adapter.cad.dims_base import fail as _fail
-from adapter.cad.dims_cradle import (  # noqa: F401  (re-exported)
+from adapter.sizing.base import fail as _fail
+from adapter.sizing.cradle import (  # noqa: F401  (re-exported)
     CLAMP_MAX_OFFSET_FRACTION,
     KEEP_OUT_MARGIN_MM,
     TRACE_LABEL_ON,
@@ -53,7 +54,6 @@ from adapter.cad.dims_cradle import (  # noqa: F401  (re-exported)
     trace_label,
     view_cut_start,
 )
-from adapter.design import CAMERA_NAMES, CameraName, ResolvedDesign
 
 
 @dataclass(frozen=True)

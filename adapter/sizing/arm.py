@@ -1,5 +1,5 @@
 """Derived sizes of a mirror arm, its rail and the screw clamps, in camera frame K (see
-`adapter.cad.dims` for the frames). Pure arithmetic; raises ProfileError."""
+`adapter.sizing.parts` for the frames). Pure arithmetic; raises ProfileError."""
 
 from __future__ import annotations
 
@@ -8,10 +8,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from adapter.cad.dims_base import CUTTER_OVERLAP_MM
-from adapter.cad.dims_base import fail as _fail
 from adapter.design import CameraName, ResolvedDesign
 from adapter.optics import mirror_openings
+from adapter.sizing.base import CUTTER_OVERLAP_MM
+from adapter.sizing.base import fail as _fail
 
 NUT_SLOT_CLEARANCE_MM = 0.2
 """Extra width and depth of a nut slot so an ISO nut drops in by hand."""
