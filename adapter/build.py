@@ -51,27 +51,38 @@ def _figures(design, built, gate, stage: Path) -> dict:
     tmp.mkdir()
     try:
         write_pictures(design, tmp, gate.rig, gate.model)
-        captions = {"ray_diagram": "Side view: the phone, the mirrors as built, the real and "
-                                   "virtual cameras, both views and the subject at d_min",
-                    "dmin_vs_beta": "d_min against the mirror angle beta (3D model and the "
-                                    "paper's closed form), the design and the optimum marked"}
+        captions = {
+            "ray_diagram": "Side view: the phone, the mirrors as built, the real and "
+            "virtual cameras, both views and the subject at d_min",
+            "dmin_vs_beta": "d_min against the mirror angle beta (3D model and the "
+            "paper's closed form), the design and the optimum marked",
+        }
         for name, caption in captions.items():
-            figures[name] = Figure(name, caption, png=(tmp / f"{name}.png").read_bytes(),
-                                   svg=(tmp / f"{name}.svg").read_text())
+            figures[name] = Figure(
+                name,
+                caption,
+                png=(tmp / f"{name}.png").read_bytes(),
+                svg=(tmp / f"{name}.svg").read_text(),
+            )
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     print_meshes = stages.print_meshes(built)
     for n in PRINTED_PARTS:
-        figures[f"part_{n}"] = Figure(f"part_{n}", f"{n}, in its print orientation on the bed",
-                                      png=render_png({n: print_meshes[n]}, n))
+        figures[f"part_{n}"] = Figure(
+            f"part_{n}",
+            f"{n}, in its print orientation on the bed",
+            png=render_png({n: print_meshes[n]}, n),
+        )
     placed = built.placed_meshes(0.0)
-    figures["assembly"] = Figure("assembly", "The assembly at the design b_m, with the phone "
-                                             "dummy", png=render_png(placed, "assembly"))
+    figures["assembly"] = Figure(
+        "assembly",
+        "The assembly at the design b_m, with the phone dummy",
+        png=render_png(placed, "assembly"),
+    )
     return figures
 
 
-def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[str, str]
-                  ) -> dict:
+def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[str, str]) -> dict:
     from adapter.report.facts import collect
     from adapter.report.html import render_html
     from adapter.report.markdown import render_markdown
@@ -89,10 +100,17 @@ def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[
         (stage / rel).parent.mkdir(parents=True, exist_ok=True)
         (stage / rel).write_bytes(data)
     (stage / "report.json").write_text(json.dumps(facts, indent=2, sort_keys=True) + "\n")
-    (stage / "stereo_pair.yml").write_text(stereo_yaml(pair, [
-        f"Predicted stereo pair of {design.phone_name} (profile sha256 {loaded.digest()[:16]})",
-        "camera 1 = back, camera 2 = front; x2 = R x1 + T (mm); flip each image along "
-        f"{facts['stereo_pair']['flip_image_axis']} first"]))
+    (stage / "stereo_pair.yml").write_text(
+        stereo_yaml(
+            pair,
+            [
+                f"Predicted stereo pair of {design.phone_name} "
+                f"(profile sha256 {loaded.digest()[:16]})",
+                "camera 1 = back, camera 2 = front; x2 = R x1 + T (mm); flip each image along "
+                f"{facts['stereo_pair']['flip_image_axis']} first",
+            ],
+        )
+    )
     return facts
 
 
@@ -114,8 +132,13 @@ def build_and_gate(design, step=_untimed):
     return built, meshes, step("gate", run_gate, built, print_failures)
 
 
-def build_adapter(loaded: LoadedProfile, out_dir: Path, *, force: bool = False,
-                  progress: Callable[[str, float], None] | None = None) -> BuildOutcome:
+def build_adapter(
+    loaded: LoadedProfile,
+    out_dir: Path,
+    *,
+    force: bool = False,
+    progress: Callable[[str, float], None] | None = None,
+) -> BuildOutcome:
     """Build, gate, export and report one profile into `out_dir` (see the module docstring).
     Raises CheckFailed (exit 1) for a failed check, ProfileError (exit 2) for bad input."""
     seconds: dict[str, float] = {}
@@ -138,8 +161,7 @@ def build_adapter(loaded: LoadedProfile, out_dir: Path, *, force: bool = False,
         if printed:
             names = step("exports", stages.export_printables, built, meshes, stage, timer)
             files = {n: _sha256(stage / n) for n in names}
-        facts = step("report", _write_report, stage, loaded, design, built, gate, meshes,
-                     files)
+        facts = step("report", _write_report, stage, loaded, design, built, gate, meshes, files)
     seconds.update({f"  {k}": v for k, v in timer.seconds.items()})
     if gate.passed:
         shutil.rmtree(out_dir.with_name(out_dir.name + ".rejected"), ignore_errors=True)

@@ -31,29 +31,65 @@ class Check:
         return f"{text}; {self.detail}" if self.detail else text
 
     def as_dict(self) -> dict:
-        return {"name": self.name, "passed": self.passed, "value": self.value,
-                "target": self.target, "detail": self.detail, "number": self.number,
-                "limit": self.limit}
+        return {
+            "name": self.name,
+            "passed": self.passed,
+            "value": self.value,
+            "target": self.target,
+            "detail": self.detail,
+            "number": self.number,
+            "limit": self.limit,
+        }
 
 
 def target_checks(result: ModelResult, targets: Targets) -> list[Check]:
     """d_min, common FOV and baseline of `result` against the profile's targets."""
     checks = []
     if result.d_min_m is None:
-        checks.append(Check("optics.d_min", False, "never (the views do not overlap enough)",
-                            f"<= {targets.max_d_min_m:g} m", result.d_min_reason or "",
-                            None, targets.max_d_min_m))
+        checks.append(
+            Check(
+                "optics.d_min",
+                False,
+                "never (the views do not overlap enough)",
+                f"<= {targets.max_d_min_m:g} m",
+                result.d_min_reason or "",
+                None,
+                targets.max_d_min_m,
+            )
+        )
     else:
-        checks.append(Check("optics.d_min", result.d_min_m <= targets.max_d_min_m,
-                            f"{result.d_min_m:.3f} m", f"<= {targets.max_d_min_m:g} m",
-                            f"set by the {result.d_min_bound}", result.d_min_m,
-                            targets.max_d_min_m))
+        checks.append(
+            Check(
+                "optics.d_min",
+                result.d_min_m <= targets.max_d_min_m,
+                f"{result.d_min_m:.3f} m",
+                f"<= {targets.max_d_min_m:g} m",
+                f"set by the {result.d_min_bound}",
+                result.d_min_m,
+                targets.max_d_min_m,
+            )
+        )
     fov = result.common_fov_pct
-    checks.append(Check("optics.common_fov", fov is not None and fov >= targets.min_common_fov_pct,
-                        "n/a" if fov is None else f"{fov:.1f} %",
-                        f">= {targets.min_common_fov_pct:g} %", "the paper's %FOV at d_min",
-                        fov, targets.min_common_fov_pct))
-    checks.append(Check("optics.baseline", result.baseline_mm >= targets.min_baseline_mm,
-                        f"{result.baseline_mm:.1f} mm", f">= {targets.min_baseline_mm:g} mm",
-                        "", result.baseline_mm, targets.min_baseline_mm))
+    checks.append(
+        Check(
+            "optics.common_fov",
+            fov is not None and fov >= targets.min_common_fov_pct,
+            "n/a" if fov is None else f"{fov:.1f} %",
+            f">= {targets.min_common_fov_pct:g} %",
+            "the paper's %FOV at d_min",
+            fov,
+            targets.min_common_fov_pct,
+        )
+    )
+    checks.append(
+        Check(
+            "optics.baseline",
+            result.baseline_mm >= targets.min_baseline_mm,
+            f"{result.baseline_mm:.1f} mm",
+            f">= {targets.min_baseline_mm:g} mm",
+            "",
+            result.baseline_mm,
+            targets.min_baseline_mm,
+        )
+    )
     return checks

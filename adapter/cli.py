@@ -38,12 +38,14 @@ class _Parser(argparse.ArgumentParser):
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="python -m adapter",
-                     description="Generate a 3D-printable front/back mirror adapter that turns a "
-                                 "smartphone into a stereo camera, from a YAML phone profile.",
-                     epilog=EPILOG, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--debug", action="store_true",
-                        help="show the full traceback of an error")
+    parser = _Parser(
+        prog="python -m adapter",
+        description="Generate a 3D-printable front/back mirror adapter that turns a "
+        "smartphone into a stereo camera, from a YAML phone profile.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--debug", action="store_true", help="show the full traceback of an error")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMANDS:
         # a command's module is its name with '-' as '_' (new-phone -> new_phone)

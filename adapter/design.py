@@ -97,8 +97,9 @@ class MirrorDesign:
     thickness_mm: float
     kind: Literal["first_surface", "back_surface"]
 
-    def mirror2phone(self, slider_offset_mm: float = 0.0, axis: np.ndarray | None = None
-                     ) -> np.ndarray:
+    def mirror2phone(
+        self, slider_offset_mm: float = 0.0, axis: np.ndarray | None = None
+    ) -> np.ndarray:
         """4x4 transform from the mirror frame (u, v, normal, centre) to the phone frame, with
         the slider moved `slider_offset_mm` along `axis` (the camera's optical axis)."""
         out = np.eye(4)
@@ -172,28 +173,51 @@ class _Frame:
 def _camera(name: CameraName, cam: Camera, frame: _Frame, t: float) -> CameraDesign:
     sign = 1.0 if name == "front" else -1.0
     face_z = sign * t / 2
-    x, y = frame.point(cam.optical_centre.from_top_mm,
-                       frame.x_upright(name, cam.optical_centre.from_left_mm))
+    x, y = frame.point(
+        cam.optical_centre.from_top_mm, frame.x_upright(name, cam.optical_centre.from_left_mm)
+    )
     bump = None
     lens_z = face_z
     if cam.bump is not None:
-        bx, by = frame.point(cam.bump.centre_from_top_mm,
-                             frame.x_upright(name, cam.bump.centre_from_left_mm))
-        bump = BumpDesign(np.array([bx, by, face_z]), cam.bump.width_mm, cam.bump.length_mm,
-                          cam.bump.height_mm, cam.bump.corner_radius_mm)
+        bx, by = frame.point(
+            cam.bump.centre_from_top_mm, frame.x_upright(name, cam.bump.centre_from_left_mm)
+        )
+        bump = BumpDesign(
+            np.array([bx, by, face_z]),
+            cam.bump.width_mm,
+            cam.bump.length_mm,
+            cam.bump.height_mm,
+            cam.bump.corner_radius_mm,
+        )
         lens_z = face_z + sign * cam.bump.height_mm
     axis = np.array([0.0, 0.0, sign])
     along_length = cam.sensor_long_side_along == "phone_length"
     image_x = np.array([0.0, 1.0, 0.0]) if along_length else np.array([1.0, 0.0, 0.0])
     image_y = np.cross(axis, image_x)
     hfov, vfov = cam.fov.angles_deg(cam.image.width_px / cam.image.height_px)
-    return CameraDesign(name, np.array([x, y, lens_z]), axis, image_x, image_y, hfov, vfov,
-                        cam.image.width_px, cam.image.height_px, face_z, bump)
+    return CameraDesign(
+        name,
+        np.array([x, y, lens_z]),
+        axis,
+        image_x,
+        image_y,
+        hfov,
+        vfov,
+        cam.image.width_px,
+        cam.image.height_px,
+        face_z,
+        bump,
+    )
 
 
-def design_mirror(camera: CameraDesign, angle_deg: float, distance_mm: float, side_mm: float,
-                  thickness_mm: float, kind: Literal["first_surface", "back_surface"]
-                  ) -> MirrorDesign:
+def design_mirror(
+    camera: CameraDesign,
+    angle_deg: float,
+    distance_mm: float,
+    side_mm: float,
+    thickness_mm: float,
+    kind: Literal["first_surface", "back_surface"],
+) -> MirrorDesign:
     """The mirror for `camera` at angle beta = `angle_deg` to the phone plane, its reflecting
     plane's centre `distance_mm` along the optical axis, folding the view toward +y."""
     beta = math.radians(angle_deg)
@@ -201,8 +225,16 @@ def design_mirror(camera: CameraDesign, angle_deg: float, distance_mm: float, si
     normal = _unit(math.sin(beta) * y_hat - math.cos(beta) * camera.axis)
     v = _unit(math.cos(beta) * y_hat + math.sin(beta) * camera.axis)
     u = np.cross(v, normal)
-    return MirrorDesign(camera.name, camera.centre_mm + distance_mm * camera.axis, normal, u, v,
-                        side_mm, thickness_mm, kind)
+    return MirrorDesign(
+        camera.name,
+        camera.centre_mm + distance_mm * camera.axis,
+        normal,
+        u,
+        v,
+        side_mm,
+        thickness_mm,
+        kind,
+    )
 
 
 def resolve(loaded: LoadedProfile) -> ResolvedDesign:
@@ -212,8 +244,10 @@ def resolve(loaded: LoadedProfile) -> ResolvedDesign:
     body = p.phone.body
     cams = {n: _camera(n, getattr(p.cameras, n), frame, body.thickness_mm) for n in CAMERA_NAMES}
     m = p.design.mirror
-    mirrors = {n: design_mirror(cams[n], m.angle_deg, m.distance_mm, m.side_mm, m.thickness_mm,
-                                m.kind) for n in CAMERA_NAMES}
+    mirrors = {
+        n: design_mirror(cams[n], m.angle_deg, m.distance_mm, m.side_mm, m.thickness_mm, m.kind)
+        for n in CAMERA_NAMES
+    }
     keep = []
     for zone in p.phone.keep_out:
         start, end = zone.start_mm, zone.start_mm + zone.length_mm
@@ -231,13 +265,26 @@ def resolve(loaded: LoadedProfile) -> ResolvedDesign:
             keep.append(KeepOutDesign(zone.name, edge, (min(xa, xb), max(xa, xb))))
     d = p.design
     return ResolvedDesign(
-        name=loaded.name, phone_name=p.phone.name, profile_digest=loaded.digest(),
-        body_height_mm=body.height_mm, body_width_mm=body.width_mm,
-        body_thickness_mm=body.thickness_mm, body_corner_radius_mm=body.corner_radius_mm,
-        keep_out=tuple(keep), cameras=cams, mirrors=mirrors, mirror_angle_deg=m.angle_deg,
-        mirror_distance_mm=m.distance_mm, slider_travel_mm=d.slider.travel_mm,
-        slider_tick_pitch_mm=d.slider.tick_pitch_mm, fits=d.fits, fasteners=d.fasteners,
-        wall_thickness_mm=d.wall_thickness_mm, mirror_lip_mm=d.mirror_lip_mm,
+        name=loaded.name,
+        phone_name=p.phone.name,
+        profile_digest=loaded.digest(),
+        body_height_mm=body.height_mm,
+        body_width_mm=body.width_mm,
+        body_thickness_mm=body.thickness_mm,
+        body_corner_radius_mm=body.corner_radius_mm,
+        keep_out=tuple(keep),
+        cameras=cams,
+        mirrors=mirrors,
+        mirror_angle_deg=m.angle_deg,
+        mirror_distance_mm=m.distance_mm,
+        slider_travel_mm=d.slider.travel_mm,
+        slider_tick_pitch_mm=d.slider.tick_pitch_mm,
+        fits=d.fits,
+        fasteners=d.fasteners,
+        wall_thickness_mm=d.wall_thickness_mm,
+        mirror_lip_mm=d.mirror_lip_mm,
         mirror_lip_thickness_mm=d.mirror_lip_thickness_mm,
-        camera_window_margin_mm=d.camera_window_margin_mm, targets=p.targets, printer=p.printer,
+        camera_window_margin_mm=d.camera_window_margin_mm,
+        targets=p.targets,
+        printer=p.printer,
     )

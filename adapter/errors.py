@@ -63,8 +63,16 @@ class ProfileError(Exception):
         super().__init__("\n".join(p.render() for p in problems))
 
     @classmethod
-    def single(cls, file: str, path: str, rule: str, *, value: object = None,
-               has_value: bool = False, line: int | None = None) -> ProfileError:
+    def single(
+        cls,
+        file: str,
+        path: str,
+        rule: str,
+        *,
+        value: object = None,
+        has_value: bool = False,
+        line: int | None = None,
+    ) -> ProfileError:
         return cls([Problem(file, path, rule, value, has_value, line)])
 
 

@@ -47,13 +47,22 @@ def mirror_openings(design: ResolvedDesign) -> MirrorOpenings:
     clearance = design.fits.mirror_pocket_clearance_mm
     seat = -m.thickness_mm if m.kind == "first_surface" else 0.0
     under = seat + m.thickness_mm + clearance
-    return MirrorOpenings(seat, m.side_mm / 2 - design.mirror_lip_mm, under,
-                          under + design.mirror_lip_thickness_mm, m.side_mm / 2 + clearance)
+    return MirrorOpenings(
+        seat,
+        m.side_mm / 2 - design.mirror_lip_mm,
+        under,
+        under + design.mirror_lip_thickness_mm,
+        m.side_mm / 2 + clearance,
+    )
 
 
-def clear_aperture(name: str, mirror2phone: np.ndarray, glass_half_mm: float,
-                   openings: tuple[tuple[float, float], tuple[float, float]],
-                   camera_mm: np.ndarray) -> MirrorPose:
+def clear_aperture(
+    name: str,
+    mirror2phone: np.ndarray,
+    glass_half_mm: float,
+    openings: tuple[tuple[float, float], tuple[float, float]],
+    camera_mm: np.ndarray,
+) -> MirrorPose:
     """The rectangle of the reflecting plane that `camera_mm` sees past the pocket's openings.
 
     `openings` gives, for the u and the v axis, (half-size, height above the reflecting plane)
@@ -96,9 +105,16 @@ def body_edge_occluders(design: ResolvedDesign) -> tuple[tuple[Occluder, ...], .
     for n in CAMERA_NAMES:
         z = design.cameras[n].face_z_mm
         inward = -np.sign(z)
-        out.append((Occluder(f"phone edge at the clamped end ({n} face)",
-                             np.array([0.0, 0.0, z]), np.array([1.0, 0.0, 0.0]),
-                             np.array([0.0, -1.0, z + inward * 1.0])),))
+        out.append(
+            (
+                Occluder(
+                    f"phone edge at the clamped end ({n} face)",
+                    np.array([0.0, 0.0, z]),
+                    np.array([1.0, 0.0, 0.0]),
+                    np.array([0.0, -1.0, z + inward * 1.0]),
+                ),
+            )
+        )
     return tuple(out)
 
 
@@ -117,15 +133,26 @@ def rig_from_mirror_poses(design: ResolvedDesign, mirror2phone: dict[str, np.nda
     openings = mirror_openings(design).bounds()
     cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
     try:
-        mirrors = tuple(clear_aperture(f"{n} mirror", mirror2phone[n],
-                                       design.mirrors[n].side_mm / 2, openings,
-                                       design.cameras[n].centre_mm) for n in CAMERA_NAMES)
+        mirrors = tuple(
+            clear_aperture(
+                f"{n} mirror",
+                mirror2phone[n],
+                design.mirrors[n].side_mm / 2,
+                openings,
+                design.cameras[n].centre_mm,
+            )
+            for n in CAMERA_NAMES
+        )
     except ValueError as exc:  # a design that cannot work: bad input, said in words
         raise ProfileError.single(
-            design.name, "design.mirror_lip_mm", f"the {exc}; use a larger mirror, a larger "
+            design.name,
+            "design.mirror_lip_mm",
+            f"the {exc}; use a larger mirror, a larger "
             "angle_deg or distance_mm, or narrower and thinner lips (mirror_lip_mm, "
-            "mirror_lip_thickness_mm)", value=design.mirror_lip_mm,
-            has_value=True) from None
+            "mirror_lip_thickness_mm)",
+            value=design.mirror_lip_mm,
+            has_value=True,
+        ) from None
     return Rig(cams, mirrors, design.targets.subject_height_m, body_edge_occluders(design))
 
 
@@ -134,6 +161,8 @@ def design_rig(design: ResolvedDesign, slider_offset_mm: float = 0.0) -> Rig:
     camera's optical axis (0: as designed), each mirror cut to its clear aperture. Each view is
     cut by the phone's clamped end edge on its camera's face (`body_edge_occluders`); the
     adapter's own parts are not modelled here (the design gate traces them)."""
-    poses = {n: design.mirrors[n].mirror2phone(slider_offset_mm, design.cameras[n].axis)
-             for n in CAMERA_NAMES}
+    poses = {
+        n: design.mirrors[n].mirror2phone(slider_offset_mm, design.cameras[n].axis)
+        for n in CAMERA_NAMES
+    }
     return rig_from_mirror_poses(design, poses)

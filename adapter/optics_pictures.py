@@ -19,19 +19,36 @@ def write_pictures(design: ResolvedDesign, folder: Path, rig=None, result=None) 
     m = design.mirrors["front"]
     # The body cut at the cameras' mean x: the whole width would smear across the side view.
     x = float(sum(design.cameras[n].centre_mm[0] for n in CAMERA_NAMES) / 2)
-    box = ((x, -design.body_height_mm, -design.body_thickness_mm / 2),
-           (x, 0.0, design.body_thickness_mm / 2))
-    title = (f"{design.phone_name}: beta {design.mirror_angle_deg:g} deg, "
-             f"b_m {design.mirror_distance_mm:g} mm, l_m {m.side_mm:g} mm")
+    box = (
+        (x, -design.body_height_mm, -design.body_thickness_mm / 2),
+        (x, 0.0, design.body_thickness_mm / 2),
+    )
+    title = (
+        f"{design.phone_name}: beta {design.mirror_angle_deg:g} deg, "
+        f"b_m {design.mirror_distance_mm:g} mm, l_m {m.side_mm:g} mm"
+    )
     paths = plots.ray_diagram(rig, result, folder / "ray_diagram", title, box)
     t = design.targets
     cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
-    best = layout_search.search(cams, t.subject_height_m, [m.side_mm],
-                           min_baseline_mm=t.min_baseline_mm,
-                           min_common_fov_pct=t.min_common_fov_pct, mask=buildable_mask(design),
-                           occluders=rig.occluders, subject_direction=subject_direction(design))
+    best = layout_search.search(
+        cams,
+        t.subject_height_m,
+        [m.side_mm],
+        min_baseline_mm=t.min_baseline_mm,
+        min_common_fov_pct=t.min_common_fov_pct,
+        mask=buildable_mask(design),
+        occluders=rig.occluders,
+        subject_direction=subject_direction(design),
+    )
     optimum = (best[0].angle_deg, best[0].distance_mm, best[0].side_mm) if best else None
-    paths += plots.dmin_vs_beta(rig, design.mirror_angle_deg, design.mirror_distance_mm,
-                                m.side_mm, folder / "dmin_vs_beta", title, optimum,
-                                subject_direction=subject_direction(design))
+    paths += plots.dmin_vs_beta(
+        rig,
+        design.mirror_angle_deg,
+        design.mirror_distance_mm,
+        m.side_mm,
+        folder / "dmin_vs_beta",
+        title,
+        optimum,
+        subject_direction=subject_direction(design),
+    )
     return paths

@@ -17,8 +17,12 @@ from analysis.reflection import reflect_points
 
 def virtual_centres_mm(design: ResolvedDesign) -> dict[str, np.ndarray]:
     """Each camera's centre reflected across its designed mirror plane (phone frame, mm)."""
-    return {n: reflect_points(design.cameras[n].centre_mm, design.mirrors[n].centre_mm,
-                              design.mirrors[n].normal) for n in CAMERA_NAMES}
+    return {
+        n: reflect_points(
+            design.cameras[n].centre_mm, design.mirrors[n].centre_mm, design.mirrors[n].normal
+        )
+        for n in CAMERA_NAMES
+    }
 
 
 def closed_form_analysis(design: ResolvedDesign) -> dict:
@@ -29,9 +33,14 @@ def closed_form_analysis(design: ResolvedDesign) -> dict:
     per_camera = {}
     for name in CAMERA_NAMES:
         cam = design.cameras[name]
-        result = paper.evaluate(mirror.side_mm, design.mirror_angle_deg,
-                                design.mirror_distance_mm, baseline, cam.figure_plane_fov_deg,
-                                design.targets.subject_height_m)
+        result = paper.evaluate(
+            mirror.side_mm,
+            design.mirror_angle_deg,
+            design.mirror_distance_mm,
+            baseline,
+            cam.figure_plane_fov_deg,
+            design.targets.subject_height_m,
+        )
         # The closed forms give NaN where they have no answer; JSON gets null instead.
         values = {k: (v if np.isfinite(v) else None) for k, v in result.as_dict().items()}
         per_camera[name] = {"real_fov_deg": cam.figure_plane_fov_deg, **values}
@@ -68,15 +77,27 @@ def model_analysis(design: ResolvedDesign) -> dict:
     result = model.evaluate(rig, direction)
     other_name = OTHER_SUBJECT_ALONG[design.targets.subject_along]
     other = model.evaluate(rig, PHONE_NORMAL if direction is None else None)
-    sens = sensitivity(rig.cameras, rig.subject_height_m, design.mirror_angle_deg,
-                       design.mirror_distance_mm, design.mirrors["front"].side_mm,
-                       occluders=rig.occluders, subject_direction=direction)
-    return {**result.as_dict(), "sensitivity": sens,
-            "subject_along": design.targets.subject_along,
-            "subject_along_other": {"along": other_name, "d_min_m": other.d_min_m,
-                                    "d_min_bound": other.d_min_bound,
-                                    "d_min_detail": other.d_min_detail,
-                                    "d_min_reason": other.d_min_reason}}
+    sens = sensitivity(
+        rig.cameras,
+        rig.subject_height_m,
+        design.mirror_angle_deg,
+        design.mirror_distance_mm,
+        design.mirrors["front"].side_mm,
+        occluders=rig.occluders,
+        subject_direction=direction,
+    )
+    return {
+        **result.as_dict(),
+        "sensitivity": sens,
+        "subject_along": design.targets.subject_along,
+        "subject_along_other": {
+            "along": other_name,
+            "d_min_m": other.d_min_m,
+            "d_min_bound": other.d_min_bound,
+            "d_min_detail": other.d_min_detail,
+            "d_min_reason": other.d_min_reason,
+        },
+    }
 
 
 def _fmt(x: float, digits: int = 3) -> str:
@@ -87,8 +108,10 @@ def _two_camera_rows(title: str, rows, per_camera: dict) -> list[str]:
     """A title line and one line per (label, unit, key, digits) with the front and back values."""
     lines = [f"{title:32s} {'unit':>4s} {'front':>10s} {'back':>10s}"]
     for label, unit, key, digits in rows:
-        lines.append(f"{label:32s} {unit:>4s} {_fmt(per_camera['front'][key], digits):>10s} "
-                     f"{_fmt(per_camera['back'][key], digits):>10s}")
+        lines.append(
+            f"{label:32s} {unit:>4s} {_fmt(per_camera['front'][key], digits):>10s} "
+            f"{_fmt(per_camera['back'][key], digits):>10s}"
+        )
     return lines
 
 
@@ -132,10 +155,14 @@ def format_model(m: dict) -> list[str]:
     lines = _two_camera_rows("3D model", rows, v)
     for name in ("front", "back"):
         if v[name]["inner_set_by"]:
-            lines.append(f"  {name}: inner ray set by {v[name]['inner_set_by']}, outer by "
-                         f"{v[name]['outer_set_by']}")
-    lines.append(f"baseline {m['baseline_mm']:.2f} mm, angle between the virtual axes "
-                 f"{m['axis_angle_deg']:.2f} deg; images are mirror-flipped (flip image x)")
+            lines.append(
+                f"  {name}: inner ray set by {v[name]['inner_set_by']}, outer by "
+                f"{v[name]['outer_set_by']}"
+            )
+    lines.append(
+        f"baseline {m['baseline_mm']:.2f} mm, angle between the virtual axes "
+        f"{m['axis_angle_deg']:.2f} deg; images are mirror-flipped (flip image x)"
+    )
     if m["d_min_m"] is None:
         lines.append(f"d_min: never ({m['d_min_reason']})")
     else:
@@ -152,12 +179,20 @@ def format_model(m: dict) -> list[str]:
         ]
     for key, unit, what in (("angle", "deg", "deg of beta"), ("distance", "mm", "mm of b_m")):
         x = m["sensitivity"][key]
-        lines.append(f"per {what} (printing error): d_min {_fmt(x[f'd_min_m_at_minus_1{unit}'])}"
-                     f" / {_fmt(x[f'd_min_m_at_plus_1{unit}'])} m at -1 / +1 {unit}, baseline "
-                     f"{x[f'baseline_mm_per_{unit}']:+.2f} mm per {unit}")
+        lines.append(
+            f"per {what} (printing error): d_min {_fmt(x[f'd_min_m_at_minus_1{unit}'])}"
+            f" / {_fmt(x[f'd_min_m_at_plus_1{unit}'])} m at -1 / +1 {unit}, baseline "
+            f"{x[f'baseline_mm_per_{unit}']:+.2f} mm per {unit}"
+        )
     n = m["subject_along_other"]
     words = {"phone_normal": "the phone's normal", "baseline": "the baseline"}
-    lines.append(f"subject along {words[n['along']]} instead of {words[m['subject_along']]}: "
-                 "d_min " + (f"{n['d_min_m']:.4f} m ({n['d_min_bound']})"
-                             if n["d_min_m"] is not None else f"never ({n['d_min_reason']})"))
+    lines.append(
+        f"subject along {words[n['along']]} instead of {words[m['subject_along']]}: "
+        "d_min "
+        + (
+            f"{n['d_min_m']:.4f} m ({n['d_min_bound']})"
+            if n["d_min_m"] is not None
+            else f"never ({n['d_min_reason']})"
+        )
+    )
     return lines

@@ -51,7 +51,8 @@ def _camera(rng: np.random.Generator, h: float, w: float, with_bump: bool) -> di
         cam["bump"] = {
             "centre_from_top_mm": round(min(max(from_top, half), h - half), 3),
             "centre_from_left_mm": round(min(max(from_left, half), w - half), 3),
-            "width_mm": round(size, 3), "length_mm": round(size, 3),
+            "width_mm": round(size, 3),
+            "length_mm": round(size, 3),
             "height_mm": round(float(rng.uniform(0, 3)), 3),
             "corner_radius_mm": round(size / 4, 3),
         }
@@ -73,23 +74,31 @@ def random_profile(rng: np.random.Generator, max_draws: int = 1000) -> Drawn:
         data = {
             "phone": {
                 "name": f"sweep phone {attempt}",
-                "body": {"height_mm": h, "width_mm": w, "thickness_mm": t,
-                         "corner_radius_mm": round(float(rng.uniform(0, min(w / 2 - 1, 15))), 3),
-                         "provenance": {"default": {"status": "estimated",
-                                                    "note": "random sweep"}}},
+                "body": {
+                    "height_mm": h,
+                    "width_mm": w,
+                    "thickness_mm": t,
+                    "corner_radius_mm": round(float(rng.uniform(0, min(w / 2 - 1, 15))), 3),
+                    "provenance": {"default": {"status": "estimated", "note": "random sweep"}},
+                },
                 "keep_out": [],
             },
-            "cameras": {"front": _camera(rng, h, w, False),
-                        "back": _camera(rng, h, w, True)},
-            "design": {"mirror": {
-                "side_mm": _u(rng, Mirror, "side_mm"),
-                "thickness_mm": _u(rng, Mirror, "thickness_mm"),
-                "kind": str(rng.choice(["first_surface", "back_surface"])),
-                "angle_deg": _u(rng, Mirror, "angle_deg"),
-                "distance_mm": _u(rng, Mirror, "distance_mm"),
-            }},
-            "targets": {"subject_height_m": 1.8, "max_d_min_m": 6.0, "min_common_fov_pct": 10,
-                        "min_baseline_mm": 20},
+            "cameras": {"front": _camera(rng, h, w, False), "back": _camera(rng, h, w, True)},
+            "design": {
+                "mirror": {
+                    "side_mm": _u(rng, Mirror, "side_mm"),
+                    "thickness_mm": _u(rng, Mirror, "thickness_mm"),
+                    "kind": str(rng.choice(["first_surface", "back_surface"])),
+                    "angle_deg": _u(rng, Mirror, "angle_deg"),
+                    "distance_mm": _u(rng, Mirror, "distance_mm"),
+                }
+            },
+            "targets": {
+                "subject_height_m": 1.8,
+                "max_d_min_m": 6.0,
+                "min_common_fov_pct": 10,
+                "min_baseline_mm": 20,
+            },
         }
         try:
             profile = Profile.model_validate(data)

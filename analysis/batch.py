@@ -33,8 +33,14 @@ def _unit(v):
     return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
-def layout_rows(cam: CameraPose, angle_deg, distance_mm, side_mm, fold=FOLD,
-                occluders: tuple[Occluder, ...] = ()):
+def layout_rows(
+    cam: CameraPose,
+    angle_deg,
+    distance_mm,
+    side_mm,
+    fold=FOLD,
+    occluders: tuple[Occluder, ...] = (),
+):
     """(rows (N, 9 + len(occluders), 4), virtual centre (N, 3), virtual axis (N, 3), mirror
     normal (N, 3), camera in front of its mirror (N,) bool) for square mirrors of side
     `side_mm`."""
@@ -43,8 +49,9 @@ def layout_rows(cam: CameraPose, angle_deg, distance_mm, side_mm, fold=FOLD,
     c = cam.centre_mm
     side = np.asarray(side_mm, float)[:, None] / 2
     cv = c - 2 * ((c - m) * n).sum(-1, keepdims=True) * n
-    corners = np.stack([m + side * (u + v), m + side * (-u + v), m - side * (u + v),
-                        m + side * (u - v)], axis=1)
+    corners = np.stack(
+        [m + side * (u + v), m + side * (-u + v), m - side * (u + v), m + side * (u - v)], axis=1
+    )
     rel = corners - cv[:, None]
     en = np.cross(rel, np.roll(rel, -1, axis=1))
     flip = np.where(((m - cv)[:, None] * en).sum(-1) >= 0, 1.0, -1.0)
@@ -71,22 +78,38 @@ def layout_rows(cam: CameraPose, angle_deg, distance_mm, side_mm, fold=FOLD,
     return rows, cv, ax, n, in_front
 
 
-def evaluate_layouts(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
-                     angle_deg, distance_mm, side_mm, fold=FOLD, subject_direction=None,
-                     occluders: tuple[tuple[Occluder, ...], tuple[Occluder, ...]] = ((), ())
-                     ) -> BatchResult:
+def evaluate_layouts(
+    cameras: tuple[CameraPose, CameraPose],
+    subject_height_m: float,
+    angle_deg,
+    distance_mm,
+    side_mm,
+    fold=FOLD,
+    subject_direction=None,
+    occluders: tuple[tuple[Occluder, ...], tuple[Occluder, ...]] = ((), ()),
+) -> BatchResult:
     """d_min and friends for each layout (arrays broadcast to (N,)); both mirrors share beta,
     b_m and l_m, as in the profile's design.mirror. `subject_direction` as in
     `analysis.model.evaluate`; `occluders` as in `analysis.rig.Rig`."""
-    a, d, s = np.broadcast_arrays(np.atleast_1d(np.asarray(angle_deg, float)),
-                                  np.atleast_1d(np.asarray(distance_mm, float)),
-                                  np.atleast_1d(np.asarray(side_mm, float)))
-    per = [layout_rows(cam, a, d, s, fold, occ)
-           for cam, occ in zip(cameras, occluders, strict=True)]
+    a, d, s = np.broadcast_arrays(
+        np.atleast_1d(np.asarray(angle_deg, float)),
+        np.atleast_1d(np.asarray(distance_mm, float)),
+        np.atleast_1d(np.asarray(side_mm, float)),
+    )
+    per = [
+        layout_rows(cam, a, d, s, fold, occ) for cam, occ in zip(cameras, occluders, strict=True)
+    ]
     n_rows = max(p[0].shape[1] for p in per)
     pad = np.array([0.0, 0.0, 0.0, 1.0])
-    rows = np.stack([np.concatenate([p[0], np.broadcast_to(
-        pad, (len(a), n_rows - p[0].shape[1], 4))], axis=1) for p in per], axis=1)
+    rows = np.stack(
+        [
+            np.concatenate(
+                [p[0], np.broadcast_to(pad, (len(a), n_rows - p[0].shape[1], 4))], axis=1
+            )
+            for p in per
+        ],
+        axis=1,
+    )
     c0, c1 = per[0][1], per[1][1]
     o, w, e, k, ok = stereo_frame(c0, c1, per[0][2], per[1][2], subject_direction)
     h_mm = subject_height_m * 1000

@@ -62,8 +62,10 @@ def segment_rows(halfspaces, o, w, e, k, h_mm):
     halfspaces (..., V, R, 4); o, w, e, k (..., 3). Returns coefficients (a, b, c, f) each of
     shape (..., V, R, 2): a d + b s + c r + f >= 0, last axis the endpoint (-h/2, +h/2)."""
     n, c0 = halfspaces[..., :3], halfspaces[..., 3]
+
     def dot(x):
         return np.einsum("...vri,...i->...vr", n, x)
+
     a, b, c = dot(w), dot(e), dot(k)
     base = dot(o) + c0
     tau = np.array([-0.5, 0.5]) * h_mm
@@ -108,8 +110,9 @@ def centred_dmin(a, f, tol_mm: float = 1e-7) -> CentredBatch:
     never = np.any(never_rows, axis=-1)
     ok = ~never & (d_lo <= d_hi + tol_mm)
     row = np.where(never, np.argmax(never_rows, axis=-1), lo_row)
-    return CentredBatch(np.where(ok, d_lo, np.inf), row, np.where(ok, -1, up_row), never,
-                        d_lo, d_hi)
+    return CentredBatch(
+        np.where(ok, d_lo, np.inf), row, np.where(ok, -1, up_row), never, d_lo, d_hi
+    )
 
 
 @lru_cache(maxsize=16)

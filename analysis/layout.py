@@ -34,17 +34,28 @@ def folded_mirror2phone(centre_mm, axis, angle_deg, distance_mm, fold=FOLD) -> n
     return out
 
 
-def folded_mirror(camera: CameraPose, angle_deg: float, distance_mm: float, side_mm: float,
-                  fold=FOLD) -> MirrorPose:
+def folded_mirror(
+    camera: CameraPose, angle_deg: float, distance_mm: float, side_mm: float, fold=FOLD
+) -> MirrorPose:
     """A square mirror in front of `camera` (see the module docstring)."""
-    return MirrorPose(f"{camera.name} mirror",
-                      folded_mirror2phone(camera.centre_mm, camera.axis, angle_deg,
-                                          distance_mm, fold), side_mm, side_mm)
+    return MirrorPose(
+        f"{camera.name} mirror",
+        folded_mirror2phone(camera.centre_mm, camera.axis, angle_deg, distance_mm, fold),
+        side_mm,
+        side_mm,
+    )
 
 
-def phone_camera(name: str, centre_mm, looks: float, hfov_deg: float, vfov_deg: float,
-                 width_px: int = 4000, height_px: int = 3000,
-                 long_side_along_y: bool = True) -> CameraPose:
+def phone_camera(
+    name: str,
+    centre_mm,
+    looks: float,
+    hfov_deg: float,
+    vfov_deg: float,
+    width_px: int = 4000,
+    height_px: int = 3000,
+    long_side_along_y: bool = True,
+) -> CameraPose:
     """A camera on a phone face looking along `looks` * z (+1 front, -1 back); the image width
     along the phone's length (y) if `long_side_along_y`, else along x."""
     axis = np.array([0.0, 0.0, float(np.sign(looks))])
@@ -54,10 +65,16 @@ def phone_camera(name: str, centre_mm, looks: float, hfov_deg: float, vfov_deg: 
     return CameraPose(name, m, hfov_deg, vfov_deg, width_px, height_px)
 
 
-def paper_rig(angle_deg: float = 55.0, distance_mm: float = 25.0, side_mm: float = 30.0,
-              baseline_mm: float | None = 50.0, thickness_mm: float = 7.3,
-              fov_deg: float = 80.0, subject_height_m: float = 1.8,
-              angle_back_deg: float | None = None) -> Rig:
+def paper_rig(
+    angle_deg: float = 55.0,
+    distance_mm: float = 25.0,
+    side_mm: float = 30.0,
+    baseline_mm: float | None = 50.0,
+    thickness_mm: float = 7.3,
+    fov_deg: float = 80.0,
+    subject_height_m: float = 1.8,
+    angle_back_deg: float | None = None,
+) -> Rig:
     """The paper's idealised rig: the two cameras one above the other on the phone's normal,
     the same FOV both ways. With `baseline_mm` the phone's thickness is chosen so the virtual
     centres are that far apart (the paper's assumed b); with None it is `thickness_mm`."""
@@ -67,6 +84,8 @@ def paper_rig(angle_deg: float = 55.0, distance_mm: float = 25.0, side_mm: float
     t = thickness_mm if baseline_mm is None else baseline_mm - rise
     front = phone_camera("front", [0.0, -10.0, t / 2], +1, fov_deg, fov_deg)
     back = phone_camera("back", [0.0, -10.0, -t / 2], -1, fov_deg, fov_deg)
-    mirrors = (folded_mirror(front, angle_deg, distance_mm, side_mm),
-               folded_mirror(back, math.degrees(beta_b), distance_mm, side_mm))
+    mirrors = (
+        folded_mirror(front, angle_deg, distance_mm, side_mm),
+        folded_mirror(back, math.degrees(beta_b), distance_mm, side_mm),
+    )
     return Rig((front, back), mirrors, subject_height_m)

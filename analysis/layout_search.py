@@ -49,33 +49,48 @@ class SearchSpace:
 
 
 def _score(res, a, d, s, min_baseline_mm, min_common_fov_pct, mask):
-    ok = ((res.baseline_mm >= min_baseline_mm) & (res.common_fov_pct >= min_common_fov_pct)
-          & np.isfinite(res.d_min_m))
+    ok = (
+        (res.baseline_mm >= min_baseline_mm)
+        & (res.common_fov_pct >= min_common_fov_pct)
+        & np.isfinite(res.d_min_m)
+    )
     if mask is not None:
         ok &= mask(a, d, s)
     return np.where(ok, res.d_min_m, np.inf)
 
 
-def search(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
-           sizes_mm: Sequence[float], *, min_baseline_mm: float = 0.0,
-           min_common_fov_pct: float = 0.0, mask: Mask | None = None,
-           space: SearchSpace = SearchSpace(), fold=FOLD, seeds_per_size: int = 3,
-           subject_direction=None, occluders=((), ())) -> list[Candidate]:
+def search(
+    cameras: tuple[CameraPose, CameraPose],
+    subject_height_m: float,
+    sizes_mm: Sequence[float],
+    *,
+    min_baseline_mm: float = 0.0,
+    min_common_fov_pct: float = 0.0,
+    mask: Mask | None = None,
+    space: SearchSpace = SearchSpace(),
+    fold=FOLD,
+    seeds_per_size: int = 3,
+    subject_direction=None,
+    occluders=((), ()),
+) -> list[Candidate]:
     """The best layout for each stock size that has a feasible one, best first. `mask(a, d, s)`
     returns True where a layout is buildable; `occluders` as in `analysis.rig.Rig`. Raises
     ValueError for an empty size list."""
     if not sizes_mm:
         raise ValueError("no mirror sizes to search")
     sp = space
-    angles = np.arange(sp.angle_range_deg[0], sp.angle_range_deg[1] + 1e-9,
-                       sp.coarse_angle_step_deg)
-    dists = np.arange(sp.distance_range_mm[0], sp.distance_range_mm[1] + 1e-9,
-                      sp.coarse_distance_step_mm)
+    angles = np.arange(
+        sp.angle_range_deg[0], sp.angle_range_deg[1] + 1e-9, sp.coarse_angle_step_deg
+    )
+    dists = np.arange(
+        sp.distance_range_mm[0], sp.distance_range_mm[1] + 1e-9, sp.coarse_distance_step_mm
+    )
     out: list[Candidate] = []
 
     def run(a, d, s):
-        res = evaluate_layouts(cameras, subject_height_m, a, d, s, fold, subject_direction,
-                               occluders)
+        res = evaluate_layouts(
+            cameras, subject_height_m, a, d, s, fold, subject_direction, occluders
+        )
         return res, _score(res, a, d, s, min_baseline_mm, min_common_fov_pct, mask)
 
     for size in sizes_mm:
@@ -93,19 +108,28 @@ def search(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
                 la = np.arange(ca - half_a, ca + half_a + 1e-9, sp.angle_step_deg)
                 ld = np.arange(cd - half_d, cd + half_d + 1e-9, sp.distance_step_mm)
                 ga, gd = (x.ravel() for x in np.meshgrid(la, ld, indexing="ij"))
-                ga = np.round(np.clip(ga, *sp.angle_range_deg) / sp.angle_step_deg) \
+                ga = (
+                    np.round(np.clip(ga, *sp.angle_range_deg) / sp.angle_step_deg)
                     * sp.angle_step_deg
-                gd = np.round(np.clip(gd, *sp.distance_range_mm) / sp.distance_step_mm) \
+                )
+                gd = (
+                    np.round(np.clip(gd, *sp.distance_range_mm) / sp.distance_step_mm)
                     * sp.distance_step_mm
+                )
                 gs = np.full_like(ga, float(size))
                 res, sc = run(ga, gd, gs)
                 j = int(np.argmin(sc))
                 moved = (ga[j], gd[j]) != (ca, cd)
                 ca, cd = ga[j], gd[j]
                 if best is None or sc[j] < best.d_min_m:
-                    best = Candidate(round(float(ca), 6), round(float(cd), 6), float(size),
-                                     float(res.d_min_m[j]), float(res.baseline_mm[j]),
-                                     float(res.common_fov_pct[j]))
+                    best = Candidate(
+                        round(float(ca), 6),
+                        round(float(cd), 6),
+                        float(size),
+                        float(res.d_min_m[j]),
+                        float(res.baseline_mm[j]),
+                        float(res.common_fov_pct[j]),
+                    )
                 if not moved:
                     break
         if best is not None and np.isfinite(best.d_min_m):
@@ -113,16 +137,25 @@ def search(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
     return sorted(out, key=lambda c: (c.d_min_m, -c.baseline_mm))
 
 
-def sensitivity(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
-                angle_deg: float, distance_mm: float, side_mm: float, fold=FOLD,
-                subject_direction=None, occluders=((), ())) -> dict:
+def sensitivity(
+    cameras: tuple[CameraPose, CameraPose],
+    subject_height_m: float,
+    angle_deg: float,
+    distance_mm: float,
+    side_mm: float,
+    fold=FOLD,
+    subject_direction=None,
+    occluders=((), ()),
+) -> dict:
     """How d_min (m) and the baseline (mm) move with beta and b_m around a layout: one-sided
     differences over 0.1 deg / 0.1 mm below and above (per deg, per mm; they differ at a kink,
     where the binding bound changes, e.g. at an optimum), their mean, and the values at -1/+1
     deg and -1/+1 mm. Infinite values become None."""
+
     def at(a, d):
-        r = evaluate_layouts(cameras, subject_height_m, a, d, side_mm, fold, subject_direction,
-                             occluders)
+        r = evaluate_layouts(
+            cameras, subject_height_m, a, d, side_mm, fold, subject_direction, occluders
+        )
         return float(r.d_min_m[0]), float(r.baseline_mm[0])
 
     def fin(x):
@@ -138,26 +171,47 @@ def sensitivity(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
         d_hi, b_hi = at(angle_deg + da, distance_mm + dd)
         with np.errstate(invalid="ignore"):
             below, above = (d0 - dm) / h, (dp - d0) / h
-        kink = bool(np.isfinite(below) and np.isfinite(above)
-                    and abs(above - below) > 0.1 * max(abs(above), abs(below), 1e-9))
+        kink = bool(
+            np.isfinite(below)
+            and np.isfinite(above)
+            and abs(above - below) > 0.1 * max(abs(above), abs(below), 1e-9)
+        )
         out[name] = {
             f"d_min_m_per_{unit}": fin((below + above) / 2),
-            f"d_min_m_per_{unit}_below": fin(below), f"d_min_m_per_{unit}_above": fin(above),
+            f"d_min_m_per_{unit}_below": fin(below),
+            f"d_min_m_per_{unit}_above": fin(above),
             f"d_min_pct_per_{unit}": fin(100 * (below + above) / 2 / d0)
-            if np.isfinite(d0) else None,
+            if np.isfinite(d0)
+            else None,
             "kink": kink,
             f"baseline_mm_per_{unit}": (bp - bm) / (2 * h),
-            f"d_min_m_at_minus_1{unit}": fin(d_lo), f"d_min_m_at_plus_1{unit}": fin(d_hi),
-            f"baseline_mm_at_minus_1{unit}": b_lo, f"baseline_mm_at_plus_1{unit}": b_hi,
+            f"d_min_m_at_minus_1{unit}": fin(d_lo),
+            f"d_min_m_at_plus_1{unit}": fin(d_hi),
+            f"baseline_mm_at_minus_1{unit}": b_lo,
+            f"baseline_mm_at_plus_1{unit}": b_hi,
         }
     return out
 
 
-def beta_sweep(cameras: tuple[CameraPose, CameraPose], subject_height_m: float,
-               distance_mm: float, side_mm: float, angles_deg, fold=FOLD,
-               subject_direction=None, occluders=((), ())) -> np.ndarray:
+def beta_sweep(
+    cameras: tuple[CameraPose, CameraPose],
+    subject_height_m: float,
+    distance_mm: float,
+    side_mm: float,
+    angles_deg,
+    fold=FOLD,
+    subject_direction=None,
+    occluders=((), ()),
+) -> np.ndarray:
     """d_min (m, inf where never) over `angles_deg` at fixed b_m and l_m."""
     a = np.asarray(angles_deg, float)
-    return evaluate_layouts(cameras, subject_height_m, a, np.full_like(a, distance_mm),
-                            np.full_like(a, side_mm), fold, subject_direction,
-                            occluders).d_min_m
+    return evaluate_layouts(
+        cameras,
+        subject_height_m,
+        a,
+        np.full_like(a, distance_mm),
+        np.full_like(a, side_mm),
+        fold,
+        subject_direction,
+        occluders,
+    ).d_min_m

@@ -27,12 +27,15 @@ def figure_plane_fov_deg(view, e) -> float:
     return cam.hfov_deg if abs(back @ cam.image_x) >= abs(back @ cam.image_y) else cam.vfov_deg
 
 
-def depth_resolution(focal_px: float, baseline_mm: float, d_min_m: float | None
-                     ) -> dict[str, float | None]:
+def depth_resolution(
+    focal_px: float, baseline_mm: float, d_min_m: float | None
+) -> dict[str, float | None]:
     """Depth change per pixel of disparity, dZ = Z^2 / (f_px b) (rectified approximation), in
     mm, at 1 m, 2 m and d_min (None where undefined)."""
+
     def dz(z_m):
         if z_m is None or not np.isfinite(z_m) or baseline_mm <= 0:
             return None
         return (z_m * 1000) ** 2 / (focal_px * baseline_mm)
+
     return {"1m": dz(1.0), "2m": dz(2.0), "d_min": dz(d_min_m)}

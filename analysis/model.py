@@ -89,6 +89,7 @@ class ModelResult:
 
     def as_dict(self) -> dict:
         """JSON-ready (tuples to lists, no NaN: None for undefined)."""
+
         def conv(x):
             if isinstance(x, tuple | list):
                 return [conv(v) for v in x]
@@ -99,6 +100,7 @@ class ModelResult:
             if isinstance(x, float | np.floating):
                 return _finite(x)
             return x
+
         return {k: conv(getattr(self, k)) for k in self.__dataclass_fields__}
 
 
@@ -106,12 +108,14 @@ def stacked_rows(views) -> np.ndarray:
     """(2, R, 4): both views' rows, the shorter padded with rows that always hold."""
     n = max(len(v.halfspaces) for v in views)
     pad = np.array([0.0, 0.0, 0.0, 1.0])
-    return np.stack([np.vstack([v.halfspaces, np.tile(pad, (n - len(v.halfspaces), 1))])
-                     for v in views])
+    return np.stack(
+        [np.vstack([v.halfspaces, np.tile(pad, (n - len(v.halfspaces), 1))]) for v in views]
+    )
 
 
-def row_bound(views: tuple[View, View], flat: int, e: np.ndarray, k: np.ndarray,
-              o: np.ndarray) -> tuple[str, str]:
+def row_bound(
+    views: tuple[View, View], flat: int, e: np.ndarray, k: np.ndarray, o: np.ndarray
+) -> tuple[str, str]:
     """(category, detail) of the flat row index (view, row, endpoint) of `segment_rows`."""
     if flat < 0:
         return "virtual cameras", "the subject must be in front of the virtual cameras"
@@ -128,8 +132,7 @@ def row_bound(views: tuple[View, View], flat: int, e: np.ndarray, k: np.ndarray,
         side = "side rays"
         if abs(n @ e) >= abs(n @ k):
             side = "inner rays" if np.sign(n @ e) == sigma else "outer rays"
-        cat = ("real FOV" if label.startswith("real FOV") else
-               "occluder" if r >= 9 else side)
+        cat = "real FOV" if label.startswith("real FOV") else "occluder" if r >= 9 else side
         label = f"{label}, {side}"
     return cat, f"{view.name} view: {label} (subject's {end} end)"
 
@@ -139,21 +142,40 @@ def _view_result(view: View, w, e, o, fig_fov: float) -> ViewResult:
     toward = -sigma * e
     fig = wedge_deg(view, w, toward)
     across = wedge_deg(view, w, np.cross(w, e))
-    common = dict(name=view.name, virtual_centre_mm=tuple(float(x) for x in view.centre_mm),
-                  virtual_axis=tuple(float(x) for x in view.axis), flip_image_axis="x",
-                  real_figure_plane_fov_deg=fig_fov,
-                  image_fill_pct=100 * image_fill_fraction(view),
-                  virtual_camera2phone=tuple(tuple(float(x) for x in row)
-                                             for row in view.virtual2phone))
+    common = dict(
+        name=view.name,
+        virtual_centre_mm=tuple(float(x) for x in view.centre_mm),
+        virtual_axis=tuple(float(x) for x in view.axis),
+        flip_image_axis="x",
+        real_figure_plane_fov_deg=fig_fov,
+        image_fill_pct=100 * image_fill_fraction(view),
+        virtual_camera2phone=tuple(tuple(float(x) for x in row) for row in view.virtual2phone),
+    )
     if fig is None:
         reason = view.empty_reason or f"the {view.name} view misses the figure plane"
-        return ViewResult(usable=view.empty_reason is None, reason=reason, alpha_virtual_deg=None,
-                          inner_ray_deg=None, outer_ray_deg=None, inner_set_by=None,
-                          outer_set_by=None, across_deg=None, **common)
+        return ViewResult(
+            usable=view.empty_reason is None,
+            reason=reason,
+            alpha_virtual_deg=None,
+            inner_ray_deg=None,
+            outer_ray_deg=None,
+            inner_set_by=None,
+            outer_set_by=None,
+            across_deg=None,
+            **common,
+        )
     lo, hi, lab_lo, lab_hi = fig
-    return ViewResult(usable=True, reason=None, alpha_virtual_deg=hi - lo, inner_ray_deg=hi,
-                      outer_ray_deg=-lo, inner_set_by=lab_hi, outer_set_by=lab_lo,
-                      across_deg=None if across is None else across[1] - across[0], **common)
+    return ViewResult(
+        usable=True,
+        reason=None,
+        alpha_virtual_deg=hi - lo,
+        inner_ray_deg=hi,
+        outer_ray_deg=-lo,
+        inner_set_by=lab_hi,
+        outer_set_by=lab_lo,
+        across_deg=None if across is None else across[1] - across[0],
+        **common,
+    )
 
 
 def _infinite_reason(views, vr, batch, e, k, o) -> str:
@@ -161,9 +183,11 @@ def _infinite_reason(views, vr, batch, e, k, o) -> str:
     diverging = [v for v in vr if v.inner_ray_deg is not None and v.inner_ray_deg <= 0]
     if diverging:
         v = diverging[0]
-        return (f"the views never overlap: the {v.name} view's inner ray turns "
-                f"{-v.inner_ray_deg:.1f} deg away from the other camera (set by "
-                f"{v.inner_set_by}), so the inner rays never cross")
+        return (
+            f"the views never overlap: the {v.name} view's inner ray turns "
+            f"{-v.inner_ray_deg:.1f} deg away from the other camera (set by "
+            f"{v.inner_set_by}), so the inner rays never cross"
+        )
     flat = int(batch.row[()])
     if bool(batch.never[()]):
         _, detail = row_bound(views, flat, e, k, o)
@@ -173,9 +197,11 @@ def _infinite_reason(views, vr, batch, e, k, o) -> str:
     upper = float(batch.d_upper_mm[()]) / 1000
     if upper <= 0:
         return f"the views never hold the subject together: {hi} excludes it at every distance"
-    return (f"the views never hold the subject together: {lo} needs d >= "
-            f"{float(batch.d_lower_mm[()]) / 1000:.3g} m, but {hi} loses it beyond "
-            f"{upper:.3g} m (the outer rays converge before the inner rays cross)")
+    return (
+        f"the views never hold the subject together: {lo} needs d >= "
+        f"{float(batch.d_lower_mm[()]) / 1000:.3g} m, but {hi} loses it beyond "
+        f"{upper:.3g} m (the outer rays converge before the inner rays cross)"
+    )
 
 
 def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
@@ -191,25 +217,63 @@ def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
     h_mm = rig.subject_height_m * 1000
     fig_fovs = [figure_plane_fov_deg(v, e if ok else v.axis) for v in views]
     empty = [v.empty_reason for v in views if v.empty_reason]
-    none = dict(d_min_m=None, d_min_bound=None, d_min_detail=None, d_min_free_m=None,
-                d_min_free_offset_mm=None, d_min_free_bounds=(), common_fov_pct=None,
-                segment_40cm_error_pct=None)
+    none = dict(
+        d_min_m=None,
+        d_min_bound=None,
+        d_min_detail=None,
+        d_min_free_m=None,
+        d_min_free_offset_mm=None,
+        d_min_free_bounds=(),
+        common_fov_pct=None,
+        segment_40cm_error_pct=None,
+    )
     if not ok:
-        vr = tuple(ViewResult(v.name, v.empty_reason is None, v.empty_reason,
-                              tuple(map(float, v.centre_mm)), tuple(map(float, v.axis)), "x",
-                              ff, None, None, None, None, None, None,
-                              100 * image_fill_fraction(v))
-                   for v, ff in zip(views, fig_fovs, strict=True))
-        reason = ("the stereo frame is undefined: the virtual cameras look in opposite "
-                  "directions or lie one behind the other along the viewing direction")
-        return ModelResult(vr, baseline, angle, None, d_min_reason=reason, focal_px=f_px,
-                           dz_per_px_mm=depth_resolution(f_px, baseline, None), **none)
+        vr = tuple(
+            ViewResult(
+                v.name,
+                v.empty_reason is None,
+                v.empty_reason,
+                tuple(map(float, v.centre_mm)),
+                tuple(map(float, v.axis)),
+                "x",
+                ff,
+                None,
+                None,
+                None,
+                None,
+                None,
+                None,
+                100 * image_fill_fraction(v),
+            )
+            for v, ff in zip(views, fig_fovs, strict=True)
+        )
+        reason = (
+            "the stereo frame is undefined: the virtual cameras look in opposite "
+            "directions or lie one behind the other along the viewing direction"
+        )
+        return ModelResult(
+            vr,
+            baseline,
+            angle,
+            None,
+            d_min_reason=reason,
+            focal_px=f_px,
+            dz_per_px_mm=depth_resolution(f_px, baseline, None),
+            **none,
+        )
     vr = tuple(_view_result(v, w, e, o, ff) for v, ff in zip(views, fig_fovs, strict=True))
     direction = tuple(float(x) for x in e)
     if empty:
-        return ModelResult(vr, baseline, angle, direction, d_min_reason="; ".join(empty),
-                           focal_px=f_px, dz_per_px_mm=depth_resolution(f_px, baseline, None),
-                           **none)
+        return ModelResult(
+            vr,
+            baseline,
+            angle,
+            direction,
+            d_min_reason="; ".join(empty),
+            focal_px=f_px,
+            dz_per_px_mm=depth_resolution(f_px, baseline, None),
+            **none,
+        )
     hs = stacked_rows(views)
     a, b, c, f = segment_rows(hs, o, w, e, k, h_mm)
     batch = centred_dmin(a, f)
@@ -220,23 +284,53 @@ def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
     def real_row(t: int) -> bool:  # padding rows always hold; never name them
         return t < 0 or (t // 2) % n_rows < len(views[t // 2 // n_rows].labels)
 
-    free_bounds = tuple(sorted({row_bound(views, t, e, k, o)[1] for t in tight
-                                if real_row(t)}))
+    free_bounds = tuple(sorted({row_bound(views, t, e, k, o)[1] for t in tight if real_row(t)}))
     if not np.isfinite(d_mm):
         reason = _infinite_reason(views, vr, batch, e, k, o)
-        return ModelResult(vr, baseline, angle, direction, d_min_reason=reason, focal_px=f_px,
-                           dz_per_px_mm=depth_resolution(f_px, baseline, None),
-                           **{**none, "d_min_free_m": _finite(free_d / 1000),
-                              "d_min_free_offset_mm": None if not np.isfinite(free_d)
-                              else (s_off, r_off), "d_min_free_bounds": free_bounds})
+        return ModelResult(
+            vr,
+            baseline,
+            angle,
+            direction,
+            d_min_reason=reason,
+            focal_px=f_px,
+            dz_per_px_mm=depth_resolution(f_px, baseline, None),
+            **{
+                **none,
+                "d_min_free_m": _finite(free_d / 1000),
+                "d_min_free_offset_mm": None if not np.isfinite(free_d) else (s_off, r_off),
+                "d_min_free_bounds": free_bounds,
+            },
+        )
     cat, detail = row_bound(views, int(batch.row), e, k, o)
     d_m = d_mm / 1000
-    pct = min(100 * rig.subject_height_m / (2 * d_m * math.tan(math.radians(ff) / 2))
-              for ff in fig_fovs) if d_m > 0 else None
+    pct = (
+        min(
+            100 * rig.subject_height_m / (2 * d_m * math.tan(math.radians(ff) / 2))
+            for ff in fig_fovs
+        )
+        if d_m > 0
+        else None
+    )
     dz = depth_resolution(f_px, baseline, d_m)
     seg = None if dz["d_min"] is None else 100 * dz["d_min"] / 400.0
-    return ModelResult(vr, baseline, angle, direction, d_m, cat, detail, None,
-                       _finite(free_d / 1000), (s_off, r_off), free_bounds, pct, f_px, dz, seg)
+    return ModelResult(
+        vr,
+        baseline,
+        angle,
+        direction,
+        d_m,
+        cat,
+        detail,
+        None,
+        _finite(free_d / 1000),
+        (s_off, r_off),
+        free_bounds,
+        pct,
+        f_px,
+        dz,
+        seg,
+    )
 
 
 def d_min_only_m(rig: Rig, subject_direction=None) -> float:

@@ -35,8 +35,9 @@ def alpha_r_deg(side_mm, angle_deg, distance_mm):
 
 def alpha_virtual_deg(side_mm, angle_deg, distance_mm):
     """alpha_virtual = alpha_L + alpha_R: the virtual camera's FOV in the figure plane."""
-    return alpha_l_deg(side_mm, angle_deg, distance_mm) + alpha_r_deg(side_mm, angle_deg,
-                                                                      distance_mm)
+    return alpha_l_deg(side_mm, angle_deg, distance_mm) + alpha_r_deg(
+        side_mm, angle_deg, distance_mm
+    )
 
 
 def single_fov_pct(side_mm, angle_deg, distance_mm, real_fov_deg):
@@ -85,8 +86,14 @@ class PaperResult:
         return asdict(self)
 
 
-def evaluate(side_mm: float, angle_deg: float, distance_mm: float, baseline_mm: float,
-             real_fov_deg: float, subject_height_m: float) -> PaperResult:
+def evaluate(
+    side_mm: float,
+    angle_deg: float,
+    distance_mm: float,
+    baseline_mm: float,
+    real_fov_deg: float,
+    subject_height_m: float,
+) -> PaperResult:
     """Every closed form for one design, in the paper's order."""
     d = float(d_min_m(side_mm, angle_deg, distance_mm, baseline_mm, subject_height_m))
     return PaperResult(
@@ -102,7 +109,19 @@ def evaluate(side_mm: float, angle_deg: float, distance_mm: float, baseline_mm: 
 
 
 # The paper's inputs (section III, "Selecting parameters") and its printed numbers.
-PAPER_INPUTS = dict(side_mm=30.0, angle_deg=55.0, distance_mm=25.0, baseline_mm=50.0,
-                    real_fov_deg=80.0, subject_height_m=1.8)
-PAPER_PRINTED = dict(alpha_virtual_deg=47.08, single_fov_pct=59.0, alpha_r_deg=34.09,
-                     alpha_in_deg=14.08, d_min_m=3.69, common_fov_pct=29.4)
+PAPER_INPUTS = dict(
+    side_mm=30.0,
+    angle_deg=55.0,
+    distance_mm=25.0,
+    baseline_mm=50.0,
+    real_fov_deg=80.0,
+    subject_height_m=1.8,
+)
+PAPER_PRINTED = dict(
+    alpha_virtual_deg=47.08,
+    single_fov_pct=59.0,
+    alpha_r_deg=34.09,
+    alpha_in_deg=14.08,
+    d_min_m=3.69,
+    common_fov_pct=29.4,
+)

@@ -68,14 +68,16 @@ def _ccw(p: np.ndarray) -> np.ndarray:
     return p if area >= 0 else p[::-1]
 
 
-def ray_diagram(rig: Rig, result: ModelResult, stem: Path, title: str = "",
-                body_box_mm: tuple | None = None) -> list[Path]:
+def ray_diagram(
+    rig: Rig, result: ModelResult, stem: Path, title: str = "", body_box_mm: tuple | None = None
+) -> list[Path]:
     """Side view: phone (the box (min corner, max corner) if given), mirrors, real and virtual
     cameras, both views, their common region and a subject at d_min. Writes stem.svg/.png."""
     plt = _pyplot()
     views = rig_views(rig)
-    o, w, e, _, ok = stereo_frame(views[0].centre_mm, views[1].centre_mm, views[0].axis,
-                                  views[1].axis)
+    o, w, e, _, ok = stereo_frame(
+        views[0].centre_mm, views[1].centre_mm, views[0].axis, views[1].axis
+    )
     if not ok:
         w, e = views[0].axis, np.cross(views[0].axis, rig.cameras[0].image_y)
 
@@ -83,19 +85,22 @@ def ray_diagram(rig: Rig, result: ModelResult, stem: Path, title: str = "",
         p = np.atleast_2d(p) - o
         return np.stack([p @ w, p @ e], axis=1)
 
-    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 5.5),
-                                   gridspec_kw={"width_ratios": [1, 1.4]})
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 5.5), gridspec_kw={"width_ratios": [1, 1.4]})
     colours = ("tab:blue", "tab:orange")
     reach_m = (result.d_min_m or 4.0) * 1.3
     for ax, scale in ((ax1, 1.0), (ax2, 1000.0)):
         if body_box_mm is not None and ax is ax1:
             lo, hi = (np.asarray(x, float) for x in body_box_mm)
-            corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1])
-                                for z in (lo[2], hi[2])])
+            corners = np.array(
+                [[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+            )
             pc = to2(corners)
-            ax.fill([pc[:, 0].min(), pc[:, 0].max(), pc[:, 0].max(), pc[:, 0].min()],
-                    [pc[:, 1].min(), pc[:, 1].min(), pc[:, 1].max(), pc[:, 1].max()],
-                    color="0.8", label="phone")
+            ax.fill(
+                [pc[:, 0].min(), pc[:, 0].max(), pc[:, 0].max(), pc[:, 0].min()],
+                [pc[:, 1].min(), pc[:, 1].min(), pc[:, 1].max(), pc[:, 1].max()],
+                color="0.8",
+                label="phone",
+            )
         for i, (view, vr) in enumerate(zip(views, result.views, strict=True)):
             col = colours[i]
             mc = to2(view.mirror.corners_mm()) / scale
@@ -103,8 +108,13 @@ def ray_diagram(rig: Rig, result: ModelResult, stem: Path, title: str = "",
             rc = to2(view.camera.centre_mm)[0] / scale
             vc = to2(view.centre_mm)[0] / scale
             ax.plot(*rc, "o", color=col, label=f"{view.name} camera" if ax is ax1 else None)
-            ax.plot(*vc, "o", mfc="none", color=col,
-                    label=f"{view.name} virtual camera" if ax is ax1 else None)
+            ax.plot(
+                *vc,
+                "o",
+                mfc="none",
+                color=col,
+                label=f"{view.name} virtual camera" if ax is ax1 else None,
+            )
             if vr.inner_ray_deg is None:
                 continue
             sigma = 1.0 if vc[1] >= 0 else -1.0
@@ -140,19 +150,37 @@ def ray_diagram(rig: Rig, result: ModelResult, stem: Path, title: str = "",
             if len(tris) == 2:
                 common = _clip2d(tris[0], tris[1])
                 if len(common):
-                    ax.fill(common[:, 0], common[:, 1], color="tab:green", alpha=0.35,
-                            label="common view")
+                    ax.fill(
+                        common[:, 0],
+                        common[:, 1],
+                        color="tab:green",
+                        alpha=0.35,
+                        label="common view",
+                    )
             if result.d_min_m is not None:
                 h = rig.subject_height_m
-                ax.plot([result.d_min_m] * 2, [-h / 2, h / 2], color="tab:red", lw=3,
-                        label=f"subject {h:g} m at d_min {result.d_min_m:.2f} m")
-    ax1.set(xlabel="along the viewing direction (mm)", ylabel="along the subject (mm)",
-            title="close-up", aspect="equal")
+                ax.plot(
+                    [result.d_min_m] * 2,
+                    [-h / 2, h / 2],
+                    color="tab:red",
+                    lw=3,
+                    label=f"subject {h:g} m at d_min {result.d_min_m:.2f} m",
+                )
+    ax1.set(
+        xlabel="along the viewing direction (mm)",
+        ylabel="along the subject (mm)",
+        title="close-up",
+        aspect="equal",
+    )
     ax1.set_xlim(-90, 80)
     ax1.legend(fontsize=7, loc="lower right")
-    ax2.set(xlabel="distance from the virtual cameras (m)", ylabel="along the subject (m)",
-            title=result.d_min_bound and f"d_min set by: {result.d_min_bound}"
-            or (result.d_min_reason or "")[:80])
+    ax2.set(
+        xlabel="distance from the virtual cameras (m)",
+        ylabel="along the subject (m)",
+        title=result.d_min_bound
+        and f"d_min set by: {result.d_min_bound}"
+        or (result.d_min_reason or "")[:80],
+    )
     ax2.set_xlim(-0.1, reach_m)
     if ax2.get_legend_handles_labels()[0]:
         ax2.legend(fontsize=7, loc="upper left")
@@ -164,9 +192,17 @@ def ray_diagram(rig: Rig, result: ModelResult, stem: Path, title: str = "",
     return paths
 
 
-def dmin_vs_beta(rig: Rig, angle_deg: float, distance_mm: float, side_mm: float,
-                 stem: Path, title: str = "", optimum: tuple[float, float, float] | None = None,
-                 angles_deg=None, subject_direction=None) -> list[Path]:
+def dmin_vs_beta(
+    rig: Rig,
+    angle_deg: float,
+    distance_mm: float,
+    side_mm: float,
+    stem: Path,
+    title: str = "",
+    optimum: tuple[float, float, float] | None = None,
+    angles_deg=None,
+    subject_direction=None,
+) -> list[Path]:
     """d_min against beta at the design's b_m and l_m: the full model and the paper's closed
     form (with the model's baseline), the design and the best beta marked; `optimum`
     (beta, b_m, l_m) adds the optimizer's layout as a second curve; `subject_direction` as in
@@ -179,37 +215,82 @@ def dmin_vs_beta(rig: Rig, angle_deg: float, distance_mm: float, side_mm: float,
     fig, ax = plt.subplots(figsize=(8, 5))
 
     def curve(dist, side, label, style):
-        d = beta_sweep(rig.cameras, h, dist, side, a, occluders=rig.occluders,
-                       subject_direction=subject_direction)
+        d = beta_sweep(
+            rig.cameras,
+            h,
+            dist,
+            side,
+            a,
+            occluders=rig.occluders,
+            subject_direction=subject_direction,
+        )
         ax.plot(a, np.where(np.isfinite(d), d, np.nan), style, label=label)
         return d
 
-    d = curve(distance_mm, side_mm, f"3D model, b_m {distance_mm:g} mm, l_m {side_mm:g} mm",
-              "-")
-    base = evaluate_layouts(rig.cameras, h, a, np.full_like(a, distance_mm),
-                            np.full_like(a, side_mm)).baseline_mm
+    d = curve(distance_mm, side_mm, f"3D model, b_m {distance_mm:g} mm, l_m {side_mm:g} mm", "-")
+    base = evaluate_layouts(
+        rig.cameras, h, a, np.full_like(a, distance_mm), np.full_like(a, side_mm)
+    ).baseline_mm
     cf = paper.d_min_m(side_mm, a, distance_mm, base, h)
-    ax.plot(a, np.where(np.isfinite(cf) & (cf > 0), cf, np.nan), "--", color="0.4",
-            label="paper's closed form (same baseline)")
-    here = float(beta_sweep(rig.cameras, h, distance_mm, side_mm, [angle_deg],
-                            occluders=rig.occluders, subject_direction=subject_direction)[0])
+    ax.plot(
+        a,
+        np.where(np.isfinite(cf) & (cf > 0), cf, np.nan),
+        "--",
+        color="0.4",
+        label="paper's closed form (same baseline)",
+    )
+    here = float(
+        beta_sweep(
+            rig.cameras,
+            h,
+            distance_mm,
+            side_mm,
+            [angle_deg],
+            occluders=rig.occluders,
+            subject_direction=subject_direction,
+        )[0]
+    )
     if np.isfinite(here):
         ax.plot(angle_deg, here, "o", color="tab:red", label=f"design: {here:.2f} m")
     if np.any(np.isfinite(d)):
         i = int(np.argmin(d))
-        ax.plot(a[i], d[i], "v", color="tab:green",
-                label=f"best beta here: {a[i]:.1f} deg, {d[i]:.2f} m")
+        ax.plot(
+            a[i],
+            d[i],
+            "v",
+            color="tab:green",
+            label=f"best beta here: {a[i]:.1f} deg, {d[i]:.2f} m",
+        )
     if optimum is not None:
         ob, od, os_ = optimum
         curve(od, os_, f"3D model, b_m {od:g} mm, l_m {os_:g} mm (optimum)", "-")
-        best = float(beta_sweep(rig.cameras, h, od, os_, [ob], occluders=rig.occluders,
-                                subject_direction=subject_direction)[0])
-        ax.plot(ob, best, "*", ms=12, color="tab:purple",
-                label=f"optimizer: beta {ob:g} deg, {best:.2f} m")
+        best = float(
+            beta_sweep(
+                rig.cameras,
+                h,
+                od,
+                os_,
+                [ob],
+                occluders=rig.occluders,
+                subject_direction=subject_direction,
+            )[0]
+        )
+        ax.plot(
+            ob,
+            best,
+            "*",
+            ms=12,
+            color="tab:purple",
+            label=f"optimizer: beta {ob:g} deg, {best:.2f} m",
+        )
     finite = d[np.isfinite(d)]
     top = min(12.0, 2.5 * float(np.median(finite))) if len(finite) else 10.0
-    ax.set(xlabel="mirror angle beta (deg)", ylabel="d_min (m)", ylim=(0, top),
-           title=title or "d_min against beta")
+    ax.set(
+        xlabel="mirror angle beta (deg)",
+        ylabel="d_min (m)",
+        ylim=(0, top),
+        title=title or "d_min against beta",
+    )
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()

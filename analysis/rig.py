@@ -77,8 +77,12 @@ class CameraPose:
         return np.array([th * a - x, th * a + x, tv * a - y, tv * a + y])
 
 
-FRUSTUM_LABELS = ("real FOV (image +x edge)", "real FOV (image -x edge)",
-                  "real FOV (image +y edge)", "real FOV (image -y edge)")
+FRUSTUM_LABELS = (
+    "real FOV (image +x edge)",
+    "real FOV (image -x edge)",
+    "real FOV (image +y edge)",
+    "real FOV (image -y edge)",
+)
 
 
 @dataclass(frozen=True)
@@ -123,8 +127,9 @@ class MirrorPose:
         (+u,+v), (-u,+v), (-u,-v), (+u,-v)."""
         hu, hv = self.size_u_mm / 2, self.size_v_mm / 2
         c, u, v = self.centre_mm, self.u, self.v
-        return np.array([c + hu * u + hv * v, c - hu * u + hv * v,
-                         c - hu * u - hv * v, c + hu * u - hv * v])
+        return np.array(
+            [c + hu * u + hv * v, c - hu * u + hv * v, c - hu * u - hv * v, c + hu * u - hv * v]
+        )
 
 
 MIRROR_EDGE_LABELS = ("mirror edge +v", "mirror edge -u", "mirror edge -v", "mirror edge +u")
@@ -147,8 +152,9 @@ class Occluder:
 
     def moved(self, motion: np.ndarray) -> Occluder:
         r, t = motion[:3, :3], motion[:3, 3]
-        return Occluder(self.name, r @ self.point_mm + t, r @ self.direction,
-                        r @ self.blocked_mm + t)
+        return Occluder(
+            self.name, r @ self.point_mm + t, r @ self.direction, r @ self.blocked_mm + t
+        )
 
 
 @dataclass(frozen=True)
@@ -172,9 +178,15 @@ class Rig:
 
     def moved(self, motion: np.ndarray) -> Rig:
         """The same rig after the rigid motion `motion` (4x4, new-frame-from-old)."""
-        cams = tuple(CameraPose(c.name, motion @ c.camera2phone, c.hfov_deg, c.vfov_deg,
-                                c.width_px, c.height_px) for c in self.cameras)
-        mirs = tuple(MirrorPose(m.name, motion @ m.mirror2phone, m.size_u_mm, m.size_v_mm)
-                     for m in self.mirrors)
+        cams = tuple(
+            CameraPose(
+                c.name, motion @ c.camera2phone, c.hfov_deg, c.vfov_deg, c.width_px, c.height_px
+            )
+            for c in self.cameras
+        )
+        mirs = tuple(
+            MirrorPose(m.name, motion @ m.mirror2phone, m.size_u_mm, m.size_v_mm)
+            for m in self.mirrors
+        )
         occ = tuple(tuple(o.moved(motion) for o in per) for per in self.occluders)
         return Rig(cams, mirs, self.subject_height_m, occ)

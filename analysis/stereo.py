@@ -33,8 +33,9 @@ class Intrinsics:
     def matrix(self) -> np.ndarray:
         """K with the principal point at the image centre ((w - 1) / 2, (h - 1) / 2)."""
         f = self.focal_px
-        return np.array([[f, 0.0, (self.width_px - 1) / 2], [0.0, f, (self.height_px - 1) / 2],
-                         [0.0, 0.0, 1.0]])
+        return np.array(
+            [[f, 0.0, (self.width_px - 1) / 2], [0.0, f, (self.height_px - 1) / 2], [0.0, 0.0, 1.0]]
+        )
 
 
 @dataclass(frozen=True)
@@ -58,24 +59,31 @@ class StereoPair:
         return math.degrees(math.acos(max(-1.0, min(1.0, c))))
 
 
-def relative_pose(camera1_to_world: np.ndarray, camera2_to_world: np.ndarray
-                  ) -> tuple[np.ndarray, np.ndarray]:
+def relative_pose(
+    camera1_to_world: np.ndarray, camera2_to_world: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """(R, T) with x2 = R x1 + T for two proper 4x4 camera-to-world transforms.
 
     Raises ValueError if either rotation is not proper (det != +1): pass the flipped virtual
     cameras, not the raw reflections."""
     for name, m in (("camera1", camera1_to_world), ("camera2", camera2_to_world)):
         if not np.isclose(np.linalg.det(m[:3, :3]), 1.0, atol=1e-9):
-            raise ValueError(f"{name}_to_world is not a proper rotation (det "
-                             f"{np.linalg.det(m[:3, :3]):+.3f}); flip the image axis first")
+            raise ValueError(
+                f"{name}_to_world is not a proper rotation (det "
+                f"{np.linalg.det(m[:3, :3]):+.3f}); flip the image axis first"
+            )
     r1, t1 = camera1_to_world[:3, :3], camera1_to_world[:3, 3]
     r2, t2 = camera2_to_world[:3, :3], camera2_to_world[:3, 3]
     return r2.T @ r1, r2.T @ (t1 - t2)
 
 
-def predicted_pair(virtual1_to_phone: np.ndarray, intrinsics1: Intrinsics,
-                   virtual2_to_phone: np.ndarray, intrinsics2: Intrinsics,
-                   flip_axis: int) -> StereoPair:
+def predicted_pair(
+    virtual1_to_phone: np.ndarray,
+    intrinsics1: Intrinsics,
+    virtual2_to_phone: np.ndarray,
+    intrinsics2: Intrinsics,
+    flip_axis: int,
+) -> StereoPair:
     """The stereo pair of two (proper, flipped) virtual cameras."""
     rotation, translation = relative_pose(virtual1_to_phone, virtual2_to_phone)
     return StereoPair(intrinsics1, intrinsics2, rotation, translation, flip_axis)

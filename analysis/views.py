@@ -34,9 +34,14 @@ HALFSPACE_LABELS = (*MIRROR_EDGE_LABELS, *FRUSTUM_LABELS, MIRROR_PLANE_LABEL)
 _EPS = 1e-9
 
 
-def clip_polygon(vertices: np.ndarray, labels: list[str], normal: np.ndarray,
-                 point: np.ndarray, label: str, tol: float = 1e-9
-                 ) -> tuple[np.ndarray, list[str]]:
+def clip_polygon(
+    vertices: np.ndarray,
+    labels: list[str],
+    normal: np.ndarray,
+    point: np.ndarray,
+    label: str,
+    tol: float = 1e-9,
+) -> tuple[np.ndarray, list[str]]:
     """Clip a convex polygon (K, 3) by the half-space normal . (p - point) >= 0.
 
     labels[i] names the edge from vertex i to vertex i+1; the new edge along the clipping plane
@@ -141,8 +146,9 @@ def occluder_row(occ: Occluder, c_virtual: np.ndarray) -> np.ndarray:
     return np.array([*n, -n @ c_virtual])
 
 
-def halfspace_rows(camera: CameraPose, mirror: MirrorPose, occluders: tuple[Occluder, ...] = ()
-                   ) -> tuple[np.ndarray, np.ndarray]:
+def halfspace_rows(
+    camera: CameraPose, mirror: MirrorPose, occluders: tuple[Occluder, ...] = ()
+) -> tuple[np.ndarray, np.ndarray]:
     """(9 + len(occluders), 4) half-space rows of the view (see `View`) and the virtual centre
     (3,)."""
     m, nrm = mirror.centre_mm, mirror.normal
@@ -151,9 +157,14 @@ def halfspace_rows(camera: CameraPose, mirror: MirrorPose, occluders: tuple[Occl
     nxt = rel[[1, 2, 3, 0]]
     # Edge planes: cross products of consecutive corner rays, written out (np.cross is slow
     # on tiny arrays and this runs in the optimizer's one-rig path).
-    edges = np.stack([rel[:, 1] * nxt[:, 2] - rel[:, 2] * nxt[:, 1],
-                      rel[:, 2] * nxt[:, 0] - rel[:, 0] * nxt[:, 2],
-                      rel[:, 0] * nxt[:, 1] - rel[:, 1] * nxt[:, 0]], axis=1)
+    edges = np.stack(
+        [
+            rel[:, 1] * nxt[:, 2] - rel[:, 2] * nxt[:, 1],
+            rel[:, 2] * nxt[:, 0] - rel[:, 0] * nxt[:, 2],
+            rel[:, 0] * nxt[:, 1] - rel[:, 1] * nxt[:, 0],
+        ],
+        axis=1,
+    )
     edges *= np.where(edges @ (m - c_virtual) >= 0, 1.0, -1.0)[:, None]
     fr = camera.frustum_normals()
     fr = fr - 2.0 * (fr @ nrm)[:, None] * nrm
@@ -169,12 +180,12 @@ def halfspace_rows(camera: CameraPose, mirror: MirrorPose, occluders: tuple[Occl
 
 def rig_views(rig: Rig) -> tuple[View, View]:
     """Both views of a rig, with their occluders."""
-    return tuple(make_view(c, m, o) for c, m, o in
-                 zip(rig.cameras, rig.mirrors, rig.occluders, strict=True))
+    return tuple(
+        make_view(c, m, o) for c, m, o in zip(rig.cameras, rig.mirrors, rig.occluders, strict=True)
+    )
 
 
-def make_view(camera: CameraPose, mirror: MirrorPose, occluders: tuple[Occluder, ...] = ()
-              ) -> View:
+def make_view(camera: CameraPose, mirror: MirrorPose, occluders: tuple[Occluder, ...] = ()) -> View:
     """The usable view of `camera` through `mirror` (never raises for a bad layout: an unusable
     view comes back with `empty_reason` set)."""
     virtual2phone, flip = virtual_camera(camera.camera2phone, mirror.centre_mm, mirror.normal)
@@ -182,23 +193,43 @@ def make_view(camera: CameraPose, mirror: MirrorPose, occluders: tuple[Occluder,
     name = camera.name
     labels_all = (*HALFSPACE_LABELS, *(o.name for o in occluders))
     if (camera.centre_mm - mirror.centre_mm) @ mirror.normal <= _EPS:
-        return View(name, camera, mirror, virtual2phone, flip, np.zeros((0, 3)), (), rows,
-                    f"the {name} camera is behind its mirror (on the non-reflective side)",
-                    labels_all)
+        return View(
+            name,
+            camera,
+            mirror,
+            virtual2phone,
+            flip,
+            np.zeros((0, 3)),
+            (),
+            rows,
+            f"the {name} camera is behind its mirror (on the non-reflective side)",
+            labels_all,
+        )
     poly, labels = mirror.corners_mm(), list(MIRROR_EDGE_LABELS)
     for n, label in zip(camera.frustum_normals(), FRUSTUM_LABELS, strict=True):
         poly, labels = clip_polygon(poly, labels, n, camera.centre_mm, label)
     min_area = 1e-9 * mirror.size_u_mm * mirror.size_v_mm
     if len(poly) < 3 or polygon_area(poly, mirror.normal) <= min_area:
-        return View(name, camera, mirror, virtual2phone, flip, np.zeros((0, 3)), (), rows,
-                    f"the {name} camera does not see its mirror (the mirror is outside its "
-                    "field of view)", labels_all)
-    return View(name, camera, mirror, virtual2phone, flip, poly, tuple(labels), rows, None,
-                labels_all)
+        return View(
+            name,
+            camera,
+            mirror,
+            virtual2phone,
+            flip,
+            np.zeros((0, 3)),
+            (),
+            rows,
+            f"the {name} camera does not see its mirror (the mirror is outside its field of view)",
+            labels_all,
+        )
+    return View(
+        name, camera, mirror, virtual2phone, flip, poly, tuple(labels), rows, None, labels_all
+    )
 
 
-def wedge_deg(view: View, forward: np.ndarray, side: np.ndarray
-              ) -> tuple[float, float, str, str] | None:
+def wedge_deg(
+    view: View, forward: np.ndarray, side: np.ndarray
+) -> tuple[float, float, str, str] | None:
     """The view's angular extent in the plane through its virtual centre spanned by the unit
     vectors `forward` and `side` (orthogonal): (lowest, highest) angle from `forward` toward
     `side`, in degrees, and the labels of the mirror-polygon edges that set each. None if the
@@ -252,6 +283,5 @@ def image_fill_fraction(view: View) -> float:
     xy = np.stack([rel @ cam.image_x / z, rel @ cam.image_y / z], axis=1)
     x, y = xy[:, 0], xy[:, 1]
     area = abs(float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))) / 2
-    full = (4 * math.tan(math.radians(cam.hfov_deg) / 2)
-            * math.tan(math.radians(cam.vfov_deg) / 2))
+    full = 4 * math.tan(math.radians(cam.hfov_deg) / 2) * math.tan(math.radians(cam.vfov_deg) / 2)
     return min(1.0, area / full)

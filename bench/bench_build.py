@@ -21,8 +21,14 @@ sys.path.insert(0, str(ROOT))
 
 def import_seconds(runs: int) -> list[float]:
     code = "import time; t = time.perf_counter(); import build123d; print(time.perf_counter() - t)"
-    return [float(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                                 check=True).stdout) for _ in range(runs)]
+    return [
+        float(
+            subprocess.run(
+                [sys.executable, "-c", code], capture_output=True, text=True, check=True
+            ).stdout
+        )
+        for _ in range(runs)
+    ]
 
 
 def main() -> int:
@@ -54,10 +60,13 @@ def main() -> int:
         print(f"  {k:18s} {statistics.median(v):7.3f}")
     print(f"  {'total after import':18s} {statistics.median(totals):7.3f}   (target < 5 s)")
     for name, part in report["parts"].items():
-        print(f"  {name:10s} {part['triangles']:6d} triangles  {part['volume_mm3']:10.1f} mm^3  "
-              f"genus {part['genus']}")
-    print("  (gate, report and exports: see adapter/build.py; 'export-*' lines are inside "
-          "'exports')")
+        print(
+            f"  {name:10s} {part['triangles']:6d} triangles  {part['volume_mm3']:10.1f} mm^3  "
+            f"genus {part['genus']}"
+        )
+    print(
+        "  (gate, report and exports: see adapter/build.py; 'export-*' lines are inside 'exports')"
+    )
     return 0
 
 

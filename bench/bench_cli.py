@@ -42,15 +42,20 @@ def main() -> int:
     ap.add_argument("--runs", type=int, default=5)
     args = ap.parse_args()
     py = [sys.executable, "-m", "adapter"]
-    print(f"machine: {platform.machine()}, {os.cpu_count()} CPUs, {platform.system()} "
-          f"{platform.release()}, Python {platform.python_version()}")
+    print(
+        f"machine: {platform.machine()}, {os.cpu_count()} CPUs, {platform.system()} "
+        f"{platform.release()}, Python {platform.python_version()}"
+    )
     print(f"medians of {args.runs} runs")
     analyze = [*py, "analyze", str(MI_A2)]
-    print(f"analyze, whole process, no pictures   {med(wall([*analyze, '--no-plots'], args.runs))}"
-          "   (target < 1 s)")
+    print(
+        f"analyze, whole process, no pictures   {med(wall([*analyze, '--no-plots'], args.runs))}"
+        "   (target < 1 s)"
+    )
     print(f"analyze, whole process, with pictures {med(wall(analyze, args.runs))}")
-    print(f"check, whole process                  "
-          f"{med(wall([*py, 'check', str(MI_A2)], args.runs))}")
+    print(
+        f"check, whole process                  {med(wall([*py, 'check', str(MI_A2)], args.runs))}"
+    )
 
     from adapter.build import build_adapter  # timed apart from the import
     from adapter.profile import load_profile
@@ -82,8 +87,10 @@ def main() -> int:
     par = wall([*py, "build", *phones, "--jobs", "2", "--quiet"], max(1, args.runs // 2))
     ratio = statistics.median(seq) / statistics.median(par)
     print(f"build all {len(phones)} phones, one after another {med(seq)}")
-    print(f"build all {len(phones)} phones, 2 processes      {med(par)}   speed-up {ratio:.2f}x "
-          "(target >= 1.6x)")
+    print(
+        f"build all {len(phones)} phones, 2 processes      {med(par)}   speed-up {ratio:.2f}x "
+        "(target >= 1.6x)"
+    )
     return 0
 
 

@@ -36,8 +36,9 @@ def main() -> int:
     t0 = time.perf_counter()
     with tempfile.TemporaryDirectory() as tmp:
         step = -(-args.count // args.jobs)
-        chunks = [(min(step, args.count - s), args.seed, s, tmp)
-                  for s in range(0, args.count, step)]
+        chunks = [
+            (min(step, args.count - s), args.seed, s, tmp) for s in range(0, args.count, step)
+        ]
         with ProcessPoolExecutor(max_workers=args.jobs) as pool:
             outcomes = [o for part in pool.map(_chunk, chunks) for o in part]
     seconds = time.perf_counter() - t0
@@ -46,10 +47,15 @@ def main() -> int:
     # a gate line starts with its check's name; a refusal with "<profile>: <YAML path>:"
     reasons = collections.Counter(
         r.split(":", 1)[0] if o.kind == "gate" else r.split(": ", 2)[1]
-        for o in outcomes for r in o.reasons if o.kind in ("gate", "refused"))
-    print(f"{len(outcomes)} profiles, seed {args.seed}, {args.jobs} processes: "
-          f"{seconds:.1f} s ({seconds / len(outcomes):.2f} s each), peak memory of a worker "
-          f"{peak_mb:.0f} MB")
+        for o in outcomes
+        for r in o.reasons
+        if o.kind in ("gate", "refused")
+    )
+    print(
+        f"{len(outcomes)} profiles, seed {args.seed}, {args.jobs} processes: "
+        f"{seconds:.1f} s ({seconds / len(outcomes):.2f} s each), peak memory of a worker "
+        f"{peak_mb:.0f} MB"
+    )
     print("outcomes: " + ", ".join(f"{k} {v}" for k, v in sorted(kinds.items())))
     print("reasons: " + ", ".join(f"{k} {v}" for k, v in reasons.most_common(12)))
     for o in outcomes:

@@ -30,20 +30,28 @@ EXTREMES: dict[str, dict] = {
     # smallest phone the schema allows (80 x 40 x 4 mm); the Mi A2's right-edge keep-out and
     # front camera position do not fit on it, so they are moved onto the small body
     "small_phone": {
-        "phone.body": {"height_mm": 80, "width_mm": 40, "thickness_mm": 4,
-                       "corner_radius_mm": 0},
+        "phone.body": {"height_mm": 80, "width_mm": 40, "thickness_mm": 4, "corner_radius_mm": 0},
         "phone.keep_out": [{"name": "power", "side": "right", "start_mm": 30, "length_mm": 20}],
         "cameras.front.optical_centre": {"from_top_mm": 8, "from_left_mm": 28},
         "cameras.back.bump": None,
     },
     # largest phone (260 x 200 x 20 mm, 40 mm corners), thick 6 mm bump
     "large_phone": {
-        "phone.body": {"height_mm": 260, "width_mm": 200, "thickness_mm": 20,
-                       "corner_radius_mm": 40},
+        "phone.body": {
+            "height_mm": 260,
+            "width_mm": 200,
+            "thickness_mm": 20,
+            "corner_radius_mm": 40,
+        },
         "cameras.back.optical_centre": {"from_top_mm": 12, "from_left_mm": 60},
-        "cameras.back.bump": {"centre_from_top_mm": 20, "centre_from_left_mm": 60,
-                              "width_mm": 30, "length_mm": 40, "height_mm": 6,
-                              "corner_radius_mm": 5},
+        "cameras.back.bump": {
+            "centre_from_top_mm": 20,
+            "centre_from_left_mm": 60,
+            "width_mm": 30,
+            "length_mm": 40,
+            "height_mm": 6,
+            "corner_radius_mm": 5,
+        },
         "cameras.front.optical_centre": {"from_top_mm": 10, "from_left_mm": 100},
     },
     # smallest mirror and thinnest glass at a shallow angle; b_m 14 mm, the nearest to the
@@ -51,14 +59,24 @@ EXTREMES: dict[str, dict] = {
     # below about 38 deg the reflected views fold back over the cradle's end and the gate's
     # occlusion check refuses the design (test_views_crossing_over_the_other_arm_fail_...)
     "small_mirror_38deg": {
-        "design.mirror": {"side_mm": 10, "thickness_mm": 0.5, "kind": "first_surface",
-                          "angle_deg": 38, "distance_mm": 14},
+        "design.mirror": {
+            "side_mm": 10,
+            "thickness_mm": 0.5,
+            "kind": "first_surface",
+            "angle_deg": 38,
+            "distance_mm": 14,
+        },
     },
     # largest mirror, thickest glass, steepest angle, back-surface: b_m raised to 60 mm, the
     # nearest distance at which the arm clears the cradle at -travel
     "large_mirror_75deg_back_surface": {
-        "design.mirror": {"side_mm": 60, "thickness_mm": 6, "kind": "back_surface",
-                          "angle_deg": 75, "distance_mm": 60},
+        "design.mirror": {
+            "side_mm": 60,
+            "thickness_mm": 6,
+            "kind": "back_surface",
+            "angle_deg": 75,
+            "distance_mm": 60,
+        },
     },
     # longest slider travel at the finest tick pitch, heat-set inserts, thinnest walls, widest
     # clearances; window margin 4 mm (10, the schema's top, makes the front window reach the
@@ -70,8 +88,11 @@ EXTREMES: dict[str, dict] = {
         "design.wall_thickness_mm": 1.2,
         "design.mirror_lip_mm": 1.5,
         "design.camera_window_margin_mm": 4,
-        "design.fits": {"phone_clearance_mm": 1.5, "mirror_pocket_clearance_mm": 1.0,
-                        "slider_clearance_mm": 1.0},
+        "design.fits": {
+            "phone_clearance_mm": 1.5,
+            "mirror_pocket_clearance_mm": 1.0,
+            "slider_clearance_mm": 1.0,
+        },
     },
     # thickest walls, bottom end clamped; b_m 34 mm so the thicker arm clears the cradle
     "thick_walls_bottom_clamp": {

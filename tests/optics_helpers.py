@@ -24,8 +24,11 @@ def in_real_fov(cam, directions: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         x = directions @ cam.image_x / z
         y = directions @ cam.image_y / z
-    return ((z > 0) & (np.abs(x) <= math.tan(math.radians(cam.hfov_deg) / 2))
-            & (np.abs(y) <= math.tan(math.radians(cam.vfov_deg) / 2)))
+    return (
+        (z > 0)
+        & (np.abs(x) <= math.tan(math.radians(cam.hfov_deg) / 2))
+        & (np.abs(y) <= math.tan(math.radians(cam.vfov_deg) / 2))
+    )
 
 
 def mirror_coords(mirror, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -35,8 +38,9 @@ def mirror_coords(mirror, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def on_mirror(mirror, points: np.ndarray, margin: float = 0.0) -> np.ndarray:
     cu, cv = mirror_coords(mirror, points)
-    return ((np.abs(cu) <= mirror.size_u_mm / 2 - margin)
-            & (np.abs(cv) <= mirror.size_v_mm / 2 - margin))
+    return (np.abs(cu) <= mirror.size_u_mm / 2 - margin) & (
+        np.abs(cv) <= mirror.size_v_mm / 2 - margin
+    )
 
 
 def explicit_visible(cam, mirror, points: np.ndarray) -> np.ndarray:

@@ -44,8 +44,9 @@ def test_several_profiles_one_failing(tmp_path):
     bad = tmp_path / "profiles" / "bad.yaml"
     bad.parent.mkdir()
     bad.write_text("phone: 1\n")
-    done = run_cli("build", "phones/mi_a2.yaml", str(bad), "--out", str(tmp_path / "out"),
-                   "--jobs", "2")
+    done = run_cli(
+        "build", "phones/mi_a2.yaml", str(bad), "--out", str(tmp_path / "out"), "--jobs", "2"
+    )
     assert done.returncode == 2
     assert (tmp_path / "out" / "mi_a2" / "cradle.stl").is_file()
     assert "bad.yaml: phone = 1: must be a mapping" in done.stderr
@@ -77,8 +78,13 @@ def test_sigint_during_a_real_build_keeps_the_previous_build(tmp_path):
         from adapter.cli import main
         sys.exit(main(["build", "phones/mi_a2.yaml", "--out", {str(out)!r}, "--quiet"]))
     """)
-    proc = subprocess.Popen([sys.executable, "-c", driver], cwd=ROOT, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", driver],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     assert proc.stdout.readline().strip() == "exporting"
     os.kill(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)

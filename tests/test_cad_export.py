@@ -26,8 +26,16 @@ from adapter.sizing.parts import CHORD_TOLERANCE_MM
 
 ROOT = Path(__file__).resolve().parents[1]
 MI_A2 = ROOT / "phones" / "mi_a2.yaml"
-FILES = [*(f"{n}.stl" for n in PRINTED_PARTS), "plate.3mf", "assembly.step", "report.html",
-         "report.md", "report.json", "stereo_pair.yml", "report_files"]
+FILES = [
+    *(f"{n}.stl" for n in PRINTED_PARTS),
+    "plate.3mf",
+    "assembly.step",
+    "report.html",
+    "report.md",
+    "report.json",
+    "stereo_pair.yml",
+    "report_files",
+]
 
 
 @pytest.fixture(scope="module")
@@ -50,8 +58,13 @@ def out(design, tmp_path_factory):
 
 
 def _cli_build(out_root: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "adapter", "build", str(MI_A2), "--out",
-                           str(out_root)], cwd=ROOT, capture_output=True, text=True, check=False)
+    return subprocess.run(
+        [sys.executable, "-m", "adapter", "build", str(MI_A2), "--out", str(out_root)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
 
 
 def test_all_files_written(out):
@@ -62,8 +75,17 @@ def test_all_files_written(out):
 def test_reloaded_stl_is_a_valid_print(out, built, name):
     mesh = trimesh.load_mesh(out / f"{name}.stl", file_type="stl")
     p = built.design.printer
-    assert mesh_failures(name, mesh, built.solid(name).volume, built.genus(name),
-                         (p.bed_x_mm, p.bed_y_mm), p.max_height_mm) == []
+    assert (
+        mesh_failures(
+            name,
+            mesh,
+            built.solid(name).volume,
+            built.genus(name),
+            (p.bed_x_mm, p.bed_y_mm),
+            p.max_height_mm,
+        )
+        == []
+    )
     assert mesh.is_watertight and mesh.is_winding_consistent and mesh.is_volume
     assert mesh.volume == pytest.approx(built.solid(name).volume, rel=0.005)
     assert genus(mesh) == built.genus(name)
@@ -88,8 +110,9 @@ def test_3mf_names_every_part_and_fits_the_bed(out, built):
     for i in range(len(boxes)):
         for j in range(i + 1, len(boxes)):
             a, b = boxes[i], boxes[j]
-            assert a[1][0] <= b[0][0] or b[1][0] <= a[0][0] or a[1][1] <= b[0][1] \
-                or b[1][1] <= a[0][1]
+            assert (
+                a[1][0] <= b[0][0] or b[1][0] <= a[0][0] or a[1][1] <= b[0][1] or b[1][1] <= a[0][1]
+            )
 
 
 def test_step_reimports_with_named_parts_in_the_assembled_pose(out, built):
@@ -114,8 +137,9 @@ def test_build_report(out, built):
         assert report["parts"][n]["genus"] == built.genus(n)
         assert isinstance(report["parts"][n]["supports_needed"], bool)
     front = report["mirror_poses"]["0.0"]["front"]
-    assert front["centre_mm"] == pytest.approx(list(built.design.mirrors["front"].centre_mm),
-                                               abs=1e-6)
+    assert front["centre_mm"] == pytest.approx(
+        list(built.design.mirrors["front"].centre_mm), abs=1e-6
+    )
     for name, digest in report["files_sha256"].items():
         assert hashlib.sha256((out / name).read_bytes()).hexdigest() == digest
 
@@ -136,8 +160,9 @@ def test_rebuild_in_another_process_is_byte_identical(out, tmp_path):
     done = _cli_build(tmp_path)
     assert done.returncode == 0, done.stderr
     ours = sorted(p.relative_to(out) for p in out.rglob("*") if p.is_file())
-    theirs = sorted(p.relative_to(tmp_path / "mi_a2") for p in (tmp_path / "mi_a2").rglob("*")
-                    if p.is_file())
+    theirs = sorted(
+        p.relative_to(tmp_path / "mi_a2") for p in (tmp_path / "mi_a2").rglob("*") if p.is_file()
+    )
     assert ours == theirs
     for rel in ours:  # STL, 3MF, STEP and the report (no wall-clock time in any)
         a = hashlib.sha256((out / rel).read_bytes()).hexdigest()
@@ -153,26 +178,42 @@ def test_cli_build_prints_parts_and_exit_0(tmp_path):
 
 
 def test_cli_bad_input_exit_2(tmp_path):
-    done = subprocess.run([sys.executable, "-m", "adapter", "build", str(MI_A2), "--out",
-                           str(tmp_path), "--set", "design.mirror.distance_mm=12"], cwd=ROOT,
-                          capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "adapter",
+            "build",
+            str(MI_A2),
+            "--out",
+            str(tmp_path),
+            "--set",
+            "design.mirror.distance_mm=12",
+        ],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode == 2
     assert "distance_mm" in done.stderr
     assert not (tmp_path / "mi_a2").exists()
 
 
 def test_help_and_analyze_do_not_import_build123d():
-    code = ("import sys; from adapter.cli import build_parser; build_parser(); "
-            "import adapter.commands.build; "
-            "print('build123d' in sys.modules or 'OCP' in sys.modules)")
-    done = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
-                          text=True, check=True)
+    code = (
+        "import sys; from adapter.cli import build_parser; build_parser(); "
+        "import adapter.commands.build; "
+        "print('build123d' in sys.modules or 'OCP' in sys.modules)"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True
+    )
     assert done.stdout.strip() == "False"
 
 
 def test_failed_check_writes_no_printable_file(tmp_path, monkeypatch):
-    monkeypatch.setattr(stages, "part_failures",
-                        lambda built, meshes: ["cradle-genus: 7 vs 3"])
+    monkeypatch.setattr(stages, "part_failures", lambda built, meshes: ["cradle-genus: 7 vs 3"])
     with pytest.raises(CheckFailed) as info:
         build_adapter(load_profile(MI_A2), tmp_path / "mi_a2")
     [line] = info.value.failures
@@ -196,11 +237,18 @@ def test_failed_file_check_leaves_the_previous_build(tmp_path, monkeypatch):
 
 
 def test_cli_failed_check_exit_1(tmp_path):
-    code = ("import sys; from adapter.cad import stages; "
-            "stages.part_failures = lambda b, m: ['cradle-genus: 7 vs 3']; "
-            "from adapter.cli import main; sys.exit(main(sys.argv[1:]))")
-    done = subprocess.run([sys.executable, "-c", code, "build", str(MI_A2), "--out",
-                           str(tmp_path)], cwd=ROOT, capture_output=True, text=True, check=False)
+    code = (
+        "import sys; from adapter.cad import stages; "
+        "stages.part_failures = lambda b, m: ['cradle-genus: 7 vs 3']; "
+        "from adapter.cli import main; sys.exit(main(sys.argv[1:]))"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code, "build", str(MI_A2), "--out", str(tmp_path)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode == 1
     assert "FAILED print.parts:" in done.stderr and "cradle-genus: 7 vs 3" in done.stderr
     assert not list(tmp_path.rglob("*.stl"))

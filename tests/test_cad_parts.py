@@ -44,8 +44,11 @@ def _outside(mesh: trimesh.Trimesh, point) -> bool:
 @pytest.fixture(scope="module", params=CASES)
 def built(request, tmp_path_factory):
     name = request.param
-    path = (next(p for p in PHONES if p.stem == name) if name not in EXTREMES
-            else write_extreme(name, tmp_path_factory.mktemp("profiles")))
+    path = (
+        next(p for p in PHONES if p.stem == name)
+        if name not in EXTREMES
+        else write_extreme(name, tmp_path_factory.mktemp("profiles"))
+    )
     design = resolve(load_profile(path))
     b = build_parts(design)
     tessellate_all(b)
@@ -126,8 +129,9 @@ def test_slider_rides_on_its_rail(built, camera):
         placed = built.placed_meshes(off, with_phone=False)
         k2p = d.k2phone
         rail_pt = (k2p @ np.array([0.0, yc, z_mid + off, 1.0]))[:3]
-        wall_pt = (k2p @ np.array([0.0, d.cavity_y_mm[0] - d.clamp.wall_mm / 2, z_mid + off,
-                                   1.0]))[:3]
+        wall_pt = (k2p @ np.array([0.0, d.cavity_y_mm[0] - d.clamp.wall_mm / 2, z_mid + off, 1.0]))[
+            :3
+        ]
         assert _inside(placed["cradle"], rail_pt), off
         assert _outside(placed[f"arm_{camera}"], rail_pt), off
         assert _inside(placed[f"arm_{camera}"], wall_pt), off
@@ -145,9 +149,14 @@ def test_cradle_fits_the_body(built):
     mesh = built.meshes["cradle"]
     for s in (-1, 1):
         edge = "+x" if s > 0 else "-x"
-        free = [y for y in np.linspace(-c.length_mm + c.wall_mm, -d.body_corner_radius_mm - 1, 7)
-                if all(not (z.span_mm[0] - 2 < y < z.span_mm[1] + 2) for z in d.keep_out
-                       if z.edge == edge) and abs(y - c.clamp_y_mm) > c.clamp.boss_half_y_mm]
+        free = [
+            y
+            for y in np.linspace(-c.length_mm + c.wall_mm, -d.body_corner_radius_mm - 1, 7)
+            if all(
+                not (z.span_mm[0] - 2 < y < z.span_mm[1] + 2) for z in d.keep_out if z.edge == edge
+            )
+            and abs(y - c.clamp_y_mm) > c.clamp.boss_half_y_mm
+        ]
         for y in free:
             assert _inside(mesh, (s * (c.inner_half_x_mm + c.wall_mm / 2), y, 0.0)), (edge, y)
             assert _outside(mesh, (s * (c.inner_half_x_mm - PROBE_MM), y, 0.0)), (edge, y)
@@ -164,11 +173,16 @@ def test_keep_out_zones_are_free(built):
                 continue
             s = 1.0 if zone.edge == "+x" else -1.0
             x0, x1 = sorted((s * d.body_width_mm / 2, s * (d.body_width_mm / 2 + depth)))
-            box = trimesh.creation.box(bounds=[(x0, max(lo, -c.length_mm), -d.body_thickness_mm
-                                                / 2), (x1, hi, d.body_thickness_mm / 2)])
+            box = trimesh.creation.box(
+                bounds=[
+                    (x0, max(lo, -c.length_mm), -d.body_thickness_mm / 2),
+                    (x1, hi, d.body_thickness_mm / 2),
+                ]
+            )
         elif zone.edge == "+y":
-            box = trimesh.creation.box(bounds=[(lo, 0.0, -d.body_thickness_mm / 2),
-                                               (hi, depth, d.body_thickness_mm / 2)])
+            box = trimesh.creation.box(
+                bounds=[(lo, 0.0, -d.body_thickness_mm / 2), (hi, depth, d.body_thickness_mm / 2)]
+            )
         else:
             continue
         assert intersection_volume(box, mesh) <= 1e-3, zone.name
@@ -226,13 +240,22 @@ def test_cradle_prints_on_its_bed_side_with_the_rail_webs_on_the_bed(built):
             assert end[2] == pytest.approx(0.0, abs=1e-9), n
 
 
-@pytest.mark.parametrize("overrides, path", [
-    (["design.mirror.side_mm=10", "design.mirror.angle_deg=75"], "design.mirror.angle_deg"),
-    (["design.mirror.side_mm=60", "design.mirror.angle_deg=30", "design.mirror.distance_mm=40"],
-     "phone.keep_out"),
-    (["design.mirror.side_mm=60", "design.mirror.angle_deg=30"], "design.mirror.distance_mm"),
-    (["design.fasteners.screw_length_mm=5"], "design.fasteners.screw_length_mm"),
-])
+@pytest.mark.parametrize(
+    "overrides, path",
+    [
+        (["design.mirror.side_mm=10", "design.mirror.angle_deg=75"], "design.mirror.angle_deg"),
+        (
+            [
+                "design.mirror.side_mm=60",
+                "design.mirror.angle_deg=30",
+                "design.mirror.distance_mm=40",
+            ],
+            "phone.keep_out",
+        ),
+        (["design.mirror.side_mm=60", "design.mirror.angle_deg=30"], "design.mirror.distance_mm"),
+        (["design.fasteners.screw_length_mm=5"], "design.fasteners.screw_length_mm"),
+    ],
+)
 def test_sizes_that_cannot_be_met_raise_a_clear_profile_error(overrides, path):
     from adapter.errors import ProfileError
     from adapter.sizing.parts import resolve_dims
@@ -246,8 +269,7 @@ def test_sizes_that_cannot_be_met_raise_a_clear_profile_error(overrides, path):
 def test_views_crossing_over_the_other_arm_fail_the_bundle_check():
     """At beta = 30 deg the Mi A2's two reflected views fold back across the phone and hit the
     other arm: the build must refuse rather than export."""
-    design = resolve(load_profile(PHONES[0].parent / "mi_a2.yaml",
-                                  ["design.mirror.angle_deg=30"]))
+    design = resolve(load_profile(PHONES[0].parent / "mi_a2.yaml", ["design.mirror.angle_deg=30"]))
     b = build_parts(design)
     tessellate_all(b)
     checks = {c.name: c for c in run_gate(b, []).checks}
@@ -314,8 +336,12 @@ def test_mirror_glass_sits_in_its_pocket_with_the_fit_clearance(built, camera):
     def glass(grow: float, off: float) -> trimesh.Trimesh:
         m = mirror.mirror2phone(off, cam.axis)
         side = mirror.side_mm + 2 * grow
-        g = trimesh.creation.box(bounds=[(-side / 2, -side / 2, n0 + 1e-3),
-                                         (side / 2, side / 2, n0 + mirror.thickness_mm)])
+        g = trimesh.creation.box(
+            bounds=[
+                (-side / 2, -side / 2, n0 + 1e-3),
+                (side / 2, side / 2, n0 + mirror.thickness_mm),
+            ]
+        )
         g.apply_transform(m)
         return g
 
@@ -337,8 +363,10 @@ def test_phone_clamp_is_clear_of_keep_outs_and_view_cuts(built):
     edge = "+x" if side > 0 else "-x"
     for zone in d.keep_out:
         if zone.edge == edge:
-            assert (y + cl.boss_half_y_mm < zone.span_mm[0] - KEEP_OUT_MARGIN_MM
-                    or y - cl.boss_half_y_mm > zone.span_mm[1] + KEEP_OUT_MARGIN_MM), zone.name
+            assert (
+                y + cl.boss_half_y_mm < zone.span_mm[0] - KEEP_OUT_MARGIN_MM
+                or y - cl.boss_half_y_mm > zone.span_mm[1] + KEEP_OUT_MARGIN_MM
+            ), zone.name
     assert y + cl.boss_half_y_mm <= -d.body_corner_radius_mm + 1e-9
     assert abs(z) <= CLAMP_MAX_OFFSET_FRACTION * d.body_thickness_mm + 1e-9
     for cut in c.view_cuts:
@@ -352,13 +380,16 @@ def test_phone_clamp_is_clear_of_keep_outs_and_view_cuts(built):
     assert _inside(mesh, (x_wall, y + r + 0.2, z))
 
 
-@pytest.mark.parametrize(("w", "h", "r", "area"), [
-    (10.5, 10.5, 5.25, np.pi * 5.25 ** 2),  # a round lens ring: a circle
-    (20.0, 10.0, 5.0, 10.0 * 10.0 + np.pi * 25.0),  # a stadium, both ways round
-    (10.0, 20.0, 5.0, 10.0 * 10.0 + np.pi * 25.0),
-    (20.0, 10.0, 2.0, 200.0 - (4 - np.pi) * 4.0),
-    (20.0, 10.0, 0.0, 200.0),
-])
+@pytest.mark.parametrize(
+    ("w", "h", "r", "area"),
+    [
+        (10.5, 10.5, 5.25, np.pi * 5.25**2),  # a round lens ring: a circle
+        (20.0, 10.0, 5.0, 10.0 * 10.0 + np.pi * 25.0),  # a stadium, both ways round
+        (10.0, 20.0, 5.0, 10.0 * 10.0 + np.pi * 25.0),
+        (20.0, 10.0, 2.0, 200.0 - (4 - np.pi) * 4.0),
+        (20.0, 10.0, 0.0, 200.0),
+    ],
+)
 def test_rounded_rectangle_handles_fully_rounded_ends(w, h, r, area):
     shape = rounded_rectangle(w, h, r)
     assert shape.area == pytest.approx(area, rel=1e-6)
@@ -387,16 +418,26 @@ def test_cradle_carries_its_debossed_label(built):
         pytest.skip("no stretch of the end wall fits the label at the smallest font")
     assert " ".join(lab.lines) == f"{built.design.name} {built.design.profile_digest[:8]}"
     assert c.wall_mm - lab.depth_mm >= TRACE_MIN_WALL_LEFT_MM
-    plain = build_cradle(dataclasses.replace(
-        built.dims, cradle=dataclasses.replace(c, label=None)))
+    plain = build_cradle(dataclasses.replace(built.dims, cradle=dataclasses.replace(c, label=None)))
     removed = plain.volume - built.cradle.volume
     assert 0 < removed < lab.max_width_mm * lab.font_mm * 2 * len(lab.lines) * lab.depth_mm
     # everything removed lies in the label's slab on the end wall's outer face
-    band = trimesh.creation.box(bounds=[
-        (lab.x_centre_mm - lab.max_width_mm / 2 - 0.1, lab.y_face_mm - lab.depth_mm - 0.01,
-         lab.z_centre_mm - lab.font_mm * len(lab.lines)),
-        (lab.x_centre_mm + lab.max_width_mm / 2 + 0.1, lab.y_face_mm + 0.01,
-         lab.z_centre_mm + lab.font_mm * len(lab.lines))])
+    band = trimesh.creation.box(
+        bounds=[
+            (
+                lab.x_centre_mm - lab.max_width_mm / 2 - 0.1,
+                lab.y_face_mm - lab.depth_mm - 0.01,
+                lab.z_centre_mm - lab.font_mm * len(lab.lines),
+            ),
+            (
+                lab.x_centre_mm + lab.max_width_mm / 2 + 0.1,
+                lab.y_face_mm + 0.01,
+                lab.z_centre_mm + lab.font_mm * len(lab.lines),
+            ),
+        ]
+    )
     from adapter.cad.export import tessellate
+
     assert intersection_volume(band, tessellate(plain)) - intersection_volume(
-        band, built.meshes["cradle"]) == pytest.approx(removed, rel=0.05)
+        band, built.meshes["cradle"]
+    ) == pytest.approx(removed, rel=0.05)

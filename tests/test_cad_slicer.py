@@ -13,8 +13,9 @@ from adapter.cad.assembly import PRINTED_PARTS
 from adapter.profile import load_profile
 
 SLICER = shutil.which("prusa-slicer")
-pytestmark = pytest.mark.skipif(SLICER is None, reason="prusa-slicer is not installed (the "
-                                                       ".ci/run script installs it)")
+pytestmark = pytest.mark.skipif(
+    SLICER is None, reason="prusa-slicer is not installed (the .ci/run script installs it)"
+)
 
 
 @pytest.fixture(scope="module")
@@ -27,8 +28,13 @@ def out(tmp_path_factory):
 @pytest.mark.parametrize("name", [*(f"{n}.stl" for n in PRINTED_PARTS), "plate.3mf"])
 def test_slices_without_errors(out, name, tmp_path):
     gcode = tmp_path / "part.gcode"
-    done = subprocess.run([SLICER, "--export-gcode", str(out / name), "--output", str(gcode)],
-                          capture_output=True, text=True, timeout=300, check=False)
+    done = subprocess.run(
+        [SLICER, "--export-gcode", str(out / name), "--output", str(gcode)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
     assert done.returncode == 0, done.stdout + done.stderr
     text = gcode.read_text(errors="replace")
     assert "G1" in text

@@ -22,20 +22,29 @@ def result_and_targets():
 
 def test_limits_are_inclusive(result_and_targets):
     result, targets = result_and_targets
-    at_limit = targets.model_copy(update={"max_d_min_m": result.d_min_m,
-                                          "min_baseline_mm": result.baseline_mm,
-                                          "min_common_fov_pct": result.common_fov_pct})
+    at_limit = targets.model_copy(
+        update={
+            "max_d_min_m": result.d_min_m,
+            "min_baseline_mm": result.baseline_mm,
+            "min_common_fov_pct": result.common_fov_pct,
+        }
+    )
     assert all(c.passed for c in target_checks(result, at_limit))
-    just_past = targets.model_copy(update={"max_d_min_m": result.d_min_m - 1e-6,
-                                           "min_baseline_mm": result.baseline_mm + 1e-6,
-                                           "min_common_fov_pct": result.common_fov_pct + 1e-6})
+    just_past = targets.model_copy(
+        update={
+            "max_d_min_m": result.d_min_m - 1e-6,
+            "min_baseline_mm": result.baseline_mm + 1e-6,
+            "min_common_fov_pct": result.common_fov_pct + 1e-6,
+        }
+    )
     assert not any(c.passed for c in target_checks(result, just_past))
 
 
 def test_never_overlapping_views_fail_in_words(result_and_targets):
     result, targets = result_and_targets
-    never = dataclasses.replace(result, d_min_m=None, d_min_reason="the views diverge",
-                                common_fov_pct=None)
+    never = dataclasses.replace(
+        result, d_min_m=None, d_min_reason="the views diverge", common_fov_pct=None
+    )
     d_min, fov, _ = target_checks(never, targets)
     assert not d_min.passed and d_min.value.startswith("never") and "diverge" in d_min.line()
     assert not fov.passed and fov.value == "n/a"

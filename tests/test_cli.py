@@ -19,8 +19,15 @@ def test_analyze_prints_table_and_writes_json(tmp_path):
 
 
 def test_analyze_json_to_stdout_equals_file(tmp_path):
-    result = run_cli("analyze", "phones/mi_a2.yaml", "--json", "--out", str(tmp_path),
-                     "--set", "design.mirror.angle_deg=50")
+    result = run_cli(
+        "analyze",
+        "phones/mi_a2.yaml",
+        "--json",
+        "--out",
+        str(tmp_path),
+        "--set",
+        "design.mirror.angle_deg=50",
+    )
     assert result.returncode == 0, result.stderr
     printed = json.loads(result.stdout)
     assert printed == json.loads((tmp_path / "mi_a2" / "analysis.json").read_text())
@@ -29,16 +36,18 @@ def test_analyze_json_to_stdout_equals_file(tmp_path):
 
 
 def test_analyze_does_not_import_build123d(tmp_path):
-    code = ("import sys; from adapter.cli import main; "
-            f"rc = main(['analyze', 'phones/mi_a2.yaml', '--out', {str(tmp_path)!r}]); "
-            "assert 'build123d' not in sys.modules and 'OCP' not in sys.modules, 'CAD imported'; "
-            "raise SystemExit(rc)")
+    code = (
+        "import sys; from adapter.cli import main; "
+        f"rc = main(['analyze', 'phones/mi_a2.yaml', '--out', {str(tmp_path)!r}]); "
+        "assert 'build123d' not in sys.modules and 'OCP' not in sys.modules, 'CAD imported'; "
+        "raise SystemExit(rc)"
+    )
     import subprocess
     import sys
 
     from tests.conftest import ROOT
-    result = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
-                            text=True)
+
+    result = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
 
 
@@ -56,8 +65,9 @@ def test_phones_lists_profiles():
     assert "valid" in result.stdout and "%" in result.stdout
 
 
-@pytest.mark.parametrize("args", [["--help"], ["analyze", "--help"], ["schema", "--help"],
-                                  ["phones", "--help"]])
+@pytest.mark.parametrize(
+    "args", [["--help"], ["analyze", "--help"], ["schema", "--help"], ["phones", "--help"]]
+)
 def test_help_has_examples(args):
     result = run_cli(*args)
     assert result.returncode == 0

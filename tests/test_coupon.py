@@ -62,7 +62,8 @@ def pieces(design):
 def test_files_are_watertight_single_bodies_on_the_bed(written):
     folder, report = written
     assert sorted(p.name for p in folder.iterdir()) == sorted(
-        [*(f"coupon_{n}.stl" for n in PIECES), "coupon.3mf", "coupon.json"])
+        [*(f"coupon_{n}.stl" for n in PIECES), "coupon.3mf", "coupon.json"]
+    )
     for n in PIECES:
         mesh = trimesh.load_mesh(folder / f"coupon_{n}.stl", file_type="stl")
         assert mesh.is_watertight and mesh.is_winding_consistent and mesh.is_volume, n
@@ -75,8 +76,12 @@ def test_files_are_watertight_single_bodies_on_the_bed(written):
 
 def test_pieces_are_valid_solids_cut_from_the_parts(pieces):
     built, got = pieces
-    full = {"cradle_end": built.cradle, "rail": built.cradle,
-            "pocket": built.arms["arm_back"].part, "slider": built.arms["arm_back"].part}
+    full = {
+        "cradle_end": built.cradle,
+        "rail": built.cradle,
+        "pocket": built.arms["arm_back"].part,
+        "slider": built.arms["arm_back"].part,
+    }
     for n, (piece, _) in got.items():
         assert piece.solid.is_valid, n
         assert len(piece.solid.solids()) == 1, n
@@ -104,9 +109,13 @@ def test_cradle_end_has_the_cradles_inner_size_and_wall(pieces):
         assert _outside(mesh, (s * (c.inner_half_x_mm + c.wall_mm + PROBE_MM), y, 0.0))
     # the end wall (away from keep-outs on the end), and the window nearest the end is whole
     zones = [z.span_mm for z in built.design.keep_out if z.edge == "+y"]
-    xs = [x for x in np.linspace(-c.inner_half_x_mm + c.inner_radius_mm,
-                                 c.inner_half_x_mm - c.inner_radius_mm, 9)
-          if all(not (a - 2 < x < b + 2) for a, b in zones)]
+    xs = [
+        x
+        for x in np.linspace(
+            -c.inner_half_x_mm + c.inner_radius_mm, c.inner_half_x_mm - c.inner_radius_mm, 9
+        )
+        if all(not (a - 2 < x < b + 2) for a, b in zones)
+    ]
     assert xs
     for x in xs:
         assert _inside(mesh, (x, c.inner_y_max_mm + c.wall_mm / 2, 0.0)), x
@@ -125,17 +134,27 @@ def test_pocket_fits_the_glass_with_the_pocket_clearance(pieces, design):
 
     def glass(grow: float) -> trimesh.Trimesh:
         side = mirror.side_mm + 2 * grow
-        g = trimesh.creation.box(bounds=[(-side / 2, -side / 2, d.seat_n_mm + 1e-3),
-                                         (side / 2, side / 2, d.seat_n_mm + mirror.thickness_mm)])
+        g = trimesh.creation.box(
+            bounds=[
+                (-side / 2, -side / 2, d.seat_n_mm + 1e-3),
+                (side / 2, side / 2, d.seat_n_mm + mirror.thickness_mm),
+            ]
+        )
         g.apply_transform(d.mirror_in_k)
         return g
 
     assert intersection_volume(glass(0.9 * c), mesh) <= 1e-3
     assert intersection_volume(glass(c + 0.05), mesh) > 1e-3
     # the glass rests on the seat ledge, under the lips
-    seat = (d.mirror_in_k @ np.array([0.0, d.lip_inner_half_mm - 1.0, d.seat_n_mm - 0.5, 1]))
-    lip = (d.mirror_in_k @ np.array([d.lip_inner_half_mm + 0.2, 0.0,  # tabs on the u edges
-                                     (d.lip_under_n_mm + d.lip_top_n_mm) / 2, 1]))
+    seat = d.mirror_in_k @ np.array([0.0, d.lip_inner_half_mm - 1.0, d.seat_n_mm - 0.5, 1])
+    lip = d.mirror_in_k @ np.array(
+        [
+            d.lip_inner_half_mm + 0.2,
+            0.0,  # tabs on the u edges
+            (d.lip_under_n_mm + d.lip_top_n_mm) / 2,
+            1,
+        ]
+    )
     assert _inside(mesh, seat[:3])
     assert _inside(mesh, lip[:3])
 
@@ -160,12 +179,17 @@ def test_rail_and_slider_have_the_slider_fit(pieces, design):
     # the carriage's cavity is the rail + the slider clearance (build frame K)
     assert _outside(slider, (out * (d.cavity_half_x_mm - PROBE_MM), yc, z))
     assert _inside(slider, (out * (d.cavity_half_x_mm + PROBE_MM), yc, z))
-    assert d.cavity_half_x_mm - d.rail_half_x_mm == pytest.approx(
-        design.fits.slider_clearance_mm)
+    assert d.cavity_half_x_mm - d.rail_half_x_mm == pytest.approx(design.fits.slider_clearance_mm)
     # the rail runs the short carriage over the whole travel
-    rz = np.array([phone(0.0, yc, zz)[2] for zz in
-                   (d.z_carriage_mm[0] - d.travel_mm,
-                    d.z_carriage_mm[0] + coupon.short_carriage_mm(d) + d.travel_mm)])
+    rz = np.array(
+        [
+            phone(0.0, yc, zz)[2]
+            for zz in (
+                d.z_carriage_mm[0] - d.travel_mm,
+                d.z_carriage_mm[0] + coupon.short_carriage_mm(d) + d.travel_mm,
+            )
+        ]
+    )
     lo, hi = rail.bounds[:, 2]
     assert lo <= rz.min() + 1e-6 and hi >= rz.max() - 1e-6
 
@@ -174,8 +198,13 @@ def test_rail_and_slider_have_the_slider_fit(pieces, design):
 def test_coupon_slices(written, tmp_path):
     folder, _ = written
     gcode = tmp_path / "coupon.gcode"
-    done = subprocess.run([SLICER, "--export-gcode", str(folder / "coupon.3mf"), "--output",
-                           str(gcode)], capture_output=True, text=True, timeout=300, check=False)
+    done = subprocess.run(
+        [SLICER, "--export-gcode", str(folder / "coupon.3mf"), "--output", str(gcode)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
     assert done.returncode == 0, done.stdout + done.stderr
     log = (done.stdout + done.stderr).lower()
     assert "[error]" not in log and "error:" not in log, log

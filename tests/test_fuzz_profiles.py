@@ -21,8 +21,9 @@ from tests.conftest import ROOT
 
 GOOD_TEXT = (ROOT / "tests" / "bad_profiles" / "_good.yaml").read_text()
 GOOD = yaml.safe_load(GOOD_TEXT)
-FUZZ = settings(max_examples=150, deadline=None, derandomize=True,
-                suppress_health_check=[HealthCheck.too_slow])
+FUZZ = settings(
+    max_examples=150, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow]
+)
 
 
 def _leaf_paths(data, prefix=()):
@@ -38,10 +39,14 @@ def _leaf_paths(data, prefix=()):
 
 LEAVES = [p for p in _leaf_paths(GOOD) if "provenance" not in p]
 SCALARS = st.one_of(
-    st.none(), st.booleans(), st.integers(-10**12, 10**12),
-    st.floats(allow_nan=True, allow_infinity=True), st.text(max_size=20),
-    st.lists(st.integers(), max_size=3), st.dictionaries(st.text(max_size=5), st.integers(),
-                                                         max_size=2))
+    st.none(),
+    st.booleans(),
+    st.integers(-(10**12), 10**12),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.text(max_size=20),
+    st.lists(st.integers(), max_size=3),
+    st.dictionaries(st.text(max_size=5), st.integers(), max_size=2),
+)
 
 
 def _check(error: ProfileError) -> None:
@@ -102,7 +107,8 @@ def test_mutated_leaf_is_validated_and_named(folder, index, value):
         assert parent.split("[")[0].split(".")[0] in named or dotted in named, (dotted, named)
         return
     same_type = isinstance(value, type(original)) or (
-        isinstance(original, float) and isinstance(value, int) and not isinstance(value, bool))
+        isinstance(original, float) and isinstance(value, int) and not isinstance(value, bool)
+    )
     assert same_type or value is None, f"{dotted} accepted {value!r} for {original!r}"
     if isinstance(value, float):
         assert math.isfinite(value)
@@ -110,9 +116,12 @@ def test_mutated_leaf_is_validated_and_named(folder, index, value):
 
 
 KEYS = st.one_of(
-    st.sampled_from([".".join(map(str, p)) for p in LEAVES if all(isinstance(k, str) for k in p)]
-                    + ["design.mirror", "design", "phone.keep_out", "x", "design.mirror.x.y"]),
-    st.text(max_size=30))
+    st.sampled_from(
+        [".".join(map(str, p)) for p in LEAVES if all(isinstance(k, str) for k in p)]
+        + ["design.mirror", "design", "phone.keep_out", "x", "design.mirror.x.y"]
+    ),
+    st.text(max_size=30),
+)
 
 
 @FUZZ
@@ -132,8 +141,16 @@ def test_cli_set_exits_0_or_2_without_traceback(tmp_path_factory, key, value):
     err, std = io.StringIO(), io.StringIO()
     with redirect_stderr(err), redirect_stdout(std):
         try:
-            code = main(["analyze", "tests/bad_profiles/_good.yaml", "--out", str(out),
-                         "--set", f"{key}={value}"])
+            code = main(
+                [
+                    "analyze",
+                    "tests/bad_profiles/_good.yaml",
+                    "--out",
+                    str(out),
+                    "--set",
+                    f"{key}={value}",
+                ]
+            )
         except SystemExit as exc:  # argparse: e.g. a value that looks like an option
             code = exc.code
     assert code in (0, 2)

@@ -59,18 +59,24 @@ def _wrong_arm(built, camera: str, rotate_deg: float = 0.0, shift_mm: float = 0.
     turn[1:3, 1:3] = [[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]]
     move = np.eye(4)
     move[2, 3] = shift_mm
-    bad = dataclasses.replace(dims, mirror_in_k=dims.mirror_in_k @ turn,
-                              k2phone=dims.k2phone @ move)
+    bad = dataclasses.replace(
+        dims, mirror_in_k=dims.mirror_in_k @ turn, k2phone=dims.k2phone @ move
+    )
     arms = {**built.dims.arms, camera: bad}
-    wrong = dataclasses.replace(built, dims=dataclasses.replace(built.dims, arms=arms),
-                                arms=dict(built.arms), meshes=dict(built.meshes))
+    wrong = dataclasses.replace(
+        built,
+        dims=dataclasses.replace(built.dims, arms=arms),
+        arms=dict(built.arms),
+        meshes=dict(built.meshes),
+    )
     wrong.arms[f"arm_{camera}"] = build_arm(wrong.dims, camera)
     wrong.meshes[f"arm_{camera}"] = tessellate(wrong.arms[f"arm_{camera}"].part)
     return wrong
 
 
-@pytest.mark.parametrize("rotate_deg, shift_mm, off_deg, off_mm", [
-    (2.0, 0.0, 2.0, None), (0.0, 3.0, 0.0, 3.0)])
+@pytest.mark.parametrize(
+    "rotate_deg, shift_mm, off_deg, off_mm", [(2.0, 0.0, 2.0, None), (0.0, 3.0, 0.0, 3.0)]
+)
 def test_a_wrong_arm_is_caught(built, rotate_deg, shift_mm, off_deg, off_mm):
     wrong = _wrong_arm(built, "front", rotate_deg, shift_mm)
     gate = run_gate(wrong, [])
@@ -125,9 +131,13 @@ def test_a_mirror_its_lips_hide_is_refused_in_words(tmp_path):
     from adapter.errors import ProfileError
     from adapter.optics import design_rig
 
-    overrides = ["design.mirror.side_mm=10", "design.mirror_lip_mm=1.5",
-                 "design.mirror_lip_thickness_mm=3", "design.mirror.angle_deg=60",
-                 "design.mirror.distance_mm=6"]
+    overrides = [
+        "design.mirror.side_mm=10",
+        "design.mirror_lip_mm=1.5",
+        "design.mirror_lip_thickness_mm=3",
+        "design.mirror.angle_deg=60",
+        "design.mirror.distance_mm=6",
+    ]
     with pytest.raises(ProfileError) as info:
         design_rig(resolve(load_profile(MI_A2, overrides)))
     problem = info.value.problems[0]

@@ -32,10 +32,17 @@ PIXEL_7 = {
     "phone.body.corner_radius_mm": 9,
     "phone.body.provenance": {
         "default": {"status": "sourced", "note": _SRC},
-        "corner_radius_mm": {"status": "estimated", "note": "judged from photos"}},
-    "phone.keep_out": [{"name": "power and volume", "side": "right", "start_mm": 35,
-                        "length_mm": 50,
-                        "provenance": {"status": "estimated", "note": "product photos"}}],
+        "corner_radius_mm": {"status": "estimated", "note": "judged from photos"},
+    },
+    "phone.keep_out": [
+        {
+            "name": "power and volume",
+            "side": "right",
+            "start_mm": 35,
+            "length_mm": 50,
+            "provenance": {"status": "estimated", "note": "product photos"},
+        }
+    ],
     "cameras.back.optical_centre.from_top_mm": 15,
     "cameras.back.optical_centre.from_left_mm": 20,
     "cameras.back.bump.centre_from_top_mm": 16,
@@ -152,10 +159,16 @@ def test_template_fails_naming_each_field_to_fill_in(lib):
     problems = err.value.problems
     assert {p.file for p in problems} == {str(target)}
     rules = {p.path: p.rule for p in problems}
-    for path in ("phone.body.height_mm", "phone.body.width_mm", "phone.body.thickness_mm",
-                 "phone.body.corner_radius_mm", "phone.keep_out[0].start_mm",
-                 "cameras.back.optical_centre.from_top_mm",
-                 "cameras.front.optical_centre.from_left_mm", "cameras.back.bump.height_mm"):
+    for path in (
+        "phone.body.height_mm",
+        "phone.body.width_mm",
+        "phone.body.thickness_mm",
+        "phone.body.corner_radius_mm",
+        "phone.keep_out[0].start_mm",
+        "cameras.back.optical_centre.from_top_mm",
+        "cameras.front.optical_centre.from_left_mm",
+        "cameras.back.bump.height_mm",
+    ):
         assert rules[path] == "must be a number", path
     assert rules["cameras.back.image.width_px"] == "must be a whole number"
     assert rules["phone.name"] == "must be a string"
@@ -178,7 +191,8 @@ def test_every_schema_field_without_a_default_is_in_the_template_or_the_base(lib
         # a nullable group written as null (the front camera's flush bump) covers its fields
         covered_by_null = any(
             present.get(prefix, 0) is None and required.get(prefix)
-            for prefix in (path[: i] for i in range(len(path)) if path[i] == "."))
+            for prefix in (path[:i] for i in range(len(path)) if path[i] == ".")
+        )
         assert path in present or covered_by_null, f"{path} missing from the template"
     # values inherited from the base are at least named in the template's comments
     for leaf, origin in origins.items():
@@ -219,8 +233,20 @@ def test_refuses_to_overwrite(lib, capsys):
     assert target.read_text() == "# my work\n"
 
 
-@pytest.mark.parametrize("name", ["../escape", "sub/phone", "phone.yaml", "", ".hidden",
-                                  "two words", "-dash", "a" * 65, "dots.in.name"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "../escape",
+        "sub/phone",
+        "phone.yaml",
+        "",
+        ".hidden",
+        "two words",
+        "-dash",
+        "a" * 65,
+        "dots.in.name",
+    ],
+)
 def test_rejects_a_name_that_is_not_a_simple_stem(lib, capsys, name):
     # '--' so that argparse passes '-dash' on as the NAME
     assert main(["new-phone", "--out", str(lib), "--", name]) == 2

@@ -20,8 +20,9 @@ def _bundle() -> Bundle:
     # Camera at the origin looking +z; a 20 mm square mirror in the plane z = 30 at 45 deg
     # is replaced by a flat aperture there, folding rays toward +y: virtual centre mirrored.
     half = 10.0
-    aperture = np.array([[-half, -half, 30], [half, -half, 30], [half, half, 30],
-                         [-half, half, 30]], float)
+    aperture = np.array(
+        [[-half, -half, 30], [half, -half, 30], [half, half, 30], [-half, half, 30]], float
+    )
     # A virtual centre above the aperture makes the scene-side rays continue upward (+z).
     return Bundle("test", np.zeros(3), aperture, np.array([0.0, 0.0, 0.0]), 100.0)
 
@@ -66,8 +67,11 @@ def test_half_blocked_view_is_half():
 def test_a_1mm_obstacle_at_the_mirror_cannot_hide(seed):
     rng = np.random.default_rng(seed)
     centre = np.append(rng.uniform(-8, 8, 2), 29.0)
-    cube = manifold3d.Manifold.cube([1, 1, 1], True).rotate(
-        rng.uniform(0, 90, 3).tolist()).translate(centre.tolist())
+    cube = (
+        manifold3d.Manifold.cube([1, 1, 1], True)
+        .rotate(rng.uniform(0, 90, 3).tolist())
+        .translate(centre.tolist())
+    )
     result = trace(_bundle(), {"speck": cube})
     assert result.blocked >= 1
     assert result.obstructions[0].intrusion_mm3 > 0.1

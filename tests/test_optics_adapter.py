@@ -50,8 +50,13 @@ def test_slider_moves_both_mirrors_along_their_axes(design):
 def test_batch_on_the_design_rig_matches_the_model(design):
     rig = design_rig(design)
     r = evaluate(rig)
-    b = evaluate_layouts(rig.cameras, rig.subject_height_m, design.mirror_angle_deg,
-                         design.mirror_distance_mm, design.mirrors["front"].side_mm,
-                         occluders=rig.occluders)
+    b = evaluate_layouts(
+        rig.cameras,
+        rig.subject_height_m,
+        design.mirror_angle_deg,
+        design.mirror_distance_mm,
+        design.mirrors["front"].side_mm,
+        occluders=rig.occluders,
+    )
     assert b.d_min_m[0] == pytest.approx(r.d_min_m, rel=1e-12)
     assert b.baseline_mm[0] == pytest.approx(r.baseline_mm, rel=1e-12)

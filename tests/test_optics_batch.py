@@ -13,10 +13,18 @@ from analysis.layout_search import search, sensitivity
 from analysis.model import d_min_only_m, evaluate
 from analysis.rig import Occluder, Rig
 
-OCC = ((Occluder("front edge", np.array([0, 0, 3.65]), np.array([1.0, 0, 0]),
-                 np.array([0, -1.0, 2.65])),),
-       (Occluder("back edge", np.array([0, 0, -3.65]), np.array([1.0, 0, 0]),
-                 np.array([0, -1.0, -2.65])),))
+OCC = (
+    (
+        Occluder(
+            "front edge", np.array([0, 0, 3.65]), np.array([1.0, 0, 0]), np.array([0, -1.0, 2.65])
+        ),
+    ),
+    (
+        Occluder(
+            "back edge", np.array([0, 0, -3.65]), np.array([1.0, 0, 0]), np.array([0, -1.0, -2.65])
+        ),
+    ),
+)
 
 
 def cameras():
@@ -56,9 +64,19 @@ def test_layout_matches_the_adapters_design_mirror():
     for sign in (1.0, -1.0):
         axis = np.array([0, 0, sign])
         image_x = np.array([0.0, 1.0, 0.0])
-        cam = CameraDesign("front" if sign > 0 else "back", np.array([3.0, -9.0, 4.0 * sign]),
-                           axis, image_x, np.cross(axis, image_x), 60, 45, 4000, 3000,
-                           3.65 * sign, None)
+        cam = CameraDesign(
+            "front" if sign > 0 else "back",
+            np.array([3.0, -9.0, 4.0 * sign]),
+            axis,
+            image_x,
+            np.cross(axis, image_x),
+            60,
+            45,
+            4000,
+            3000,
+            3.65 * sign,
+            None,
+        )
         for beta in (40.0, 55.0, 70.0):
             md = design_mirror(cam, beta, 22.0, 30.0, 2.0, "first_surface")
             ours = folded_mirror2phone(cam.centre_mm, axis, beta, 22.0)
@@ -71,14 +89,16 @@ def test_search_meets_targets_and_is_a_local_optimum():
     def mask(a, d, s):
         return (2 * d > s * np.sin(np.radians(a))) & (d - s * np.sin(np.radians(a)) / 2 > 0.8)
 
-    found = search(cams, 1.8, [20.0, 30.0], min_baseline_mm=30.0, min_common_fov_pct=25.0,
-                   mask=mask)
+    found = search(
+        cams, 1.8, [20.0, 30.0], min_baseline_mm=30.0, min_common_fov_pct=25.0, mask=mask
+    )
     assert found and found == sorted(found, key=lambda c: c.d_min_m)
     for c in found:
         assert c.baseline_mm >= 30.0 and c.common_fov_pct >= 25.0
         assert mask(np.array([c.angle_deg]), np.array([c.distance_mm]), c.side_mm)[0]
-        ga, gd = np.meshgrid(c.angle_deg + np.arange(-5, 6) * 0.1,
-                             c.distance_mm + np.arange(-5, 6) * 0.1)
+        ga, gd = np.meshgrid(
+            c.angle_deg + np.arange(-5, 6) * 0.1, c.distance_mm + np.arange(-5, 6) * 0.1
+        )
         ga, gd = ga.ravel(), gd.ravel()
         r = evaluate_layouts(cams, 1.8, ga, gd, c.side_mm)
         ok = (r.baseline_mm >= 30.0) & (r.common_fov_pct >= 25.0) & mask(ga, gd, c.side_mm)
@@ -94,14 +114,19 @@ def test_sensitivity_matches_finite_differences_of_the_closed_form():
 
     rig = paper_rig(55.0, 25.0, 30.0, baseline_mm=None, fov_deg=150.0)
     sens = sensitivity(rig.cameras, 1.8, 55.0, 25.0, 30.0)
+
     def cf(beta, dist):
         b = 7.3 + 4 * dist * math.cos(math.radians(beta)) ** 2
         return float(paper.d_min_m(30.0, beta, dist, b, 1.8))
+
     h = 1e-4
     assert sens["angle"]["d_min_m_per_deg"] == pytest.approx(
-        (cf(55 + h, 25) - cf(55 - h, 25)) / (2 * h), rel=2e-2)
+        (cf(55 + h, 25) - cf(55 - h, 25)) / (2 * h), rel=2e-2
+    )
     assert sens["distance"]["d_min_m_per_mm"] == pytest.approx(
-        (cf(55, 25 + h) - cf(55, 25 - h)) / (2 * h), rel=2e-2)
+        (cf(55, 25 + h) - cf(55, 25 - h)) / (2 * h), rel=2e-2
+    )
     assert not sens["angle"]["kink"] and not sens["distance"]["kink"]
     assert sens["distance"]["baseline_mm_per_mm"] == pytest.approx(
-        4 * math.cos(math.radians(55)) ** 2, rel=1e-6)
+        4 * math.cos(math.radians(55)) ** 2, rel=1e-6
+    )

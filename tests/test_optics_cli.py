@@ -17,8 +17,9 @@ PROFILE = ROOT / "phones" / "mi_a2.yaml"
 
 
 def run(*args, cwd=ROOT):
-    return subprocess.run([sys.executable, *args], cwd=cwd, capture_output=True, text=True,
-                          timeout=120)
+    return subprocess.run(
+        [sys.executable, *args], cwd=cwd, capture_output=True, text=True, timeout=120
+    )
 
 
 def test_analyze_does_not_import_build123d_and_writes_pictures(tmp_path):
@@ -26,19 +27,31 @@ def test_analyze_does_not_import_build123d_and_writes_pictures(tmp_path):
     assert p.returncode == 0, p.stderr
     assert "build123d" not in p.stderr
     folder = tmp_path / "mi_a2"
-    for name in ("analysis.json", "ray_diagram.svg", "ray_diagram.png", "dmin_vs_beta.svg",
-                 "dmin_vs_beta.png"):
+    for name in (
+        "analysis.json",
+        "ray_diagram.svg",
+        "ray_diagram.png",
+        "dmin_vs_beta.svg",
+        "dmin_vs_beta.png",
+    ):
         assert (folder / name).stat().st_size > 0
     data = json.loads((folder / "analysis.json").read_text())
-    assert data["model"]["d_min_bound"] in ("inner rays", "outer rays", "real FOV",
-                                            "side rays", "mirror plane")
+    assert data["model"]["d_min_bound"] in (
+        "inner rays",
+        "outer rays",
+        "real FOV",
+        "side rays",
+        "mirror plane",
+    )
     assert "closed_form" in data and "3D model" in p.stdout
 
 
 def test_analysis_package_imports_neither_adapter_nor_matplotlib():
-    code = ("import sys, analysis.model, analysis.layout_search, analysis.batch, analysis.plots; "
-            "bad = [m for m in sys.modules if m.split('.')[0] in "
-            "('adapter', 'build123d', 'matplotlib')]; print(bad); assert not bad")
+    code = (
+        "import sys, analysis.model, analysis.layout_search, analysis.batch, analysis.plots; "
+        "bad = [m for m in sys.modules if m.split('.')[0] in "
+        "('adapter', 'build123d', 'matplotlib')]; print(bad); assert not bad"
+    )
     p = run("-c", code)
     assert p.returncode == 0, p.stdout + p.stderr
 
@@ -47,8 +60,9 @@ def test_svg_is_reproducible(tmp_path):
     for out in ("a", "b"):
         assert main(["analyze", str(PROFILE), "--out", str(tmp_path / out)]) == 0
     for name in ("ray_diagram.svg", "dmin_vs_beta.svg"):
-        assert (tmp_path / "a/mi_a2" / name).read_bytes() == \
-            (tmp_path / "b/mi_a2" / name).read_bytes()
+        assert (tmp_path / "a/mi_a2" / name).read_bytes() == (
+            tmp_path / "b/mi_a2" / name
+        ).read_bytes()
 
 
 def test_optimize_writes_an_overlay_that_loads(tmp_path, capsys):
@@ -59,8 +73,18 @@ def test_optimize_writes_an_overlay_that_loads(tmp_path, capsys):
     shutil.copy(PROFILE, phones / "mi_a2.yaml")
     shutil.copytree(PROFILE.parent / "base", phones / "base")  # mi_a2 extends base/common.yaml
     overlay = phones / "mi_a2_optimized.yaml"
-    code = main(["optimize", str(phones / "mi_a2.yaml"), "--sizes", "20,30", "--out",
-                 str(tmp_path / "out"), "--write-overlay", str(overlay)])
+    code = main(
+        [
+            "optimize",
+            str(phones / "mi_a2.yaml"),
+            "--sizes",
+            "20,30",
+            "--out",
+            str(tmp_path / "out"),
+            "--write-overlay",
+            str(overlay),
+        ]
+    )
     assert code == 0
     text = capsys.readouterr().out
     assert "current" in text and "#1" in text and "--set design.mirror.angle_deg=" in text
@@ -79,8 +103,19 @@ def test_optimize_writes_an_overlay_that_loads(tmp_path, capsys):
 def test_optimize_bad_input_exits_2(tmp_path, capsys):
     assert main(["optimize", str(PROFILE), "--sizes", "abc", "--out", str(tmp_path)]) == 2
     assert main(["optimize", str(PROFILE), "--sizes", "5,30", "--out", str(tmp_path)]) == 2
-    assert main(["optimize", str(PROFILE), "--out", str(tmp_path), "--write-overlay",
-                 str(tmp_path / "elsewhere.yaml")]) == 2
+    assert (
+        main(
+            [
+                "optimize",
+                str(PROFILE),
+                "--out",
+                str(tmp_path),
+                "--write-overlay",
+                str(tmp_path / "elsewhere.yaml"),
+            ]
+        )
+        == 2
+    )
     err = capsys.readouterr().err
     assert "--sizes" in err and "extends" in err
 
@@ -93,12 +128,17 @@ def test_optimize_help_has_examples():
 def _strict_json(path: Path) -> dict:
     def refuse(token):
         raise AssertionError(f"{path.name} contains {token}")
+
     return json.loads(path.read_text(), parse_constant=refuse)
 
 
 def test_impossible_design_is_answered_in_words_without_nan(tmp_path, capsys):
-    assert main(["analyze", str(PROFILE), "--set", "design.mirror.angle_deg=68", "--out",
-                 str(tmp_path)]) == 0
+    assert (
+        main(
+            ["analyze", str(PROFILE), "--set", "design.mirror.angle_deg=68", "--out", str(tmp_path)]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert "d_min: never (the views never overlap" in out
     data = _strict_json(tmp_path / "mi_a2" / "analysis.json")
@@ -107,8 +147,21 @@ def test_impossible_design_is_answered_in_words_without_nan(tmp_path, capsys):
 
 
 def test_optimize_json_is_strict(tmp_path):
-    assert main(["optimize", str(PROFILE), "--sizes", "30", "--out", str(tmp_path),
-                 "--set", "targets.max_d_min_m=4"]) == 0
+    assert (
+        main(
+            [
+                "optimize",
+                str(PROFILE),
+                "--sizes",
+                "30",
+                "--out",
+                str(tmp_path),
+                "--set",
+                "targets.max_d_min_m=4",
+            ]
+        )
+        == 0
+    )
     data = _strict_json(tmp_path / "mi_a2" / "optimize.json")
     [failed] = data["current"]["failed_targets"]  # the paper's design needs 4.5 m
     assert failed.startswith("optics.d_min: ") and "(target <= 4 m)" in failed
@@ -118,18 +171,46 @@ def test_optimize_json_is_strict(tmp_path):
 def test_optimize_min_gap_and_subject_direction(tmp_path):
     import math
 
-    assert main(["optimize", str(PROFILE), "--sizes", "20,30", "--min-gap-mm", "2",
-                 "--out", str(tmp_path / "gap")]) == 0
+    assert (
+        main(
+            [
+                "optimize",
+                str(PROFILE),
+                "--sizes",
+                "20,30",
+                "--min-gap-mm",
+                "2",
+                "--out",
+                str(tmp_path / "gap"),
+            ]
+        )
+        == 0
+    )
     data = _strict_json(tmp_path / "gap/mi_a2/optimize.json")
     assert data["candidates"]
     for c in data["candidates"]:
         near = c["distance_mm"] - c["side_mm"] * math.sin(math.radians(c["angle_deg"])) / 2
         assert near > 0.8 + 2.0  # the back camera's 0.8 mm bump, plus the gap
-    for along, check in (("phone_normal", lambda e: abs(abs(e[2]) - 1) < 1e-12),
-                         ("baseline", lambda e: abs(abs(e[2]) - 1) > 1e-3)):
+    for along, check in (
+        ("phone_normal", lambda e: abs(abs(e[2]) - 1) < 1e-12),
+        ("baseline", lambda e: abs(abs(e[2]) - 1) > 1e-3),
+    ):
         out = tmp_path / along
-        assert main(["optimize", str(PROFILE), "--sizes", "30", "--set",
-                     f"targets.subject_along={along}", "--out", str(out)]) == 0
+        assert (
+            main(
+                [
+                    "optimize",
+                    str(PROFILE),
+                    "--sizes",
+                    "30",
+                    "--set",
+                    f"targets.subject_along={along}",
+                    "--out",
+                    str(out),
+                ]
+            )
+            == 0
+        )
         data = _strict_json(out / "mi_a2/optimize.json")
         assert data["subject_along"] == along
         for c in data["candidates"]:

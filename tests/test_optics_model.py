@@ -16,18 +16,33 @@ from analysis.reflection import householder, reflect_points, virtual_camera
 from analysis.rig import MirrorPose, Rig
 from analysis.views import make_view
 
-SCALARS = ("baseline_mm", "axis_angle_deg", "d_min_m", "d_min_free_m", "common_fov_pct",
-           "segment_40cm_error_pct")
-VIEW_SCALARS = ("alpha_virtual_deg", "inner_ray_deg", "outer_ray_deg", "across_deg",
-                "image_fill_pct", "real_figure_plane_fov_deg")
+SCALARS = (
+    "baseline_mm",
+    "axis_angle_deg",
+    "d_min_m",
+    "d_min_free_m",
+    "common_fov_pct",
+    "segment_40cm_error_pct",
+)
+VIEW_SCALARS = (
+    "alpha_virtual_deg",
+    "inner_ray_deg",
+    "outer_ray_deg",
+    "across_deg",
+    "image_fill_pct",
+    "real_figure_plane_fov_deg",
+)
 
 
 def asymmetric_rig() -> Rig:
     """Cameras at different places on the two faces, different FOVs, different angles."""
     front = phone_camera("front", [10.0, -8.0, 3.65], +1, 67.8, 52.3, 5184, 3880)
     back = phone_camera("back", [27.7, -10.0, -4.45], -1, 63.1, 49.4)
-    return Rig((front, back), (folded_mirror(front, 53.0, 24.0, 30.0),
-                               folded_mirror(back, 56.0, 27.0, 25.0)), 1.8)
+    return Rig(
+        (front, back),
+        (folded_mirror(front, 53.0, 24.0, 30.0), folded_mirror(back, 56.0, 27.0, 25.0)),
+        1.8,
+    )
 
 
 def test_reflection_is_an_involution_with_det_minus_one():
@@ -85,8 +100,7 @@ def test_paper_case_matches_the_closed_form():
     for v in r.views:
         m = np.array(v.virtual_camera2phone)
         assert np.linalg.det(m[:3, :3]) == pytest.approx(1.0)
-        assert np.allclose(m[:3, 3], v.virtual_centre_mm) and np.allclose(m[:3, 2],
-                                                                          v.virtual_axis)
+        assert np.allclose(m[:3, 3], v.virtual_centre_mm) and np.allclose(m[:3, 2], v.virtual_axis)
         assert v.alpha_virtual_deg == pytest.approx(47.082, abs=5e-4)
         assert v.inner_ray_deg == pytest.approx(14.089, abs=5e-4)
     assert r.common_fov_pct == pytest.approx(29.10, abs=5e-3)
@@ -135,8 +149,9 @@ def test_mirror_larger_than_the_real_view():
 def test_per_camera_fov_clips_the_inner_ray():
     front = phone_camera("front", [0, -10.0, 3.65], +1, 80.0, 60.0)
     back = phone_camera("back", [0, -10.0, -3.65], -1, 60.0, 45.0)
-    rig = Rig((front, back), (folded_mirror(front, 55, 25, 30), folded_mirror(back, 55, 25, 30)),
-              1.8)
+    rig = Rig(
+        (front, back), (folded_mirror(front, 55, 25, 30), folded_mirror(back, 55, 25, 30)), 1.8
+    )
     r = evaluate(rig)
     a_r = float(paper.alpha_r_deg(30.0, 55.0, 25.0))
     # The back camera sees only 30 deg off-axis toward the inner edge, not alpha_R.
@@ -148,8 +163,10 @@ def test_per_camera_fov_clips_the_inner_ray():
 def test_cameras_at_different_places_baseline_is_the_reflected_distance():
     rig = asymmetric_rig()
     r = evaluate(rig)
-    cs = [reflect_points(c.centre_mm, m.centre_mm, m.normal)
-          for c, m in zip(rig.cameras, rig.mirrors, strict=True)]
+    cs = [
+        reflect_points(c.centre_mm, m.centre_mm, m.normal)
+        for c, m in zip(rig.cameras, rig.mirrors, strict=True)
+    ]
     assert r.baseline_mm == pytest.approx(float(np.linalg.norm(cs[0] - cs[1])))
     # The subject direction: the baseline projected perpendicular to the mean virtual axis.
     w = np.add(*[np.array(v.virtual_axis) for v in r.views])
@@ -171,9 +188,11 @@ def test_segment_at_d_min_fits_and_closer_does_not():
         e = np.array(r.subject_direction)
         o = (c0 + c1) / 2
         h = rig.subject_height_m * 1000
+
         def fits(d_mm, o=o, w=w, e=e, h=h, views=views):
             ends = np.array([o + d_mm * w - h / 2 * e, o + d_mm * w + h / 2 * e])
             return all(v.contains(ends, tol=1e-6).all() for v in views)
+
         d = r.d_min_m * 1000
         assert fits(d) and fits(1.5 * d) and not fits(0.99 * d)
         assert r.d_min_free_m <= r.d_min_m + 1e-9
@@ -181,8 +200,12 @@ def test_segment_at_d_min_fits_and_closer_does_not():
 
 def test_rigid_motion_invariance():
     rng = np.random.default_rng(4)
-    for rig in (paper_rig(), paper_rig(47.0), asymmetric_rig(),
-                paper_rig(55, 25, 50, baseline_mm=None)):
+    for rig in (
+        paper_rig(),
+        paper_rig(47.0),
+        asymmetric_rig(),
+        paper_rig(55, 25, 50, baseline_mm=None),
+    ):
         ref = evaluate(rig)
         for _ in range(5):
             moved = evaluate(rig.moved(random_motion(rng)))
@@ -263,10 +286,16 @@ def _reflect_rig_across_phone_plane(rig: Rig) -> Rig:
 
     s = np.diag([1.0, 1.0, -1.0, 1.0])
     flip = np.diag([-1.0, 1.0, 1.0, 1.0])
-    cams = tuple(CameraPose(c.name, s @ c.camera2phone @ flip, c.hfov_deg, c.vfov_deg,
-                            c.width_px, c.height_px) for c in rig.cameras[::-1])
-    mirs = tuple(MirrorPose(m.name, s @ m.mirror2phone @ flip, m.size_u_mm, m.size_v_mm)
-                 for m in rig.mirrors[::-1])
+    cams = tuple(
+        CameraPose(
+            c.name, s @ c.camera2phone @ flip, c.hfov_deg, c.vfov_deg, c.width_px, c.height_px
+        )
+        for c in rig.cameras[::-1]
+    )
+    mirs = tuple(
+        MirrorPose(m.name, s @ m.mirror2phone @ flip, m.size_u_mm, m.size_v_mm)
+        for m in rig.mirrors[::-1]
+    )
     return Rig(cams, mirs, rig.subject_height_m)
 
 

@@ -19,12 +19,34 @@ def low_rig(occluded: bool = True) -> Rig:
     """Mirrors close to the cameras at 46 deg: the inner rays graze the phone's face."""
     front = phone_camera("front", [0.0, -8.0, T / 2], +1, 68.0, 52.0)
     back = phone_camera("back", [0.0, -10.0, -T / 2], -1, 63.0, 49.0)
-    occ = ((Occluder("front edge", np.array([0, 0, T / 2]), np.array([1.0, 0, 0]),
-                     np.array([0, -1.0, T / 2 - 1])),),
-           (Occluder("back edge", np.array([0, 0, -T / 2]), np.array([1.0, 0, 0]),
-                     np.array([0, -1.0, -T / 2 + 1])),)) if occluded else ((), ())
-    return Rig((front, back), (folded_mirror(front, 46.0, 9.0, 20.0),
-                               folded_mirror(back, 46.0, 9.0, 20.0)), 1.8, occ)
+    occ = (
+        (
+            (
+                Occluder(
+                    "front edge",
+                    np.array([0, 0, T / 2]),
+                    np.array([1.0, 0, 0]),
+                    np.array([0, -1.0, T / 2 - 1]),
+                ),
+            ),
+            (
+                Occluder(
+                    "back edge",
+                    np.array([0, 0, -T / 2]),
+                    np.array([1.0, 0, 0]),
+                    np.array([0, -1.0, -T / 2 + 1]),
+                ),
+            ),
+        )
+        if occluded
+        else ((), ())
+    )
+    return Rig(
+        (front, back),
+        (folded_mirror(front, 46.0, 9.0, 20.0), folded_mirror(back, 46.0, 9.0, 20.0)),
+        1.8,
+        occ,
+    )
 
 
 def test_occluded_view_matches_explicit_tracing_through_the_body():
@@ -58,6 +80,7 @@ def test_occlusion_only_ever_increases_d_min_and_is_named():
         cy, cz = b.virtual_centre_mm[1], b.virtual_centre_mm[2]
         edge_z = T / 2 if cz > 0 else -T / 2
         assert b.inner_ray_deg == pytest.approx(
-            np.degrees(np.arctan2(abs(cz - edge_z), -cy)), abs=1e-9)
+            np.degrees(np.arctan2(abs(cz - edge_z), -cy)), abs=1e-9
+        )
         assert b.inner_set_by.endswith("edge")
         assert b.outer_ray_deg == pytest.approx(a.outer_ray_deg)

@@ -14,8 +14,14 @@ import pytest
 from analysis import paper
 
 # From the optics note (independent evaluation of the paper's equations).
-REFERENCE = dict(alpha_l_deg=12.993, alpha_r_deg=34.089, alpha_virtual_deg=47.082,
-                 alpha_in_deg=14.089, d_min_m=3.6855, common_fov_pct=29.10)
+REFERENCE = dict(
+    alpha_l_deg=12.993,
+    alpha_r_deg=34.089,
+    alpha_virtual_deg=47.082,
+    alpha_in_deg=14.089,
+    d_min_m=3.6855,
+    common_fov_pct=29.10,
+)
 
 
 def sig4(x: float) -> float:

@@ -19,8 +19,14 @@ BASE = PHONES / "base" / "common.yaml"
 PROFILES = sorted(PHONES.glob("*.yaml"))
 # The issue asks for these at least (galaxy_a54 was left out: every geometric number would be a
 # guess).
-EXPECTED = {"mi_a2", "google_pixel_7", "google_pixel_8", "apple_iphone_13", "apple_iphone_15",
-            "samsung_galaxy_s23"}
+EXPECTED = {
+    "mi_a2",
+    "google_pixel_7",
+    "google_pixel_8",
+    "apple_iphone_13",
+    "apple_iphone_15",
+    "samsung_galaxy_s23",
+}
 
 
 def test_library_holds_the_expected_phones():
@@ -97,5 +103,6 @@ def test_phones_verbose_lists_the_estimated_fields(capsys):
     expected = estimated_fields(load_profile(PHONES / "apple_iphone_13.yaml").profile)
     assert "cameras.back.bump.height_mm" in expected
     block = out.split("apple_iphone_13", 1)[1].split("\napple_iphone_15", 1)[0]
-    assert [ln.split("estimated: ", 1)[1] for ln in block.splitlines()
-            if "estimated: " in ln] == expected
+    assert [
+        ln.split("estimated: ", 1)[1] for ln in block.splitlines() if "estimated: " in ln
+    ] == expected

@@ -39,8 +39,17 @@ def _problem_line_ok(line: str) -> bool:
     return head.startswith("tests/bad_profiles/") and head.endswith(".yaml")
 
 
-@pytest.mark.parametrize("case", ["angle_out_of_range", "duplicate_key", "python_tag",
-                                  "binary", "extends_self", "mirror_too_large"])
+@pytest.mark.parametrize(
+    "case",
+    [
+        "angle_out_of_range",
+        "duplicate_key",
+        "python_tag",
+        "binary",
+        "extends_self",
+        "mirror_too_large",
+    ],
+)
 def test_cli_rejects_with_status_2_no_traceback_no_output(case, tmp_path):
     out = tmp_path / "out"
     result = run_cli("analyze", f"tests/bad_profiles/{case}.yaml", "--out", str(out))
@@ -53,8 +62,9 @@ def test_cli_rejects_with_status_2_no_traceback_no_output(case, tmp_path):
 
 
 def test_debug_shows_traceback(tmp_path):
-    result = run_cli("--debug", "analyze", "tests/bad_profiles/angle_out_of_range.yaml",
-                     "--out", str(tmp_path))
+    result = run_cli(
+        "--debug", "analyze", "tests/bad_profiles/angle_out_of_range.yaml", "--out", str(tmp_path)
+    )
     assert result.returncode != 0
     assert "Traceback" in result.stderr and "ProfileError" in result.stderr
 
@@ -71,8 +81,7 @@ def test_python_tag_builds_nothing(tmp_path, in_root):
 def test_every_problem_is_reported_not_just_the_first(tmp_path):
     profile = tmp_path / "two.yaml"
     text = (CORPUS / "_good.yaml").read_text()
-    text = text.replace("angle_deg: 55", "angle_deg: 95").replace("height_mm: 150",
-                                                                  "height_mm: -1")
+    text = text.replace("angle_deg: 55", "angle_deg: 95").replace("height_mm: 150", "height_mm: -1")
     profile.write_text(text)
     with pytest.raises(ProfileError) as info:
         load_profile(profile)
@@ -82,8 +91,7 @@ def test_every_problem_is_reported_not_just_the_first(tmp_path):
 
 def test_messages_name_the_file_that_set_the_value(tmp_path):
     base = tmp_path / "base.yaml"
-    base.write_text((CORPUS / "_good.yaml").read_text().replace("angle_deg: 55",
-                                                                 "angle_deg: 99"))
+    base.write_text((CORPUS / "_good.yaml").read_text().replace("angle_deg: 55", "angle_deg: 99"))
     child = tmp_path / "child.yaml"
     child.write_text("extends: base.yaml\nphone:\n  body:\n    width_mm: 1\n")
     with pytest.raises(ProfileError) as info:

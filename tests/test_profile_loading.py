@@ -13,12 +13,29 @@ from tests.conftest import MI_A2, ROOT
 GOOD = ROOT / "tests" / "bad_profiles" / "_good.yaml"
 
 
-@pytest.mark.parametrize("text, value", [
-    ("50", 50), ("-3", -3), ("1e-3", 1e-3), ("2.5", 2.5), (".5", 0.5), ("true", True),
-    ("false", False), ("no", "no"), ("yes", "yes"), ("on", "on"), ("null", None), ("~", None),
-    ("'55'", "55"), ('"x"', "x"), ("0o17", "0o17"), ("1_000", "1_000"), ("12:30", "12:30"),
-    ("[1, 2]", [1, 2]),
-])
+@pytest.mark.parametrize(
+    "text, value",
+    [
+        ("50", 50),
+        ("-3", -3),
+        ("1e-3", 1e-3),
+        ("2.5", 2.5),
+        (".5", 0.5),
+        ("true", True),
+        ("false", False),
+        ("no", "no"),
+        ("yes", "yes"),
+        ("on", "on"),
+        ("null", None),
+        ("~", None),
+        ("'55'", "55"),
+        ('"x"', "x"),
+        ("0o17", "0o17"),
+        ("1_000", "1_000"),
+        ("12:30", "12:30"),
+        ("[1, 2]", [1, 2]),
+    ],
+)
 def test_scalars_follow_yaml_1_2_core_rules(text, value):
     assert parse_scalar(text) == value
     assert type(parse_scalar(text)) is type(value)
@@ -68,16 +85,22 @@ def test_set_overrides_one_value():
     assert loaded.digest() != load_profile(MI_A2).digest()
 
 
-@pytest.mark.parametrize("override, rule", [
-    ("design.mirror.angle_deg=95", "design.mirror.angle_deg = 95: must be between 30 and 75"),
-    ("design.mirror.angle_deg=abc", "design.mirror.angle_deg = 'abc': must be a number"),
-    ("design.mirror.colour=5", "design.mirror.colour: unknown key (allowed here: side_mm, "
-                               "thickness_mm, kind, angle_deg, distance_mm)"),
-    ("phone.keep_out.name=x", "phone.keep_out.name: cannot be set from the command line"),
-    ("design.mirror.angle_deg", "expected key=value"),
-    ("=5", "expected key=value"),
-    ("design.mirror.distance_mm=5", "2 b_m must exceed l_m sin(beta)"),
-])
+@pytest.mark.parametrize(
+    "override, rule",
+    [
+        ("design.mirror.angle_deg=95", "design.mirror.angle_deg = 95: must be between 30 and 75"),
+        ("design.mirror.angle_deg=abc", "design.mirror.angle_deg = 'abc': must be a number"),
+        (
+            "design.mirror.colour=5",
+            "design.mirror.colour: unknown key (allowed here: side_mm, "
+            "thickness_mm, kind, angle_deg, distance_mm)",
+        ),
+        ("phone.keep_out.name=x", "phone.keep_out.name: cannot be set from the command line"),
+        ("design.mirror.angle_deg", "expected key=value"),
+        ("=5", "expected key=value"),
+        ("design.mirror.distance_mm=5", "2 b_m must exceed l_m sin(beta)"),
+    ],
+)
 def test_bad_set_is_rejected_with_the_rule(override, rule):
     with pytest.raises(ProfileError) as info:
         load_profile(MI_A2, [override])
@@ -108,7 +131,8 @@ def test_provenance_covers_every_number():
 def test_missing_provenance_is_named(tmp_path):
     text = GOOD.read_text().replace(
         '      default: {status: measured, note: "test data"}\n  keep_out',
-        '      height_mm: {status: measured, note: calipers}\n  keep_out')
+        "      height_mm: {status: measured, note: calipers}\n  keep_out",
+    )
     path = tmp_path / "p.yaml"
     path.write_text(text)
     with pytest.raises(ProfileError) as info:

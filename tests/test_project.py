@@ -31,12 +31,16 @@ def test_readme_first_command_uses_the_default_profile():
     assert "phones/mi_a2.yaml" in _readme_commands()[0]
 
 
-@pytest.mark.skipif(shutil.which("ruff") is None and subprocess.run(
-    [sys.executable, "-m", "ruff", "--version"], capture_output=True).returncode != 0,
-    reason="ruff not installed (it is in the [test] extra)")
+@pytest.mark.skipif(
+    shutil.which("ruff") is None
+    and subprocess.run([sys.executable, "-m", "ruff", "--version"], capture_output=True).returncode
+    != 0,
+    reason="ruff not installed (it is in the [test] extra)",
+)
 def test_ruff_clean():
-    result = subprocess.run([sys.executable, "-m", "ruff", "check", str(ROOT)],
-                            capture_output=True, text=True)
+    result = subprocess.run(
+        [sys.executable, "-m", "ruff", "check", str(ROOT)], capture_output=True, text=True
+    )
     assert result.returncode == 0, result.stdout + result.stderr
 
 
@@ -46,7 +50,10 @@ def test_analysis_never_imports_the_cad_or_adapter():
     for path in sorted((ROOT / "analysis").glob("*.py")):
         for n, line in enumerate(path.read_text().splitlines(), 1):
             words = line.strip().split()
-            if words[:1] in (["import"], ["from"]) and len(words) > 1 and (
-                    words[1].split(".")[0] in ("adapter", "build123d", "OCP")):
+            if (
+                words[:1] in (["import"], ["from"])
+                and len(words) > 1
+                and (words[1].split(".")[0] in ("adapter", "build123d", "OCP"))
+            ):
                 offenders.append(f"{path.name}:{n}: {line.strip()}")
     assert not offenders

@@ -24,14 +24,16 @@ FIGURES = 6  # ray diagram, d_min plot, three parts, the assembly
 def build(tmp_path_factory):
     stages = []
     folder = tmp_path_factory.mktemp("report") / "mi_a2"
-    outcome = build_adapter(load_profile(MI_A2), folder,
-                            progress=lambda name, s: stages.append(name))
+    outcome = build_adapter(
+        load_profile(MI_A2), folder, progress=lambda name, s: stages.append(name)
+    )
     return outcome, stages
 
 
 def _strict(text: str):
     def refuse(name):
         raise ValueError(f"{name} in report.json")
+
     return json.loads(text, parse_constant=refuse)
 
 
@@ -47,10 +49,12 @@ def test_json_has_every_check_and_number(build):
     assert [c["name"] for c in facts["checks"]] == [c.name for c in outcome.gate.checks]
     assert facts["model_as_built"]["d_min_m"] == pytest.approx(outcome.gate.model.d_min_m)
     assert facts["stereo_pair"]["baseline_mm"] == pytest.approx(
-        outcome.gate.model.baseline_mm, abs=1e-3)
+        outcome.gate.model.baseline_mm, abs=1e-3
+    )
     assert facts["bom"]["mirrors"]["count"] == 2
     assert facts["bom"]["filament_total_g"] == pytest.approx(
-        sum(p["volume_mm3"] for p in facts["parts"].values()) / 1000 * 1.24, abs=0.05)
+        sum(p["volume_mm3"] for p in facts["parts"].values()) / 1000 * 1.24, abs=0.05
+    )
     assert "phone.body.corner_radius_mm" in facts["profile"]["estimated_fields"]
     assert len(facts["profile"]["sha256"]) == 64 and facts["versions"]["build123d"]
     assert facts["build_date"] is None
@@ -66,8 +70,9 @@ def test_build_date_only_from_source_date_epoch(monkeypatch):
 def test_markdown_links_files_that_exist(build):
     outcome, _ = build
     text = (outcome.folder / "report.md").read_text()
-    links = [line.split("](", 1)[1].rstrip(")") for line in text.splitlines()
-             if line.startswith("![")]
+    links = [
+        line.split("](", 1)[1].rstrip(")") for line in text.splitlines() if line.startswith("![")
+    ]
     assert len(links) == FIGURES
     assert all((outcome.folder / link).is_file() for link in links)
     assert "## Bill of materials" in text and "| optics.d_min | pass |" in text
@@ -81,8 +86,9 @@ def test_stereo_file_matches_the_report(build):
     assert data["baseline_mm"] == pytest.approx(facts["stereo_pair"]["baseline_mm"], abs=1e-3)
 
 
-@pytest.mark.skipif(chromium.CHROMIUM is None, reason="chromium not installed (.ci/run "
-                                                      "installs it)")
+@pytest.mark.skipif(
+    chromium.CHROMIUM is None, reason="chromium not installed (.ci/run installs it)"
+)
 def test_html_renders_with_its_pictures(build, tmp_path):
     outcome, _ = build
     html = (outcome.folder / "report.html").read_text()

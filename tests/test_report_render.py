@@ -27,22 +27,34 @@ def _png() -> bytes:
     return buf.getvalue()
 
 
-SVG = ('<svg xmlns="http://www.w3.org/2000/svg" width="40" height="20">'
-       '<rect width="40" height="20" fill="red"/></svg>')
+SVG = (
+    '<svg xmlns="http://www.w3.org/2000/svg" width="40" height="20">'
+    '<rect width="40" height="20" fill="red"/></svg>'
+)
 
 
 @pytest.fixture(scope="module")
 def doc():
     return Document(
-        title="Design review: Test <phone>", status="FAIL",
+        title="Design review: Test <phone>",
+        status="FAIL",
         summary=("d_min 3.2 m (target 4.0 m): pass", "occlusion: fail"),
         sections=(
-            Section("Optics", (Paragraph("Numbers & words."),
-                               Table(("quantity", "value"), (("d_min", "3.2 m"), ("a|b", "1")),
-                                     caption="the model"),
-                               Figure("plot", "a plot", png=_png()))),
+            Section(
+                "Optics",
+                (
+                    Paragraph("Numbers & words."),
+                    Table(
+                        ("quantity", "value"),
+                        (("d_min", "3.2 m"), ("a|b", "1")),
+                        caption="the model",
+                    ),
+                    Figure("plot", "a plot", png=_png()),
+                ),
+            ),
             Section("Parts", (Figure("part", "a part", svg=SVG),)),
-        ))
+        ),
+    )
 
 
 def test_html_is_self_contained(doc):
@@ -66,8 +78,9 @@ def test_table_rows_must_match_headers():
         Table(("a", "b"), (("1",),))
 
 
-@pytest.mark.skipif(chromium.CHROMIUM is None, reason="chromium not installed (.ci/run "
-                                                      "installs it)")
+@pytest.mark.skipif(
+    chromium.CHROMIUM is None, reason="chromium not installed (.ci/run installs it)"
+)
 def test_html_renders_with_its_pictures_in_chromium(doc, tmp_path):
     page = tmp_path / "report.html"
     page.write_text(render_html(doc))

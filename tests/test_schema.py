@@ -36,9 +36,12 @@ def _is_number(annotation) -> bool:
 
 
 def test_every_number_has_a_unit_in_its_name():
-    offenders = [f"{m.__name__}.{name}" for m in _models(Profile)
-                 for name, f in m.model_fields.items()
-                 if _is_number(f.annotation) and not name.endswith(UNIT_SUFFIXES)]
+    offenders = [
+        f"{m.__name__}.{name}"
+        for m in _models(Profile)
+        for name, f in m.model_fields.items()
+        if _is_number(f.annotation) and not name.endswith(UNIT_SUFFIXES)
+    ]
     assert not offenders
 
 

@@ -42,16 +42,32 @@ def test_phones_without_the_conflict_keep_a_centred_clamp():
 def test_keep_outs_cutting_a_plate_loose_is_a_profile_error():
     """iPhone 13 with 50 mm mirrors at b_m 31.3 mm: the cradle runs past both edges' buttons
     (notches from the open end) while the back plate is cut back above them."""
-    d = resolve(load_profile(ROOT / "phones" / "apple_iphone_13.yaml", [
-        "design.mirror.angle_deg=48.5", "design.mirror.distance_mm=31.3",
-        "design.mirror.side_mm=50"]))
+    d = resolve(
+        load_profile(
+            ROOT / "phones" / "apple_iphone_13.yaml",
+            [
+                "design.mirror.angle_deg=48.5",
+                "design.mirror.distance_mm=31.3",
+                "design.mirror.side_mm=50",
+            ],
+        )
+    )
     with pytest.raises(ProfileError, match="loose") as err:
         resolve_dims(d)
     assert err.value.problems[0].path == "phone.keep_out"
 
 
-@pytest.mark.parametrize("phone", ["mi_a2", "google_pixel_7", "google_pixel_8", "apple_iphone_13",
-                                   "apple_iphone_15", "samsung_galaxy_s23"])
+@pytest.mark.parametrize(
+    "phone",
+    [
+        "mi_a2",
+        "google_pixel_7",
+        "google_pixel_8",
+        "apple_iphone_13",
+        "apple_iphone_15",
+        "samsung_galaxy_s23",
+    ],
+)
 def test_library_phones_get_a_readable_label(phone):
     """The six library phones' end walls take the traceability label at a printable size."""
     from adapter.sizing.cradle import TRACE_FONT_MM, TRACE_MIN_FONT_MM

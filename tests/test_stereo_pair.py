@@ -92,8 +92,13 @@ def test_opencv_yaml_round_trips():
 def test_opencv_reads_it_if_installed(tmp_path):
     cv2 = pytest.importorskip("cv2", reason="OpenCV is optional; PyYAML checks the format")
     rng = np.random.default_rng(4)
-    pair = predicted_pair(_random_pose(rng), Intrinsics(4000, 3000, 63.1), _random_pose(rng),
-                          Intrinsics(4000, 3000, 63.1), 0)
+    pair = predicted_pair(
+        _random_pose(rng),
+        Intrinsics(4000, 3000, 63.1),
+        _random_pose(rng),
+        Intrinsics(4000, 3000, 63.1),
+        0,
+    )
     path = tmp_path / "stereo.yml"
     path.write_text(stereo_yaml(pair, ["x"]))
     fs = cv2.FileStorage(str(path), cv2.FILE_STORAGE_READ)

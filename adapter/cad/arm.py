@@ -106,29 +106,44 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     rim = d.rim_half_mm
     body = extrude(Plane.YZ * Polygon(*d.profile_yz_mm, align=None), amount=rim, both=True)
     z0, z1 = d.z_carriage_mm
-    carriage = box((-d.carriage_half_x_mm, d.carriage_y_mm[0], z0),
-                   (d.carriage_half_x_mm, d.carriage_y_mm[1], z1))
+    carriage = box(
+        (-d.carriage_half_x_mm, d.carriage_y_mm[0], z0),
+        (d.carriage_half_x_mm, d.carriage_y_mm[1], z1),
+    )
     rail_yc = (d.rail_y_mm[0] + d.rail_y_mm[1]) / 2
     wd = d.web_dir_x
     clamp2k = frame((-wd * d.cavity_half_x_mm, rail_yc, d.clamp_z_mm), (-wd, 0, 0), (0, 0, 1))
     boss, clamp_cut = clamp_solids(d.clamp, clamp2k, (z0 - d.clamp_z_mm, z1 - d.clamp_z_mm))
     solid = fuse_all(body, [carriage, boss], f"{camera} arm body")
 
-    pocket = _mirror_box(d, (-d.pocket_half_mm, -d.pocket_half_mm, d.seat_n_mm),
-                         (d.pocket_half_mm, d.pocket_half_mm, d.lip_under_n_mm + ov))
-    cavity = box((-d.cavity_half_x_mm, d.cavity_y_mm[0], z0 - ov),
-                 (d.cavity_half_x_mm, d.cavity_y_mm[1], z1 + ov))
+    pocket = _mirror_box(
+        d,
+        (-d.pocket_half_mm, -d.pocket_half_mm, d.seat_n_mm),
+        (d.pocket_half_mm, d.pocket_half_mm, d.lip_under_n_mm + ov),
+    )
+    cavity = box(
+        (-d.cavity_half_x_mm, d.cavity_y_mm[0], z0 - ov),
+        (d.cavity_half_x_mm, d.cavity_y_mm[1], z1 + ov),
+    )
     sx = sorted((wd * (d.cavity_half_x_mm - ov), wd * (d.carriage_half_x_mm + ov)))
-    slot = box((sx[0], rail_yc - d.slot_half_y_mm, z0 - ov),
-               (sx[1], rail_yc + d.slot_half_y_mm, z1 + ov))
+    slot = box(
+        (sx[0], rail_yc - d.slot_half_y_mm, z0 - ov), (sx[1], rail_yc + d.slot_half_y_mm, z1 + ov)
+    )
     hy, _ = d.push_hole_yz_mm
     hole = Pos(0, hy, d.push_hole_z0_mm) * Cylinder(
-        d.push_hole_mm / 2, d.z_top_mm + ov - d.push_hole_z0_mm,
-        align=(Align.CENTER, Align.CENTER, Align.MIN))
+        d.push_hole_mm / 2,
+        d.z_top_mm + ov - d.push_hole_z0_mm,
+        align=(Align.CENTER, Align.CENTER, Align.MIN),
+    )
     cuts = [pocket, cavity, slot, hole, *clamp_cut]
     if d.hollow_yz_mm is not None:
-        cuts.append(extrude(Plane.YZ * Polygon(*d.hollow_yz_mm, align=None),
-                            amount=d.hollow_half_x_mm, both=True))
+        cuts.append(
+            extrude(
+                Plane.YZ * Polygon(*d.hollow_yz_mm, align=None),
+                amount=d.hollow_half_x_mm,
+                both=True,
+            )
+        )
     solid = cut_all(solid, cuts, f"{camera} arm cuts")
     solid = fuse_all(solid, _tabs(d), f"{camera} arm lips")
     if not solid.is_valid:
@@ -139,8 +154,13 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     normal = np.array(tuple(seat.normal_at(c)))
     origin = np.array(tuple(c)) + d.reflect_offset_mm * normal
     solid.label = f"arm_{camera}"
-    RigidJoint(JOINT_LABEL, to_part=solid, joint_location=Location(
-        Plane(origin=tuple(origin), x_dir=tuple(d.mirror_in_k[:3, 0]), z_dir=tuple(normal))))
+    RigidJoint(
+        JOINT_LABEL,
+        to_part=solid,
+        joint_location=Location(
+            Plane(origin=tuple(origin), x_dir=tuple(d.mirror_in_k[:3, 0]), z_dir=tuple(normal))
+        ),
+    )
     return BuiltArm(f"arm_{camera}", d, solid, seat, solid.volume)
 
 
@@ -160,8 +180,9 @@ def reflecting_plane_pose(built: BuiltArm, slider_offset_mm: float = 0.0) -> np.
     return joint_matrix(built.placed(slider_offset_mm).joints[JOINT_LABEL].location)
 
 
-def seat_pose_from_brep(built: BuiltArm, slider_offset_mm: float = 0.0
-                        ) -> tuple[np.ndarray, np.ndarray]:
+def seat_pose_from_brep(
+    built: BuiltArm, slider_offset_mm: float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
     """(centre, normal) of the reflecting plane computed from the seat face's B-rep moved to the
     slider offset: centre = face.center() + offset along face.normal_at()."""
     face = built.seat_face.moved(loc(built.dims.arm2phone(slider_offset_mm)))
@@ -176,4 +197,3 @@ def print2part_arm(d: ArmDims) -> np.ndarray:
     out = np.diag([-1.0, 1.0, -1.0, 1.0])
     out[2, 3] = d.z_top_mm
     return out
-

@@ -34,15 +34,19 @@ threshold is about 60 deg at 0.2 mm layers; 55 leaves some margin."""
 def supports(name: str, design: ResolvedDesign) -> tuple[bool, str]:
     """Whether a printed part needs supports in its print orientation, and why."""
     if name == "cradle":
-        return False, ("prints on its bed-side wall: plates, end wall and rail webs stand up; "
-                       "the far wall, windows and nut slot are bridges under 25 mm")
+        return False, (
+            "prints on its bed-side wall: plates, end wall and rail webs stand up; "
+            "the far wall, windows and nut slot are bridges under 25 mm"
+        )
     beta = design.mirror_angle_deg
     wall, lips = beta, 90.0 - beta  # the pocket's near wall, the lip tabs' undersides
     steepest = max(wall, lips)
     need = steepest > FDM_OVERHANG_LIMIT_DEG
-    return need, (f"prints on its flat back, pocket up; steepest overhangs: the pocket's near "
-                  f"wall at {wall:.0f} deg and the lip tabs ({design.mirror_lip_mm:g} mm) at "
-                  f"{lips:.0f} deg from vertical (limit {FDM_OVERHANG_LIMIT_DEG:g})")
+    return need, (
+        f"prints on its flat back, pocket up; steepest overhangs: the pocket's near "
+        f"wall at {wall:.0f} deg and the lip tabs ({design.mirror_lip_mm:g} mm) at "
+        f"{lips:.0f} deg from vertical (limit {FDM_OVERHANG_LIMIT_DEG:g})"
+    )
 
 
 @dataclass
@@ -85,11 +89,11 @@ class BuiltAdapter:
         shift[:3, 3] = (-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2])
         return shift @ base
 
-    def placed_meshes(self, slider_offset_mm: float, with_phone: bool = True
-                      ) -> dict[str, trimesh.Trimesh]:
+    def placed_meshes(
+        self, slider_offset_mm: float, with_phone: bool = True
+    ) -> dict[str, trimesh.Trimesh]:
         names = [*PRINTED_PARTS, "phone_dummy"] if with_phone else list(PRINTED_PARTS)
-        return {n: transformed(self.meshes[n], self.part2phone(n, slider_offset_mm))
-                for n in names}
+        return {n: transformed(self.meshes[n], self.part2phone(n, slider_offset_mm)) for n in names}
 
     def assembly_solids(self, slider_offset_mm: float = 0.0) -> list[Solid]:
         """Labelled solids in the phone frame (the phone dummy included)."""
@@ -117,8 +121,9 @@ def tessellate_all(built: BuiltAdapter) -> None:
         built.meshes[n] = tessellate(built.solid(n))
 
 
-def bed_layout(sizes: dict[str, tuple[float, float]], bed_xy_mm: tuple[float, float]
-               ) -> dict[str, tuple[float, float]] | None:
+def bed_layout(
+    sizes: dict[str, tuple[float, float]], bed_xy_mm: tuple[float, float]
+) -> dict[str, tuple[float, float]] | None:
     """Centres (x, y) of parts of the given footprints on the bed, in rows, left to right,
     `BED_GAP_MM` apart; None if they do not fit."""
     bx, by = bed_xy_mm

@@ -100,8 +100,10 @@ def cradle_end_y_mm(dims: PartDims) -> float:
     past the rounded corners by `STRAIGHT_SIDE_MM`."""
     c = dims.cradle
     top_window = max(c.windows.values(), key=lambda b: b.lo[1])
-    return min(top_window.lo[1] - WINDOW_BELOW_MM_FACTOR * c.wall_mm,
-               c.inner_y_max_mm - c.inner_radius_mm - STRAIGHT_SIDE_MM)
+    return min(
+        top_window.lo[1] - WINDOW_BELOW_MM_FACTOR * c.wall_mm,
+        c.inner_y_max_mm - c.inner_radius_mm - STRAIGHT_SIDE_MM,
+    )
 
 
 def pocket_box_mm(d: ArmDims) -> tuple[tuple, tuple, float]:
@@ -121,9 +123,14 @@ def _cradle_end(built: BuiltAdapter) -> list[tuple[str, Solid]]:
     dims = built.dims
     c = dims.cradle
     y0 = cradle_end_y_mm(dims)
-    deeper = sorted((v.y_start_mm - c.wall_mm for v in c.view_cuts
-                     if v.y_start_mm - c.wall_mm < y0 and v.y_start_mm - c.wall_mm > -c.length_mm),
-                    reverse=True)
+    deeper = sorted(
+        (
+            v.y_start_mm - c.wall_mm
+            for v in c.view_cuts
+            if v.y_start_mm - c.wall_mm < y0 and v.y_start_mm - c.wall_mm > -c.length_mm
+        ),
+        reverse=True,
+    )
     solids: list[Solid] = []
     for y in [y0, *deeper]:
         result = built.cradle.intersect(box((-BIG_MM, y, -BIG_MM), (BIG_MM, BIG_MM, BIG_MM)))
@@ -158,8 +165,12 @@ def coupon_pieces(built: BuiltAdapter) -> list[Piece]:
     # a short carriage: its clamp end, as long as the arm's own least carriage length
     z0 = d.z_carriage_mm[0]
     z1 = z0 + short_carriage_mm(d)
-    slider = _cut(arm.part, (-BIG_MM, d.carriage_y_mm[0] - ov, z0 - ov),
-                  (BIG_MM, d.y_wedge_mm - ov, z1), "slider")
+    slider = _cut(
+        arm.part,
+        (-BIG_MM, d.carriage_y_mm[0] - ov, z0 - ov),
+        (BIG_MM, d.y_wedge_mm - ov, z1),
+        "slider",
+    )
 
     # the rail in its camera frame K where that carriage runs over the whole travel (every
     # tick), its head and a stub of its web past the carriage, on a foot (not a fit: a base
@@ -169,14 +180,19 @@ def coupon_pieces(built: BuiltAdapter) -> list[Piece]:
     stub = d.carriage_half_x_mm + RAIL_STUB_WALLS * c.wall_mm
     xs = sorted((-wd * (d.rail_half_x_mm + ov), wd * stub))
     rz = (z0 - t - ov, z1 + t)
-    rail = _cut(built.cradle, (xs[0], ry0 - ov, rz[0]), (xs[1], ry1 + ov, rz[1]), "rail",
-                d.k2phone)
+    rail = _cut(built.cradle, (xs[0], ry0 - ov, rz[0]), (xs[1], ry1 + ov, rz[1]), "rail", d.k2phone)
     fx = sorted((wd * (stub - c.wall_mm), wd * stub))
-    foot = loc(d.k2phone) * box((fx[0], ry0 - RAIL_FOOT_WALLS * c.wall_mm, rz[0]),
-                                (fx[1], ry1 + RAIL_FOOT_WALLS * c.wall_mm, rz[1]))
+    foot = loc(d.k2phone) * box(
+        (fx[0], ry0 - RAIL_FOOT_WALLS * c.wall_mm, rz[0]),
+        (fx[1], ry1 + RAIL_FOOT_WALLS * c.wall_mm, rz[1]),
+    )
     rail = _one(rail.fuse(foot), "rail foot")
-    return [*ends, Piece("pocket", slab, pocket_print),
-            Piece("rail", rail, cradle_print), Piece("slider", slider, print2part_arm(d))]
+    return [
+        *ends,
+        Piece("pocket", slab, pocket_print),
+        Piece("rail", rail, cradle_print),
+        Piece("slider", slider, print2part_arm(d)),
+    ]
 
 
 MAX_COUPON_MASS_G = 15.0
@@ -211,8 +227,14 @@ def run_coupon(design: ResolvedDesign, out_dir: Path) -> dict:
     for name, (piece, mesh) in pieces.items():
         if not piece.solid.is_valid:
             failures.append(f"coupon-{name}-valid: invalid solid vs valid")
-        failures += mesh_failures(f"coupon-{name}", mesh, piece.solid.volume, genus(mesh),
-                                  (p.bed_x_mm, p.bed_y_mm), p.max_height_mm)
+        failures += mesh_failures(
+            f"coupon-{name}",
+            mesh,
+            piece.solid.volume,
+            genus(mesh),
+            (p.bed_x_mm, p.bed_y_mm),
+            p.max_height_mm,
+        )
     volume = sum(piece.solid.volume for piece, _ in pieces.values())
     density = design.printer.filament_density_g_cm3
     mass = volume / 1000 * density
@@ -230,17 +252,26 @@ def run_coupon(design: ResolvedDesign, out_dir: Path) -> dict:
         m2.apply_translation((centres[n][0], centres[n][1], 0.0))
         laid.append((f"coupon_{n}", m2))
     report = {
-        "phone": design.phone_name, "profile_sha256": design.profile_digest,
-        "camera": COUPON_CAMERA, "filament_density_g_cm3": density,
-        "volume_mm3": round(volume, 3), "mass_g": round(mass, 3),
-        "pieces": {n: {"volume_mm3": round(piece.solid.volume, 3),
-                       "mass_g": round(piece.solid.volume / 1000 * density, 3),
-                       "print_size_mm": [round(float(x), 2) for x in m.extents],
-                       "genus": genus(m)}
-                   for n, (piece, m) in pieces.items()},
-        "fits": {"phone_clearance_mm": design.fits.phone_clearance_mm,
-                 "mirror_pocket_clearance_mm": design.fits.mirror_pocket_clearance_mm,
-                 "slider_clearance_mm": design.fits.slider_clearance_mm},
+        "phone": design.phone_name,
+        "profile_sha256": design.profile_digest,
+        "camera": COUPON_CAMERA,
+        "filament_density_g_cm3": density,
+        "volume_mm3": round(volume, 3),
+        "mass_g": round(mass, 3),
+        "pieces": {
+            n: {
+                "volume_mm3": round(piece.solid.volume, 3),
+                "mass_g": round(piece.solid.volume / 1000 * density, 3),
+                "print_size_mm": [round(float(x), 2) for x in m.extents],
+                "genus": genus(m),
+            }
+            for n, (piece, m) in pieces.items()
+        },
+        "fits": {
+            "phone_clearance_mm": design.fits.phone_clearance_mm,
+            "mirror_pocket_clearance_mm": design.fits.mirror_pocket_clearance_mm,
+            "slider_clearance_mm": design.fits.slider_clearance_mm,
+        },
     }
     with staged_dir(out_dir) as stage:
         for n, (_, m) in pieces.items():
@@ -249,9 +280,17 @@ def run_coupon(design: ResolvedDesign, out_dir: Path) -> dict:
         failures = []
         for n, (piece, m) in pieces.items():
             mesh = trimesh.load_mesh(stage / f"coupon_{n}.stl", file_type="stl")
-            failures += [f"file-{f}" for f in mesh_failures(
-                f"coupon-{n}", mesh, piece.solid.volume, genus(m), (p.bed_x_mm, p.bed_y_mm),
-                p.max_height_mm)]
+            failures += [
+                f"file-{f}"
+                for f in mesh_failures(
+                    f"coupon-{n}",
+                    mesh,
+                    piece.solid.volume,
+                    genus(m),
+                    (p.bed_x_mm, p.bed_y_mm),
+                    p.max_height_mm,
+                )
+            ]
         objects = read_3mf_objects(stage / "coupon.3mf")
         if sorted(objects) != sorted(n for n, _ in laid):
             failures.append(f"coupon-3mf-names: {sorted(objects)}")

@@ -42,8 +42,7 @@ VIEW_CUT_SIZE_MM = 1000.0
 """Half-size of the boxes that stand for half-spaces in the view cuts: larger than any phone."""
 
 
-def _rounded_slab(width: float, y0: float, y1: float, radius: float, z0: float, z1: float
-                  ) -> Solid:
+def _rounded_slab(width: float, y0: float, y1: float, radius: float, z0: float, z1: float) -> Solid:
     """A slab x in +-width/2, y in [y0, y1], z in [z0, z1] with its vertical edges rounded."""
     h = y1 - y0
     shape = rounded_rectangle(width, h, radius)
@@ -56,22 +55,30 @@ def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid]]:
     hx, (y0, y1), ch = d.rail_half_x_mm, d.rail_y_mm, d.rail_chamfer_mm
     wd = d.web_dir_x
     # head outline in (X, Y), chamfered at 45 deg toward the web so it prints unsupported
-    head = [(-wd * hx, y0), (-wd * hx, y1), (wd * (hx - ch), y1), (wd * hx, y1 - ch),
-            (wd * hx, y0 + ch), (wd * (hx - ch), y0)]
+    head = [
+        (-wd * hx, y0),
+        (-wd * hx, y1),
+        (wd * (hx - ch), y1),
+        (wd * hx, y1 - ch),
+        (wd * hx, y0 + ch),
+        (wd * (hx - ch), y0),
+    ]
     z0, z1 = d.rail_z_mm
     # an explicit direction: the outline's winding flips with the web side
-    rail = extrude(Plane.XY.offset(z0) * Polygon(*head, align=None), amount=z1 - z0,
-                   dir=(0, 0, 1))
+    rail = extrude(Plane.XY.offset(z0) * Polygon(*head, align=None), amount=z1 - z0, dir=(0, 0, 1))
     yc = (y0 + y1) / 2
     xs = sorted((wd * (hx - ch - ov), d.web_x_end_mm))
     web = box((xs[0], yc - d.web_half_y_mm, z0), (xs[1], yc + d.web_half_y_mm, z1))
     ticks = []
     for i, z in enumerate(d.tick_z_mm):
         # the zero tick runs across the face, the others half way: readable by eye
-        xs = ((-hx - ov, hx + ov) if i == d.tick_zero_index
-              else sorted((-wd * (hx + ov), 0.0)))
-        ticks.append(box((xs[0], y0 - ov, z - d.tick_width_mm / 2),
-                         (xs[1], y0 + d.tick_depth_mm, z + d.tick_width_mm / 2)))
+        xs = (-hx - ov, hx + ov) if i == d.tick_zero_index else sorted((-wd * (hx + ov), 0.0))
+        ticks.append(
+            box(
+                (xs[0], y0 - ov, z - d.tick_width_mm / 2),
+                (xs[1], y0 + d.tick_depth_mm, z + d.tick_width_mm / 2),
+            )
+        )
     place = loc(d.k2phone)
     return [place * rail, place * web], [place * t for t in ticks]
 
@@ -85,12 +92,18 @@ def label_cutter(lab: TraceLabel) -> Shape:
     if width > lab.max_width_mm:
         font *= lab.max_width_mm / width
     pitch = font * TRACE_LINE_PITCH
-    texts = [Pos(0, ((len(lab.lines) - 1) / 2 - i) * pitch) * Text(t, font_size=font)
-             for i, t in enumerate(lab.lines)]
-    face = Plane(origin=(lab.x_centre_mm, lab.y_face_mm - lab.depth_mm, lab.z_centre_mm),
-                 x_dir=(-1, 0, 0), z_dir=(0, 1, 0))
-    return face * Compound(children=[extrude(t, amount=lab.depth_mm + CUTTER_OVERLAP_MM)
-                                     for t in texts])
+    texts = [
+        Pos(0, ((len(lab.lines) - 1) / 2 - i) * pitch) * Text(t, font_size=font)
+        for i, t in enumerate(lab.lines)
+    ]
+    face = Plane(
+        origin=(lab.x_centre_mm, lab.y_face_mm - lab.depth_mm, lab.z_centre_mm),
+        x_dir=(-1, 0, 0),
+        z_dir=(0, 1, 0),
+    )
+    return face * Compound(
+        children=[extrude(t, amount=lab.depth_mm + CUTTER_OVERLAP_MM) for t in texts]
+    )
 
 
 def build_cradle(dims: PartDims) -> Solid:
@@ -101,30 +114,43 @@ def build_cradle(dims: PartDims) -> Solid:
     z0, z1 = c.plate_z_mm
     out_w = 2 * (c.inner_half_x_mm + w)
     hidden = c.outer_radius_mm + 1.0  # the lower rounded corners lie past the open end
-    outer = _rounded_slab(out_w, -c.length_mm - hidden, c.outer_y_max_mm, c.outer_radius_mm,
-                          z0, z1)
-    outer = outer.intersect(box((-out_w, -c.length_mm, z0 - 1), (out_w, c.outer_y_max_mm + 1,
-                                                                  z1 + 1))).solids()[0]
+    outer = _rounded_slab(out_w, -c.length_mm - hidden, c.outer_y_max_mm, c.outer_radius_mm, z0, z1)
+    outer = outer.intersect(
+        box((-out_w, -c.length_mm, z0 - 1), (out_w, c.outer_y_max_mm + 1, z1 + 1))
+    ).solids()[0]
     adds, cuts = [], []
     for n in CAMERA_NAMES:
         solids, ticks = rail_solids(dims.arms[n])
         adds += solids
         cuts += ticks
-    clamp2phone = frame((-c.bed_side * c.inner_half_x_mm, c.clamp_y_mm, c.clamp_z_mm),
-                        (-c.bed_side, 0, 0), (0, 1, 0))
+    clamp2phone = frame(
+        (-c.bed_side * c.inner_half_x_mm, c.clamp_y_mm, c.clamp_z_mm),
+        (-c.bed_side, 0, 0),
+        (0, 1, 0),
+    )
     boss, clamp_cut = clamp_solids(c.clamp, clamp2phone)
     adds.append(boss)
     solid = fuse_all(outer, adds, "cradle body")
-    cavity = _rounded_slab(2 * c.inner_half_x_mm, -c.length_mm - hidden, c.inner_y_max_mm,
-                           c.inner_radius_mm, -c.inner_half_z_mm, c.inner_half_z_mm)
+    cavity = _rounded_slab(
+        2 * c.inner_half_x_mm,
+        -c.length_mm - hidden,
+        c.inner_y_max_mm,
+        c.inner_radius_mm,
+        -c.inner_half_z_mm,
+        c.inner_half_z_mm,
+    )
     cuts.append(cavity)
     for b in (*c.bump_recesses, *c.windows.values(), *c.keep_out_cuts):
         cuts.append(box(b.lo, b.hi))
     cuts += clamp_cut
     for vc in c.view_cuts:
         zs = sorted((vc.sign * vc.face_z_mm, vc.sign * VIEW_CUT_SIZE_MM))
-        cuts.append(box((-VIEW_CUT_SIZE_MM, vc.y_start_mm, zs[0]),
-                        (VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM, zs[1])))
+        cuts.append(
+            box(
+                (-VIEW_CUT_SIZE_MM, vc.y_start_mm, zs[0]),
+                (VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM, zs[1]),
+            )
+        )
     if c.label is not None:
         cuts.append(label_cutter(c.label))
     solid = cut_all(solid, cuts, "cradle cuts")

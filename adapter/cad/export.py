@@ -30,8 +30,9 @@ ZIP_DATE_TIME = (1980, 1, 1, 0, 0, 0)
 _NS_3MF = "http://schemas.microsoft.com/3dmanufacturing/core/2015/02"
 
 
-def tessellate(shape: Shape, chord_mm: float = CHORD_TOLERANCE_MM,
-               angular_rad: float = ANGULAR_TOLERANCE_RAD) -> trimesh.Trimesh:
+def tessellate(
+    shape: Shape, chord_mm: float = CHORD_TOLERANCE_MM, angular_rad: float = ANGULAR_TOLERANCE_RAD
+) -> trimesh.Trimesh:
     """Triangles of `shape` with an absolute chord error `chord_mm` (not the library's relative
     default), from a fresh copy so a cached finer or coarser triangulation is never reused."""
     s = copy.deepcopy(shape)
@@ -81,30 +82,36 @@ def write_3mf(parts: list[tuple[str, trimesh.Trimesh]], path: Path) -> None:
         out.write(f'  <object id="{i}" name="{name}" type="model">\n   <mesh>\n    <vertices>\n')
         for x, y, z in mesh.vertices:
             out.write(f'     <vertex x="{x:.6f}" y="{y:.6f}" z="{z:.6f}"/>\n')
-        out.write('    </vertices>\n    <triangles>\n')
+        out.write("    </vertices>\n    <triangles>\n")
         for a, b, c in mesh.faces:
             out.write(f'     <triangle v1="{a}" v2="{b}" v3="{c}"/>\n')
-        out.write('    </triangles>\n   </mesh>\n  </object>\n')
-    out.write(' </resources>\n <build>\n')
+        out.write("    </triangles>\n   </mesh>\n  </object>\n")
+    out.write(" </resources>\n <build>\n")
     for i in range(1, len(parts) + 1):
         out.write(f'  <item objectid="{i}"/>\n')
-    out.write(' </build>\n</model>\n')
+    out.write(" </build>\n</model>\n")
     content_types = (
         '<?xml version="1.0" encoding="UTF-8"?>\n'
         '<Types xmlns="http://schemas.openxmlformats.org/package/2006/content-types">'
         '<Default Extension="rels" '
         'ContentType="application/vnd.openxmlformats-package.relationships+xml"/>'
         '<Default Extension="model" '
-        'ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/></Types>\n')
-    rels = ('<?xml version="1.0" encoding="UTF-8"?>\n'
-            '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
-            '<Relationship Target="/3D/3dmodel.model" Id="rel0" '
-            'Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/>'
-            '</Relationships>\n')
+        'ContentType="application/vnd.ms-package.3dmanufacturing-3dmodel+xml"/></Types>\n'
+    )
+    rels = (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        '<Relationships xmlns="http://schemas.openxmlformats.org/package/2006/relationships">'
+        '<Relationship Target="/3D/3dmodel.model" Id="rel0" '
+        'Type="http://schemas.microsoft.com/3dmanufacturing/2013/01/3dmodel"/>'
+        "</Relationships>\n"
+    )
     buf = io.BytesIO()
     with zipfile.ZipFile(buf, "w") as z:
-        for name, text in (("[Content_Types].xml", content_types), ("_rels/.rels", rels),
-                           ("3D/3dmodel.model", out.getvalue())):
+        for name, text in (
+            ("[Content_Types].xml", content_types),
+            ("_rels/.rels", rels),
+            ("3D/3dmodel.model", out.getvalue()),
+        ):
             info = zipfile.ZipInfo(name, date_time=ZIP_DATE_TIME)
             info.compress_type = zipfile.ZIP_DEFLATED
             z.writestr(info, text)
@@ -140,9 +147,17 @@ def read_3mf_objects(path: Path) -> dict[str, trimesh.Trimesh]:
     ns = {"m": _NS_3MF}
     out = {}
     for obj in root.iterfind("m:resources/m:object", ns):
-        v = np.array([[float(e.get(k)) for k in "xyz"]
-                      for e in obj.iterfind("m:mesh/m:vertices/m:vertex", ns)])
-        f = np.array([[int(e.get(k)) for k in ("v1", "v2", "v3")]
-                      for e in obj.iterfind("m:mesh/m:triangles/m:triangle", ns)])
+        v = np.array(
+            [
+                [float(e.get(k)) for k in "xyz"]
+                for e in obj.iterfind("m:mesh/m:vertices/m:vertex", ns)
+            ]
+        )
+        f = np.array(
+            [
+                [int(e.get(k)) for k in ("v1", "v2", "v3")]
+                for e in obj.iterfind("m:mesh/m:triangles/m:triangle", ns)
+            ]
+        )
         out[obj.get("name")] = trimesh.Trimesh(v, f, process=True)
     return out

@@ -55,15 +55,13 @@ def rounded_rectangle(width_mm: float, height_mm: float, radius_mm: float) -> Sk
         return RectangleRounded(width_mm, height_mm, radius_mm)
     if abs(width_mm - height_mm) <= 2 * ROUND_END_TOLERANCE_MM:
         return Circle(short / 2)
-    return SlotOverall(max(width_mm, height_mm), short, rotation=0 if width_mm > height_mm
-                       else 90)
+    return SlotOverall(max(width_mm, height_mm), short, rotation=0 if width_mm > height_mm else 90)
 
 
 def loc(matrix: np.ndarray) -> Location:
     """The Location of a rigid 4x4 transform (rotation columns x, y, z and translation)."""
     m = np.asarray(matrix, float)
-    return Location(Plane(origin=tuple(m[:3, 3]), x_dir=tuple(m[:3, 0]),
-                          z_dir=tuple(m[:3, 2])))
+    return Location(Plane(origin=tuple(m[:3, 3]), x_dir=tuple(m[:3, 0]), z_dir=tuple(m[:3, 2])))
 
 
 def frame(origin, x_dir, y_dir) -> np.ndarray:
@@ -93,29 +91,50 @@ def cut_all(base: Shape, tools: list[Shape], what: str) -> Solid:
     return one_solid(base.cut(*tools).clean(), what) if tools else base
 
 
-def clamp_solids(c: ClampDims, clamp2part: np.ndarray, boss_y: tuple[float, float] | None = None
-                 ) -> tuple[Solid, list[Solid]]:
+def clamp_solids(
+    c: ClampDims, clamp2part: np.ndarray, boss_y: tuple[float, float] | None = None
+) -> tuple[Solid, list[Solid]]:
     """(boss, cutters) of a screw clamp placed by `clamp2part` (see `ClampDims` for the clamp
     frame). `boss_y` overrides the boss's extent along the clamp's y axis."""
     ov = CUTTER_OVERLAP_MM
     y0, y1 = boss_y if boss_y is not None else (-c.boss_half_y_mm, c.boss_half_y_mm)
-    boss = box((c.wall_mm - ov, y0, -c.boss_half_z_mm),
-               (c.boss_length_mm, y1, c.boss_half_z_mm))
+    boss = box((c.wall_mm - ov, y0, -c.boss_half_z_mm), (c.boss_length_mm, y1, c.boss_half_z_mm))
     along_x = Location(Plane(origin=(0, 0, 0), x_dir=(0, 1, 0), z_dir=(1, 0, 0)))
     cutters: list[Solid] = []
     if c.kind == "nut":
-        cutters.append(along_x * Pos(0, 0, -ov) * Cylinder(
-            c.screw_hole_mm / 2, c.boss_length_mm + 2 * ov, align=(Align.CENTER, Align.CENTER,
-                                                                   Align.MIN)))
-        cutters.append(box((c.nut_slot_x_mm[0], y0 - ov, -c.nut_slot_width_mm / 2),
-                           (c.nut_slot_x_mm[1], c.nut_slot_reach_mm, c.nut_slot_width_mm / 2)))
+        cutters.append(
+            along_x
+            * Pos(0, 0, -ov)
+            * Cylinder(
+                c.screw_hole_mm / 2,
+                c.boss_length_mm + 2 * ov,
+                align=(Align.CENTER, Align.CENTER, Align.MIN),
+            )
+        )
+        cutters.append(
+            box(
+                (c.nut_slot_x_mm[0], y0 - ov, -c.nut_slot_width_mm / 2),
+                (c.nut_slot_x_mm[1], c.nut_slot_reach_mm, c.nut_slot_width_mm / 2),
+            )
+        )
     else:
         x_ins = c.boss_length_mm - c.insert_length_mm
-        cutters.append(along_x * Pos(0, 0, -ov) * Cylinder(
-            c.screw_hole_mm / 2, x_ins + 2 * ov, align=(Align.CENTER, Align.CENTER, Align.MIN)))
-        cutters.append(along_x * Pos(0, 0, x_ins) * Cylinder(
-            c.insert_hole_mm / 2, c.insert_length_mm + ov,
-            align=(Align.CENTER, Align.CENTER, Align.MIN)))
+        cutters.append(
+            along_x
+            * Pos(0, 0, -ov)
+            * Cylinder(
+                c.screw_hole_mm / 2, x_ins + 2 * ov, align=(Align.CENTER, Align.CENTER, Align.MIN)
+            )
+        )
+        cutters.append(
+            along_x
+            * Pos(0, 0, x_ins)
+            * Cylinder(
+                c.insert_hole_mm / 2,
+                c.insert_length_mm + ov,
+                align=(Align.CENTER, Align.CENTER, Align.MIN),
+            )
+        )
     place = loc(clamp2part)
     return place * boss, [place * t for t in cutters]
 

@@ -12,8 +12,12 @@ from adapter.sizing.parts import CUTTER_OVERLAP_MM
 
 def build_phone_dummy(design: ResolvedDesign) -> Solid:
     """The phone body x in +-W/2, y in [-H, 0], z in +-t/2, plus each camera's bump (mm)."""
-    w, h, t, r = (design.body_width_mm, design.body_height_mm, design.body_thickness_mm,
-                  design.body_corner_radius_mm)
+    w, h, t, r = (
+        design.body_width_mm,
+        design.body_height_mm,
+        design.body_thickness_mm,
+        design.body_corner_radius_mm,
+    )
     outline = rounded_rectangle(w, h, r)
     body = Pos(0, -h / 2, -t / 2) * extrude(outline, amount=t)
     bumps = []

@@ -49,20 +49,31 @@ def part_failures(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> li
     p = built.design.printer
     out = []
     for n in PRINTED_PARTS:
-        out += mesh_failures(n, meshes[n], built.solid(n).volume, built.genus(n),
-                             (p.bed_x_mm, p.bed_y_mm), p.max_height_mm)
+        out += mesh_failures(
+            n,
+            meshes[n],
+            built.solid(n).volume,
+            built.genus(n),
+            (p.bed_x_mm, p.bed_y_mm),
+            p.max_height_mm,
+        )
     return out
 
 
-def plate(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]
-          ) -> list[tuple[str, trimesh.Trimesh]]:
+def plate(
+    built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]
+) -> list[tuple[str, trimesh.Trimesh]]:
     """Printed parts arranged on the bed (3MF coordinates: bed corner at the origin)."""
     p = built.design.printer
     sizes = {n: tuple(meshes[n].extents[:2]) for n in PRINTED_PARTS}
     centres = bed_layout(sizes, (p.bed_x_mm, p.bed_y_mm))
     if centres is None:
-        raise CheckFailed([f"print.bed_layout: parts {sizes} (target on a {p.bed_x_mm:g} x "
-                           f"{p.bed_y_mm:g} mm bed)"])
+        raise CheckFailed(
+            [
+                f"print.bed_layout: parts {sizes} (target on a {p.bed_x_mm:g} x "
+                f"{p.bed_y_mm:g} mm bed)"
+            ]
+        )
     out = []
     for n in PRINTED_PARTS:
         m = meshes[n].copy()
@@ -79,20 +90,31 @@ def _file_failures(built: BuiltAdapter, stage: Path) -> list[str]:
     p = built.design.printer
     for n in PRINTED_PARTS:
         mesh = trimesh.load_mesh(stage / f"{n}.stl", file_type="stl")
-        out += [f"file-{f}" for f in mesh_failures(
-            n, mesh, built.solid(n).volume, built.genus(n), (p.bed_x_mm, p.bed_y_mm),
-            p.max_height_mm)]
+        out += [
+            f"file-{f}"
+            for f in mesh_failures(
+                n,
+                mesh,
+                built.solid(n).volume,
+                built.genus(n),
+                (p.bed_x_mm, p.bed_y_mm),
+                p.max_height_mm,
+            )
+        ]
     objects = read_3mf_objects(stage / "plate.3mf")
     if sorted(objects) != sorted(PRINTED_PARTS):
         out.append(f"3mf-names: {sorted(objects)} vs {sorted(PRINTED_PARTS)}")
     for n, mesh in objects.items():
         lo, hi = mesh.bounds
         if lo[0] < 0 or lo[1] < 0 or hi[0] > p.bed_x_mm or hi[1] > p.bed_y_mm:
-            out.append(f"3mf-{n}-on-bed: {lo[:2]}..{hi[:2]} vs 0..({p.bed_x_mm:g}, "
-                       f"{p.bed_y_mm:g}) mm")
+            out.append(
+                f"3mf-{n}-on-bed: {lo[:2]}..{hi[:2]} vs 0..({p.bed_x_mm:g}, {p.bed_y_mm:g}) mm"
+            )
         if n in PRINTED_PARTS:
-            out += [f"3mf-{f}" for f in mesh_failures(n, mesh, built.solid(n).volume,
-                                                      built.genus(n), None, None)]
+            out += [
+                f"3mf-{f}"
+                for f in mesh_failures(n, mesh, built.solid(n).volume, built.genus(n), None, None)
+            ]
     step = import_step(stage / "assembly.step")
     names = sorted(c.label for c in step.children)
     want = sorted([*PRINTED_PARTS, "phone_dummy"])
@@ -101,8 +123,9 @@ def _file_failures(built: BuiltAdapter, stage: Path) -> list[str]:
     return out
 
 
-def export_printables(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh], folder: Path,
-                      timer: Timer) -> list[str]:
+def export_printables(
+    built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh], folder: Path, timer: Timer
+) -> list[str]:
     """Write the STL per part, the 3MF plate and the STEP assembly into `folder`, then reload
     and check them. Returns the names written; raises CheckFailed if a written file fails."""
     laid = plate(built, meshes)
@@ -126,22 +149,28 @@ def build_report(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> dic
     parts = {}
     for n in PRINTED_PARTS:
         m = meshes[n]
-        parts[n] = {"volume_mm3": round(built.solid(n).volume, 3),
-                    "triangles": int(len(m.faces)), "genus": built.genus(n),
-                    "print_size_mm": [round(float(x), 2) for x in m.extents],
-                    "supports_needed": supports(n, built.design)[0],
-                    "supports_note": supports(n, built.design)[1],
-                    "overhang_area_mm2_gt45deg": round(overhang_area_mm2(m), 1)}
+        parts[n] = {
+            "volume_mm3": round(built.solid(n).volume, 3),
+            "triangles": int(len(m.faces)),
+            "genus": built.genus(n),
+            "print_size_mm": [round(float(x), 2) for x in m.extents],
+            "supports_needed": supports(n, built.design)[0],
+            "supports_note": supports(n, built.design)[1],
+            "overhang_area_mm2_gt45deg": round(overhang_area_mm2(m), 1),
+        }
     mirrors = {}
     for cam in ("front", "back"):
         pose = reflecting_plane_pose(built.arms[f"arm_{cam}"], 0.0)
-        mirrors[cam] = {"centre_mm": [round(float(x), 6) for x in pose[:3, 3]],
-                        "normal": [round(float(x), 9) for x in pose[:3, 2]]}
-    return {"phone": built.design.phone_name, "profile_sha256": built.design.profile_digest,
-            "parts": parts, "mirrors_at_design_b_m": mirrors,
-            "slider_travel_mm": built.design.slider_travel_mm,
-            "cradle_length_mm": round(built.dims.cradle.length_mm, 3),
-            "chord_tolerance_mm": built.dims.chord_tolerance_mm}
-
-
-
+        mirrors[cam] = {
+            "centre_mm": [round(float(x), 6) for x in pose[:3, 3]],
+            "normal": [round(float(x), 9) for x in pose[:3, 2]],
+        }
+    return {
+        "phone": built.design.phone_name,
+        "profile_sha256": built.design.profile_digest,
+        "parts": parts,
+        "mirrors_at_design_b_m": mirrors,
+        "slider_travel_mm": built.design.slider_travel_mm,
+        "cradle_length_mm": round(built.dims.cradle.length_mm, 3),
+        "chord_tolerance_mm": built.dims.chord_tolerance_mm,
+    }

@@ -23,9 +23,14 @@ def genus(mesh: trimesh.Trimesh) -> int:
     return int(round((2 - mesh.euler_number) / 2))
 
 
-def mesh_failures(name: str, mesh: trimesh.Trimesh, solid_volume_mm3: float,
-                  expected_genus: int, bed_xy_mm: tuple[float, float] | None,
-                  max_height_mm: float | None) -> list[str]:
+def mesh_failures(
+    name: str,
+    mesh: trimesh.Trimesh,
+    solid_volume_mm3: float,
+    expected_genus: int,
+    bed_xy_mm: tuple[float, float] | None,
+    max_height_mm: float | None,
+) -> list[str]:
     """Checks of one printed part's mesh (as reloaded from its file)."""
     out = []
     if not mesh.is_watertight:
@@ -39,8 +44,9 @@ def mesh_failures(name: str, mesh: trimesh.Trimesh, solid_volume_mm3: float,
         out.append(f"{name}-bodies: {bodies} vs 1")
     err = abs(mesh.volume - solid_volume_mm3) / solid_volume_mm3
     if err > VOLUME_TOLERANCE:
-        out.append(f"{name}-volume: {err * 100:.3f} % off the solid vs <= "
-                   f"{VOLUME_TOLERANCE * 100:g} %")
+        out.append(
+            f"{name}-volume: {err * 100:.3f} % off the solid vs <= {VOLUME_TOLERANCE * 100:g} %"
+        )
     g = genus(mesh)
     if g != expected_genus:
         out.append(f"{name}-genus: {g} vs {expected_genus}")
@@ -52,16 +58,20 @@ def mesh_failures(name: str, mesh: trimesh.Trimesh, solid_volume_mm3: float,
             out.append(f"{name}-on-bed: z min {lo[2]:.6f} mm vs 0")
         size = hi - lo
         if size[0] > bed_xy_mm[0] or size[1] > bed_xy_mm[1]:
-            out.append(f"{name}-bed-fit: {size[0]:.1f} x {size[1]:.1f} mm vs "
-                       f"{bed_xy_mm[0]:g} x {bed_xy_mm[1]:g} mm")
+            out.append(
+                f"{name}-bed-fit: {size[0]:.1f} x {size[1]:.1f} mm vs "
+                f"{bed_xy_mm[0]:g} x {bed_xy_mm[1]:g} mm"
+            )
         if max_height_mm is not None and size[2] > max_height_mm:
             out.append(f"{name}-height: {size[2]:.1f} mm vs {max_height_mm:g} mm")
     return out
 
 
 def to_manifold(mesh: trimesh.Trimesh) -> manifold3d.Manifold:
-    m = manifold3d.Mesh(vert_properties=np.asarray(mesh.vertices, np.float32),
-                        tri_verts=np.asarray(mesh.faces, np.uint32))
+    m = manifold3d.Mesh(
+        vert_properties=np.asarray(mesh.vertices, np.float32),
+        tri_verts=np.asarray(mesh.faces, np.uint32),
+    )
     return manifold3d.Manifold(m)
 
 
@@ -82,8 +92,10 @@ def interference_failures(meshes: dict[str, trimesh.Trimesh], where: str) -> lis
     for (na, a), (nb, b) in itertools.combinations(sorted(meshes.items()), 2):
         vol = intersection_volume(a, b)
         if vol > INTERFERENCE_LIMIT_MM3:
-            out.append(f"interference-{na}-{nb}-{where}: {vol:.4f} mm^3 vs <= "
-                       f"{INTERFERENCE_LIMIT_MM3:g} mm^3")
+            out.append(
+                f"interference-{na}-{nb}-{where}: {vol:.4f} mm^3 vs <= "
+                f"{INTERFERENCE_LIMIT_MM3:g} mm^3"
+            )
     return out
 
 

@@ -15,12 +15,18 @@ EXAMPLES = """examples:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("analyze", help=HELP, description=HELP.capitalize() + ".",
-                       epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "analyze",
+        help=HELP,
+        description=HELP.capitalize() + ".",
+        epilog=EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     add_profile_args(p)
     p.add_argument("--json", action="store_true", help="also print the JSON to stdout")
-    p.add_argument("--no-plots", action="store_true",
-                   help="skip ray_diagram.svg/png and dmin_vs_beta.svg/png")
+    p.add_argument(
+        "--no-plots", action="store_true", help="skip ray_diagram.svg/png and dmin_vs_beta.svg/png"
+    )
     p.set_defaults(run=run)
 
 
@@ -31,9 +37,13 @@ def run(args) -> int:
 
     loaded = load_profile(args.profile, args.overrides)
     design = resolve(loaded)
-    result = {"profile": loaded.shown, "profile_sha256": loaded.digest(),
-              "overrides": list(loaded.overrides), **closed_form_analysis(design),
-              "model": model_analysis(design)}
+    result = {
+        "profile": loaded.shown,
+        "profile_sha256": loaded.digest(),
+        "overrides": list(loaded.overrides),
+        **closed_form_analysis(design),
+        "model": model_analysis(design),
+    }
     folder = output_dir(args.out, loaded.name)
     target = folder / "analysis.json"
     write_json(target, result)

@@ -22,20 +22,39 @@ EXAMPLES = """examples:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("build", help=HELP, description=HELP.capitalize() + ".",
-                       epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "build",
+        help=HELP,
+        description=HELP.capitalize() + ".",
+        epilog=EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     add_profile_args(p, many=True)
-    p.add_argument("--force", action="store_true",
-                   help="write the printable files even when a check fails (exit status 1 "
-                        "all the same)")
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="write the printable files even when a check fails (exit status 1 all the same)",
+    )
     p.add_argument("--quiet", action="store_true", help="print nothing but errors")
-    p.add_argument("--jobs", type=int, default=os.cpu_count() or 1, metavar="N",
-                   help="parallel processes for several profiles (default: the CPU count)")
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=os.cpu_count() or 1,
+        metavar="N",
+        help="parallel processes for several profiles (default: the CPU count)",
+    )
     p.set_defaults(run=run)
 
 
-def _build_one(path: str, overrides: list[str], out: str, force: bool, quiet: bool,
-               show_progress: bool, debug: bool = False) -> tuple[int, list[str]]:
+def _build_one(
+    path: str,
+    overrides: list[str],
+    out: str,
+    force: bool,
+    quiet: bool,
+    show_progress: bool,
+    debug: bool = False,
+) -> tuple[int, list[str]]:
     """Build one profile; returns (exit status, the lines to print). Runs in a worker process
     for several profiles, so it reports instead of raising (unless `debug`)."""
     from adapter.design import resolve
@@ -50,8 +69,7 @@ def _build_one(path: str, overrides: list[str], out: str, force: bool, quiet: bo
 
         def progress(stage: str, seconds: float) -> None:
             if show_progress:
-                print(f"  {loaded.name}: {stage:14s} {seconds:6.2f} s", file=sys.stderr,
-                      flush=True)
+                print(f"  {loaded.name}: {stage:14s} {seconds:6.2f} s", file=sys.stderr, flush=True)
 
         from adapter.build import build_adapter  # imports build123d
 
@@ -67,18 +85,23 @@ def _build_one(path: str, overrides: list[str], out: str, force: bool, quiet: bo
         where = target if force else rejected
         tail = "" if force else f" (nothing printable written; {target} is as it was)"
         return EXIT_CHECK_FAILED, [f"FAILED {f}" for f in exc.failures] + [
-            f"{loaded.name}: design gate failed; report: {where}/report.html{tail}"]
+            f"{loaded.name}: design gate failed; report: {where}/report.html{tail}"
+        ]
     if not quiet:
         m = outcome.gate.model
         d_min = "never" if m.d_min_m is None else f"{m.d_min_m:.2f} m"
-        lines.append(f"{loaded.profile.phone.name}: all {len(outcome.gate.checks)} checks "
-                     f"pass; d_min {d_min}, baseline {m.baseline_mm:.1f} mm")
+        lines.append(
+            f"{loaded.profile.phone.name}: all {len(outcome.gate.checks)} checks "
+            f"pass; d_min {d_min}, baseline {m.baseline_mm:.1f} mm"
+        )
         for name, part in outcome.facts["parts"].items():
             supports = "needs supports" if part["supports_needed"] else "no supports"
             size = " x ".join(f"{x:g}" for x in part["print_size_mm"])
-            lines.append(f"  {name:10s} {part['volume_mm3'] / 1000:6.2f} cm^3  "
-                         f"{outcome.facts['bom']['filament_g'][name]:5.1f} g  {size} mm  "
-                         f"{supports}")
+            lines.append(
+                f"  {name:10s} {part['volume_mm3'] / 1000:6.2f} cm^3  "
+                f"{outcome.facts['bom']['filament_g'][name]:5.1f} g  {size} mm  "
+                f"{supports}"
+            )
         lines.append(f"written: {outcome.folder}/ (report.html, STL, 3MF, STEP)")
     return 0, lines
 
@@ -107,12 +130,14 @@ def run(args) -> int:
     if args.jobs < 1:
         from adapter.errors import ProfileError
 
-        raise ProfileError.single("build", "--jobs", "must be at least 1", value=args.jobs,
-                                  has_value=True)
+        raise ProfileError.single(
+            "build", "--jobs", "must be at least 1", value=args.jobs, has_value=True
+        )
     show = not args.quiet and sys.stderr.isatty()
     if len(args.profiles) == 1:
-        code, lines = _build_one(args.profiles[0], args.overrides, args.out, args.force,
-                                 args.quiet, show, args.debug)
+        code, lines = _build_one(
+            args.profiles[0], args.overrides, args.out, args.force, args.quiet, show, args.debug
+        )
         _emit(code, lines, args.quiet)
         return code
     jobs = min(args.jobs, len(args.profiles))
@@ -130,22 +155,28 @@ def run(args) -> int:
         # Longest first (a larger mirror means larger arms and more to trace), so the last job
         # left running alone is a short one; results are still shown in the order given.
         ordered = sorted(args.profiles, key=_expected_cost, reverse=True)
-        submitted = {p: pool.submit(_build_one, p, args.overrides, args.out, args.force,
-                                    args.quiet, False) for p in ordered}
+        submitted = {
+            p: pool.submit(_build_one, p, args.overrides, args.out, args.force, args.quiet, False)
+            for p in ordered
+        }
         futures = {p: submitted[p] for p in args.profiles}
         for path, future in futures.items():
             try:
                 results[path] = future.result()
             except Exception as exc:  # a crashed worker must not hide the other profiles
-                results[path] = (EXIT_CHECK_FAILED, [f"FAILED {path}: {type(exc).__name__}: "
-                                                     f"{exc}"])
+                results[path] = (EXIT_CHECK_FAILED, [f"FAILED {path}: {type(exc).__name__}: {exc}"])
             _emit(*results[path], args.quiet)
     failed = [p for p, (code, _) in results.items() if code]
     if not args.quiet or failed:
-        print(f"built {len(results) - len(failed)} of {len(results)} profiles"
-              + (f"; failed: {', '.join(failed)}" if failed else ""),
-              file=sys.stderr if failed else sys.stdout)
+        print(
+            f"built {len(results) - len(failed)} of {len(results)} profiles"
+            + (f"; failed: {', '.join(failed)}" if failed else ""),
+            file=sys.stderr if failed else sys.stdout,
+        )
     if not failed:
         return 0
-    return EXIT_CHECK_FAILED if any(results[p][0] == EXIT_CHECK_FAILED for p in failed) \
+    return (
+        EXIT_CHECK_FAILED
+        if any(results[p][0] == EXIT_CHECK_FAILED for p in failed)
         else EXIT_BAD_INPUT
+    )

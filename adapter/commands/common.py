@@ -15,24 +15,39 @@ def add_profile_args(parser: argparse.ArgumentParser, *, many: bool = False) -> 
     if many:
         parser.add_argument("profiles", nargs="+", metavar="PROFILE", help="phone profile(s)")
     else:
-        parser.add_argument("profile", metavar="PROFILE", help="phone profile, e.g. "
-                                                                "phones/mi_a2.yaml")
-    parser.add_argument("--set", dest="overrides", action="append", default=[],
-                        metavar="KEY=VALUE",
-                        help="override one profile value, e.g. design.mirror.angle_deg=50 "
-                             "(repeatable; validated like the file)")
-    parser.add_argument("--out", default="out", metavar="DIR",
-                        help="output root; files go to DIR/<profile name>/ (default: out)")
+        parser.add_argument(
+            "profile", metavar="PROFILE", help="phone profile, e.g. phones/mi_a2.yaml"
+        )
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override one profile value, e.g. design.mirror.angle_deg=50 "
+        "(repeatable; validated like the file)",
+    )
+    parser.add_argument(
+        "--out",
+        default="out",
+        metavar="DIR",
+        help="output root; files go to DIR/<profile name>/ (default: out)",
+    )
 
 
 def output_dir(out_root: str, name: str) -> Path:
     """DIR/<name>, refusing a name that would leave DIR."""
     root = Path(out_root)
     target = root / name
-    if (os.sep in name or (os.altsep and os.altsep in name) or name in ("", ".", "..")
-            or not target.resolve().is_relative_to(root.resolve())):
-        raise ProfileError.single(name, "", f"the profile name {name!r} cannot name a folder "
-                                  f"inside {out_root}")
+    if (
+        os.sep in name
+        or (os.altsep and os.altsep in name)
+        or name in ("", ".", "..")
+        or not target.resolve().is_relative_to(root.resolve())
+    ):
+        raise ProfileError.single(
+            name, "", f"the profile name {name!r} cannot name a folder inside {out_root}"
+        )
     return target
 
 

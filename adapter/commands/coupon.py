@@ -16,10 +16,15 @@ EXAMPLES = """examples:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("coupon", help=HELP, description=HELP.capitalize() + ". The pieces are "
-                       "the full parts intersected with boxes: the same fits, sizes and "
-                       "builders, so they check the fits before the full print.",
-                       epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "coupon",
+        help=HELP,
+        description=HELP.capitalize() + ". The pieces are "
+        "the full parts intersected with boxes: the same fits, sizes and "
+        "builders, so they check the fits before the full print.",
+        epilog=EXAMPLES,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     add_profile_args(p)
     p.set_defaults(run=run)
 
@@ -38,10 +43,16 @@ def run(args) -> int:
     report = run_coupon(design, target)
     for name, piece in report["pieces"].items():
         size = " x ".join(f"{x:g}" for x in piece["print_size_mm"])
-        print(f"coupon_{name:11s} {piece['volume_mm3'] / 1000:6.2f} cm^3  {piece['mass_g']:5.1f} g"
-              f"  {size} mm")
-    print(f"total {report['volume_mm3'] / 1000:.2f} cm^3, {report['mass_g']:.1f} g of PLA "
-          f"(solid, {report['filament_density_g_cm3']:g} g/cm^3)")
-    print(f"written: {target}/ ({', '.join(f'coupon_{n}.stl' for n in report['pieces'])}, "
-          "coupon.3mf, coupon.json)")
+        print(
+            f"coupon_{name:11s} {piece['volume_mm3'] / 1000:6.2f} cm^3  {piece['mass_g']:5.1f} g"
+            f"  {size} mm"
+        )
+    print(
+        f"total {report['volume_mm3'] / 1000:.2f} cm^3, {report['mass_g']:.1f} g of PLA "
+        f"(solid, {report['filament_density_g_cm3']:g} g/cm^3)"
+    )
+    print(
+        f"written: {target}/ ({', '.join(f'coupon_{n}.stl' for n in report['pieces'])}, "
+        "coupon.3mf, coupon.json)"
+    )
     return 0

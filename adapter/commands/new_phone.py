@@ -22,17 +22,28 @@ LIBRARY_BASE = Path(__file__).resolve().parents[2] / "phones" / BASE_RELATIVE
 
 
 def register(sub) -> None:
-    p = sub.add_parser("new-phone", help=HELP, description=HELP.capitalize() + ". The file "
-                       "fails validation, naming each field, until every null is filled in.",
-                       epilog="examples:\n  python -m adapter new-phone google_pixel_9\n"
-                              "  python -m adapter new-phone my_phone --out my_phones/\n"
-                              "then fill it in (docs/adding-a-phone.md) and check it with\n"
-                              "  python -m adapter phones --verbose",
-                       formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("name", metavar="NAME", help="file stem of the profile, e.g. google_pixel_9 "
-                                                "(letters, digits, '_' and '-')")
-    p.add_argument("--out", default="phones", metavar="DIR",
-                   help="folder to write NAME.yaml into (default: phones)")
+    p = sub.add_parser(
+        "new-phone",
+        help=HELP,
+        description=HELP.capitalize() + ". The file "
+        "fails validation, naming each field, until every null is filled in.",
+        epilog="examples:\n  python -m adapter new-phone google_pixel_9\n"
+        "  python -m adapter new-phone my_phone --out my_phones/\n"
+        "then fill it in (docs/adding-a-phone.md) and check it with\n"
+        "  python -m adapter phones --verbose",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument(
+        "name",
+        metavar="NAME",
+        help="file stem of the profile, e.g. google_pixel_9 (letters, digits, '_' and '-')",
+    )
+    p.add_argument(
+        "--out",
+        default="phones",
+        metavar="DIR",
+        help="folder to write NAME.yaml into (default: phones)",
+    )
     p.set_defaults(run=run)
 
 
@@ -47,9 +58,15 @@ def check_name(name: str) -> None:
         hint = " (give it without the .yaml ending)"
     elif "/" in name or "\\" in name:
         hint = " (no folders: use --out DIR for the folder)"
-    raise ProfileError.single("new-phone", "NAME", "must be a simple file stem: letters, digits, "
-                              f"'_' and '-', starting with a letter or digit, at most 64 "
-                              f"characters{hint}", value=name, has_value=True)
+    raise ProfileError.single(
+        "new-phone",
+        "NAME",
+        "must be a simple file stem: letters, digits, "
+        f"'_' and '-', starting with a letter or digit, at most 64 "
+        f"characters{hint}",
+        value=name,
+        has_value=True,
+    )
 
 
 def write_new_phone(name: str, out_dir: str | Path) -> tuple[Path, Path | None]:
@@ -65,16 +82,23 @@ def write_new_phone(name: str, out_dir: str | Path) -> tuple[Path, Path | None]:
     out = Path(out_dir)
     target = out / f"{name}.yaml"
     if target.exists():
-        raise ProfileError.single(str(target), "", "already exists; new-phone never overwrites a "
-                                  "profile (edit it, delete it, or choose another NAME)")
+        raise ProfileError.single(
+            str(target),
+            "",
+            "already exists; new-phone never overwrites a "
+            "profile (edit it, delete it, or choose another NAME)",
+        )
     if out.exists() and not out.is_dir():
         raise ProfileError.single(str(out), "", "is not a folder (--out must name a folder)")
     base = out / BASE_RELATIVE
     copied = None
     if not base.exists():
         if not LIBRARY_BASE.is_file():
-            raise ProfileError.single(str(LIBRARY_BASE), "", "the library base profile is "
-                                      f"missing, so {base} cannot be created")
+            raise ProfileError.single(
+                str(LIBRARY_BASE),
+                "",
+                f"the library base profile is missing, so {base} cannot be created",
+            )
         base.parent.mkdir(parents=True, exist_ok=True)
         with base.open("x", encoding="utf-8") as fh:
             fh.write(LIBRARY_BASE.read_text(encoding="utf-8"))
@@ -85,8 +109,9 @@ def write_new_phone(name: str, out_dir: str | Path) -> tuple[Path, Path | None]:
         with target.open("x", encoding="utf-8") as fh:
             fh.write(render(name))
     except FileExistsError:
-        raise ProfileError.single(str(target), "", "already exists; new-phone never overwrites "
-                                  "a profile") from None
+        raise ProfileError.single(
+            str(target), "", "already exists; new-phone never overwrites a profile"
+        ) from None
     return target, copied
 
 
@@ -94,6 +119,8 @@ def run(args) -> int:
     target, copied = write_new_phone(args.name, args.out)
     if copied is not None:
         print(f"copied the shared base to {copied} (extends must stay inside {args.out})")
-    print(f"wrote {target}: fill in every null (see docs/adding-a-phone.md), then run\n"
-          f"  python -m adapter phones {args.out} --verbose")
+    print(
+        f"wrote {target}: fill in every null (see docs/adding-a-phone.md), then run\n"
+        f"  python -m adapter phones {args.out} --verbose"
+    )
     return 0

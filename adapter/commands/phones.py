@@ -9,15 +9,24 @@ HELP = "list the phone profiles with their status and how much of each is estima
 
 
 def register(sub) -> None:
-    p = sub.add_parser("phones", help=HELP, description=HELP.capitalize() + ".",
-                       epilog="examples:\n  python -m adapter phones\n"
-                              "  python -m adapter phones --verbose\n"
-                              "  python -m adapter phones my_phones/",
-                       formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("folder", nargs="?", default="phones", help="folder of profiles "
-                                                               "(default: phones)")
-    p.add_argument("-v", "--verbose", action="store_true",
-                   help="also list each profile's estimated numbers (their YAML paths)")
+    p = sub.add_parser(
+        "phones",
+        help=HELP,
+        description=HELP.capitalize() + ".",
+        epilog="examples:\n  python -m adapter phones\n"
+        "  python -m adapter phones --verbose\n"
+        "  python -m adapter phones my_phones/",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    p.add_argument(
+        "folder", nargs="?", default="phones", help="folder of profiles (default: phones)"
+    )
+    p.add_argument(
+        "-v",
+        "--verbose",
+        action="store_true",
+        help="also list each profile's estimated numbers (their YAML paths)",
+    )
     p.set_defaults(run=run)
 
 

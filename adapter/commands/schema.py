@@ -9,9 +9,13 @@ HELP = "print the JSON Schema of a phone profile"
 
 
 def register(sub) -> None:
-    p = sub.add_parser("schema", help=HELP, description=HELP.capitalize() + ".",
-                       epilog="example:\n  python -m adapter schema > profile.schema.json",
-                       formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = sub.add_parser(
+        "schema",
+        help=HELP,
+        description=HELP.capitalize() + ".",
+        epilog="example:\n  python -m adapter schema > profile.schema.json",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.set_defaults(run=run)
 
 

@@ -133,17 +133,26 @@ class BundleResult:
         return self.common_blocked / self.common_rays if self.common_rays else 0.0
 
     def blockers(self) -> list[str]:
-        return [o.obstacle for o in self.obstructions
-                if o.intrusion_mm3 > INTRUSION_TOLERANCE_MM3 or o.blocked_rays]
+        return [
+            o.obstacle
+            for o in self.obstructions
+            if o.intrusion_mm3 > INTRUSION_TOLERANCE_MM3 or o.blocked_rays
+        ]
 
 
 def _blocked(solid: manifold3d.Manifold, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-    return np.array([bool(solid.ray_cast(s.tolist(), e.tolist()))
-                     for s, e in zip(starts, ends, strict=True)], bool)
+    return np.array(
+        [bool(solid.ray_cast(s.tolist(), e.tolist())) for s, e in zip(starts, ends, strict=True)],
+        bool,
+    )
 
 
-def trace(bundle: Bundle, obstacles: dict[str, manifold3d.Manifold],
-          common_mask=None, gap_search_mm: float = 10.0) -> BundleResult:
+def trace(
+    bundle: Bundle,
+    obstacles: dict[str, manifold3d.Manifold],
+    common_mask=None,
+    gap_search_mm: float = 10.0,
+) -> BundleResult:
     """Check one bundle against named obstacle solids.
 
     `common_mask(points_mm, directions)` may say which of the scene-side rays (leaving the mirror
@@ -155,8 +164,10 @@ def trace(bundle: Bundle, obstacles: dict[str, manifold3d.Manifold],
     to_mirror = _unit_rows(points - bundle.camera_mm)
     out_dir = _unit_rows(points - bundle.virtual_mm)
     segments = [
-        (bundle.camera_mm + LENS_CLEARANCE_MM * to_mirror,
-         points - SURFACE_CLEARANCE_MM * to_mirror),
+        (
+            bundle.camera_mm + LENS_CLEARANCE_MM * to_mirror,
+            points - SURFACE_CLEARANCE_MM * to_mirror,
+        ),
         (points + SURFACE_CLEARANCE_MM * out_dir, points + bundle.reach_mm * out_dir),
     ]
     any_blocked = np.zeros(len(points), bool)
@@ -170,7 +181,16 @@ def trace(bundle: Bundle, obstacles: dict[str, manifold3d.Manifold],
             hit |= _blocked(solid, starts, ends)
         any_blocked |= hit
         results.append(Obstruction(name, float(intrusion), float(gap), int(hit.sum())))
-    common = np.ones(len(points), bool) if common_mask is None else np.asarray(
-        common_mask(points, out_dir), bool)
-    return BundleResult(bundle.name, len(points), int(any_blocked.sum()), int(common.sum()),
-                        int((any_blocked & common).sum()), tuple(results))
+    common = (
+        np.ones(len(points), bool)
+        if common_mask is None
+        else np.asarray(common_mask(points, out_dir), bool)
+    )
+    return BundleResult(
+        bundle.name,
+        len(points),
+        int(any_blocked.sum()),
+        int(common.sum()),
+        int((any_blocked & common).sum()),
+        tuple(results),
+    )

@@ -45,13 +45,19 @@ def read_pose(built: BuiltAdapter, camera: CameraName, slider_offset_mm: float) 
     arm = built.arms[f"arm_{camera}"]
     pose = reflecting_plane_pose(arm, slider_offset_mm)
     brep_centre, brep_normal = seat_pose_from_brep(arm, slider_offset_mm)
-    design = built.design.mirrors[camera].mirror2phone(slider_offset_mm,
-                                                       built.design.cameras[camera].axis)
+    design = built.design.mirrors[camera].mirror2phone(
+        slider_offset_mm, built.design.cameras[camera].axis
+    )
     centre, normal = pose[:3, 3], pose[:3, 2]
     return PoseReading(
-        camera, slider_offset_mm, pose,
-        float(np.linalg.norm(centre - design[:3, 3])), _angle_deg(normal, design[:3, 2]),
-        float(np.linalg.norm(centre - brep_centre)), _angle_deg(normal, brep_normal))
+        camera,
+        slider_offset_mm,
+        pose,
+        float(np.linalg.norm(centre - design[:3, 3])),
+        _angle_deg(normal, design[:3, 2]),
+        float(np.linalg.norm(centre - brep_centre)),
+        _angle_deg(normal, brep_normal),
+    )
 
 
 def built_rig(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> tuple[Rig, dict]:

@@ -76,14 +76,25 @@ def _pose_checks(poses: dict[float, dict[str, PoseReading]]) -> list[Check]:
         worst_deg = max(p[cam].tilt_from_design_deg for p in poses.values())
         brep_mm = max(p[cam].joint_vs_brep_mm for p in poses.values())
         brep_deg = max(p[cam].joint_vs_brep_deg for p in poses.values())
-        ok = (worst_mm <= POSE_TOLERANCE_MM and worst_deg <= POSE_TOLERANCE_DEG
-              and brep_mm <= POSE_TOLERANCE_MM and brep_deg <= POSE_TOLERANCE_DEG)
-        out.append(Check(
-            f"geometry.mirror_pose.{cam}", ok, f"{worst_mm:.4f} mm, {worst_deg:.4f} deg off",
-            f"<= {POSE_TOLERANCE_MM:g} mm, <= {POSE_TOLERANCE_DEG:g} deg",
-            f"reflecting plane read off the built arm at the slider's ends and middle; joint vs "
-            f"seat-face B-rep {brep_mm:.1e} mm, {brep_deg:.1e} deg", worst_mm,
-            POSE_TOLERANCE_MM))
+        ok = (
+            worst_mm <= POSE_TOLERANCE_MM
+            and worst_deg <= POSE_TOLERANCE_DEG
+            and brep_mm <= POSE_TOLERANCE_MM
+            and brep_deg <= POSE_TOLERANCE_DEG
+        )
+        out.append(
+            Check(
+                f"geometry.mirror_pose.{cam}",
+                ok,
+                f"{worst_mm:.4f} mm, {worst_deg:.4f} deg off",
+                f"<= {POSE_TOLERANCE_MM:g} mm, <= {POSE_TOLERANCE_DEG:g} deg",
+                f"reflecting plane read off the built arm at the slider's ends and middle; "
+                f"joint vs "
+                f"seat-face B-rep {brep_mm:.1e} mm, {brep_deg:.1e} deg",
+                worst_mm,
+                POSE_TOLERANCE_MM,
+            )
+        )
     return out
 
 
@@ -96,31 +107,49 @@ def usable_aperture(view: View) -> np.ndarray:
     return poly
 
 
-def glass_solid(pose: np.ndarray, side_mm: float, thickness_mm: float, kind: str
-                ) -> manifold3d.Manifold:
+def glass_solid(
+    pose: np.ndarray, side_mm: float, thickness_mm: float, kind: str
+) -> manifold3d.Manifold:
     """The mirror's glass at a read-back pose: behind the reflecting plane for a first-surface
     mirror, in front of it (toward the camera) for a back-surface one."""
     n0 = -thickness_mm if kind == "first_surface" else 0.0
     box = manifold3d.Manifold.cube([side_mm, side_mm, thickness_mm]).translate(
-        [-side_mm / 2, -side_mm / 2, n0])
+        [-side_mm / 2, -side_mm / 2, n0]
+    )
     return box.transform(pose[:3, :4])
 
 
-def _occlusion(built: BuiltAdapter, offset: float, views: tuple[View, View],
-               poses: dict[str, PoseReading], d_min_m: float | None) -> dict[str, BundleResult]:
+def _occlusion(
+    built: BuiltAdapter,
+    offset: float,
+    views: tuple[View, View],
+    poses: dict[str, PoseReading],
+    d_min_m: float | None,
+) -> dict[str, BundleResult]:
     design = built.design
     placed = {n: to_manifold(m) for n, m in built.placed_meshes(offset).items()}
-    glass = {f"mirror_{n}": glass_solid(poses[n].mirror2phone, design.mirrors[n].side_mm,
-                                        design.mirrors[n].thickness_mm, design.mirrors[n].kind)
-             for n in CAMERA_NAMES}
+    glass = {
+        f"mirror_{n}": glass_solid(
+            poses[n].mirror2phone,
+            design.mirrors[n].side_mm,
+            design.mirrors[n].thickness_mm,
+            design.mirrors[n].kind,
+        )
+        for n in CAMERA_NAMES
+    }
     out = {}
     for i, cam in enumerate(CAMERA_NAMES):
         view, other = views[i], views[1 - i]
         if view.empty_reason is not None:
             continue
         obstacles = {**placed, **{k: v for k, v in glass.items() if k != f"mirror_{cam}"}}
-        bundle = Bundle(cam, design.cameras[cam].centre_mm, usable_aperture(view),
-                        view.centre_mm, SCENE_REACH_MM)
+        bundle = Bundle(
+            cam,
+            design.cameras[cam].centre_mm,
+            usable_aperture(view),
+            view.centre_mm,
+            SCENE_REACH_MM,
+        )
         reach = 1000.0 * d_min_m if d_min_m is not None else None
 
         def in_common(points, dirs, _c=view.centre_mm, _o=other, _r=reach):
@@ -141,26 +170,40 @@ def _occlusion_checks(occ: dict[float, dict[str, BundleResult]]) -> list[Check]:
         if not results:
             out.append(Check(f"occlusion.{cam}", False, "no usable view", "0 % blocked"))
             continue
-        worst_off, worst = max(results, key=lambda x: (x[1].common_blocked_fraction,
-                                                       x[1].blocked_fraction))
+        worst_off, worst = max(
+            results, key=lambda x: (x[1].common_blocked_fraction, x[1].blocked_fraction)
+        )
         blockers = sorted({b for _, r in results for b in r.blockers()})
         # the own arm bounds the clear aperture by construction: the nearest *other* part
-        gaps = [o.clearance_mm for _, r in results for o in r.obstructions
-                if o.obstacle != f"arm_{cam}"]
+        gaps = [
+            o.clearance_mm for _, r in results for o in r.obstructions if o.obstacle != f"arm_{cam}"
+        ]
         clear = min(gaps) if gaps else float("inf")
         ok = all(r.common_blocked == 0 for _, r in results)
         rays = sum(r.rays for _, r in results)
         if not ok:
-            value = (f"{100 * worst.common_blocked_fraction:.2f} % of the common view blocked "
-                     f"(slider {worst_off:+g} mm)")
+            value = (
+                f"{100 * worst.common_blocked_fraction:.2f} % of the common view blocked "
+                f"(slider {worst_off:+g} mm)"
+            )
         elif blockers:
-            value = (f"common view clear; {100 * worst.blocked_fraction:.2f} % of the rest of "
-                     f"the view blocked (slider {worst_off:+g} mm)")
+            value = (
+                f"common view clear; {100 * worst.blocked_fraction:.2f} % of the rest of "
+                f"the view blocked (slider {worst_off:+g} mm)"
+            )
         else:
             value = f"clear ({rays} rays; nearest part {clear:.2f} mm from the rays)"
-        out.append(Check(f"occlusion.{cam}", ok, value, "nothing in the common view",
-                         f"blocked by {', '.join(blockers)}" if blockers else "",
-                         100 * worst.common_blocked_fraction, 0.0))
+        out.append(
+            Check(
+                f"occlusion.{cam}",
+                ok,
+                value,
+                "nothing in the common view",
+                f"blocked by {', '.join(blockers)}" if blockers else "",
+                100 * worst.common_blocked_fraction,
+                0.0,
+            )
+        )
     return out
 
 
@@ -186,21 +229,35 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
     for off in offsets(built):
         if off != 0.0:
             interference += interference_failures(built.placed_meshes(off), f"at-{off:+g}mm")
-    checks.append(Check("assembly.interference", not interference,
-                        "none" if not interference else f"{len(interference)} overlaps",
-                        f"<= {INTERFERENCE_LIMIT_MM3:g} mm^3 between any two parts",
-                        "; ".join(interference)))
+    checks.append(
+        Check(
+            "assembly.interference",
+            not interference,
+            "none" if not interference else f"{len(interference)} overlaps",
+            f"<= {INTERFERENCE_LIMIT_MM3:g} mm^3 between any two parts",
+            "; ".join(interference),
+        )
+    )
     seconds["interference"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    occ = {off: _occlusion(built, off, views_at[off], poses[off], by_offset[off].d_min_m)
-           for off in offsets(built)}
+    occ = {
+        off: _occlusion(built, off, views_at[off], poses[off], by_offset[off].d_min_m)
+        for off in offsets(built)
+    }
     checks += _occlusion_checks(occ)
     seconds["occlusion"] = time.perf_counter() - t0
 
-    checks.append(Check("print.parts", not print_failures,
-                        "valid" if not print_failures else f"{len(print_failures)} problems",
-                        f"one valid watertight solid of the designed genus per part "
-                        f"({', '.join(PRINTED_PARTS)}), on the bed", "; ".join(print_failures)))
-    return GateResult(tuple(checks), result, by_offset, poses, occ, rigs[0.0], views_at[0.0],
-                      seconds)
+    checks.append(
+        Check(
+            "print.parts",
+            not print_failures,
+            "valid" if not print_failures else f"{len(print_failures)} problems",
+            f"one valid watertight solid of the designed genus per part "
+            f"({', '.join(PRINTED_PARTS)}), on the bed",
+            "; ".join(print_failures),
+        )
+    )
+    return GateResult(
+        tuple(checks), result, by_offset, poses, occ, rigs[0.0], views_at[0.0], seconds
+    )

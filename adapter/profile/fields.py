@@ -19,19 +19,32 @@ class Strict(BaseModel):
     """Base of every profile model: unknown keys rejected, no type coercion (a string is not a
     number), no NaN or infinity, immutable after validation."""
 
-    model_config = ConfigDict(extra="forbid", strict=True, allow_inf_nan=False, frozen=True,
-                              validate_default=True)
+    model_config = ConfigDict(
+        extra="forbid", strict=True, allow_inf_nan=False, frozen=True, validate_default=True
+    )
 
 
-def quantity(description: str, *, ge: float | None = None, gt: float | None = None,
-             le: float | None = None, lt: float | None = None,
-             default: Any = PydanticUndefined, reason: str | None = None) -> Any:
+def quantity(
+    description: str,
+    *,
+    ge: float | None = None,
+    gt: float | None = None,
+    le: float | None = None,
+    lt: float | None = None,
+    default: Any = PydanticUndefined,
+    reason: str | None = None,
+) -> Any:
     """A numeric field with a range. A default needs a `reason`, shown in the JSON Schema."""
     return choice(description, default=default, reason=reason, ge=ge, gt=gt, le=le, lt=lt)
 
 
-def choice(description: str, *, default: Any = PydanticUndefined, reason: str | None = None,
-           **constraints: Any) -> Any:
+def choice(
+    description: str,
+    *,
+    default: Any = PydanticUndefined,
+    reason: str | None = None,
+    **constraints: Any,
+) -> Any:
     """Any field; a default needs a `reason`, kept as `default_reason` in the JSON Schema."""
     has_default = default is not PydanticUndefined
     if has_default and not reason:

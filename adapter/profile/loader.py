@@ -43,8 +43,9 @@ class LoadedProfile:
 
     def digest(self) -> str:
         """SHA-256 of the resolved profile (defaults filled in), as canonical JSON."""
-        canonical = json.dumps(self.profile.model_dump(mode="json"), sort_keys=True,
-                               separators=(",", ":"))
+        canonical = json.dumps(
+            self.profile.model_dump(mode="json"), sort_keys=True, separators=(",", ":")
+        )
         return hashlib.sha256(canonical.encode()).hexdigest()
 
 
@@ -87,16 +88,19 @@ def _schema_walk(key: str) -> str | None:
     for part in key.split("."):
         current = _strip_optional(current)
         if not (isinstance(current, type) and issubclass(current, BaseModel)):
-            return "cannot be set from the command line (it is inside a list or a mapping); " \
-                   "edit the file"
+            return (
+                "cannot be set from the command line (it is inside a list or a mapping); "
+                "edit the file"
+            )
         if part not in current.model_fields:
             return f"unknown key (allowed here: {', '.join(current.model_fields)})"
         current = current.model_fields[part].annotation
     return None
 
 
-def apply_overrides(data: dict, overrides: Sequence[str], shown: str,
-                    origins: dict[str, str]) -> dict:
+def apply_overrides(
+    data: dict, overrides: Sequence[str], shown: str, origins: dict[str, str]
+) -> dict:
     """Apply `--set key=value` overrides to merged profile data (a new dict is returned)."""
     out = json.loads(json.dumps(data))
     where = f"{shown} (--set)"
@@ -104,8 +108,11 @@ def apply_overrides(data: dict, overrides: Sequence[str], shown: str,
         key, sep, text = item.partition("=")
         key = key.strip()
         if not sep or not _SET_KEY.match(key):
-            raise ProfileError.single(where, "", f"--set {item!r}: expected key=value, for "
-                                      "example design.mirror.angle_deg=50")
+            raise ProfileError.single(
+                where,
+                "",
+                f"--set {item!r}: expected key=value, for example design.mirror.angle_deg=50",
+            )
         rule = _schema_walk(key)
         if rule:
             raise ProfileError.single(where, key, rule)
@@ -113,15 +120,19 @@ def apply_overrides(data: dict, overrides: Sequence[str], shown: str,
             value = parse_scalar(text)
         except ProfileError as exc:
             rule = exc.problems[0].rule
-            raise ProfileError.single(where, key, f"cannot read the value: {rule}", value=text,
-                                      has_value=True) from None
+            raise ProfileError.single(
+                where, key, f"cannot read the value: {rule}", value=text, has_value=True
+            ) from None
         node = out
         parts = key.split(".")
         for i, part in enumerate(parts[:-1]):
             child = node.setdefault(part, {})
             if not isinstance(child, dict):
-                raise ProfileError.single(where, ".".join(parts[: i + 1]),
-                                          "is not a mapping in the profile, cannot set inside it")
+                raise ProfileError.single(
+                    where,
+                    ".".join(parts[: i + 1]),
+                    "is not a mapping in the profile, cannot set inside it",
+                )
             node = child
         node[parts[-1]] = value
         for leaf in [k for k in origins if k == key or k.startswith(key + ".")]:
@@ -130,8 +141,9 @@ def apply_overrides(data: dict, overrides: Sequence[str], shown: str,
     return out
 
 
-def load_profile_data(path: str | Path, overrides: Sequence[str] = ()) -> tuple[
-        dict, tuple[str, ...], dict[str, str], str]:
+def load_profile_data(
+    path: str | Path, overrides: Sequence[str] = ()
+) -> tuple[dict, tuple[str, ...], dict[str, str], str]:
     """Read a profile file with its `extends` chain and overrides, without validating.
 
     Returns (merged data, chain of files, origin of each leaf path, shown name of the file).
@@ -160,23 +172,35 @@ def load_profile_data(path: str | Path, overrides: Sequence[str] = ()) -> tuple[
     return data, tuple(chain_files), origins, shown
 
 
-def _extends_target(path: Path, shown: str, target_text: object, root_dir: Path,
-                    stack: list[Path]) -> Path:
+def _extends_target(
+    path: Path, shown: str, target_text: object, root_dir: Path, stack: list[Path]
+) -> Path:
     if not isinstance(target_text, str) or not target_text.strip():
-        raise ProfileError.single(shown, EXTENDS_KEY, "must be the path of another profile, "
-                                  "relative to this file", value=target_text, has_value=True)
+        raise ProfileError.single(
+            shown,
+            EXTENDS_KEY,
+            "must be the path of another profile, relative to this file",
+            value=target_text,
+            has_value=True,
+        )
     target = (path.parent / target_text).resolve()
     if Path(target_text).is_absolute() or not target.is_relative_to(root_dir):
-        raise ProfileError.single(shown, EXTENDS_KEY, f"must stay inside {_shown(root_dir)}/ "
-                                  "(a relative path that does not leave it)", value=target_text,
-                                  has_value=True)
+        raise ProfileError.single(
+            shown,
+            EXTENDS_KEY,
+            f"must stay inside {_shown(root_dir)}/ (a relative path that does not leave it)",
+            value=target_text,
+            has_value=True,
+        )
     if target in stack:
-        cycle = " -> ".join(_shown(p) for p in [*stack[stack.index(target):], target])
-        raise ProfileError.single(shown, EXTENDS_KEY, f"extends itself ({cycle})",
-                                  value=target_text, has_value=True)
+        cycle = " -> ".join(_shown(p) for p in [*stack[stack.index(target) :], target])
+        raise ProfileError.single(
+            shown, EXTENDS_KEY, f"extends itself ({cycle})", value=target_text, has_value=True
+        )
     if not target.is_file():
-        raise ProfileError.single(shown, EXTENDS_KEY, "no such profile", value=target_text,
-                                  has_value=True)
+        raise ProfileError.single(
+            shown, EXTENDS_KEY, "no such profile", value=target_text, has_value=True
+        )
     return target
 
 

@@ -98,8 +98,9 @@ def dotted(loc: tuple) -> str:
     return out
 
 
-def problems_from(error: ValidationError, root: type[BaseModel],
-                  origin_of: typing.Callable[[str], str]) -> list[Problem]:
+def problems_from(
+    error: ValidationError, root: type[BaseModel], origin_of: typing.Callable[[str], str]
+) -> list[Problem]:
     """One Problem per pydantic error; `origin_of(path)` names the file that set that path."""
     problems = []
     for err in error.errors(include_url=False):
@@ -115,8 +116,11 @@ def problems_from(error: ValidationError, root: type[BaseModel],
         elif kind == "extra_forbidden":
             parent_info = field_at(root, loc[:-1]) if loc[:-1] else None
             model = _strip_optional(parent_info.annotation) if parent_info else root
-            allowed = ", ".join(model.model_fields) if isinstance(model, type) and issubclass(
-                model, BaseModel) else ""
+            allowed = (
+                ", ".join(model.model_fields)
+                if isinstance(model, type) and issubclass(model, BaseModel)
+                else ""
+            )
             rule, has_value = f"unknown key (allowed here: {allowed})", False
         elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
             rule = range_rule(info)

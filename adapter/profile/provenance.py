@@ -22,9 +22,12 @@ class Provenance(Strict):
 
     status: Literal["sourced", "measured", "estimated"] = Field(
         description="sourced: from a citable document; measured: by you, with a tool; "
-                    "estimated: a guess.")
-    note: str = Field(min_length=1, description="Where it came from (a document, a URL) or how "
-                                                "it was measured or guessed.")
+        "estimated: a guess."
+    )
+    note: str = Field(
+        min_length=1,
+        description="Where it came from (a document, a URL) or how it was measured or guessed.",
+    )
 
 
 def numeric_leaves(model: BaseModel, prefix: str = "") -> list[str]:
@@ -48,7 +51,8 @@ class Sourced(Strict):
 
     provenance: dict[str, Provenance] = Field(
         description="Status and source of each number in this group, keyed by its dotted field "
-                    "name (for example 'optical_centre.from_top_mm'); 'default' covers the rest.")
+        "name (for example 'optical_centre.from_top_mm'); 'default' covers the rest."
+    )
 
     @model_validator(mode="after")
     def _every_number_has_provenance(self) -> Sourced:
@@ -57,13 +61,17 @@ class Sourced(Strict):
         allowed = set(leaves) | groups | {DEFAULT_KEY}
         unknown = sorted(set(self.provenance) - allowed)
         if unknown:
-            raise ValueError(f"provenance names {', '.join(unknown)}, which is not a number of "
-                             f"this group (numbers: {', '.join(leaves)})")
+            raise ValueError(
+                f"provenance names {', '.join(unknown)}, which is not a number of "
+                f"this group (numbers: {', '.join(leaves)})"
+            )
         if DEFAULT_KEY not in self.provenance:
             missing = [leaf for leaf in leaves if self.status_entry(leaf) is None]
             if missing:
-                raise ValueError(f"no provenance for {', '.join(missing)}: give each one, or a "
-                                 f"'{DEFAULT_KEY}' entry")
+                raise ValueError(
+                    f"no provenance for {', '.join(missing)}: give each one, or a "
+                    f"'{DEFAULT_KEY}' entry"
+                )
         return self
 
     def status_entry(self, leaf: str) -> Provenance | None:

@@ -18,30 +18,47 @@ def _camera_problems(name: str, cam: Camera, profile: Profile, say) -> None:
     base = f"cameras.{name}"
     oc = cam.optical_centre
     if oc.from_top_mm >= body.height_mm:
-        say(f"{base}.optical_centre.from_top_mm", oc.from_top_mm,
+        say(
+            f"{base}.optical_centre.from_top_mm",
+            oc.from_top_mm,
             f"must be less than the body height ({body.height_mm:g} mm): the camera is off the "
-            "phone")
+            "phone",
+        )
     if oc.from_left_mm >= body.width_mm:
-        say(f"{base}.optical_centre.from_left_mm", oc.from_left_mm,
-            f"must be less than the body width ({body.width_mm:g} mm): the camera is off the "
-            "phone")
+        say(
+            f"{base}.optical_centre.from_left_mm",
+            oc.from_left_mm,
+            f"must be less than the body width ({body.width_mm:g} mm): the camera is off the phone",
+        )
     bump = cam.bump
     if bump is not None:
         half_w, half_l = bump.width_mm / 2, bump.length_mm / 2
-        if (bump.centre_from_top_mm - half_l < 0 or bump.centre_from_top_mm + half_l
-                > body.height_mm or bump.centre_from_left_mm - half_w < 0
-                or bump.centre_from_left_mm + half_w > body.width_mm):
+        if (
+            bump.centre_from_top_mm - half_l < 0
+            or bump.centre_from_top_mm + half_l > body.height_mm
+            or bump.centre_from_left_mm - half_w < 0
+            or bump.centre_from_left_mm + half_w > body.width_mm
+        ):
             say(f"{base}.bump", None, "the bump reaches past the edge of the body")
-        if (abs(oc.from_top_mm - bump.centre_from_top_mm) > half_l
-                or abs(oc.from_left_mm - bump.centre_from_left_mm) > half_w):
+        if (
+            abs(oc.from_top_mm - bump.centre_from_top_mm) > half_l
+            or abs(oc.from_left_mm - bump.centre_from_left_mm) > half_w
+        ):
             say(f"{base}.bump", None, "the optical centre is not on the bump")
         if bump.corner_radius_mm > min(half_w, half_l):
-            say(f"{base}.bump.corner_radius_mm", bump.corner_radius_mm,
-                f"must be at most half the bump's smaller side ({min(half_w, half_l):g} mm)")
+            say(
+                f"{base}.bump.corner_radius_mm",
+                bump.corner_radius_mm,
+                f"must be at most half the bump's smaller side ({min(half_w, half_l):g} mm)",
+            )
     h_deg, v_deg = cam.fov.angles_deg(cam.image.width_px / cam.image.height_px)
     if not (5 < v_deg <= h_deg < 170):
-        say(f"{base}.fov", None, f"gives {h_deg:.1f} x {v_deg:.1f} deg, which is not a camera "
-            "field of view (5 to 170 deg, horizontal >= vertical)")
+        say(
+            f"{base}.fov",
+            None,
+            f"gives {h_deg:.1f} x {v_deg:.1f} deg, which is not a camera "
+            "field of view (5 to 170 deg, horizontal >= vertical)",
+        )
 
 
 def _mirror_problems(profile: Profile, say) -> None:
@@ -50,20 +67,26 @@ def _mirror_problems(profile: Profile, say) -> None:
     beta = math.radians(mirror.angle_deg)
     half_rise = mirror.side_mm * math.sin(beta) / 2
     if 2 * mirror.distance_mm <= mirror.side_mm * math.sin(beta):
-        say("design.mirror.distance_mm", mirror.distance_mm,
+        say(
+            "design.mirror.distance_mm",
+            mirror.distance_mm,
             f"2 b_m must exceed l_m sin(beta) = {2 * half_rise:.2f} mm: the {mirror.side_mm:g} mm "
             f"mirror at {mirror.angle_deg:g} deg would reach behind the camera; increase "
-            "distance_mm, lower angle_deg or use a smaller mirror")
+            "distance_mm, lower angle_deg or use a smaller mirror",
+        )
         return
     # b_m is measured from the lens (on the bump's top); a back-surface mirror's glass stands in
     # front of its reflecting plane, toward the camera.
     glass = mirror.thickness_mm * math.cos(beta) if mirror.kind == "back_surface" else 0.0
     near_edge = mirror.distance_mm - half_rise - glass
     if near_edge <= 0:
-        say("design.mirror.distance_mm", mirror.distance_mm,
+        say(
+            "design.mirror.distance_mm",
+            mirror.distance_mm,
             f"the {mirror.thickness_mm:g} mm back-surface glass would reach {-near_edge:.2f} mm "
             "behind the lens; increase distance_mm, lower angle_deg or use a smaller or thinner "
-            "mirror")
+            "mirror",
+        )
 
 
 def buildability_problems(profile: Profile, origin_of: Callable[[str], str]) -> list[Problem]:
@@ -79,14 +102,20 @@ def buildability_problems(profile: Profile, origin_of: Callable[[str], str]) -> 
 
     body = profile.phone.body
     if body.corner_radius_mm * 2 >= body.width_mm:
-        say("phone.body.corner_radius_mm", body.corner_radius_mm,
-            f"must be less than half the body width ({body.width_mm / 2:g} mm)")
+        say(
+            "phone.body.corner_radius_mm",
+            body.corner_radius_mm,
+            f"must be less than half the body width ({body.width_mm / 2:g} mm)",
+        )
     for i, zone in enumerate(profile.phone.keep_out):
         edge = body.height_mm if zone.side in ("left", "right") else body.width_mm
         if zone.start_mm + zone.length_mm > edge:
-            say(f"phone.keep_out[{i}]", None,
+            say(
+                f"phone.keep_out[{i}]",
+                None,
                 f"'{zone.name}' runs past the end of the {zone.side} edge "
-                f"({zone.start_mm:g} + {zone.length_mm:g} > {edge:g} mm)")
+                f"({zone.start_mm:g} + {zone.length_mm:g} > {edge:g} mm)",
+            )
     for name in ("front", "back"):
         _camera_problems(name, getattr(profile.cameras, name), profile, say)
     _mirror_problems(profile, say)

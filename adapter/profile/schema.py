@@ -21,10 +21,12 @@ class Profile(Strict):
     cameras: Cameras = Field(description="the front and back cameras")
     design: Design = Field(description="the adapter's mirrors, slider, fits and fasteners")
     targets: Targets = Field(description="what the stereo pair must achieve")
-    printer: Printer = choice("The printer.", default=Printer(), reason="see each field's "
-                                                                        "reason.")
-    notes: str = Field("", description="Free text about the profile (kept in the report).",
-                       json_schema_extra={"default_reason": "nothing to say by default."})
+    printer: Printer = choice("The printer.", default=Printer(), reason="see each field's reason.")
+    notes: str = Field(
+        "",
+        description="Free text about the profile (kept in the report).",
+        json_schema_extra={"default_reason": "nothing to say by default."},
+    )
 
 
 def profile_json_schema() -> dict:
@@ -33,6 +35,6 @@ def profile_json_schema() -> dict:
     schema["properties"]["extends"] = {
         "type": "string",
         "description": "Another profile to start from, relative to this file and inside the "
-                       "same folder tree; this file's values override it.",
+        "same folder tree; this file's values override it.",
     }
     return schema

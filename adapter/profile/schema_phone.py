@@ -22,7 +22,8 @@ class Body(Sourced):
     width_mm: float = quantity("Body width, left edge to right edge.", ge=40, le=200)
     thickness_mm: float = quantity("Body thickness without the camera bumps.", ge=4, le=20)
     corner_radius_mm: float = quantity(
-        "Radius of the body's corners seen from the screen (0 for square corners).", ge=0, le=40)
+        "Radius of the body's corners seen from the screen (0 for square corners).", ge=0, le=40
+    )
 
 
 class KeepOut(Strict):
@@ -30,28 +31,32 @@ class KeepOut(Strict):
 
     name: str = Field(min_length=1, description="What it is, e.g. 'power button'.")
     side: Literal["left", "right", "top", "bottom"] = Field(
-        description="Which edge, seen from the screen with the phone upright.")
-    start_mm: float = quantity("Where it starts: from the top edge on the left and right sides, "
-                               "from the left edge (seen from the screen) on top and bottom.",
-                               ge=0, le=260)
+        description="Which edge, seen from the screen with the phone upright."
+    )
+    start_mm: float = quantity(
+        "Where it starts: from the top edge on the left and right sides, "
+        "from the left edge (seen from the screen) on top and bottom.",
+        ge=0,
+        le=260,
+    )
     length_mm: float = quantity("Its length along the edge.", gt=0, le=260)
-    provenance: Provenance = Field(description="Where the zone's position and length came "
-                                               "from.")
+    provenance: Provenance = Field(description="Where the zone's position and length came from.")
 
 
 class Phone(Strict):
     """The phone the adapter is made for."""
 
-    name: str = Field(min_length=1, max_length=80, description="Display name, e.g. "
-                                                                "'Xiaomi Mi A2'.")
+    name: str = Field(min_length=1, max_length=80, description="Display name, e.g. 'Xiaomi Mi A2'.")
     body: Body = Field(description="The body's size and corner radius.")
     clamp_end: Literal["top", "bottom"] = choice(
         "Which end of the phone the cradle clamps; the mirrors sit past that end.",
         default="top",
         reason="on nearly every phone both cameras sit near the top edge, and the cradle must "
-               "hold the end that carries the cameras.")
+        "hold the end that carries the cameras.",
+    )
     keep_out: list[KeepOut] = Field(
-        description="Side-edge zones the cradle leaves free (may be an empty list).")
+        description="Side-edge zones the cradle leaves free (may be an empty list)."
+    )
 
 
 class OpticalCentre(Strict):
@@ -60,7 +65,9 @@ class OpticalCentre(Strict):
     from_top_mm: float = quantity("From the top edge.", ge=0, le=260)
     from_left_mm: float = quantity(
         "From the left edge, seen looking at this camera's face with the phone upright.",
-        ge=0, le=200)
+        ge=0,
+        le=200,
+    )
 
 
 class Bump(Strict):
@@ -68,7 +75,8 @@ class Bump(Strict):
 
     centre_from_top_mm: float = quantity("Its centre, from the top edge.", ge=0, le=260)
     centre_from_left_mm: float = quantity(
-        "Its centre, from the left edge seen looking at this face.", ge=0, le=200)
+        "Its centre, from the left edge seen looking at this face.", ge=0, le=200
+    )
     width_mm: float = quantity("Its size across the phone.", gt=0, le=200)
     length_mm: float = quantity("Its size along the phone.", gt=0, le=260)
     height_mm: float = quantity("How far it stands proud of the face.", ge=0, le=6)
@@ -80,39 +88,72 @@ class FieldOfView(Strict):
     the diagonal angle alone (split by the image's aspect ratio); or the focal length with the
     sensor size. 'Horizontal' is across the sensor's long side."""
 
-    horizontal_deg: float | None = quantity("FOV across the sensor's long side.", gt=5, lt=170,
-                                            default=None, reason="give it or another form")
-    vertical_deg: float | None = quantity("FOV across the sensor's short side.", gt=5, lt=170,
-                                          default=None, reason="give it or another form")
-    diagonal_deg: float | None = quantity("Diagonal FOV (a spec sheet's usual number).",
-                                          gt=5, lt=175, default=None,
-                                          reason="give it or another form")
-    focal_length_mm: float | None = quantity("True (not 35 mm equivalent) focal length.",
-                                             gt=0.5, le=30, default=None,
-                                             reason="give it or another form")
-    sensor_width_mm: float | None = quantity("Active sensor size along its long side.",
-                                             gt=0.5, le=40, default=None,
-                                             reason="give it or another form")
-    sensor_height_mm: float | None = quantity("Active sensor size along its short side.",
-                                              gt=0.5, le=40, default=None,
-                                              reason="give it or another form")
+    horizontal_deg: float | None = quantity(
+        "FOV across the sensor's long side.",
+        gt=5,
+        lt=170,
+        default=None,
+        reason="give it or another form",
+    )
+    vertical_deg: float | None = quantity(
+        "FOV across the sensor's short side.",
+        gt=5,
+        lt=170,
+        default=None,
+        reason="give it or another form",
+    )
+    diagonal_deg: float | None = quantity(
+        "Diagonal FOV (a spec sheet's usual number).",
+        gt=5,
+        lt=175,
+        default=None,
+        reason="give it or another form",
+    )
+    focal_length_mm: float | None = quantity(
+        "True (not 35 mm equivalent) focal length.",
+        gt=0.5,
+        le=30,
+        default=None,
+        reason="give it or another form",
+    )
+    sensor_width_mm: float | None = quantity(
+        "Active sensor size along its long side.",
+        gt=0.5,
+        le=40,
+        default=None,
+        reason="give it or another form",
+    )
+    sensor_height_mm: float | None = quantity(
+        "Active sensor size along its short side.",
+        gt=0.5,
+        le=40,
+        default=None,
+        reason="give it or another form",
+    )
 
     @model_validator(mode="after")
     def _one_form(self) -> FieldOfView:
         given = {k for k in type(self).model_fields if getattr(self, k) is not None}
-        forms = ({"horizontal_deg", "vertical_deg"}, {"diagonal_deg"},
-                 {"focal_length_mm", "sensor_width_mm", "sensor_height_mm"})
+        forms = (
+            {"horizontal_deg", "vertical_deg"},
+            {"diagonal_deg"},
+            {"focal_length_mm", "sensor_width_mm", "sensor_height_mm"},
+        )
         if given not in forms:
             raise ValueError(
                 "give exactly one of: horizontal_deg and vertical_deg; diagonal_deg alone; or "
                 "focal_length_mm with sensor_width_mm and sensor_height_mm "
-                f"(given: {', '.join(sorted(given)) or 'nothing'})")
+                f"(given: {', '.join(sorted(given)) or 'nothing'})"
+            )
         if given == forms[0] and self.vertical_deg > self.horizontal_deg:
-            raise ValueError("vertical_deg is larger than horizontal_deg: 'horizontal' is "
-                             "across the sensor's long side")
+            raise ValueError(
+                "vertical_deg is larger than horizontal_deg: 'horizontal' is "
+                "across the sensor's long side"
+            )
         if given == forms[2] and self.sensor_height_mm > self.sensor_width_mm:
-            raise ValueError("sensor_height_mm is larger than sensor_width_mm: width is the "
-                             "sensor's long side")
+            raise ValueError(
+                "sensor_height_mm is larger than sensor_width_mm: width is the sensor's long side"
+            )
         return self
 
     def angles_deg(self, aspect: float) -> tuple[float, float]:
@@ -147,15 +188,17 @@ class Camera(Sourced):
     """One camera (front or back): where it is, its bump, its field of view and image."""
 
     optical_centre: OpticalCentre = Field(description="Where the lens's centre is on its face.")
-    bump: Bump | None = Field(description="The raised camera island, or null for a flush lens "
-                                          "(most front cameras).")
+    bump: Bump | None = Field(
+        description="The raised camera island, or null for a flush lens (most front cameras)."
+    )
     fov: FieldOfView = Field(description="Its field of view, in one of three forms.")
     image: Image = Field(description="The recorded image size.")
     sensor_long_side_along: Literal["phone_length", "phone_width"] = choice(
         "Which way the sensor's long side lies on the phone.",
         default="phone_length",
         reason="phones mount the sensor with its long side along the body's length "
-               "(Android camera_config MountAngle 90/270, sourced for the Mi A2).")
+        "(Android camera_config MountAngle 90/270, sourced for the Mi A2).",
+    )
 
 
 class Cameras(Strict):

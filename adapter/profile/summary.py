@@ -29,11 +29,16 @@ def estimated_pct(profile: Profile) -> float:
 def estimated_fields(profile: Profile) -> list[str]:
     """Dotted YAML paths of every estimated number."""
     out = []
-    for prefix, group in (("phone.body", profile.phone.body),
-                          ("cameras.front", profile.cameras.front),
-                          ("cameras.back", profile.cameras.back)):
-        out += [f"{prefix}.{leaf}" for leaf, entry in group.statuses().items()
-                if entry.status == "estimated"]
+    for prefix, group in (
+        ("phone.body", profile.phone.body),
+        ("cameras.front", profile.cameras.front),
+        ("cameras.back", profile.cameras.back),
+    ):
+        out += [
+            f"{prefix}.{leaf}"
+            for leaf, entry in group.statuses().items()
+            if entry.status == "estimated"
+        ]
     for i, zone in enumerate(profile.phone.keep_out):
         if zone.provenance.status == "estimated":
             out += [f"phone.keep_out[{i}].start_mm", f"phone.keep_out[{i}].length_mm"]

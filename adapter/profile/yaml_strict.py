@@ -41,8 +41,11 @@ class _ComposeOnly(yaml.SafeLoader):
 
 
 def _tag_text(tag: str) -> str:
-    return "!!" + tag.removeprefix("tag:yaml.org,2002:") if tag.startswith("tag:yaml.org,2002:") \
+    return (
+        "!!" + tag.removeprefix("tag:yaml.org,2002:")
+        if tag.startswith("tag:yaml.org,2002:")
         else tag
+    )
 
 
 def _scalar(node: yaml.ScalarNode) -> object:
@@ -89,15 +92,17 @@ def _convert(node: yaml.Node, path: str) -> object:
         out: dict[str, object] = {}
         for key_node, value_node in node.value:
             if key_node.tag == _PLAIN and key_node.value == "<<":
-                raise _Refused(key_node, "YAML merge keys ('<<') are not supported: "
-                               "use 'extends: other.yaml'", path)
+                raise _Refused(
+                    key_node,
+                    "YAML merge keys ('<<') are not supported: use 'extends: other.yaml'",
+                    path,
+                )
             key = _convert(key_node, path)
             if not isinstance(key, str):
                 raise _Refused(key_node, f"key {key!r} must be a string", path)
             child = f"{path}.{key}" if path else key
             if key in out:
-                raise _Refused(key_node, "duplicate key (YAML would silently keep the last)",
-                               child)
+                raise _Refused(key_node, "duplicate key (YAML would silently keep the last)", child)
             out[key] = _convert(value_node, child)
         return out
     raise _Refused(node, "unsupported YAML node", path)  # pragma: no cover - aliases resolve
@@ -120,8 +125,9 @@ def read_yaml_file(path: Path, shown: str) -> dict:
     try:
         text = raw.decode("utf-8-sig")
     except UnicodeDecodeError:
-        raise ProfileError.single(shown, "", "not UTF-8 text (a YAML profile is expected)") \
-            from None
+        raise ProfileError.single(
+            shown, "", "not UTF-8 text (a YAML profile is expected)"
+        ) from None
     return read_yaml_text(text, shown)
 
 
@@ -143,13 +149,13 @@ def read_yaml_text(text: str, shown: str) -> dict:
         problem = exc.problem or exc.context or "malformed YAML"
         if "\t" in str(exc) or "tab" in str(exc).lower():
             problem = "a tab character is not allowed for indentation in YAML: use spaces"
-        raise ProfileError.single(shown, "", f"YAML syntax error: {problem}", line=line) \
-            from None
+        raise ProfileError.single(shown, "", f"YAML syntax error: {problem}", line=line) from None
     except yaml.reader.ReaderError as exc:
         line = text.count("\n", 0, exc.position) + 1
         code = exc.character if isinstance(exc.character, int) else ord(exc.character)
-        raise ProfileError.single(shown, "", f"control character U+{code:04X} is not allowed "
-                                  "in YAML", line=line) from None
+        raise ProfileError.single(
+            shown, "", f"control character U+{code:04X} is not allowed in YAML", line=line
+        ) from None
     except yaml.YAMLError as exc:
         raise ProfileError.single(shown, "", f"YAML syntax error: {exc}") from None
     if root is None:
@@ -157,11 +163,16 @@ def read_yaml_text(text: str, shown: str) -> dict:
     try:
         data = _convert(root, "")
     except _Refused as refused:
-        raise ProfileError.single(shown, refused.path, refused.rule,
-                                  line=refused.node.start_mark.line + 1) from None
+        raise ProfileError.single(
+            shown, refused.path, refused.rule, line=refused.node.start_mark.line + 1
+        ) from None
     if not isinstance(data, dict):
-        raise ProfileError.single(shown, "", "the top level must be a mapping of keys to values",
-                                  line=root.start_mark.line + 1)
+        raise ProfileError.single(
+            shown,
+            "",
+            "the top level must be a mapping of keys to values",
+            line=root.start_mark.line + 1,
+        )
     return data
 
 

@@ -25,8 +25,9 @@ class Table:
     def __post_init__(self):
         for row in self.rows:
             if len(row) != len(self.headers):
-                raise ValueError(f"table row {row!r} has {len(row)} cells, "
-                                 f"headers have {len(self.headers)}")
+                raise ValueError(
+                    f"table row {row!r} has {len(row)} cells, headers have {len(self.headers)}"
+                )
 
 
 @dataclass(frozen=True)

@@ -34,14 +34,17 @@ def _figure(fig: Figure) -> str:
     else:
         src = f"data:image/png;base64,{base64.b64encode(fig.png).decode()}"
     cap = html.escape(fig.caption)
-    return (f'<figure id="fig-{html.escape(fig.name)}"><img src="{src}" alt="{cap}">'
-            f"<figcaption>{cap}</figcaption></figure>")
+    return (
+        f'<figure id="fig-{html.escape(fig.name)}"><img src="{src}" alt="{cap}">'
+        f"<figcaption>{cap}</figcaption></figure>"
+    )
 
 
 def _table(table: Table) -> str:
     head = "".join(f"<th>{html.escape(h)}</th>" for h in table.headers)
-    body = "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>"
-                   for row in table.rows)
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in table.rows
+    )
     caption = f"<caption>{html.escape(table.caption)}</caption>" if table.caption else ""
     return f"<table>{caption}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
 
@@ -49,7 +52,8 @@ def _table(table: Table) -> str:
 def render_html(doc: Document) -> str:
     """The whole report as one HTML string."""
     parts = [
-        "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
         f"<title>{html.escape(doc.title)}</title><style>{_CSS}</style>",
         f"<script>{_SCRIPT}</script></head><body>",
         f"<h1>{html.escape(doc.title)}</h1>",

@@ -28,8 +28,9 @@ def render_markdown(doc: Document, figure_dir: str) -> tuple[str, dict[str, byte
                 lines += ["| " + " | ".join(_cell(c) for c in row) + " |" for row in block.rows]
                 lines.append("")
             else:
-                ext, data = ("png", block.png) if block.png is not None else (
-                    "svg", block.svg.encode())
+                ext, data = (
+                    ("png", block.png) if block.png is not None else ("svg", block.svg.encode())
+                )
                 rel = f"{figure_dir}/{block.name}.{ext}"
                 files[rel] = data
                 lines += [f"![{block.caption}]({rel})", "", f"*{block.caption}*", ""]

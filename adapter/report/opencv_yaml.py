@@ -12,8 +12,13 @@ from analysis.stereo import StereoPair
 def _matrix(name: str, m: np.ndarray) -> list[str]:
     m = np.atleast_2d(np.asarray(m, dtype=float))
     data = ", ".join(f"{x:.10g}" for x in m.ravel())
-    return [f"{name}: !!opencv-matrix", f"   rows: {m.shape[0]}", f"   cols: {m.shape[1]}",
-            "   dt: d", f"   data: [ {data} ]"]
+    return [
+        f"{name}: !!opencv-matrix",
+        f"   rows: {m.shape[0]}",
+        f"   cols: {m.shape[1]}",
+        "   dt: d",
+        f"   data: [ {data} ]",
+    ]
 
 
 def stereo_yaml(pair: StereoPair, comment_lines: list[str]) -> str:

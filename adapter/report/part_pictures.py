@@ -10,9 +10,13 @@ import trimesh
 
 LIGHT = np.array([0.4, -0.5, 0.75])
 """Light direction for the flat shading (view space is matplotlib's default)."""
-COLOURS = {"cradle": (0.30, 0.55, 0.85), "arm_front": (0.90, 0.55, 0.20),
-           "arm_back": (0.85, 0.35, 0.30), "phone_dummy": (0.55, 0.55, 0.55),
-           "mirror": (0.75, 0.90, 0.95)}
+COLOURS = {
+    "cradle": (0.30, 0.55, 0.85),
+    "arm_front": (0.90, 0.55, 0.20),
+    "arm_back": (0.85, 0.35, 0.30),
+    "phone_dummy": (0.55, 0.55, 0.55),
+    "mirror": (0.75, 0.90, 0.95),
+}
 """One colour per part family, so the assembly reads at a glance."""
 
 
@@ -23,8 +27,14 @@ def _colour(name: str) -> tuple[float, float, float]:
     return (0.6, 0.6, 0.6)
 
 
-def render_png(meshes: dict[str, trimesh.Trimesh], title: str, size_in=(5.0, 3.6),
-               elev_deg: float = 22.0, azim_deg: float = -58.0, dpi: int = 110) -> bytes:
+def render_png(
+    meshes: dict[str, trimesh.Trimesh],
+    title: str,
+    size_in=(5.0, 3.6),
+    elev_deg: float = 22.0,
+    azim_deg: float = -58.0,
+    dpi: int = 110,
+) -> bytes:
     """A flat-shaded 3D view of named meshes (same units on every axis)."""
     import matplotlib
 
@@ -42,8 +52,9 @@ def render_png(meshes: dict[str, trimesh.Trimesh], title: str, size_in=(5.0, 3.6
         shade = 0.35 + 0.65 * np.clip(mesh.face_normals @ light, 0, 1)
         base = np.array(_colour(name))
         colours = np.clip(shade[:, None] * base[None, :], 0, 1)
-        ax.add_collection3d(Poly3DCollection(mesh.triangles, facecolors=colours,
-                                             edgecolors="none", linewidths=0))
+        ax.add_collection3d(
+            Poly3DCollection(mesh.triangles, facecolors=colours, edgecolors="none", linewidths=0)
+        )
     centre, half = (lo + hi) / 2, float(np.max(hi - lo)) / 2
     ax.set_xlim(centre[0] - half, centre[0] + half)
     ax.set_ylim(centre[1] - half, centre[1] + half)

@@ -136,14 +136,32 @@ def clamp_dims(d: ResolvedDesign) -> ClampDims:
         slot_x = (0.0, 0.0)
         genus = 1
     if f.screw_length_mm < length:
-        raise _fail(d, "design.fasteners.screw_length_mm",
-                    f"a {f.screw_length_mm:g} mm screw does not reach through the "
-                    f"{length:.2f} mm clamp boss; use a screw at least {math.ceil(length)} mm long")
+        raise _fail(
+            d,
+            "design.fasteners.screw_length_mm",
+            f"a {f.screw_length_mm:g} mm screw does not reach through the "
+            f"{length:.2f} mm clamp boss; use a screw at least {math.ceil(length)} mm long",
+        )
     if f.screw_head_diameter_mm <= f.screw_clearance_hole_mm:
-        raise _fail(d, "design.fasteners.screw_head_diameter_mm",
-                    "the screw head must be larger than its clearance hole")
-    return ClampDims(f.clamp, w, length, half_y, half_z, f.screw_clearance_hole_mm, slot_x,
-                     slot_w, reach, f.insert_hole_mm, f.insert_length_mm, genus)
+        raise _fail(
+            d,
+            "design.fasteners.screw_head_diameter_mm",
+            "the screw head must be larger than its clearance hole",
+        )
+    return ClampDims(
+        f.clamp,
+        w,
+        length,
+        half_y,
+        half_z,
+        f.screw_clearance_hole_mm,
+        slot_x,
+        slot_w,
+        reach,
+        f.insert_hole_mm,
+        f.insert_length_mm,
+        genus,
+    )
 
 
 def rail_width_mm(d: ResolvedDesign) -> float:
@@ -170,8 +188,9 @@ def _k2phone(d: ResolvedDesign, name: CameraName) -> np.ndarray:
     return out
 
 
-def arm_dims(d: ResolvedDesign, name: CameraName, bed_side: float, plate_outer_k: float,
-              clamp: ClampDims) -> ArmDims:
+def arm_dims(
+    d: ResolvedDesign, name: CameraName, bed_side: float, plate_outer_k: float, clamp: ClampDims
+) -> ArmDims:
     cam, mirror = d.cameras[name], d.mirrors[name]
     s = float(cam.axis[2])
     beta = math.radians(d.mirror_angle_deg)
@@ -217,38 +236,51 @@ def arm_dims(d: ResolvedDesign, name: CameraName, bed_side: float, plate_outer_k
     profile = (p1, f1, f2, (f2[0], z_top), (y_w, z_top))
     rail_top = z_top + d.slider_travel_mm
     web_dir = bed_side * s  # the bed side (phone x), in X_K
-    web_end = s * (bed_side * (d.body_width_mm / 2 + fits.phone_clearance_mm + w)
-                   - cam.centre_mm[0])
+    web_end = s * (
+        bed_side * (d.body_width_mm / 2 + fits.phone_clearance_mm + w) - cam.centre_mm[0]
+    )
     if web_end * web_dir < rail / 2 + w:
-        raise _fail(d, f"cameras.{name}.optical_centre.from_left_mm",
-                    f"the {name} rail would stand off the cradle's edge; the camera is too close "
-                    "to the side of the phone for this adapter")
+        raise _fail(
+            d,
+            f"cameras.{name}.optical_centre.from_left_mm",
+            f"the {name} rail would stand off the cradle's edge; the camera is too close "
+            "to the side of the phone for this adapter",
+        )
 
     min_z = min(f1[1], z_lo)
     travel = d.slider_travel_mm
     if min_z - travel < plate_outer_k + c_s:
-        raise _fail(d, "design.mirror.distance_mm",
-                    f"at -{travel:g} mm slider travel the {name} arm would reach "
-                    f"{min_z - travel:.2f} mm from the camera along its axis, into the cradle "
-                    f"(its face is at {plate_outer_k + c_s:.2f} mm); increase distance_mm, "
-                    "lower design.slider.travel_mm or angle_deg, or use a smaller mirror")
+        raise _fail(
+            d,
+            "design.mirror.distance_mm",
+            f"at -{travel:g} mm slider travel the {name} arm would reach "
+            f"{min_z - travel:.2f} mm from the camera along its axis, into the cradle "
+            f"(its face is at {plate_outer_k + c_s:.2f} mm); increase distance_mm, "
+            "lower design.slider.travel_mm or angle_deg, or use a smaller mirror",
+        )
     # the reflected ray through the mirror's near edge must leave toward +y, or it would sweep
     # back over the rail (and the phone)
     if 4 * (b_m - travel) * sb <= side:
-        raise _fail(d, "design.mirror.distance_mm",
-                    f"at -{travel:g} mm slider travel the view reflected off the {name} mirror's "
-                    "near edge turns back over the phone (4 (b_m - travel) sin beta <= l_m); "
-                    "increase distance_mm or angle_deg")
+        raise _fail(
+            d,
+            "design.mirror.distance_mm",
+            f"at -{travel:g} mm slider travel the view reflected off the {name} mirror's "
+            "near edge turns back over the phone (4 (b_m - travel) sin beta <= l_m); "
+            "increase distance_mm or angle_deg",
+        )
 
     n_ticks = int(math.floor(travel / d.slider_tick_pitch_mm + 1e-9))
     ticks = tuple(z_lo + k * d.slider_tick_pitch_mm for k in range(-n_ticks, n_ticks + 1))
 
     hole = min(PUSH_OUT_HOLE_MAX_MM, (side / 2 - lip) * cb)
     if hole < PUSH_OUT_HOLE_MIN_MM:
-        raise _fail(d, "design.mirror.angle_deg",
-                    f"the push-out hole behind the mirror would be {hole:.2f} mm (< "
-                    f"{PUSH_OUT_HOLE_MIN_MM:g} mm) at this steep angle and small mirror; lower "
-                    "angle_deg or use a larger mirror")
+        raise _fail(
+            d,
+            "design.mirror.angle_deg",
+            f"the push-out hole behind the mirror would be {hole:.2f} mm (< "
+            f"{PUSH_OUT_HOLE_MIN_MM:g} mm) at this steep angle and small mirror; lower "
+            "angle_deg or use a larger mirror",
+        )
     seat_c = yz(0.0, seat_n)
     if seat_c[0] - hole / 2 < y_w + w:
         raise _fail(d, "design.mirror.side_mm", "no room for the push-out hole behind the mirror")
@@ -267,21 +299,53 @@ def arm_dims(d: ResolvedDesign, name: CameraName, bed_side: float, plate_outer_k
         if zb - za > 2 * w and yb - ya > 2 * w and yb < f2[0] - w:
             hollow = ((ya, za), (yb, zb), (ya, zb))
     return ArmDims(
-        camera=name, sign=s, k2phone=k2p, mirror_in_k=m_in_k, beta_rad=beta, b_m_mm=b_m,
-        travel_mm=travel, kind=mirror.kind, seat_n_mm=seat_n, reflect_offset_mm=reflect_offset,
-        pocket_half_mm=a_p, lip_top_n_mm=lip_top, lip_under_n_mm=lip_under, rear_n_mm=rear,
-        rim_half_mm=rim, lip_inner_half_mm=opening.lip_inner_half_mm,
-        lip_tab_length_mm=side * LIP_TAB_FRACTION, profile_yz_mm=profile,
-        hollow_yz_mm=hollow, hollow_half_x_mm=rim - w, z_top_mm=z_top,
-        y_wedge_mm=y_w, z_carriage_mm=(z_lo, z_top), carriage_half_x_mm=car_half_x,
-        carriage_y_mm=car_y, cavity_half_x_mm=rail / 2 + c_s, cavity_y_mm=cav_y,
-        web_dir_x=web_dir, web_half_y_mm=w / 2, slot_half_y_mm=w / 2 + c_s,
-        rail_half_x_mm=rail / 2, rail_y_mm=rail_y, rail_chamfer_mm=(rail - w) / 2,
-        rail_z_mm=(plate_outer_k - CUTTER_OVERLAP_MM, rail_top), web_x_end_mm=web_end,
-        tick_z_mm=ticks, tick_zero_index=n_ticks, tick_depth_mm=d.printer.nozzle_mm,
-        tick_width_mm=d.printer.nozzle_mm, push_hole_mm=hole, push_hole_yz_mm=seat_c,
-        push_hole_z0_mm=push_z0, clamp=clamp, clamp_z_mm=z_lo + clamp.boss_half_y_mm,
-        min_z_mm=min_z, genus=genus)
+        camera=name,
+        sign=s,
+        k2phone=k2p,
+        mirror_in_k=m_in_k,
+        beta_rad=beta,
+        b_m_mm=b_m,
+        travel_mm=travel,
+        kind=mirror.kind,
+        seat_n_mm=seat_n,
+        reflect_offset_mm=reflect_offset,
+        pocket_half_mm=a_p,
+        lip_top_n_mm=lip_top,
+        lip_under_n_mm=lip_under,
+        rear_n_mm=rear,
+        rim_half_mm=rim,
+        lip_inner_half_mm=opening.lip_inner_half_mm,
+        lip_tab_length_mm=side * LIP_TAB_FRACTION,
+        profile_yz_mm=profile,
+        hollow_yz_mm=hollow,
+        hollow_half_x_mm=rim - w,
+        z_top_mm=z_top,
+        y_wedge_mm=y_w,
+        z_carriage_mm=(z_lo, z_top),
+        carriage_half_x_mm=car_half_x,
+        carriage_y_mm=car_y,
+        cavity_half_x_mm=rail / 2 + c_s,
+        cavity_y_mm=cav_y,
+        web_dir_x=web_dir,
+        web_half_y_mm=w / 2,
+        slot_half_y_mm=w / 2 + c_s,
+        rail_half_x_mm=rail / 2,
+        rail_y_mm=rail_y,
+        rail_chamfer_mm=(rail - w) / 2,
+        rail_z_mm=(plate_outer_k - CUTTER_OVERLAP_MM, rail_top),
+        web_x_end_mm=web_end,
+        tick_z_mm=ticks,
+        tick_zero_index=n_ticks,
+        tick_depth_mm=d.printer.nozzle_mm,
+        tick_width_mm=d.printer.nozzle_mm,
+        push_hole_mm=hole,
+        push_hole_yz_mm=seat_c,
+        push_hole_z0_mm=push_z0,
+        clamp=clamp,
+        clamp_z_mm=z_lo + clamp.boss_half_y_mm,
+        min_z_mm=min_z,
+        genus=genus,
+    )
 
 
 @dataclass(frozen=True)
@@ -301,8 +365,9 @@ def mirror_frame_in_k(d: ResolvedDesign, name: CameraName) -> MirrorInK:
     return MirrorInK(m, d.slider_travel_mm)
 
 
-def bundle_section_bbox(arm: ArmDims | MirrorInK, side_mm: float, z_levels: list[float]
-                        ) -> np.ndarray:
+def bundle_section_bbox(
+    arm: ArmDims | MirrorInK, side_mm: float, z_levels: list[float]
+) -> np.ndarray:
     """(xmin, ymin, xmax, ymax) in K of the camera-to-mirror ray bundle (apex at the camera,
     base the whole mirror) crossing the planes Z = z_levels, at both slider ends."""
     pts = [(0.0, 0.0)]
@@ -317,5 +382,3 @@ def bundle_section_bbox(arm: ArmDims | MirrorInK, side_mm: float, z_levels: list
                     pts.append((f * q[0], f * q[1]))
     a = np.array(pts)
     return np.array([a[:, 0].min(), a[:, 1].min(), a[:, 0].max(), a[:, 1].max()])
-
-

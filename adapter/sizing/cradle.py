@@ -52,8 +52,14 @@ class TraceLabel:
     depth_mm: float
 
 
-def trace_label(d: ResolvedDesign, half_x: float, half_z: float, outer_y: float,
-                outer_r: float, end_cuts: list[tuple[float, float]]) -> TraceLabel | None:
+def trace_label(
+    d: ResolvedDesign,
+    half_x: float,
+    half_z: float,
+    outer_y: float,
+    outer_r: float,
+    end_cuts: list[tuple[float, float]],
+) -> TraceLabel | None:
     """The label's place on the end wall: the longest stretch between the rounded corners that
     no keep-out cut on the end crosses, within the side band |z| < half_z (the end wall is
     there whatever the view cut-backs take). None when off, too thin or too cramped."""
@@ -75,8 +81,11 @@ def trace_label(d: ResolvedDesign, half_x: float, half_z: float, outer_y: float,
     band = 2 * (half_z - m)
     for lines in ((f"{d.name} {d.profile_digest[:8]}",), (d.name, d.profile_digest[:8])):
         longest = max(len(t) for t in lines)
-        font = min(TRACE_FONT_MM, band / (TRACE_LINE_PITCH * len(lines)),
-                   (hi - lo) / (TRACE_ADVANCE_PER_FONT * longest))
+        font = min(
+            TRACE_FONT_MM,
+            band / (TRACE_LINE_PITCH * len(lines)),
+            (hi - lo) / (TRACE_ADVANCE_PER_FONT * longest),
+        )
         if font >= TRACE_MIN_FONT_MM:
             return TraceLabel(lines, (lo + hi) / 2, 0.0, hi - lo, font, outer_y, TRACE_DEPTH_MM)
     return None
@@ -143,16 +152,23 @@ def view_cut_start(d: ResolvedDesign, name: CameraName, z_out: float) -> float:
         normal /= np.linalg.norm(normal)
         if np.dot(normal, (m[1, 1], m[2, 1])) < 0:
             normal = -normal  # toward the bundle
-        qy, qz = q[1] - d.camera_window_margin_mm * normal[0], q[2] - d.camera_window_margin_mm * \
-            normal[1]
+        qy, qz = (
+            q[1] - d.camera_window_margin_mm * normal[0],
+            q[2] - d.camera_window_margin_mm * normal[1],
+        )
         if abs(ray[2]) < 1e-12 or (z_out - qz) / ray[2] < 0:
             continue  # never comes down to the plate
         out = min(out, qy + (z_out - qz) / ray[2] * ray[1])
     return out
 
 
-def check_end_attached(d: ResolvedDesign, gaps: list[tuple[str, float, float]],
-                        y_band: float, outer_y: float, half_x: float) -> None:
+def check_end_attached(
+    d: ResolvedDesign,
+    gaps: list[tuple[str, float, float]],
+    y_band: float,
+    outer_y: float,
+    half_x: float,
+) -> None:
     """With both plates cut back, the end wall hangs on the side walls' band |z| < t/2 + c
     beyond y = `y_band`. Walk that band (left wall up, end wall across, right wall down): with
     two or more keep-out gaps on it, the piece between them would come loose."""
@@ -167,12 +183,13 @@ def check_end_attached(d: ResolvedDesign, gaps: list[tuple[str, float, float]],
             else:
                 on_path.append((half_x + (outer_y - hi), half_x + (outer_y - lo)))
     if len(on_path) >= 2:
-        raise _fail(d, "phone.keep_out",
-                    "with both plates cut back for the reflected views, the keep-out cuts would "
-                    "cut a piece of the cradle's end loose; move the mirrors further out "
-                    "(design.mirror.distance_mm) or drop a keep-out near the clamped end")
-
-
+        raise _fail(
+            d,
+            "phone.keep_out",
+            "with both plates cut back for the reflected views, the keep-out cuts would "
+            "cut a piece of the cradle's end loose; move the mirrors further out "
+            "(design.mirror.distance_mm) or drop a keep-out near the clamped end",
+        )
 
 
 CLAMP_MAX_OFFSET_FRACTION = 0.25
@@ -191,8 +208,9 @@ class ClampPlace:
     z_mm: float
 
 
-def _clamp_z(d: ResolvedDesign, clamp: ClampDims, y: float, steps: dict[CameraName, ViewCut],
-             half_z: float) -> float | None:
+def _clamp_z(
+    d: ResolvedDesign, clamp: ClampDims, y: float, steps: dict[CameraName, ViewCut], half_z: float
+) -> float | None:
     """z of the clamp's axis at `y`, nearest the mid-plane, so the boss stays inside the side
     wall's band where a view cut-back has cut a plate flat to the face (beyond a wall's width of
     the boss); None if it does not fit. Where no plate is cut the boss may stand proud of the
@@ -213,8 +231,13 @@ def _clamp_z(d: ResolvedDesign, clamp: ClampDims, y: float, steps: dict[CameraNa
     return z
 
 
-def place_phone_clamp(d: ResolvedDesign, clamp: ClampDims, steps: dict[CameraName, ViewCut],
-                      half_z: float, rails_length_mm: float) -> ClampPlace:
+def place_phone_clamp(
+    d: ResolvedDesign,
+    clamp: ClampDims,
+    steps: dict[CameraName, ViewCut],
+    half_z: float,
+    rails_length_mm: float,
+) -> ClampPlace:
     """The phone clamp's place on a side wall, clear of the keep-out zones (with their margin)
     and of the rounded corner. Candidates: just below the corner, just below each view
     cut-back (a centred boss), just below each keep-out zone. The best one (in this order):
@@ -231,8 +254,11 @@ def place_phone_clamp(d: ResolvedDesign, clamp: ClampDims, steps: dict[CameraNam
         for y in ys + [z.span_mm[0] - KEEP_OUT_MARGIN_MM - hb for z in zones]:
             if y > top + 1e-9 or y - hb < -d.body_height_mm / 2:
                 continue
-            if not all(y + hb < z.span_mm[0] - KEEP_OUT_MARGIN_MM
-                       or y - hb > z.span_mm[1] + KEEP_OUT_MARGIN_MM for z in zones):
+            if not all(
+                y + hb < z.span_mm[0] - KEEP_OUT_MARGIN_MM
+                or y - hb > z.span_mm[1] + KEEP_OUT_MARGIN_MM
+                for z in zones
+            ):
                 continue
             z_axis = _clamp_z(d, clamp, y, steps, half_z)
             if z_axis is None:
@@ -242,14 +268,23 @@ def place_phone_clamp(d: ResolvedDesign, clamp: ClampDims, steps: dict[CameraNam
             if best_key is None or key < best_key:
                 best, best_key = ClampPlace(y, side, z_axis), key
     if best is None:
-        raise _fail(d, "phone.keep_out", "no room for the phone clamp screw on either side edge "
-                    "near the clamped end (clear of the buttons, the corner and the view "
-                    "cut-backs)")
+        raise _fail(
+            d,
+            "phone.keep_out",
+            "no room for the phone clamp screw on either side edge "
+            "near the clamped end (clear of the buttons, the corner and the view "
+            "cut-backs)",
+        )
     return best
 
 
-def check_plates_attached(d: ResolvedDesign, gaps: list[tuple[str, float, float]],
-                          steps: dict[CameraName, ViewCut], length: float, wall: float) -> None:
+def check_plates_attached(
+    d: ResolvedDesign,
+    gaps: list[tuple[str, float, float]],
+    steps: dict[CameraName, ViewCut],
+    length: float,
+    wall: float,
+) -> None:
     """Below its view cut-back (y < y_start) a plate hangs on the side walls there. If the
     keep-out cuts take both side walls away over that whole stretch (but for less than a wall's
     width), that part of the plate would come loose."""
@@ -267,7 +302,10 @@ def check_plates_attached(d: ResolvedDesign, gaps: list[tuple[str, float, float]
             free = max(free, hi - y)
             held = held or free > wall
         if not held:
-            raise _fail(d, "phone.keep_out",
-                        f"the keep-out cuts on both side edges would cut the {n} plate's part "
-                        f"below its view cut-back (y < {hi:.1f} mm) loose; move the mirrors "
-                        "further out (design.mirror.distance_mm) or narrow a keep-out")
+            raise _fail(
+                d,
+                "phone.keep_out",
+                f"the keep-out cuts on both side edges would cut the {n} plate's part "
+                f"below its view cut-back (y < {hi:.1f} mm) loose; move the mirrors "
+                "further out (design.mirror.distance_mm) or narrow a keep-out",
+            )

@@ -72,8 +72,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
     if w < 1.2:  # the schema's floor; kept here so the builders never see a thinner wall
         raise _fail(d, "design.wall_thickness_mm", "walls must be at least 1.2 mm")
     half_x, half_z = d.body_width_mm / 2 + c, d.body_thickness_mm / 2 + c
-    bump_h = {n: (d.cameras[n].bump.height_mm if d.cameras[n].bump else 0.0)
-              for n in CAMERA_NAMES}
+    bump_h = {n: (d.cameras[n].bump.height_mm if d.cameras[n].bump else 0.0) for n in CAMERA_NAMES}
     plate_t = {n: w + bump_h[n] for n in CAMERA_NAMES}
     plate_outer_k = c + w  # in K: -bump (face) + bump + c + w, the same for both cameras
     clamp = clamp_dims(d)
@@ -86,11 +85,16 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
     win_xy = {}
     for n in CAMERA_NAMES:
         cam, s = d.cameras[n], float(d.cameras[n].axis[2])
-        bb = bundle_section_bbox(ends[n], d.mirrors[n].side_mm,
-                           [max(0.0, -bump_h[n] + c), plate_outer_k])
+        bb = bundle_section_bbox(
+            ends[n], d.mirrors[n].side_mm, [max(0.0, -bump_h[n] + c), plate_outer_k]
+        )
         xs = sorted((cam.centre_mm[0] + s * bb[0], cam.centre_mm[0] + s * bb[2]))
-        win_xy[n] = (xs[0] - margin, cam.centre_mm[1] + bb[1] - margin, xs[1] + margin,
-                     cam.centre_mm[1] + bb[3] + margin)
+        win_xy[n] = (
+            xs[0] - margin,
+            cam.centre_mm[1] + bb[1] - margin,
+            xs[1] + margin,
+            cam.centre_mm[1] + bb[3] + margin,
+        )
 
     # where the reflected view would graze a plate, the cradle is cut flat to the face plane;
     # a step that starts in or near the window takes the window in (one opening, no sliver)
@@ -109,8 +113,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
 
     r = d.body_corner_radius_mm
     hb = clamp.boss_half_y_mm
-    rails_length = max(-(d.cameras[n].centre_mm[1] + rail_low_y_mm(d, n)) + w
-                       for n in CAMERA_NAMES)
+    rails_length = max(-(d.cameras[n].centre_mm[1] + rail_low_y_mm(d, n)) + w for n in CAMERA_NAMES)
     place = place_phone_clamp(d, clamp, steps, half_z, rails_length)
     clamp_y, bed_side = place.y_mm, -place.side
 
@@ -118,8 +121,12 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
     length = max(-(d.cameras[n].centre_mm[1] + arms[n].rail_y_mm[0]) + w for n in CAMERA_NAMES)
     length = max(length, -(clamp_y - hb))
     if length > d.body_height_mm / 2:
-        raise _fail(d, "phone.body.height_mm", f"the cradle would be {length:.1f} mm long, more "
-                    "than half the phone; the cameras sit too far from the clamped end")
+        raise _fail(
+            d,
+            "phone.body.height_mm",
+            f"the cradle would be {length:.1f} mm long, more "
+            "than half the phone; the cameras sit too far from the clamped end",
+        )
 
     # openings of the cavity, merged where they meet: genus = openings - 1 (+ the clamp's)
     parent: dict[str, str] = {"rim": "rim"}
@@ -139,9 +146,12 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         inner_face = s * half_z
         x0, y0, x1, y1 = win_xy[n]
         if x0 < -half_x or x1 > half_x or y1 > c or y0 < -length + w:
-            raise _fail(d, f"cameras.{n}.optical_centre",
-                        f"the {n} camera's window ({x0:.1f}..{x1:.1f}, {y0:.1f}..{y1:.1f} mm) "
-                        "reaches the cradle's walls; the camera is too close to an edge")
+            raise _fail(
+                d,
+                f"cameras.{n}.optical_centre",
+                f"the {n} camera's window ({x0:.1f}..{x1:.1f}, {y0:.1f}..{y1:.1f} mm) "
+                "reaches the cradle's walls; the camera is too close to an edge",
+            )
         rail_y1 = cam.centre_mm[1] + arm.rail_y_mm[1]
         if y0 < rail_y1 + w or (n in steps and steps[n].y_start_mm < rail_y1 + w):
             raise _fail(d, f"cameras.{n}", f"the {n} camera's window reaches under its rail")
@@ -155,9 +165,16 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         if cam.bump is not None and cam.bump.centre_mm[1] + cam.bump.size_y_mm / 2 + c > -length:
             b = cam.bump
             z0, z1 = sorted((inner_face - s * ov, inner_face + s * (b.height_mm)))
-            recesses.append(Box3(  # a groove open to the cavity: no new opening
-                (b.centre_mm[0] - b.size_x_mm / 2 - c, -length - ov, z0),
-                (b.centre_mm[0] + b.size_x_mm / 2 + c, b.centre_mm[1] + b.size_y_mm / 2 + c, z1)))
+            recesses.append(
+                Box3(  # a groove open to the cavity: no new opening
+                    (b.centre_mm[0] - b.size_x_mm / 2 - c, -length - ov, z0),
+                    (
+                        b.centre_mm[0] + b.size_x_mm / 2 + c,
+                        b.centre_mm[1] + b.size_y_mm / 2 + c,
+                        z1,
+                    ),
+                )
+            )
 
     cuts, gaps, end_cuts = [], [], []
     for i, zone in enumerate(d.keep_out):
@@ -193,19 +210,30 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
             end_cuts.append((a, b))
     check_plates_attached(d, gaps, steps, length, w)
     if len(steps) == 2:
-        check_end_attached(d, gaps, max(v.y_start_mm for v in steps.values()), outer_y,
-                            half_x)
+        check_end_attached(d, gaps, max(v.y_start_mm for v in steps.values()), outer_y, half_x)
     openings = {find(k) for k in parent}
     genus = len(openings) - 1 + clamp.genus
     inner_r = r + c if r > 0 else 0.0
     outer_r = inner_r + w if r > 0 else 0.0
     cradle = CradleDims(
-        inner_half_x_mm=half_x, inner_half_z_mm=half_z, inner_y_max_mm=c, length_mm=length,
-        outer_y_max_mm=outer_y, wall_mm=w, inner_radius_mm=inner_r, outer_radius_mm=outer_r,
+        inner_half_x_mm=half_x,
+        inner_half_z_mm=half_z,
+        inner_y_max_mm=c,
+        length_mm=length,
+        outer_y_max_mm=outer_y,
+        wall_mm=w,
+        inner_radius_mm=inner_r,
+        outer_radius_mm=outer_r,
         plate_z_mm=(-(half_z + plate_t["back"]), half_z + plate_t["front"]),
-        bump_recesses=tuple(recesses), windows=windows, keep_out_cuts=tuple(cuts),
-        bed_side=bed_side, view_cuts=tuple(steps[n] for n in sorted(steps)), clamp=clamp,
-        clamp_y_mm=clamp_y, clamp_z_mm=place.z_mm, genus=genus,
-        label=trace_label(d, half_x, half_z, outer_y, outer_r, end_cuts))
+        bump_recesses=tuple(recesses),
+        windows=windows,
+        keep_out_cuts=tuple(cuts),
+        bed_side=bed_side,
+        view_cuts=tuple(steps[n] for n in sorted(steps)),
+        clamp=clamp,
+        clamp_y_mm=clamp_y,
+        clamp_z_mm=place.z_mm,
+        genus=genus,
+        label=trace_label(d, half_x, half_z, outer_y, outer_r, end_cuts),
+    )
     return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)
-
