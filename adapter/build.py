@@ -8,16 +8,19 @@ beside the untouched output folder, and `CheckFailed` lists the failures. Import
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import shutil
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
+import trimesh
+
 from adapter.cad import stages
-from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
+from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter, build_parts, tessellate_all
 from adapter.design import resolve
 from adapter.errors import CheckFailed
 from adapter.gate.run import GateResult, run_gate
@@ -29,11 +32,16 @@ FIGURE_DIR = "report_files"
 
 @dataclass(frozen=True)
 class BuildOutcome:
+    """What a build wrote (`folder`), what the gate found and the parts it was run on."""
+
     folder: Path
     gate: GateResult
     facts: dict
     printed: bool
     seconds: dict[str, float]
+    built: BuiltAdapter
+    meshes: dict[str, trimesh.Trimesh] = field(repr=False)
+    """Each printed part's mesh in its print orientation (what the STL files hold)."""
 
 
 def _sha256(path: Path) -> str:
@@ -138,8 +146,10 @@ def build_adapter(
     *,
     force: bool = False,
     progress: Callable[[str, float], None] | None = None,
+    writers: stages.FileWriters | None = None,
 ) -> BuildOutcome:
     """Build, gate, export and report one profile into `out_dir` (see the module docstring).
+    `writers` are the file writers and the written files' check (a seam: tests pass their own).
     Raises CheckFailed (exit 1) for a failed check, ProfileError (exit 2) for bad input."""
     seconds: dict[str, float] = {}
 
@@ -153,19 +163,43 @@ def build_adapter(
 
     design = resolve(loaded)
     built, meshes, gate = build_and_gate(design, step)
+    outcome = write_outputs(
+        loaded, built, meshes, gate, out_dir, force=force, step=step, writers=writers
+    )
+    seconds.update(outcome.seconds)
+    outcome = dataclasses.replace(outcome, seconds=seconds)
+    if not gate.passed:
+        raise CheckFailed(gate.failures())
+    return outcome
+
+
+def write_outputs(
+    loaded: LoadedProfile,
+    built: BuiltAdapter,
+    meshes: dict[str, trimesh.Trimesh],
+    gate: GateResult,
+    out_dir: Path,
+    *,
+    force: bool = False,
+    step=_untimed,
+    writers: stages.FileWriters | None = None,
+) -> BuildOutcome:
+    """Export a built and gated adapter and write its report (the second half of
+    `build_adapter`): the printable files into `out_dir` when the gate passed (or `force`),
+    else only the report into `out_dir`.rejected/. Does not raise for a failed gate (the
+    caller does); raises CheckFailed when a written file fails its check."""
+    design = built.design
+    writers = writers or stages.FileWriters()
     printed = gate.passed or force
     folder = out_dir if printed else out_dir.with_name(out_dir.name + ".rejected")
     timer = stages.Timer()
     with staged_dir(folder) as stage:
         files = {}
         if printed:
-            names = step("exports", stages.export_printables, built, meshes, stage, timer)
+            names = step("exports", stages.export_printables, built, meshes, stage, timer, writers)
             files = {n: _sha256(stage / n) for n in names}
         facts = step("report", _write_report, stage, loaded, design, built, gate, meshes, files)
-    seconds.update({f"  {k}": v for k, v in timer.seconds.items()})
     if gate.passed:
         shutil.rmtree(out_dir.with_name(out_dir.name + ".rejected"), ignore_errors=True)
-    outcome = BuildOutcome(folder, gate, facts, printed, seconds)
-    if not gate.passed:
-        raise CheckFailed(gate.failures())
-    return outcome
+    seconds = {f"  {k}": v for k, v in timer.seconds.items()}
+    return BuildOutcome(folder, gate, facts, printed, seconds, built, meshes)

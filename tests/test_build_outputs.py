@@ -6,15 +6,16 @@ from __future__ import annotations
 
 import pytest
 
-from adapter.build import build_adapter
-from adapter.cad import stages
+from adapter.build import write_outputs
+from adapter.cad.printables import FileWriters
 from adapter.commands.common import output_dir
 from adapter.errors import ProfileError
-from adapter.profile import load_profile
-from tests.conftest import MI_A2, run_cli
+from tests.conftest import run_cli
+
+pytestmark = pytest.mark.cad
 
 
-def test_interrupt_mid_export_keeps_the_previous_build(tmp_path, monkeypatch):
+def test_interrupt_mid_export_keeps_the_previous_build(mi_a2, tmp_path):
     out = tmp_path / "mi_a2"
     out.mkdir()
     (out / "report.html").write_text("previous")
@@ -22,9 +23,9 @@ def test_interrupt_mid_export_keeps_the_previous_build(tmp_path, monkeypatch):
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(stages, "write_step", interrupted)
+    writers = FileWriters(step=interrupted)
     with pytest.raises(KeyboardInterrupt):
-        build_adapter(load_profile(MI_A2), out)
+        write_outputs(mi_a2.loaded, mi_a2.built, mi_a2.meshes, mi_a2.gate, out, writers=writers)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mi_a2"]  # no temporary folder left
     assert [p.name for p in out.iterdir()] == ["report.html"]
     assert (out / "report.html").read_text() == "previous"
@@ -49,13 +50,14 @@ def test_several_profiles_one_failing(tmp_path):
     )
     assert done.returncode == 2
     assert (tmp_path / "out" / "mi_a2" / "cradle.stl").is_file()
+    assert "cradle" in done.stdout and "arm_front" in done.stdout  # the parts, one a line
     assert "bad.yaml: phone = 1: must be a mapping" in done.stderr
     assert "built 1 of 2 profiles; failed: " in done.stderr
 
 
 def test_sigint_during_a_real_build_keeps_the_previous_build(tmp_path):
-    """Ctrl-C while `build` is exporting (held there by a slow STEP writer) leaves the previous
-    out/mi_a2/ exactly as it was and no temporary folder."""
+    """A real SIGINT while a build is exporting (held there by a slow STEP writer) leaves the
+    previous out/mi_a2/ exactly as it was and no temporary folder."""
     import os
     import signal
     import subprocess
@@ -70,13 +72,20 @@ def test_sigint_during_a_real_build_keeps_the_previous_build(tmp_path):
     driver = textwrap.dedent(f"""
         import sys, time
         sys.path.insert(0, {str(ROOT)!r})
-        from adapter.cad import stages
+        from adapter.build import build_adapter
+        from adapter.cad.printables import FileWriters
+        from adapter.profile import load_profile
         def slow_step(*args, **kwargs):
             print("exporting", flush=True)
             time.sleep(60)
-        stages.write_step = slow_step
-        from adapter.cli import main
-        sys.exit(main(["build", "phones/mi_a2.yaml", "--out", {str(out)!r}, "--quiet"]))
+        try:
+            build_adapter(
+                load_profile("phones/mi_a2.yaml"),
+                __import__("pathlib").Path({str(out / "mi_a2")!r}),
+                writers=FileWriters(step=slow_step),
+            )
+        except KeyboardInterrupt:
+            sys.exit(130)
     """)
     proc = subprocess.Popen(
         [sys.executable, "-c", driver],

@@ -4,28 +4,28 @@ CLI, and that a failed check writes nothing printable."""
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
+import shutil
 import subprocess
 import sys
 import zipfile
-from pathlib import Path
 
+import numpy as np
 import pytest
 import trimesh
 
-from adapter.build import build_adapter
-from adapter.cad import stages
-from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
+from adapter.build import write_outputs
+from adapter.cad.assembly import PRINTED_PARTS
 from adapter.cad.export import read_3mf_objects, tessellate
+from adapter.cad.printables import FileWriters
 from adapter.cad.validity import genus, mesh_failures
-from adapter.design import resolve
 from adapter.errors import CheckFailed
-from adapter.profile import load_profile
+from adapter.gate.run import print_check
 from adapter.sizing.parts import CHORD_TOLERANCE_MM
+from tests.conftest import MI_A2, ROOT, run_cli
 
-ROOT = Path(__file__).resolve().parents[1]
-MI_A2 = ROOT / "phones" / "mi_a2.yaml"
 FILES = [
     *(f"{n}.stl" for n in PRINTED_PARTS),
     "plate.3mf",
@@ -38,33 +38,17 @@ FILES = [
 ]
 
 
-@pytest.fixture(scope="module")
-def design():
-    return resolve(load_profile(MI_A2))
+pytestmark = pytest.mark.cad
 
 
 @pytest.fixture(scope="module")
-def built(design):
-    b = build_parts(design)
-    tessellate_all(b)
-    return b
+def built(mi_a2):
+    return mi_a2.built
 
 
 @pytest.fixture(scope="module")
-def out(design, tmp_path_factory):
-    folder = tmp_path_factory.mktemp("build") / "mi_a2"
-    build_adapter(load_profile(MI_A2), folder)
-    return folder
-
-
-def _cli_build(out_root: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-m", "adapter", "build", str(MI_A2), "--out", str(out_root)],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        check=False,
-    )
+def out(mi_a2_outputs):
+    return mi_a2_outputs.folder
 
 
 def test_all_files_written(out):
@@ -156,9 +140,10 @@ def test_tessellation_is_set_for_fdm(built):
     assert tessellate(cradle).faces.tolist() == ours.faces.tolist()  # no stale cached mesh
 
 
-def test_rebuild_in_another_process_is_byte_identical(out, tmp_path):
-    done = _cli_build(tmp_path)
+def test_rebuild_in_another_process_is_byte_identical_and_quiet(out, tmp_path):
+    done = run_cli("build", str(MI_A2), "--out", str(tmp_path), "--quiet")
     assert done.returncode == 0, done.stderr
+    assert done.stdout == "" and done.stderr == ""  # --quiet: nothing but errors
     ours = sorted(p.relative_to(out) for p in out.rglob("*") if p.is_file())
     theirs = sorted(
         p.relative_to(tmp_path / "mi_a2") for p in (tmp_path / "mi_a2").rglob("*") if p.is_file()
@@ -168,13 +153,6 @@ def test_rebuild_in_another_process_is_byte_identical(out, tmp_path):
         a = hashlib.sha256((out / rel).read_bytes()).hexdigest()
         b = hashlib.sha256((tmp_path / "mi_a2" / rel).read_bytes()).hexdigest()
         assert a == b, rel
-
-
-def test_cli_build_prints_parts_and_exit_0(tmp_path):
-    done = _cli_build(tmp_path)
-    assert done.returncode == 0, done.stderr
-    assert "cradle" in done.stdout and "arm_front" in done.stdout
-    assert (tmp_path / "mi_a2" / "cradle.stl").is_file()
 
 
 def test_cli_bad_input_exit_2(tmp_path):
@@ -212,46 +190,53 @@ def test_help_and_analyze_do_not_import_build123d():
     assert done.stdout.strip() == "False"
 
 
-def test_failed_check_writes_no_printable_file(tmp_path, monkeypatch):
-    monkeypatch.setattr(stages, "part_failures", lambda built, meshes: ["cradle-genus: 7 vs 3"])
-    with pytest.raises(CheckFailed) as info:
-        build_adapter(load_profile(MI_A2), tmp_path / "mi_a2")
-    [line] = info.value.failures
+def _failing_print_check(gate, failures: list[str]):
+    """`gate` with its print.parts check made from `failures` (as the gate makes it)."""
+    checks = tuple(print_check(failures) if c.name == "print.parts" else c for c in gate.checks)
+    return dataclasses.replace(gate, checks=checks)
+
+
+def test_failed_check_writes_no_printable_file(mi_a2, tmp_path):
+    gate = _failing_print_check(mi_a2.gate, ["cradle-genus: 7 vs 3"])
+    [line] = gate.failures()
     assert line.startswith("print.parts: ") and line.endswith("cradle-genus: 7 vs 3")
+    outcome = write_outputs(mi_a2.loaded, mi_a2.built, mi_a2.meshes, gate, tmp_path / "mi_a2")
+    assert not outcome.printed
     assert not (tmp_path / "mi_a2").exists()
     rejected = tmp_path / "mi_a2.rejected"
+    assert outcome.folder == rejected
     assert (rejected / "report.html").is_file() and not list(rejected.glob("*.stl"))
     assert json.loads((rejected / "report.json").read_text())["status"] == "FAIL"
 
 
-def test_failed_file_check_leaves_the_previous_build(tmp_path, monkeypatch):
+def test_failed_file_check_leaves_the_previous_build(mi_a2, tmp_path):
     previous = tmp_path / "mi_a2"
     previous.mkdir()
     (previous / "cradle.stl").write_text("previous build")
-    monkeypatch.setattr(stages, "_file_failures", lambda built, stage: ["file-x: 1 vs 0"])
-    with pytest.raises(CheckFailed):
-        build_adapter(load_profile(MI_A2), previous)
+    writers = FileWriters(check=lambda built, folder: ["file-x: 1 vs 0"])
+    with pytest.raises(CheckFailed) as info:
+        write_outputs(
+            mi_a2.loaded, mi_a2.built, mi_a2.meshes, mi_a2.gate, previous, writers=writers
+        )
+    assert info.value.failures == ["print.files: file-x: 1 vs 0"]
     assert [p.name for p in tmp_path.iterdir()] == ["mi_a2"]
     assert [p.name for p in previous.iterdir()] == ["cradle.stl"]
     assert (previous / "cradle.stl").read_text() == "previous build"
 
 
-def test_cli_failed_check_exit_1(tmp_path):
-    code = (
-        "import sys; from adapter.cad import stages; "
-        "stages.part_failures = lambda b, m: ['cradle-genus: 7 vs 3']; "
-        "from adapter.cli import main; sys.exit(main(sys.argv[1:]))"
-    )
-    done = subprocess.run(
-        [sys.executable, "-c", code, "build", str(MI_A2), "--out", str(tmp_path)],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        check=False,
-    )
-    assert done.returncode == 1
-    assert "FAILED print.parts:" in done.stderr and "cradle-genus: 7 vs 3" in done.stderr
-    assert not list(tmp_path.rglob("*.stl"))
+def test_written_files_check_catches_a_broken_file(out, mi_a2, tmp_path):
+    """The real check of the written folder fails when a file on disk is not what was built."""
+    from adapter.cad.stages import file_failures
+
+    folder = tmp_path / "copy"
+    shutil.copytree(out, folder)
+    assert file_failures(mi_a2.built, folder) == []
+    stl = folder / "arm_back.stl"
+    mesh = trimesh.load_mesh(stl, file_type="stl")
+    mesh.update_faces(np.arange(len(mesh.faces)) > 0)  # one triangle missing: a hole
+    mesh.export(stl)
+    failures = file_failures(mi_a2.built, folder)
+    assert "file-arm_back-watertight: open edges vs none" in failures
 
 
 def test_two_step_exports_in_one_process_are_byte_identical(built, tmp_path):

@@ -41,18 +41,29 @@ def _outside(mesh: trimesh.Trimesh, point) -> bool:
     return intersection_volume(_probe(point), mesh) < 1e-12
 
 
+pytestmark = pytest.mark.cad
+
+
+@pytest.fixture(scope="module")
+def extremes_dir(tmp_path_factory):
+    return tmp_path_factory.mktemp("profiles")
+
+
 @pytest.fixture(scope="module", params=CASES)
-def built(request, tmp_path_factory):
+def phone_build(request, builds, extremes_dir):
+    """The case's build and gate, made once per session (tests.conftest.BuildCache)."""
     name = request.param
     path = (
         next(p for p in PHONES if p.stem == name)
         if name not in EXTREMES
-        else write_extreme(name, tmp_path_factory.mktemp("profiles"))
+        else write_extreme(name, extremes_dir)
     )
-    design = resolve(load_profile(path))
-    b = build_parts(design)
-    tessellate_all(b)
-    return b
+    return builds.get(path)
+
+
+@pytest.fixture(scope="module")
+def built(phone_build):
+    return phone_build.built
 
 
 def test_parts_are_one_valid_solid_each(built):
@@ -89,24 +100,24 @@ def test_reflecting_plane_read_back_matches_design(built, camera):
 
 
 def test_printed_meshes_valid_with_designed_genus(built):
-    meshes = print_meshes(built)
+    meshes = print_meshes(built)  # made again here: the build's own are checked by the gate
     assert part_failures(built, meshes) == []
     for n in PRINTED_PARTS:
         assert genus(meshes[n]) == built.genus(n), n
         assert meshes[n].bounds[0][2] == pytest.approx(0.0, abs=1e-9), n
 
 
-def test_every_library_phone_passes_its_whole_gate(built):
+def test_every_library_phone_passes_its_whole_gate(phone_build):
     """phones/*.yaml are the profiles users print: each meets its own targets as built."""
-    if built.design.name in EXTREMES:
+    if phone_build.design.name in EXTREMES:
         pytest.skip("schema-range profiles must build, not meet a phone's targets")
-    gate = run_gate(built, part_failures(built, print_meshes(built)))
+    gate = phone_build.gate  # run on the print meshes' validity, as `build` runs it
+    assert {c.name for c in gate.checks} >= {"print.parts", "assembly.interference"}
     assert gate.passed, gate.failures()
 
 
-def test_no_interference_and_views_clear_at_both_slider_ends(built):
-    gate = run_gate(built, [])
-    checks = {c.name: c for c in gate.checks}
+def test_no_interference_and_views_clear_at_both_slider_ends(phone_build):
+    checks = {c.name: c for c in phone_build.gate.checks}
     for name in ("assembly.interference", "occlusion.front", "occlusion.back"):
         assert checks[name].passed, checks[name].line()
 

@@ -6,23 +6,22 @@ import shutil
 import subprocess
 
 import pytest
-from cad_profiles import BASE
 
-from adapter.build import build_adapter
 from adapter.cad.assembly import PRINTED_PARTS
-from adapter.profile import load_profile
 
 SLICER = shutil.which("prusa-slicer")
-pytestmark = pytest.mark.skipif(
-    SLICER is None, reason="prusa-slicer is not installed (the .ci/run script installs it)"
-)
+pytestmark = [
+    pytest.mark.cad,
+    pytest.mark.slicer,
+    pytest.mark.skipif(
+        SLICER is None, reason="prusa-slicer is not installed (the .ci/run script installs it)"
+    ),
+]
 
 
 @pytest.fixture(scope="module")
-def out(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("slice") / "mi_a2"
-    build_adapter(load_profile(BASE), folder)
-    return folder
+def out(mi_a2_outputs):
+    return mi_a2_outputs.folder
 
 
 @pytest.mark.parametrize("name", [*(f"{n}.stl" for n in PRINTED_PARTS), "plate.3mf"])

@@ -10,7 +10,6 @@ import numpy as np
 import pytest
 
 from adapter.cad.arm import build_arm
-from adapter.cad.assembly import build_parts, tessellate_all
 from adapter.cad.export import tessellate
 from adapter.design import resolve
 from adapter.gate.poses import read_pose
@@ -19,17 +18,17 @@ from adapter.optics import clear_aperture
 from adapter.profile import load_profile
 from tests.conftest import MI_A2
 
-
-@pytest.fixture(scope="module")
-def built():
-    b = build_parts(resolve(load_profile(MI_A2)))
-    tessellate_all(b)
-    return b
+pytestmark = pytest.mark.cad
 
 
 @pytest.fixture(scope="module")
-def gate(built):
-    return run_gate(built, [])
+def built(mi_a2):
+    return mi_a2.built
+
+
+@pytest.fixture(scope="module")
+def gate(mi_a2):
+    return mi_a2.gate
 
 
 def _checks(gate):

@@ -9,25 +9,20 @@ import json
 import numpy as np
 import pytest
 
-from adapter.build import build_adapter
-from adapter.errors import CheckFailed
-from adapter.profile import load_profile
 from adapter.report.facts import build_date
 from tests import chromium
-from tests.conftest import MI_A2, run_cli
+from tests.conftest import run_cli
 from tests.test_stereo_pair import _read_opencv_yaml
 
 FIGURES = 6  # ray diagram, d_min plot, three parts, the assembly
 
 
+pytestmark = pytest.mark.cad
+
+
 @pytest.fixture(scope="module")
-def build(tmp_path_factory):
-    stages = []
-    folder = tmp_path_factory.mktemp("report") / "mi_a2"
-    outcome = build_adapter(
-        load_profile(MI_A2), folder, progress=lambda name, s: stages.append(name)
-    )
-    return outcome, stages
+def build(mi_a2_outputs):
+    return mi_a2_outputs.outcome, mi_a2_outputs.stages
 
 
 def _strict(text: str):
@@ -86,6 +81,7 @@ def test_stereo_file_matches_the_report(build):
     assert data["baseline_mm"] == pytest.approx(facts["stereo_pair"]["baseline_mm"], abs=1e-3)
 
 
+@pytest.mark.browser
 @pytest.mark.skipif(
     chromium.CHROMIUM is None, reason="chromium not installed (.ci/run installs it)"
 )
@@ -99,24 +95,26 @@ def test_html_renders_with_its_pictures(build, tmp_path):
 
 
 def test_failing_gate_writes_only_a_report_beside_the_output(tmp_path):
+    """A design that misses its targets (beta 58 deg: d_min too far), built by the command:
+    exit 1 naming the check, the previous output untouched, only a report beside it."""
     out = tmp_path / "mi_a2"
     out.mkdir()
     (out / "cradle.stl").write_text("a previous, passing build")
-    with pytest.raises(CheckFailed) as info:
-        build_adapter(load_profile(MI_A2, ["design.mirror.angle_deg=58"]), out)
-    assert any(line.startswith("optics.d_min: ") for line in info.value.failures)
+    done = run_cli(
+        "build", "phones/mi_a2.yaml", "--out", str(tmp_path), "--set", "design.mirror.angle_deg=58"
+    )
+    assert done.returncode == 1, done.stderr
+    assert "FAILED optics.d_min: " in done.stderr and "Traceback" not in done.stderr
     assert [p.name for p in out.iterdir()] == ["cradle.stl"]
+    assert (out / "cradle.stl").read_text() == "a previous, passing build"
     rejected = tmp_path / "mi_a2.rejected"
-    assert not list(rejected.glob("*.stl")) and not list(rejected.glob("*.3mf"))
+    assert not list(tmp_path.rglob("*.3mf")) and not list(rejected.glob("*.stl"))
     facts = _strict((rejected / "report.json").read_text())
     assert facts["status"] == "FAIL" and facts["files_sha256"] == {}
     assert 'class="status FAIL"' in (rejected / "report.html").read_text()
 
 
-def test_cli_quiet_and_check_command(tmp_path):
-    done = run_cli("build", "phones/mi_a2.yaml", "--out", str(tmp_path), "--quiet")
-    assert done.returncode == 0, done.stderr
-    assert done.stdout == "" and done.stderr == ""
+def test_cli_check_command(tmp_path):
     check = run_cli("check", "phones/mi_a2.yaml", "--set", "design.mirror.angle_deg=58")
     assert check.returncode == 1
     assert "FAILED optics.d_min:" in check.stderr and "pass  occlusion.front" in check.stdout

@@ -16,15 +16,13 @@ from adapter.cad.assembly import (
     bed_layout,
     supports,
 )
-from adapter.cad.export import (
-    read_3mf_objects,
-    transformed,
-    write_3mf,
-    write_step,
-    write_stl,
-)
+from adapter.cad.export import transformed
+from adapter.cad.printables import FileWriters, Printable, write_printables, written_failures
 from adapter.cad.validity import mesh_failures, overhang_area_mm2
 from adapter.errors import CheckFailed
+
+PLATE_FILE = "plate.3mf"
+STEP_FILE = "assembly.step"
 
 
 class Timer:
@@ -82,40 +80,20 @@ def plate(
     return out
 
 
-def _file_failures(built: BuiltAdapter, stage: Path) -> list[str]:
-    """The checks on the written files, reloaded."""
+def printables(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> list[Printable]:
+    """The printed parts with their designed volume (the B-rep solid's) and genus."""
+    return [Printable(n, meshes[n], built.solid(n).volume, built.genus(n)) for n in PRINTED_PARTS]
+
+
+def file_failures(built: BuiltAdapter, folder: Path) -> list[str]:
+    """The checks of a written build folder, reloaded: the STL files and the 3MF plate
+    (`written_failures`) and the names in the STEP assembly."""
     from build123d import import_step
 
-    out = []
     p = built.design.printer
-    for n in PRINTED_PARTS:
-        mesh = trimesh.load_mesh(stage / f"{n}.stl", file_type="stl")
-        out += [
-            f"file-{f}"
-            for f in mesh_failures(
-                n,
-                mesh,
-                built.solid(n).volume,
-                built.genus(n),
-                (p.bed_x_mm, p.bed_y_mm),
-                p.max_height_mm,
-            )
-        ]
-    objects = read_3mf_objects(stage / "plate.3mf")
-    if sorted(objects) != sorted(PRINTED_PARTS):
-        out.append(f"3mf-names: {sorted(objects)} vs {sorted(PRINTED_PARTS)}")
-    for n, mesh in objects.items():
-        lo, hi = mesh.bounds
-        if lo[0] < 0 or lo[1] < 0 or hi[0] > p.bed_x_mm or hi[1] > p.bed_y_mm:
-            out.append(
-                f"3mf-{n}-on-bed: {lo[:2]}..{hi[:2]} vs 0..({p.bed_x_mm:g}, {p.bed_y_mm:g}) mm"
-            )
-        if n in PRINTED_PARTS:
-            out += [
-                f"3mf-{f}"
-                for f in mesh_failures(n, mesh, built.solid(n).volume, built.genus(n), None, None)
-            ]
-    step = import_step(stage / "assembly.step")
+    items = printables(built, built.meshes)  # only the designed volume and genus are read
+    out = written_failures(items, folder, PLATE_FILE, (p.bed_x_mm, p.bed_y_mm), p.max_height_mm)
+    step = import_step(folder / STEP_FILE)
     names = sorted(c.label for c in step.children)
     want = sorted([*PRINTED_PARTS, "phone_dummy"])
     if names != want:
@@ -124,21 +102,24 @@ def _file_failures(built: BuiltAdapter, stage: Path) -> list[str]:
 
 
 def export_printables(
-    built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh], folder: Path, timer: Timer
+    built: BuiltAdapter,
+    meshes: dict[str, trimesh.Trimesh],
+    folder: Path,
+    timer: Timer,
+    writers: FileWriters | None = None,
 ) -> list[str]:
     """Write the STL per part, the 3MF plate and the STEP assembly into `folder`, then reload
-    and check them. Returns the names written; raises CheckFailed if a written file fails."""
-    laid = plate(built, meshes)
-    names = []
-    for n in PRINTED_PARTS:
-        timer.run("export-stl", write_stl, meshes[n], folder / f"{n}.stl")
-        names.append(f"{n}.stl")
-    timer.run("export-3mf", write_3mf, laid, folder / "plate.3mf")
-    timer.run("export-step", write_step, built.assembly_solids(0.0), folder / "assembly.step")
-    failures = timer.run("check-files", _file_failures, built, folder)
+    and check them (`writers`: the real writers and `file_failures` unless a test passes its
+    own). Returns the names written; raises CheckFailed if a written file fails."""
+    writers = writers or FileWriters()
+    names = write_printables(
+        printables(built, meshes), plate(built, meshes), folder, PLATE_FILE, writers, timer
+    )
+    timer.run("export-step", writers.step, built.assembly_solids(0.0), folder / STEP_FILE)
+    failures = timer.run("check-files", writers.check or file_failures, built, folder)
     if failures:
         raise CheckFailed([f"print.files: {f}" for f in failures])
-    return [*names, "plate.3mf", "assembly.step"]
+    return [*names, STEP_FILE]
 
 
 def build_report(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> dict:

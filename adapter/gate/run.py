@@ -207,6 +207,18 @@ def _occlusion_checks(occ: dict[float, dict[str, BundleResult]]) -> list[Check]:
     return out
 
 
+def print_check(print_failures: list[str]) -> Check:
+    """The printability check from the printed parts' mesh failures (empty when valid)."""
+    return Check(
+        "print.parts",
+        not print_failures,
+        "valid" if not print_failures else f"{len(print_failures)} problems",
+        f"one valid watertight solid of the designed genus per part "
+        f"({', '.join(PRINTED_PARTS)}), on the bed",
+        "; ".join(print_failures),
+    )
+
+
 def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
     """Run every check on a built (and tessellated) adapter. `print_failures` are the mesh
     validity failures already found for the printed parts (empty when valid)."""
@@ -248,16 +260,7 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
     checks += _occlusion_checks(occ)
     seconds["occlusion"] = time.perf_counter() - t0
 
-    checks.append(
-        Check(
-            "print.parts",
-            not print_failures,
-            "valid" if not print_failures else f"{len(print_failures)} problems",
-            f"one valid watertight solid of the designed genus per part "
-            f"({', '.join(PRINTED_PARTS)}), on the bed",
-            "; ".join(print_failures),
-        )
-    )
+    checks.append(print_check(print_failures))
     return GateResult(
         tuple(checks), result, by_offset, poses, occ, rigs[0.0], views_at[0.0], seconds
     )
