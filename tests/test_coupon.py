@@ -13,9 +13,9 @@ import trimesh
 from cad_profiles import BASE, PHONES
 
 from adapter.cad import coupon
-from adapter.cad.assembly import build_parts
-from adapter.cad.export import read_3mf_objects, tessellate
-from adapter.cad.validity import intersection_volume
+from adapter.cad.export import read_3mf_objects, tessellate, write_3mf
+from adapter.cad.printables import Printable, written_failures
+from adapter.cad.validity import genus, intersection_volume
 from adapter.cli import main
 from adapter.design import resolve
 from adapter.errors import CheckFailed
@@ -41,21 +41,24 @@ def _outside(mesh, point) -> bool:
     return intersection_volume(_probe(point), mesh) < 1e-12
 
 
-@pytest.fixture(scope="module")
-def design():
-    return resolve(load_profile(BASE))
+pytestmark = pytest.mark.cad
 
 
 @pytest.fixture(scope="module")
-def written(design, tmp_path_factory):
+def design(mi_a2):
+    return mi_a2.design
+
+
+@pytest.fixture(scope="module")
+def written(mi_a2, tmp_path_factory):
     folder = tmp_path_factory.mktemp("coupon") / "mi_a2" / "coupon"
-    report = coupon.run_coupon(design, folder)
+    report = coupon.write_coupon(mi_a2.built, folder)
     return folder, report
 
 
 @pytest.fixture(scope="module")
-def pieces(design):
-    built = build_parts(design)
+def pieces(mi_a2):
+    built = mi_a2.built
     return built, {p.name: (p, tessellate(p.solid)) for p in coupon.coupon_pieces(built)}
 
 
@@ -194,6 +197,7 @@ def test_rail_and_slider_have_the_slider_fit(pieces, design):
     assert lo <= rz.min() + 1e-6 and hi >= rz.max() - 1e-6
 
 
+@pytest.mark.slicer
 @pytest.mark.skipif(SLICER is None, reason="prusa-slicer is not installed")
 def test_coupon_slices(written, tmp_path):
     folder, _ = written
@@ -211,11 +215,11 @@ def test_coupon_slices(written, tmp_path):
     assert "G1" in gcode.read_text(errors="replace")
 
 
-def test_a_failed_check_leaves_nothing(design, tmp_path, monkeypatch):
-    monkeypatch.setattr(coupon, "MAX_COUPON_MASS_G", 0.1)
+def test_a_failed_check_leaves_nothing(mi_a2, tmp_path):
     target = tmp_path / "mi_a2" / "coupon"
-    with pytest.raises(CheckFailed):
-        coupon.run_coupon(design, target)
+    with pytest.raises(CheckFailed) as info:
+        coupon.write_coupon(mi_a2.built, target, max_mass_g=0.1)
+    assert [f for f in info.value.failures if f.startswith("coupon-mass: ")]
     assert not target.exists()
     assert not (tmp_path / "mi_a2").exists() or not any((tmp_path / "mi_a2").iterdir())
 
@@ -226,11 +230,41 @@ def test_command_writes_the_coupon(tmp_path, capsys):
     assert "g of PLA" in capsys.readouterr().out
 
 
+def test_designed_genus_is_the_check_not_the_mesh(written, pieces, tmp_path):
+    """The written files are checked against the designed genus: one more than the mesh has
+    fails, and each piece's designed genus is what its file holds."""
+    folder, report = written
+    built, got = pieces
+    for n in report["pieces"]:
+        mesh = trimesh.load_mesh(folder / f"coupon_{n}.stl", file_type="stl")
+        assert genus(mesh) == coupon.piece_genus(built, n) == report["pieces"][n]["genus"], n
+    p = built.design.printer
+    piece, mesh = got["pocket"]
+    designed = coupon.piece_genus(built, "pocket")
+    wrong = [Printable("coupon_pocket", mesh, piece.solid.volume, designed + 1)]
+    shutil.copy(folder / "coupon_pocket.stl", tmp_path / "coupon_pocket.stl")
+    write_3mf([("coupon_pocket", mesh)], tmp_path / "one.3mf")
+    failures = written_failures(wrong, tmp_path, "one.3mf", (p.bed_x_mm, p.bed_y_mm), 1e3)
+    assert any(f.startswith("file-coupon_pocket-genus: ") for f in failures), failures
+
+
 @pytest.mark.parametrize("path", PHONES, ids=lambda p: p.stem)
-def test_every_phone_has_a_coupon(path, tmp_path):
+def test_the_cradle_end_genus_of_the_whole_cradle_is_the_cradles(path):
+    """Sliced at its open end, the 'slice' is the whole cradle: the coupon's count of openings
+    agrees with the sizing stage's own count (two independent counts, sizing only)."""
+    from adapter.sizing.parts import resolve_dims
+
+    dims = resolve_dims(resolve(load_profile(path)))
+    assert coupon.cradle_end_genus(dims, -dims.cradle.length_mm) == dims.cradle.genus
+    # the end slice holds fewer openings than the whole (the far window or a keep-out cut)
+    assert coupon.cradle_end_genus(dims, coupon.cradle_end_y_mm(dims)) < dims.cradle.genus
+
+
+@pytest.mark.parametrize("path", PHONES, ids=lambda p: p.stem)
+def test_every_phone_has_a_coupon(path, builds, tmp_path):
     """Every profile in phones/ gives a coupon of single watertight bodies under 15 g."""
     folder = tmp_path / path.stem / "coupon"
-    report = coupon.run_coupon(resolve(load_profile(path)), folder)
+    report = coupon.write_coupon(builds.get(path).built, folder)
     assert report["mass_g"] < 15.0
     names = sorted(report["pieces"])
     assert "pocket" in names and "rail" in names and "slider" in names

@@ -31,9 +31,10 @@ from build123d import Solid
 from adapter.cad.arm import print2part_arm
 from adapter.cad.assembly import BuiltAdapter, bed_layout, build_parts
 from adapter.cad.cradle import print2part_cradle
-from adapter.cad.export import read_3mf_objects, tessellate, transformed, write_3mf, write_stl
+from adapter.cad.export import tessellate, transformed
 from adapter.cad.geom import box, loc, one_solid
-from adapter.cad.validity import genus, mesh_failures
+from adapter.cad.printables import FileWriters, Printable, write_printables, written_failures
+from adapter.cad.validity import mesh_failures
 from adapter.design import CameraName, ResolvedDesign
 from adapter.errors import CheckFailed
 from adapter.outputs import staged_dir
@@ -113,6 +114,53 @@ def pocket_box_mm(d: ArmDims) -> tuple[tuple, tuple, float]:
     lo = (-d.rim_half_mm - ov, -d.rim_half_mm - ov, d.rear_n_mm)
     hi = (d.rim_half_mm + ov, d.rim_half_mm + ov, d.lip_top_n_mm + ov)
     return lo, hi, d.lip_inner_half_mm - SEAT_LEDGE_BEYOND_LIP_MM
+
+
+def cradle_end_genus(dims: PartDims, y0_mm: float) -> int:
+    """Designed genus of the cradle above y = `y0_mm` (phone frame), from the dims the cradle
+    is built from, as `resolve_dims` counts the full cradle's: the cavity's openings, merged
+    where they meet, less one, plus the phone clamp's if its screw is in the slice. The slice's
+    cut face is one opening (`cut`); a window, keep-out cut or view cut-back reaching below
+    `y0_mm` runs into it."""
+    c = dims.cradle
+    parent: dict[str, str] = {"cut": "cut"}
+
+    def find(k: str) -> str:
+        while parent[k] != k:
+            k = parent[k]
+        return k
+
+    def union(a: str, b: str) -> None:
+        parent[find(a)] = find(b)
+
+    steps = {f"step-{i}": v for i, v in enumerate(c.view_cuts)}
+    for key, v in steps.items():
+        parent[key] = key
+        if v.y_start_mm <= y0_mm:
+            union(key, "cut")
+    for n, w in c.windows.items():
+        if w.hi[1] <= y0_mm:
+            continue
+        key = f"window-{n}"
+        parent[key] = key
+        if w.lo[1] <= y0_mm:
+            union(key, "cut")
+        for s_key, v in steps.items():
+            if v.y_start_mm < w.hi[1] and v.sign * w.hi[2] > 0:  # the step takes it in
+                union(key, s_key)
+    for i, cut in enumerate(c.keep_out_cuts):
+        if cut.hi[1] <= y0_mm:
+            continue
+        key = f"keep-out-{i}"
+        parent[key] = key
+        if cut.lo[1] <= y0_mm:
+            union(key, "cut")
+        for s_key, v in steps.items():
+            if cut.hi[1] > v.y_start_mm:  # nothing above it there: one opening with the step
+                union(key, s_key)
+    openings = {find(k) for k in parent}
+    clamp = c.clamp.genus if c.clamp_y_mm > y0_mm else 0
+    return len(openings) - 1 + clamp
 
 
 def _cradle_end(built: BuiltAdapter) -> list[tuple[str, Solid]]:
@@ -197,6 +245,24 @@ def coupon_pieces(built: BuiltAdapter) -> list[Piece]:
 
 MAX_COUPON_MASS_G = 15.0
 """The coupon must stay a few-minute, few-gram print."""
+COUPON_PLATE_FILE = "coupon.3mf"
+
+
+def piece_genus(built: BuiltAdapter, name: str) -> int:
+    """The designed genus of a coupon piece, from the dims its part is built from (never the
+    mesh's own): the pocket's seat is open through its middle (or, with no middle left out, by
+    the push-out hole); the slider is the carriage, its clamp's genus; the rail has none; the
+    cradle end is counted by `cradle_end_genus`."""
+    d = built.arms[f"arm_{COUPON_CAMERA}"].dims
+    if name == "pocket":
+        return 1
+    if name == "slider":
+        return d.clamp.genus
+    if name == "rail":
+        return 0
+    if name == "cradle_end":
+        return cradle_end_genus(built.dims, cradle_end_y_mm(built.dims))
+    raise ValueError(f"coupon piece {name!r} has no designed genus (the cradle end fell apart)")
 
 
 def coupon_meshes(built: BuiltAdapter) -> dict[str, tuple[Piece, trimesh.Trimesh]]:
@@ -214,43 +280,60 @@ def coupon_meshes(built: BuiltAdapter) -> dict[str, tuple[Piece, trimesh.Trimesh
 
 
 def run_coupon(design: ResolvedDesign, out_dir: Path) -> dict:
-    """Build the coupon for `design`, check it and write one STL per piece, a 3MF plate and
-    coupon.json into `out_dir` (swapped in whole, or left untouched on failure). Returns the
-    report. Raises CheckFailed or ProfileError."""
+    """Build the parts for `design`, then `write_coupon`. Raises CheckFailed or ProfileError."""
     try:
         built = build_parts(design)
+    except ValueError as exc:
+        raise CheckFailed([f"coupon-solid: {exc} vs one valid solid"]) from exc
+    return write_coupon(built, out_dir)
+
+
+def write_coupon(
+    built: BuiltAdapter,
+    out_dir: Path,
+    *,
+    max_mass_g: float = MAX_COUPON_MASS_G,
+    writers: FileWriters | None = None,
+) -> dict:
+    """Cut the coupon from built (not necessarily tessellated) parts, check it and write one
+    STL per piece, a 3MF plate and coupon.json into `out_dir` (swapped in whole, or left
+    untouched on failure): each piece a valid solid, its mesh and its written file of the
+    designed genus, the whole under `max_mass_g`. Returns the report. Raises CheckFailed."""
+    design = built.design
+    writers = writers or FileWriters()
+    try:
         pieces = coupon_meshes(built)
+        items = [
+            Printable(f"coupon_{n}", m, piece.solid.volume, piece_genus(built, n))
+            for n, (piece, m) in pieces.items()
+        ]
     except ValueError as exc:
         raise CheckFailed([f"coupon-solid: {exc} vs one valid solid"]) from exc
     p = design.printer
+    bed = (p.bed_x_mm, p.bed_y_mm)
     failures = []
-    for name, (piece, mesh) in pieces.items():
+    for (name, (piece, _)), item in zip(pieces.items(), items, strict=True):
         if not piece.solid.is_valid:
             failures.append(f"coupon-{name}-valid: invalid solid vs valid")
         failures += mesh_failures(
-            f"coupon-{name}",
-            mesh,
-            piece.solid.volume,
-            genus(mesh),
-            (p.bed_x_mm, p.bed_y_mm),
-            p.max_height_mm,
+            item.name, item.mesh, item.volume_mm3, item.genus, bed, p.max_height_mm
         )
-    volume = sum(piece.solid.volume for piece, _ in pieces.values())
+    volume = sum(item.volume_mm3 for item in items)
     density = design.printer.filament_density_g_cm3
     mass = volume / 1000 * density
-    if mass > MAX_COUPON_MASS_G:
-        failures.append(f"coupon-mass: {mass:.1f} g vs <= {MAX_COUPON_MASS_G:g} g")
-    sizes = {n: tuple(m.extents[:2]) for n, (_, m) in pieces.items()}
-    centres = bed_layout(sizes, (p.bed_x_mm, p.bed_y_mm))
+    if mass > max_mass_g:
+        failures.append(f"coupon-mass: {mass:.1f} g vs <= {max_mass_g:g} g")
+    sizes = {item.name: tuple(item.mesh.extents[:2]) for item in items}
+    centres = bed_layout(sizes, bed)
     if centres is None:
         failures.append(f"coupon-bed-layout: {sizes} vs bed {p.bed_x_mm:g} x {p.bed_y_mm:g} mm")
     if failures:
         raise CheckFailed(failures)
     laid = []
-    for n, (_, m) in pieces.items():
-        m2 = m.copy()
-        m2.apply_translation((centres[n][0], centres[n][1], 0.0))
-        laid.append((f"coupon_{n}", m2))
+    for item in items:
+        m2 = item.mesh.copy()
+        m2.apply_translation((centres[item.name][0], centres[item.name][1], 0.0))
+        laid.append((item.name, m2))
     report = {
         "phone": design.phone_name,
         "profile_sha256": design.profile_digest,
@@ -260,12 +343,12 @@ def run_coupon(design: ResolvedDesign, out_dir: Path) -> dict:
         "mass_g": round(mass, 3),
         "pieces": {
             n: {
-                "volume_mm3": round(piece.solid.volume, 3),
-                "mass_g": round(piece.solid.volume / 1000 * density, 3),
-                "print_size_mm": [round(float(x), 2) for x in m.extents],
-                "genus": genus(m),
+                "volume_mm3": round(item.volume_mm3, 3),
+                "mass_g": round(item.volume_mm3 / 1000 * density, 3),
+                "print_size_mm": [round(float(x), 2) for x in item.mesh.extents],
+                "genus": item.genus,
             }
-            for n, (piece, m) in pieces.items()
+            for n, item in zip(pieces, items, strict=True)
         },
         "fits": {
             "phone_clearance_mm": design.fits.phone_clearance_mm,
@@ -274,26 +357,8 @@ def run_coupon(design: ResolvedDesign, out_dir: Path) -> dict:
         },
     }
     with staged_dir(out_dir) as stage:
-        for n, (_, m) in pieces.items():
-            write_stl(m, stage / f"coupon_{n}.stl")
-        write_3mf(laid, stage / "coupon.3mf")
-        failures = []
-        for n, (piece, m) in pieces.items():
-            mesh = trimesh.load_mesh(stage / f"coupon_{n}.stl", file_type="stl")
-            failures += [
-                f"file-{f}"
-                for f in mesh_failures(
-                    f"coupon-{n}",
-                    mesh,
-                    piece.solid.volume,
-                    genus(m),
-                    (p.bed_x_mm, p.bed_y_mm),
-                    p.max_height_mm,
-                )
-            ]
-        objects = read_3mf_objects(stage / "coupon.3mf")
-        if sorted(objects) != sorted(n for n, _ in laid):
-            failures.append(f"coupon-3mf-names: {sorted(objects)}")
+        write_printables(items, laid, stage, COUPON_PLATE_FILE, writers)
+        failures = written_failures(items, stage, COUPON_PLATE_FILE, bed, p.max_height_mm)
         if failures:
             raise CheckFailed(failures)
         (stage / "coupon.json").write_text(json.dumps(report, indent=2, sort_keys=True) + "\n")
