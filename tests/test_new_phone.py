@@ -200,26 +200,23 @@ def test_every_schema_field_without_a_default_is_in_the_template_or_the_base(lib
             assert leaf in text, f"{leaf} (from the base) is not mentioned in the template"
 
 
-def test_filled_in_template_validates(lib):
+def fill_in_template(lib: Path) -> Path:
+    """Write the template for `pixel_test` into `lib` and fill it in with the Pixel 7's
+    numbers (`PIXEL_7`); returns its path."""
     target, _ = write_new_phone("pixel_test", lib)
     data = read_yaml_text(target.read_text(), str(target))
     for path, value in PIXEL_7.items():
         _set(data, path, value)
     assert _null_leaves(data) == ["cameras.front.bump"]
     target.write_text(yaml.safe_dump(data, sort_keys=False))
-    loaded = load_profile(target)
+    return target
+
+
+def test_filled_in_template_validates(lib):
+    loaded = load_profile(fill_in_template(lib))
     assert loaded.profile.phone.body.width_mm == 73.2
     assert loaded.profile.targets.subject_height_m == 1.8  # from the copied base
     assert 0 < estimated_pct(loaded.profile) < 100
-    # ... and it builds: the CAD makes valid parts for it (the gate's optics verdict depends on
-    # the mirror design the template pre-fills, so only the CAD's own checks are asserted)
-    from adapter.cad.assembly import build_parts, tessellate_all
-    from adapter.cad.stages import part_failures, print_meshes
-    from adapter.design import resolve
-
-    built = build_parts(resolve(loaded))
-    tessellate_all(built)
-    assert part_failures(built, print_meshes(built)) == []
 
 
 def test_refuses_to_overwrite(lib, capsys):

@@ -15,6 +15,8 @@ from adapter.gate.occlusion import (
     trace,
 )
 
+pytestmark = pytest.mark.cad
+
 
 def _bundle() -> Bundle:
     # Camera at the origin looking +z; a 20 mm square mirror in the plane z = 30 at 45 deg

@@ -57,3 +57,39 @@ def test_analysis_never_imports_the_cad_or_adapter():
             ):
                 offenders.append(f"{path.name}:{n}: {line.strip()}")
     assert not offenders
+
+
+CAD_IMPORT = re.compile(r"^\s*(from|import)\s+(build123d|OCP|adapter\.(cad|build|gate))\b", re.M)
+CAD_COMMAND = re.compile(r"\b(run_cli|main)\(\s*\[?\s*\"(build|check|coupon)\"")
+LANES = {
+    "cad": lambda text: CAD_IMPORT.search(text) or CAD_COMMAND.search(text),
+    "slicer": lambda text: "prusa-slicer" in text,
+    "browser": lambda text: "chromium." in text,
+}
+
+
+def test_every_test_module_is_in_its_lanes():
+    """A module that builds CAD (imports it or runs a command that does) carries
+    `pytestmark = pytest.mark.cad`; one that drives the slicer or the browser carries that
+    mark on the module or on each test that does (the fast lane is -m "not cad and not slow")."""
+    missing = []
+    for path in sorted((ROOT / "tests").glob("test_*.py")):
+        text = path.read_text()
+        if path.name == "test_project.py":
+            continue  # this rule's own patterns are in it
+        stmt = re.search(r"^pytestmark\s*=\s*(\[.*?^\]|.*?$)", text, re.M | re.S)
+        module_marks = set(re.findall(r"pytest\.mark\.(\w+)", stmt.group(1) if stmt else ""))
+        for lane, needs in LANES.items():
+            if not needs(text):
+                continue
+            if lane == "cad" and "cad" not in module_marks:
+                missing.append(f"{path.name}: pytestmark = pytest.mark.cad")
+            elif lane != "cad" and lane not in module_marks and f"mark.{lane}" not in text:
+                missing.append(f"{path.name}: pytest.mark.{lane}")
+    assert not missing, missing
+
+
+def test_the_lane_rule_sees_a_cad_module():
+    assert LANES["cad"]("import numpy\nfrom adapter.cad.arm import build_arm\n")
+    assert LANES["cad"]('    done = run_cli("build", "phones/mi_a2.yaml")')
+    assert not LANES["cad"]("x = \"'build123d' in sys.modules\"\nfrom adapter.design import x")

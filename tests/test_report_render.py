@@ -78,6 +78,7 @@ def test_table_rows_must_match_headers():
         Table(("a", "b"), (("1",),))
 
 
+@pytest.mark.browser
 @pytest.mark.skipif(
     chromium.CHROMIUM is None, reason="chromium not installed (.ci/run installs it)"
 )
