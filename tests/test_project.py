@@ -59,7 +59,9 @@ def test_analysis_never_imports_the_cad_or_adapter():
     assert not offenders
 
 
-CAD_IMPORT = re.compile(r"^\s*(from|import)\s+(build123d|OCP|adapter\.(cad|build|gate))\b", re.M)
+CAD_IMPORT = re.compile(
+    r"^\s*(from|import)\s+(build123d|OCP|adapter\.(cad|build|gate|sweep))\b", re.M
+)
 CAD_COMMAND = re.compile(r"\b(run_cli|main)\(\s*\[?\s*\"(build|check|coupon)\"")
 LANES = {
     "cad": lambda text: CAD_IMPORT.search(text) or CAD_COMMAND.search(text),

@@ -7,6 +7,8 @@ import pytest
 
 from adapter.sweep import sweep
 
+pytestmark = pytest.mark.cad  # every sweep profile is built, gated and exported
+
 SEED = 2026
 
 
