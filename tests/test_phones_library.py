@@ -72,13 +72,16 @@ def test_cameras_sit_on_their_faces(path):
         assert 0 < cam.optical_centre.from_top_mm < profile.phone.body.height_mm / 2
 
 
-def test_mi_a2_resolves_as_before_the_refactor():
-    # tests/golden/mi_a2_resolved.json is the PRE-REFACTOR resolution: generated once from
-    # phones/mi_a2.yaml at commit 92966ac (before `extends: base/common.yaml`). Never
-    # regenerate it to make this pass: a difference means the refactor changed the phone.
-    golden = json.loads((ROOT / "tests" / "golden" / "mi_a2_resolved.json").read_text())
+def test_mi_a2_resolves_as_its_golden_file():
+    # tests/golden/mi_a2_resolved.json pins the Mi A2's resolution (first made before the
+    # profile moved onto `extends: base/common.yaml`). A difference means the phone changed:
+    # see tests/golden/README.md (regenerate with tests/golden/regen.py only for a meant change).
+    from tests.golden import regen
+
+    text = (ROOT / "tests" / "golden" / "mi_a2_resolved.json").read_text()
     loaded = load_profile(PHONES / "mi_a2.yaml")
-    assert loaded.profile.model_dump(mode="json") == golden
+    assert loaded.profile.model_dump(mode="json") == json.loads(text)
+    assert regen.mi_a2_resolved() == text  # the script writes exactly the file compared
     assert len(loaded.chain) == 2
 
 
