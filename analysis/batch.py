@@ -16,6 +16,7 @@ import numpy as np
 from analysis.common_view import centred_dmin, segment_rows, stereo_frame
 from analysis.layout import FOLD, folded_mirror2phone
 from analysis.rig import CameraPose, Occluder
+from analysis.views import BASE_ROWS
 
 
 @dataclass(frozen=True)
@@ -60,7 +61,7 @@ def layout_rows(
     fr_r = fr[None] - 2 * (fr[None] * n[:, None]).sum(-1)[..., None] * n[:, None]
     fr_r = _unit(fr_r)
     normals = np.concatenate([en, fr_r, n[:, None]], axis=1)
-    offs = -(normals[:, :8] * cv[:, None]).sum(-1)
+    offs = -(normals[:, : BASE_ROWS - 1] * cv[:, None]).sum(-1)  # all but the mirror plane
     offs = np.concatenate([offs, -(n * m).sum(-1)[:, None]], axis=1)
     rows = np.concatenate([normals, offs[..., None]], axis=-1)
     if occluders:

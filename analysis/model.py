@@ -23,14 +23,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
 from analysis.common_view import centred_dmin, free_dmin, segment_rows, stereo_frame
 from analysis.metrics import axis_angle_deg, depth_resolution, figure_plane_fov_deg
 from analysis.reflection import householder
-from analysis.rig import Rig
+from analysis.rig import Rig, pair, vec3
 from analysis.views import (
+    BASE_ROWS,
     View,
     halfspace_rows,
     image_fill_fraction,
@@ -132,7 +134,7 @@ def row_bound(
         side = "side rays"
         if abs(n @ e) >= abs(n @ k):
             side = "inner rays" if np.sign(n @ e) == sigma else "outer rays"
-        cat = "real FOV" if label.startswith("real FOV") else "occluder" if r >= 9 else side
+        cat = "real FOV" if label.startswith("real FOV") else "occluder" if r >= BASE_ROWS else side
         label = f"{label}, {side}"
     return cat, f"{view.name} view: {label} (subject's {end} end)"
 
@@ -142,10 +144,10 @@ def _view_result(view: View, w, e, o, fig_fov: float) -> ViewResult:
     toward = -sigma * e
     fig = wedge_deg(view, w, toward)
     across = wedge_deg(view, w, np.cross(w, e))
-    common = dict(
+    common: dict[str, Any] = dict(
         name=view.name,
-        virtual_centre_mm=tuple(float(x) for x in view.centre_mm),
-        virtual_axis=tuple(float(x) for x in view.axis),
+        virtual_centre_mm=vec3(view.centre_mm),
+        virtual_axis=vec3(view.axis),
         flip_image_axis="x",
         real_figure_plane_fov_deg=fig_fov,
         image_fill_pct=100 * image_fill_fraction(view),
@@ -217,7 +219,7 @@ def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
     h_mm = rig.subject_height_m * 1000
     fig_fovs = [figure_plane_fov_deg(v, e if ok else v.axis) for v in views]
     empty = [v.empty_reason for v in views if v.empty_reason]
-    none = dict(
+    none: dict[str, Any] = dict(
         d_min_m=None,
         d_min_bound=None,
         d_min_detail=None,
@@ -228,13 +230,13 @@ def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
         segment_40cm_error_pct=None,
     )
     if not ok:
-        vr = tuple(
+        vr = pair(
             ViewResult(
                 v.name,
                 v.empty_reason is None,
                 v.empty_reason,
-                tuple(map(float, v.centre_mm)),
-                tuple(map(float, v.axis)),
+                vec3(v.centre_mm),
+                vec3(v.axis),
                 "x",
                 ff,
                 None,
@@ -261,8 +263,8 @@ def evaluate(rig: Rig, subject_direction=None) -> ModelResult:
             dz_per_px_mm=depth_resolution(f_px, baseline, None),
             **none,
         )
-    vr = tuple(_view_result(v, w, e, o, ff) for v, ff in zip(views, fig_fovs, strict=True))
-    direction = tuple(float(x) for x in e)
+    vr = pair(_view_result(v, w, e, o, ff) for v, ff in zip(views, fig_fovs, strict=True))
+    direction = vec3(e)
     if empty:
         return ModelResult(
             vr,

@@ -115,7 +115,7 @@ def ray_diagram(
                 color=col,
                 label=f"{view.name} virtual camera" if ax is ax1 else None,
             )
-            if vr.inner_ray_deg is None:
+            if vr.inner_ray_deg is None or vr.outer_ray_deg is None:
                 continue
             sigma = 1.0 if vc[1] >= 0 else -1.0
             reach = (150.0 if ax is ax1 else reach_m * 1000) / scale
@@ -133,12 +133,12 @@ def ray_diagram(
                         hit = vc + t * d2
                         ax.plot(*np.array([rc, hit]).T, color=col, lw=0.8)
                         ax.plot(*np.array([vc, hit]).T, color=col, lw=0.6, ls=":")
-            tri = np.array(tri)
-            ax.fill(tri[:, 0], tri[:, 1], color=col, alpha=0.15)
+            corners = np.array(tri)
+            ax.fill(corners[:, 0], corners[:, 1], color=col, alpha=0.15)
         if ax is ax2:
             tris = []
             for view, vr in zip(views, result.views, strict=True):
-                if vr.inner_ray_deg is None:
+                if vr.inner_ray_deg is None or vr.outer_ray_deg is None:
                     break
                 vc = to2(view.centre_mm)[0] / 1000
                 sigma = 1.0 if vc[1] >= 0 else -1.0

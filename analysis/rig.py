@@ -9,9 +9,25 @@ designed rig and, later, one measured from the generated geometry.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
+
+T = TypeVar("T")
+
+
+def pair(items: Iterable[T]) -> tuple[T, T]:
+    """The two items of a per-view sequence, as a pair (raises ValueError for any other count)."""
+    first, second = items
+    return first, second
+
+
+def vec3(v) -> tuple[float, float, float]:
+    """A 3-vector as a tuple of floats (for results that must not hold numpy scalars)."""
+    x, y, z = (float(t) for t in v)
+    return x, y, z
 
 
 def _check_rigid(name: str, m: np.ndarray) -> np.ndarray:
@@ -178,15 +194,15 @@ class Rig:
 
     def moved(self, motion: np.ndarray) -> Rig:
         """The same rig after the rigid motion `motion` (4x4, new-frame-from-old)."""
-        cams = tuple(
+        cams = pair(
             CameraPose(
                 c.name, motion @ c.camera2phone, c.hfov_deg, c.vfov_deg, c.width_px, c.height_px
             )
             for c in self.cameras
         )
-        mirs = tuple(
+        mirs = pair(
             MirrorPose(m.name, motion @ m.mirror2phone, m.size_u_mm, m.size_v_mm)
             for m in self.mirrors
         )
-        occ = tuple(tuple(o.moved(motion) for o in per) for per in self.occluders)
+        occ = pair(tuple(o.moved(motion) for o in per) for per in self.occluders)
         return Rig(cams, mirs, self.subject_height_m, occ)

@@ -25,10 +25,21 @@ from dataclasses import dataclass
 import numpy as np
 
 from analysis.reflection import virtual_camera
-from analysis.rig import FRUSTUM_LABELS, MIRROR_EDGE_LABELS, CameraPose, MirrorPose, Occluder, Rig
+from analysis.rig import (
+    FRUSTUM_LABELS,
+    MIRROR_EDGE_LABELS,
+    CameraPose,
+    MirrorPose,
+    Occluder,
+    Rig,
+    pair,
+)
 
 MIRROR_PLANE_LABEL = "mirror plane (reflective side)"
 HALFSPACE_LABELS = (*MIRROR_EDGE_LABELS, *FRUSTUM_LABELS, MIRROR_PLANE_LABEL)
+BASE_ROWS = len(HALFSPACE_LABELS)
+"""Rows of a view's half-spaces before its occluders: the mirror's 4 edges, the real camera's
+4 frustum planes (reflected) and the mirror plane, in that order (9)."""
 """Row order of `View.halfspaces` (and of the batched arrays in `analysis.batch`)."""
 
 _EPS = 1e-9
@@ -170,9 +181,9 @@ def halfspace_rows(
     fr = fr - 2.0 * (fr @ nrm)[:, None] * nrm
     normals = np.vstack([edges, fr])
     normals /= np.sqrt(np.einsum("ij,ij->i", normals, normals))[:, None]
-    rows = np.empty((9, 4))
-    rows[:8, :3], rows[:8, 3] = normals, -(normals @ c_virtual)
-    rows[8, :3], rows[8, 3] = nrm, -nrm @ m
+    rows = np.empty((BASE_ROWS, 4))
+    rows[:-1, :3], rows[:-1, 3] = normals, -(normals @ c_virtual)  # edges and frustum
+    rows[-1, :3], rows[-1, 3] = nrm, -nrm @ m  # the mirror plane
     if occluders:
         rows = np.vstack([rows, [occluder_row(o, c_virtual) for o in occluders]])
     return rows, c_virtual
@@ -180,7 +191,7 @@ def halfspace_rows(
 
 def rig_views(rig: Rig) -> tuple[View, View]:
     """Both views of a rig, with their occluders."""
-    return tuple(
+    return pair(
         make_view(c, m, o) for c, m, o in zip(rig.cameras, rig.mirrors, rig.occluders, strict=True)
     )
 

@@ -30,7 +30,7 @@ from adapter.optics import subject_direction
 from analysis import model
 from analysis.model import ModelResult
 from analysis.rig import Rig
-from analysis.views import View, clip_polygon, rig_views
+from analysis.views import BASE_ROWS, View, clip_polygon, rig_views
 
 POSE_TOLERANCE_MM = 0.01
 """Largest allowed distance between a read-back reflecting plane centre and the design's."""
@@ -38,9 +38,6 @@ POSE_TOLERANCE_DEG = 0.01
 """Largest allowed angle between a read-back mirror normal and the design's."""
 SCENE_REACH_MM = 400.0
 """How far past the mirror the view's rays are followed: well beyond the whole adapter."""
-BASE_ROWS = 9
-"""Rows 0-8 of a view's half-spaces are its mirror edges, frustum and mirror plane; the rest are
-occluders (the phone's clamped end edge), which bound the usable aperture too."""
 
 
 @dataclass(frozen=True)
@@ -99,7 +96,8 @@ def _pose_checks(poses: dict[float, dict[str, PoseReading]]) -> list[Check]:
 
 
 def usable_aperture(view: View) -> np.ndarray:
-    """The view's mirror polygon (mirror inside the real FOV) cut by its occluder planes."""
+    """The view's mirror polygon (mirror inside the real FOV) cut by its occluder planes (the
+    rows past `BASE_ROWS`: the phone's clamped end edge, which bounds the aperture too)."""
     poly, labels = view.polygon_mm, list(view.polygon_labels)
     for row in view.halfspaces[BASE_ROWS:]:
         if np.linalg.norm(row[:3]) > 0:

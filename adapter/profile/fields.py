@@ -10,6 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field
+from pydantic.json_schema import JsonDict
 from pydantic_core import PydanticUndefined
 
 UNIT_SUFFIXES = ("_mm", "_deg", "_m", "_px", "_pct", "_g_cm3")
@@ -51,7 +52,7 @@ def choice(
         raise ValueError(f"default {default!r} for {description!r} has no reason")
     if reason and not has_default:
         raise ValueError(f"reason given without a default for {description!r}")
-    extra = {"default_reason": reason} if reason else None
+    extra: JsonDict | None = {"default_reason": reason} if reason else None
     text = description if not reason else f"{description} Default {default!r}: {reason}"
     constraints = {k: v for k, v in constraints.items() if v is not None}
     return Field(default, description=text, json_schema_extra=extra, **constraints)

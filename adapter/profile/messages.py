@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import types
 import typing
+from typing import Any
 
 import annotated_types
 from pydantic import BaseModel, ValidationError
@@ -61,13 +62,15 @@ def field_at(root: type[BaseModel], loc: tuple) -> FieldInfo | None:
     return info
 
 
-def _number(x: float) -> str:
+def _number(x: Any) -> str:
+    """A constraint's bound (annotated_types types it only as comparable) as text."""
     return format_value(float(x))
 
 
 def range_rule(info: FieldInfo | None) -> str:
     """'must be between 30 and 75' (or the one-sided form) from a field's constraints."""
-    lo = hi = None
+    lo: Any = None  # annotated_types types each bound only as comparable
+    hi: Any = None
     lo_open = hi_open = False
     for meta in info.metadata if info else ():
         if isinstance(meta, annotated_types.Ge):

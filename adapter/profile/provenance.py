@@ -85,4 +85,10 @@ class Sourced(Strict):
 
     def statuses(self) -> dict[str, Provenance]:
         """Every number of the group with its provenance."""
-        return {leaf: self.status_entry(leaf) for leaf in numeric_leaves(self)}
+        out = {}
+        for leaf in numeric_leaves(self):
+            entry = self.status_entry(leaf)
+            if entry is None:  # the validator refuses such a group: never for a loaded one
+                raise ValueError(f"no provenance for {leaf}")
+            out[leaf] = entry
+        return out

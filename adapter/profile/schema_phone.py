@@ -15,6 +15,13 @@ from adapter.profile.fields import Strict, choice, quantity
 from adapter.profile.provenance import Provenance, Sourced
 
 
+def _given(value: float | None) -> float:
+    """A value the model's validator has already required (None here is a bug of ours)."""
+    if value is None:
+        raise ValueError("a required field of this form is missing")
+    return value
+
+
 class Body(Sourced):
     """The phone's outer body, without case."""
 
@@ -145,12 +152,12 @@ class FieldOfView(Strict):
                 "focal_length_mm with sensor_width_mm and sensor_height_mm "
                 f"(given: {', '.join(sorted(given)) or 'nothing'})"
             )
-        if given == forms[0] and self.vertical_deg > self.horizontal_deg:
+        if given == forms[0] and _given(self.vertical_deg) > _given(self.horizontal_deg):
             raise ValueError(
                 "vertical_deg is larger than horizontal_deg: 'horizontal' is "
                 "across the sensor's long side"
             )
-        if given == forms[2] and self.sensor_height_mm > self.sensor_width_mm:
+        if given == forms[2] and _given(self.sensor_height_mm) > _given(self.sensor_width_mm):
             raise ValueError(
                 "sensor_height_mm is larger than sensor_width_mm: width is the sensor's long side"
             )
@@ -160,14 +167,15 @@ class FieldOfView(Strict):
         """(horizontal, vertical) FOV in degrees; `aspect` = image width / height (>= 1) splits a
         diagonal FOV by the pinhole model."""
         if self.horizontal_deg is not None:
-            return self.horizontal_deg, self.vertical_deg
+            return self.horizontal_deg, _given(self.vertical_deg)
         if self.diagonal_deg is not None:
             half_diag = math.tan(math.radians(self.diagonal_deg) / 2)
             half_h = half_diag * aspect / math.hypot(aspect, 1.0)
             half_v = half_diag / math.hypot(aspect, 1.0)
         else:
-            half_h = self.sensor_width_mm / (2 * self.focal_length_mm)
-            half_v = self.sensor_height_mm / (2 * self.focal_length_mm)
+            f = _given(self.focal_length_mm)
+            half_h = _given(self.sensor_width_mm) / (2 * f)
+            half_v = _given(self.sensor_height_mm) / (2 * f)
         return 2 * math.degrees(math.atan(half_h)), 2 * math.degrees(math.atan(half_v))
 
 
