@@ -27,6 +27,16 @@ def test_readme_quick_start_is_two_commands_and_ci_runs_the_test_one():
     assert commands[1] in ci
 
 
+def test_ci_checks_lint_format_and_types():
+    ci = (ROOT / ".ci" / "run").read_text().splitlines()
+    for line in ("python3 -m ruff check .", "python3 -m ruff format --check .", "python3 -m mypy"):
+        assert line in ci, line
+
+
+def test_readme_gives_the_fast_lane():
+    assert 'pytest -q -m "not cad and not slow"' in (ROOT / "README.md").read_text()
+
+
 def test_readme_first_command_uses_the_default_profile():
     assert "phones/mi_a2.yaml" in _readme_commands()[0]
 
