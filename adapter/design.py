@@ -21,14 +21,11 @@ from adapter.profile.loader import LoadedProfile
 from adapter.profile.schema import Profile
 from adapter.profile.schema_design import Fasteners, Fits, Printer, Targets
 from adapter.profile.schema_phone import Camera
+from analysis.metrics import focal_px
+from analysis.vectors import unit
 
 CameraName = Literal["front", "back"]
 CAMERA_NAMES: tuple[CameraName, CameraName] = ("front", "back")
-
-
-def _unit(v) -> np.ndarray:
-    v = np.asarray(v, dtype=float)
-    return v / np.linalg.norm(v)
 
 
 @dataclass(frozen=True)
@@ -66,7 +63,7 @@ class CameraDesign:
     @property
     def focal_px(self) -> float:
         """Focal length in pixels, from the horizontal FOV and the image width (pinhole)."""
-        return self.width_px / (2 * math.tan(math.radians(self.hfov_deg) / 2))
+        return focal_px(self.width_px, self.hfov_deg)
 
     @property
     def figure_plane_fov_deg(self) -> float:
@@ -222,8 +219,8 @@ def design_mirror(
     plane's centre `distance_mm` along the optical axis, folding the view toward +y."""
     beta = math.radians(angle_deg)
     y_hat = np.array([0.0, 1.0, 0.0])
-    normal = _unit(math.sin(beta) * y_hat - math.cos(beta) * camera.axis)
-    v = _unit(math.cos(beta) * y_hat + math.sin(beta) * camera.axis)
+    normal = unit(math.sin(beta) * y_hat - math.cos(beta) * camera.axis)
+    v = unit(math.cos(beta) * y_hat + math.sin(beta) * camera.axis)
     u = np.cross(v, normal)
     return MirrorDesign(
         camera.name,

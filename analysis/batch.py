@@ -16,6 +16,7 @@ import numpy as np
 from analysis.common_view import centred_dmin, segment_rows, stereo_frame
 from analysis.layout import FOLD, folded_mirror2phone
 from analysis.rig import CameraPose, Occluder
+from analysis.vectors import unit
 from analysis.views import BASE_ROWS
 
 
@@ -28,10 +29,6 @@ class BatchResult:
     baseline_mm: np.ndarray
     common_fov_pct: np.ndarray
     row: np.ndarray
-
-
-def _unit(v):
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
 
 
 def layout_rows(
@@ -56,10 +53,10 @@ def layout_rows(
     rel = corners - cv[:, None]
     en = np.cross(rel, np.roll(rel, -1, axis=1))
     flip = np.where(((m - cv)[:, None] * en).sum(-1) >= 0, 1.0, -1.0)
-    en = _unit(en * flip[..., None])
+    en = unit(en * flip[..., None])
     fr = cam.frustum_normals()
     fr_r = fr[None] - 2 * (fr[None] * n[:, None]).sum(-1)[..., None] * n[:, None]
-    fr_r = _unit(fr_r)
+    fr_r = unit(fr_r)
     normals = np.concatenate([en, fr_r, n[:, None]], axis=1)
     offs = -(normals[:, : BASE_ROWS - 1] * cv[:, None]).sum(-1)  # all but the mirror plane
     offs = np.concatenate([offs, -(n * m).sum(-1)[:, None]], axis=1)

@@ -25,13 +25,9 @@ from itertools import combinations
 
 import numpy as np
 
+from analysis.vectors import unit_and_norm
+
 _A_EPS = 1e-12
-
-
-def _unit(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    n = np.linalg.norm(v, axis=-1, keepdims=True)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(n > 0, v / np.where(n > 0, n, 1), 0.0), n[..., 0]
 
 
 def stereo_frame(c0, c1, axis0, axis1, subject_direction=None):
@@ -43,14 +39,14 @@ def stereo_frame(c0, c1, axis0, axis1, subject_direction=None):
     returned vectors are meaningless."""
     c0, c1 = np.asarray(c0, float), np.asarray(c1, float)
     o = (c0 + c1) / 2
-    w, wn = _unit(np.asarray(axis0, float) + np.asarray(axis1, float))
+    w, wn = unit_and_norm(np.asarray(axis0, float) + np.asarray(axis1, float))
     b = c0 - c1
     if subject_direction is not None:
         sd = np.asarray(subject_direction, float)
         b = np.broadcast_to(sd / np.linalg.norm(sd), b.shape)
         # Keep e's sign so that virtual camera 0 sits on its + side, as with the baseline.
         b = b * np.where(np.sum(b * (c0 - c1), axis=-1, keepdims=True) < 0, -1.0, 1.0)
-    e, en = _unit(b - np.sum(b * w, axis=-1, keepdims=True) * w)
+    e, en = unit_and_norm(b - np.sum(b * w, axis=-1, keepdims=True) * w)
     k = np.cross(w, e)
     ok = (wn > 1e-9) & (en > 1e-9 * np.maximum(1.0, np.linalg.norm(b, axis=-1)))
     return o, w, e, k, ok

@@ -10,12 +10,18 @@ import math
 import numpy as np
 
 from analysis.reflection import householder
+from analysis.vectors import unit
+
+
+def focal_px(width_px: float, hfov_deg: float) -> float:
+    """Focal length in pixels of a pinhole camera (square pixels) from its image width and its
+    full horizontal FOV in degrees."""
+    return width_px / (2 * math.tan(math.radians(hfov_deg) / 2))
 
 
 def axis_angle_deg(axis0, axis1) -> float:
     """Angle between two directions, in degrees (0..180)."""
-    a = np.asarray(axis0, float) / np.linalg.norm(axis0)
-    b = np.asarray(axis1, float) / np.linalg.norm(axis1)
+    a, b = unit(axis0), unit(axis1)
     return math.degrees(math.atan2(np.linalg.norm(np.cross(a, b)), float(a @ b)))
 
 

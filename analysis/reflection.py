@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from analysis.vectors import unit
+
 
 def householder(normal) -> np.ndarray:
     """H = I - 2 n n^T for a unit (or any non-zero) normal; raises ValueError for a zero one."""
@@ -24,14 +26,14 @@ def householder(normal) -> np.ndarray:
 
 def reflect_points(points, plane_point, normal) -> np.ndarray:
     """Reflect points (..., 3) across the plane through `plane_point` with `normal`."""
-    n = np.asarray(normal, float) / np.linalg.norm(normal)
+    n = unit(normal)
     p = np.asarray(points, float)
     return p - 2.0 * ((p - plane_point) @ n)[..., None] * n
 
 
 def reflect_directions(directions, normal) -> np.ndarray:
     """Reflect direction vectors (..., 3) across a plane with `normal`."""
-    n = np.asarray(normal, float) / np.linalg.norm(normal)
+    n = unit(normal)
     d = np.asarray(directions, float)
     return d - 2.0 * (d @ n)[..., None] * n
 

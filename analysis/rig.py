@@ -15,6 +15,8 @@ from typing import TypeVar
 
 import numpy as np
 
+from analysis.metrics import focal_px
+
 T = TypeVar("T")
 
 
@@ -82,7 +84,7 @@ class CameraPose:
     @property
     def focal_px(self) -> float:
         """Focal length in pixels (pinhole, square pixels), from the width and the hfov."""
-        return self.width_px / (2 * math.tan(math.radians(self.hfov_deg) / 2))
+        return focal_px(self.width_px, self.hfov_deg)
 
     def frustum_normals(self) -> np.ndarray:
         """(4, 3) inward normals n of the frustum's side planes through the centre: a direction d

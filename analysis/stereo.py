@@ -17,6 +17,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from analysis.metrics import focal_px
+
 
 @dataclass(frozen=True)
 class Intrinsics:
@@ -28,7 +30,7 @@ class Intrinsics:
 
     @property
     def focal_px(self) -> float:
-        return self.width_px / (2 * math.tan(math.radians(self.hfov_deg) / 2))
+        return focal_px(self.width_px, self.hfov_deg)
 
     def matrix(self) -> np.ndarray:
         """K with the principal point at the image centre ((w - 1) / 2, (h - 1) / 2)."""

@@ -21,6 +21,8 @@ from dataclasses import dataclass
 import manifold3d
 import numpy as np
 
+from analysis.vectors import unit
+
 RAY_PITCH_MM = 0.5
 """Grid pitch of the sampled rays on the mirror: < 1/sqrt(2) mm, so a 1 mm obstacle at the
 mirror always meets a ray."""
@@ -57,17 +59,13 @@ class Bundle:
         return np.array(out)
 
 
-def _unit_rows(v: np.ndarray) -> np.ndarray:
-    return v / np.linalg.norm(v, axis=-1, keepdims=True)
-
-
 def bundle_solids(bundle: Bundle) -> tuple[manifold3d.Manifold, manifold3d.Manifold]:
     """(camera-to-mirror, mirror-to-scene) convex solids of the bundle."""
     aperture = bundle.inset_aperture(SURFACE_CLEARANCE_MM)
-    to_mirror = _unit_rows(aperture - bundle.camera_mm)
+    to_mirror = unit(aperture - bundle.camera_mm)
     near = bundle.camera_mm + LENS_CLEARANCE_MM * to_mirror
     far = aperture - SURFACE_CLEARANCE_MM * to_mirror
-    out_dir = _unit_rows(aperture - bundle.virtual_mm)
+    out_dir = unit(aperture - bundle.virtual_mm)
     start = aperture + SURFACE_CLEARANCE_MM * out_dir
     end = aperture + bundle.reach_mm * out_dir
     approach = manifold3d.Manifold.hull_points(np.vstack([near, far]))
@@ -161,8 +159,8 @@ def trace(
     """
     approach, departure = bundle_solids(bundle)
     points = aperture_samples(bundle.aperture_mm)
-    to_mirror = _unit_rows(points - bundle.camera_mm)
-    out_dir = _unit_rows(points - bundle.virtual_mm)
+    to_mirror = unit(points - bundle.camera_mm)
+    out_dir = unit(points - bundle.virtual_mm)
     segments = [
         (
             bundle.camera_mm + LENS_CLEARANCE_MM * to_mirror,
