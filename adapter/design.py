@@ -107,6 +107,22 @@ class MirrorDesign:
 
 
 @dataclass(frozen=True)
+class MirrorStock:
+    """The glass both arms hold: one stock for both cameras (`design.mirror` in the profile)."""
+
+    side_mm: float
+    thickness_mm: float
+    kind: Literal["first_surface", "back_surface"]
+
+    @property
+    def seat_n_mm(self) -> float:
+        """Where the glass's rear face (the seat it rests on) lies along the mirror normal n,
+        from the reflecting plane: a first-surface mirror reflects at its front face, so the
+        glass lies behind the plane (-thickness); a back-surface one at its rear face (0)."""
+        return -self.thickness_mm if self.kind == "first_surface" else 0.0
+
+
+@dataclass(frozen=True)
 class KeepOutDesign:
     """A side-edge zone to leave free, in the phone frame: which face of the body's outline
     (+x, -x, or the clamped end +y / the far end -y) and its span along that edge."""
@@ -142,6 +158,13 @@ class ResolvedDesign:
     camera_window_margin_mm: float
     targets: Targets
     printer: Printer
+
+    @property
+    def mirror_stock(self) -> MirrorStock:
+        """The mirror glass (side, thickness, kind), the same for both arms; a mirror's pose is
+        `mirrors[camera]`."""
+        m = self.mirrors["front"]  # both are cut from the one stock (resolve() makes both)
+        return MirrorStock(m.side_mm, m.thickness_mm, m.kind)
 
 
 class _Frame:

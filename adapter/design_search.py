@@ -18,8 +18,15 @@ import numpy as np
 from adapter.checks import target_checks
 from adapter.design import CAMERA_NAMES, ResolvedDesign, resolve
 from adapter.errors import ProfileError
-from adapter.optics import body_edge_occluders, camera_pose, design_rig, subject_direction
+from adapter.optics import (
+    body_edge_occluders,
+    camera_pose,
+    design_rig,
+    search_space,
+    subject_direction,
+)
 from adapter.profile.loader import LoadedProfile, load_profile
+from adapter.profile.ranges import schema_range
 from analysis import layout_search, model
 
 ANGLE_KEY, DISTANCE_KEY, SIDE_KEY = (
@@ -27,7 +34,7 @@ ANGLE_KEY, DISTANCE_KEY, SIDE_KEY = (
     "design.mirror.distance_mm",
     "design.mirror.side_mm",
 )
-SIDE_LIMITS_MM = (10.0, 60.0)  # the schema's range for design.mirror.side_mm
+SIDE_LIMITS_MM = schema_range(SIDE_KEY)
 
 
 def parse_sizes(text: str, shown: str) -> list[float]:
@@ -91,7 +98,7 @@ def _evaluate(label: str, loaded: LoadedProfile) -> Evaluated:
     design = resolve(loaded)
     r = model.evaluate(design_rig(design), subject_direction(design))
     failed = [c.line() for c in target_checks(r, design.targets) if not c.passed]
-    m = design.mirrors["front"]
+    m = design.mirror_stock
     return Evaluated(
         label,
         design.mirror_angle_deg,
@@ -130,6 +137,7 @@ def run_search(
         min_baseline_mm=t.min_baseline_mm,
         min_common_fov_pct=t.min_common_fov_pct,
         mask=buildable_mask(design, gap_mm),
+        space=search_space(),
         occluders=body_edge_occluders(design),
         subject_direction=direction,
     )

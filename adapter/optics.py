@@ -15,6 +15,8 @@ import numpy as np
 
 from adapter.design import CAMERA_NAMES, CameraDesign, ResolvedDesign
 from adapter.errors import ProfileError
+from adapter.profile.ranges import schema_range
+from analysis.layout_search import SearchSpace
 from analysis.rig import CameraPose, MirrorPose, Occluder, Rig
 
 
@@ -43,9 +45,9 @@ def mirror_openings(design: ResolvedDesign) -> MirrorOpenings:
     """The pocket's lips and rim around the reflecting plane: a first-surface mirror reflects
     at its front face (the glass lies behind it), a back-surface one at its rear face (the glass
     lies in front of it, toward the camera)."""
-    m = design.mirrors["front"]
+    m = design.mirror_stock
     clearance = design.fits.mirror_pocket_clearance_mm
-    seat = -m.thickness_mm if m.kind == "first_surface" else 0.0
+    seat = m.seat_n_mm
     under = seat + m.thickness_mm + clearance
     return MirrorOpenings(
         seat,
@@ -166,3 +168,11 @@ def design_rig(design: ResolvedDesign, slider_offset_mm: float = 0.0) -> Rig:
         for n in CAMERA_NAMES
     }
     return rig_from_mirror_poses(design, poses)
+
+
+def search_space() -> SearchSpace:
+    """The optimizer's search ranges for beta and b_m: the profile schema's own."""
+    return SearchSpace(
+        angle_range_deg=schema_range("design.mirror.angle_deg"),
+        distance_range_mm=schema_range("design.mirror.distance_mm"),
+    )

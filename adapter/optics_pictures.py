@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from adapter.design import CAMERA_NAMES, ResolvedDesign
-from adapter.optics import camera_pose, design_rig, subject_direction
+from adapter.optics import camera_pose, design_rig, search_space, subject_direction
 
 
 def write_pictures(design: ResolvedDesign, folder: Path, rig=None, result=None) -> list[Path]:
@@ -16,7 +16,7 @@ def write_pictures(design: ResolvedDesign, folder: Path, rig=None, result=None) 
 
     rig = rig if rig is not None else design_rig(design)
     result = result if result is not None else model.evaluate(rig, subject_direction(design))
-    m = design.mirrors["front"]
+    m = design.mirror_stock
     # The body cut at the cameras' mean x: the whole width would smear across the side view.
     x = float(sum(design.cameras[n].centre_mm[0] for n in CAMERA_NAMES) / 2)
     box = (
@@ -37,6 +37,7 @@ def write_pictures(design: ResolvedDesign, folder: Path, rig=None, result=None) 
         min_baseline_mm=t.min_baseline_mm,
         min_common_fov_pct=t.min_common_fov_pct,
         mask=buildable_mask(design),
+        space=search_space(),
         occluders=rig.occluders,
         subject_direction=subject_direction(design),
     )

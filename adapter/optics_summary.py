@@ -29,7 +29,7 @@ def closed_form_analysis(design: ResolvedDesign) -> dict:
     """The paper's closed forms for this design, as a JSON-ready dict."""
     centres = virtual_centres_mm(design)
     baseline = float(np.linalg.norm(centres["front"] - centres["back"]))
-    mirror = design.mirrors["front"]
+    mirror = design.mirror_stock
     per_camera = {}
     for name in CAMERA_NAMES:
         cam = design.cameras[name]
@@ -82,7 +82,7 @@ def model_analysis(design: ResolvedDesign) -> dict:
         rig.subject_height_m,
         design.mirror_angle_deg,
         design.mirror_distance_mm,
-        design.mirrors["front"].side_mm,
+        design.mirror_stock.side_mm,
         occluders=rig.occluders,
         subject_direction=direction,
     )

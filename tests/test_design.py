@@ -66,3 +66,14 @@ def test_clamping_the_bottom_turns_the_phone_half_a_turn():
         assert u[1] == pytest.approx(-(158.7 + t[1]))
         assert u[2] == pytest.approx(t[2])
     assert top.keep_out[0].edge == "+x" and bottom.keep_out[0].edge == "-x"
+
+
+@pytest.mark.parametrize("kind, seat", [("first_surface", -2.0), ("back_surface", 0.0)])
+def test_one_mirror_stock_for_both_arms_and_its_seat(kind, seat):
+    design = resolve(
+        load_profile(MI_A2, [f"design.mirror.kind={kind}", "design.mirror.thickness_mm=2"])
+    )
+    stock = design.mirror_stock
+    for m in design.mirrors.values():
+        assert (m.side_mm, m.thickness_mm, m.kind) == (stock.side_mm, stock.thickness_mm, kind)
+    assert stock.seat_n_mm == seat  # the glass's rear face, from the reflecting plane

@@ -6,6 +6,7 @@ from __future__ import annotations
 import types
 import typing
 
+import pytest
 from pydantic import BaseModel
 
 from adapter.profile.fields import UNIT_SUFFIXES
@@ -78,3 +79,21 @@ def test_json_schema_forbids_unknown_keys_and_has_extends():
     assert mirror["additionalProperties"] is False
     assert mirror["properties"]["angle_deg"]["minimum"] == 30
     assert mirror["properties"]["angle_deg"]["maximum"] == 75
+
+
+def test_ranges_are_read_from_the_schema_not_copied():
+    from adapter.design_search import SIDE_LIMITS_MM
+    from adapter.optics import search_space
+    from adapter.profile.ranges import schema_range
+    from adapter.profile.schema_design import Mirror
+
+    side = Mirror.model_json_schema()["properties"]["side_mm"]
+    assert schema_range("design.mirror.side_mm") == (side["minimum"], side["maximum"])
+    assert schema_range("design.mirror.side_mm") == SIDE_LIMITS_MM
+    space = search_space()
+    assert space.angle_range_deg == schema_range("design.mirror.angle_deg")
+    assert space.distance_range_mm == schema_range("design.mirror.distance_mm")
+    with pytest.raises(KeyError):
+        schema_range("design.mirror.colour")
+    with pytest.raises(ValueError):
+        schema_range("design.mirror.kind")  # a choice, not a number with a range

@@ -23,7 +23,7 @@ import numpy as np
 from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
 from adapter.cad.validity import INTERFERENCE_LIMIT_MM3, interference_failures, to_manifold
 from adapter.checks import Check, target_checks
-from adapter.design import CAMERA_NAMES
+from adapter.design import CAMERA_NAMES, MirrorStock
 from adapter.gate.occlusion import Bundle, BundleResult, trace
 from adapter.gate.poses import PoseReading, built_rig
 from adapter.optics import subject_direction
@@ -105,14 +105,13 @@ def usable_aperture(view: View) -> np.ndarray:
     return poly
 
 
-def glass_solid(
-    pose: np.ndarray, side_mm: float, thickness_mm: float, kind: str
-) -> manifold3d.Manifold:
-    """The mirror's glass at a read-back pose: behind the reflecting plane for a first-surface
-    mirror, in front of it (toward the camera) for a back-surface one."""
-    n0 = -thickness_mm if kind == "first_surface" else 0.0
-    box = manifold3d.Manifold.cube([side_mm, side_mm, thickness_mm]).translate(
-        [-side_mm / 2, -side_mm / 2, n0]
+def glass_solid(pose: np.ndarray, stock: MirrorStock) -> manifold3d.Manifold:
+    """The mirror's glass at a read-back pose: from its seat (`MirrorStock.seat_n_mm`: behind
+    the reflecting plane for a first-surface mirror, on it for a back-surface one) toward the
+    camera."""
+    side, t = stock.side_mm, stock.thickness_mm
+    box = manifold3d.Manifold.cube([side, side, t]).translate(
+        [-side / 2, -side / 2, stock.seat_n_mm]
     )
     return box.transform(pose[:3, :4])
 
@@ -127,13 +126,7 @@ def _occlusion(
     design = built.design
     placed = {n: to_manifold(m) for n, m in built.placed_meshes(offset).items()}
     glass = {
-        f"mirror_{n}": glass_solid(
-            poses[n].mirror2phone,
-            design.mirrors[n].side_mm,
-            design.mirrors[n].thickness_mm,
-            design.mirrors[n].kind,
-        )
-        for n in CAMERA_NAMES
+        f"mirror_{n}": glass_solid(poses[n].mirror2phone, design.mirror_stock) for n in CAMERA_NAMES
     }
     out = {}
     for i, cam in enumerate(CAMERA_NAMES):

@@ -92,7 +92,7 @@ def stereo_facts(design: ResolvedDesign, views) -> tuple[dict, object]:
 
 def bom(design: ResolvedDesign, volumes_mm3: dict[str, float]) -> dict:
     """Bill of materials: mirrors, screws and nuts or inserts, filament per part."""
-    m = design.mirrors["front"]
+    m = design.mirror_stock
     f = design.fasteners
     clamps = 3  # two slider clamps and the phone clamp
     holder = (

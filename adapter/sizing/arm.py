@@ -175,7 +175,7 @@ def rail_low_y_mm(d: ResolvedDesign, name: CameraName) -> float:
     beta = math.radians(d.mirror_angle_deg)
     w, c_s = d.wall_thickness_mm, d.fits.slider_clearance_mm
     rim = d.mirrors[name].side_mm / 2 + d.fits.mirror_pocket_clearance_mm + w
-    seat_n = -d.mirrors[name].thickness_mm if d.mirrors[name].kind == "first_surface" else 0.0
+    seat_n = d.mirror_stock.seat_n_mm
     y_w = -rim * math.cos(beta) + (seat_n - w) * math.sin(beta)
     return y_w - w - 2 * c_s - rail_width_mm(d) + c_s
 
