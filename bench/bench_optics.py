@@ -1,6 +1,6 @@
 """Optics benchmarks: closed forms, the full model, and the default `optimize` run.
 
-    /tmp/v0/bin/python bench/bench_optics.py [--repeats 5]
+    python3 bench/bench_optics.py [--repeats 5]
 
 Prints medians of several repeats. Targets: closed form >= 1e6 evaluations/s (vectorised),
 full-model d_min >= 2,000 evaluations/s, default optimize < 5 s (on a 2-core machine).

@@ -1,4 +1,4 @@
-# Apple iPhone 13 (2021). Data from shared/data/phones-research.yaml; every number says whether it
+# Apple iPhone 13 (2021). Numbers from spec sheets and photos; every number says whether it
 # is sourced (with the source) or estimated (with how). Lengths in mm, angles in degrees.
 # Camera positions: phone upright, seen from that camera's face. Shared targets and the mirror
 # stock come from base/common.yaml.

@@ -1,5 +1,5 @@
 # Xiaomi Mi A2 (2018), the phone of the paper "Catadioptric stereo on a smartphone".
-# Data from ../shared/data/phones-research.yaml; every number says where it came from.
+# Numbers from spec sheets, teardowns and photos; every number says where it came from.
 # Lengths in mm, angles in degrees. Camera positions: phone upright, seen from that camera's face.
 # Shared targets and the mirror stock come from base/common.yaml.
 

@@ -85,7 +85,7 @@ def test_reflecting_plane_read_back_matches_design(built, camera):
         centre, normal = seat_pose_from_brep(arm, off)  # the seat face's own B-rep
         assert np.allclose(centre, want[:3, 3], atol=1e-6), (off, centre, want[:3, 3])
         assert np.allclose(normal, want[:3, 2], atol=1e-9), (off, normal, want[:3, 2])
-        pose = reflecting_plane_pose(arm, off)  # the joint a later design gate reads
+        pose = reflecting_plane_pose(arm, off)  # the joint the design gate reads
         assert np.allclose(pose[:3, 3], want[:3, 3], atol=1e-6)
         assert np.allclose(pose[:3, :3], want[:3, :3], atol=1e-9)
     # the seat is where the glass's rear face lies: the reflecting plane is in front of it by

@@ -142,8 +142,8 @@ cameras:
 design:
   mirror:
     # Not measurements: the paper's design (beta 55 deg, b_m 25 mm, 30 mm square mirrors) as
-    # a starting point. `analyze` shows what it gives; a later optimizer will choose these per
-    # phone. If a rule rejects them (a tall camera bump), raise distance_mm.
+    # a starting point. `analyze` shows what it gives; `optimize` chooses them for this phone.
+    # If a rule rejects them (a tall camera bump), raise distance_mm.
     side_mm: 30
     angle_deg: 55
     distance_mm: 25

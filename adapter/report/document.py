@@ -1,6 +1,8 @@
 """A small document model for the design-review report.
 
-The gate fills a `Document` with sections of paragraphs, tables and figures; the renderers
+`adapter.report.review.review_document` fills a `Document` from the build's facts (what the
+gate found, the parts, the bill of materials) with sections of paragraphs, tables and figures;
+the renderers
 (`adapter.report.html`, `adapter.report.markdown`) turn it into files. Keeping the content apart
 from the rendering lets the HTML, the Markdown and tests read the same facts.
 """
