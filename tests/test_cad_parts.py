@@ -13,7 +13,7 @@ from adapter.cad.arm import JOINT_LABEL, reflecting_plane_pose, seat_pose_from_b
 from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
 from adapter.cad.export import transformed
 from adapter.cad.geom import rounded_rectangle
-from adapter.cad.stages import part_failures, print_meshes
+from adapter.cad.stages import part_failures
 from adapter.cad.validity import genus, intersection_volume
 from adapter.design import CAMERA_NAMES, resolve
 from adapter.gate.run import run_gate
@@ -99,8 +99,8 @@ def test_reflecting_plane_read_back_matches_design(built, camera):
     assert offset == pytest.approx(expected, abs=1e-9)
 
 
-def test_printed_meshes_valid_with_designed_genus(built):
-    meshes = print_meshes(built)  # made again here: the build's own are checked by the gate
+def test_printed_meshes_valid_with_designed_genus(phone_build):
+    built, meshes = phone_build.built, phone_build.meshes
     assert part_failures(built, meshes) == []
     for n in PRINTED_PARTS:
         assert genus(meshes[n]) == built.genus(n), n

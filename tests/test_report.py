@@ -9,9 +9,10 @@ import json
 import numpy as np
 import pytest
 
+from adapter.cli import main
 from adapter.report.facts import build_date
 from tests import chromium
-from tests.conftest import run_cli
+from tests.conftest import MI_A2
 from tests.test_stereo_pair import _read_opencv_yaml
 
 FIGURES = 6  # ray diagram, d_min plot, three parts, the assembly
@@ -94,17 +95,16 @@ def test_html_renders_with_its_pictures(build, tmp_path):
     assert "Design review: Xiaomi Mi A2" in dom
 
 
-def test_failing_gate_writes_only_a_report_beside_the_output(tmp_path):
+def test_failing_gate_writes_only_a_report_beside_the_output(tmp_path, capsys):
     """A design that misses its targets (beta 58 deg: d_min too far), built by the command:
     exit 1 naming the check, the previous output untouched, only a report beside it."""
     out = tmp_path / "mi_a2"
     out.mkdir()
     (out / "cradle.stl").write_text("a previous, passing build")
-    done = run_cli(
-        "build", "phones/mi_a2.yaml", "--out", str(tmp_path), "--set", "design.mirror.angle_deg=58"
-    )
-    assert done.returncode == 1, done.stderr
-    assert "FAILED optics.d_min: " in done.stderr and "Traceback" not in done.stderr
+    args = ["--out", str(tmp_path), "--set", "design.mirror.angle_deg=58"]
+    assert main(["build", str(MI_A2), *args]) == 1
+    err = capsys.readouterr().err
+    assert "FAILED optics.d_min: " in err and "Traceback" not in err
     assert [p.name for p in out.iterdir()] == ["cradle.stl"]
     assert (out / "cradle.stl").read_text() == "a previous, passing build"
     rejected = tmp_path / "mi_a2.rejected"
@@ -114,7 +114,7 @@ def test_failing_gate_writes_only_a_report_beside_the_output(tmp_path):
     assert 'class="status FAIL"' in (rejected / "report.html").read_text()
 
 
-def test_cli_check_command(tmp_path):
-    check = run_cli("check", "phones/mi_a2.yaml", "--set", "design.mirror.angle_deg=58")
-    assert check.returncode == 1
-    assert "FAILED optics.d_min:" in check.stderr and "pass  occlusion.front" in check.stdout
+def test_cli_check_command(capsys):
+    assert main(["check", str(MI_A2), "--set", "design.mirror.angle_deg=58"]) == 1
+    out, err = capsys.readouterr()
+    assert "FAILED optics.d_min:" in err and "pass  occlusion.front" in out
