@@ -19,9 +19,9 @@ from pathlib import Path
 from adapter.cad import stages
 from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
 from adapter.design import resolve
-from adapter.errors import CheckFailed
+from adapter.errors import CheckFailed, printable
 from adapter.gate.run import GateResult, run_gate
-from adapter.outputs import staged_dir
+from adapter.outputs import remove_output, staged_dir
 from adapter.profile.loader import LoadedProfile
 
 FIGURE_DIR = "report_files"
@@ -104,7 +104,8 @@ def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[
         stereo_yaml(
             pair,
             [
-                f"Predicted stereo pair of {design.phone_name} "
+                # one line whatever the name holds: a newline would add keys to the file
+                f"Predicted stereo pair of {printable(design.phone_name)} "
                 f"(profile sha256 {loaded.digest()[:16]})",
                 "camera 1 = back, camera 2 = front; x2 = R x1 + T (mm); flip each image along "
                 f"{facts['stereo_pair']['flip_image_axis']} first",
@@ -138,9 +139,12 @@ def build_adapter(
     *,
     force: bool = False,
     progress: Callable[[str, float], None] | None = None,
+    after_exports: Callable[[Path], None] | None = None,
 ) -> BuildOutcome:
     """Build, gate, export and report one profile into `out_dir` (see the module docstring).
-    Raises CheckFailed (exit 1) for a failed check, ProfileError (exit 2) for bad input."""
+    `after_exports(stage)` runs once the printable files are in the staging folder (a seam for
+    tests: a full disk, a kill). Raises CheckFailed (exit 1) for a failed check, ProfileError
+    (exit 2) for bad input, OutputError (exit 2) for a disk that cannot take the files."""
     seconds: dict[str, float] = {}
 
     def step(name: str, fn, *args):
@@ -161,10 +165,12 @@ def build_adapter(
         if printed:
             names = step("exports", stages.export_printables, built, meshes, stage, timer)
             files = {n: _sha256(stage / n) for n in names}
+        if after_exports is not None:
+            after_exports(stage)
         facts = step("report", _write_report, stage, loaded, design, built, gate, meshes, files)
     seconds.update({f"  {k}": v for k, v in timer.seconds.items()})
     if gate.passed:
-        shutil.rmtree(out_dir.with_name(out_dir.name + ".rejected"), ignore_errors=True)
+        remove_output(out_dir.with_name(out_dir.name + ".rejected"))
     outcome = BuildOutcome(folder, gate, facts, printed, seconds)
     if not gate.passed:
         raise CheckFailed(gate.failures())

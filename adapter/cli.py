@@ -4,8 +4,11 @@ Each command lives in `adapter.commands.<name>` with `register(subparsers)` and 
 command modules import nothing heavy at module level, so `--help`, `analyze`, `schema` and
 `phones` never import build123d.
 
-Exit status: 0 done, 1 a check failed, 2 bad input (a clear message, no traceback unless
---debug), 130 interrupted.
+Exit status: 0 done (every check passed), 1 a design check failed, 2 bad input or environment
+(a profile, a --set, a name, an output folder that cannot be written, a full disk: one line per
+problem, no traceback unless --debug), 3 an unexpected error of ours (one line asking for a
+report; the traceback with --debug), 128 + N stopped by signal N (130 Ctrl-C, 143 SIGTERM,
+129 SIGHUP). A stopped build leaves its previous output as it was.
 """
 
 from __future__ import annotations
@@ -13,11 +16,20 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import signal
 import sys
 
-from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, CheckFailed, ProfileError
+from adapter.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_CHECK_FAILED,
+    EXIT_INTERNAL,
+    CheckFailed,
+    ProfileError,
+    printable,
+)
 
 COMMANDS = ("build", "check", "coupon", "analyze", "optimize", "schema", "phones", "new-phone")
+REPORT_URL_HINT = "please report it with the command line and the profile"
 
 EPILOG = """examples:
   python -m adapter analyze phones/mi_a2.yaml
@@ -28,13 +40,35 @@ EPILOG = """examples:
   python -m adapter schema > profile.schema.json
   python -m adapter phones --verbose
   python -m adapter new-phone google_pixel_9
+
+exit status: 0 done, 1 a design check failed, 2 bad input or environment,
+3 an unexpected error (please report it), 128+N stopped by signal N
 """
+
+
+class Stopped(BaseException):
+    """SIGTERM or SIGHUP arrived: unwinds like Ctrl-C (a BaseException, so no `except
+    Exception` swallows it), removing staging folders on the way out."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _stop(signum, _frame):
+    raise Stopped(signum)
+
+
+def install_signal_handlers() -> None:
+    """SIGTERM and SIGHUP stop the command the way Ctrl-C does (see `Stopped`)."""
+    for sig in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(sig, _stop)
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str):  # argparse's own exit status is 2 as well; keep it short
         self.print_usage(sys.stderr)
-        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {printable(message)}\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -53,7 +87,24 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def internal_error_line(exc: BaseException) -> str:
+    """The one line shown for an error of ours (exit status 3)."""
+    text = printable(" ".join(str(exc).split()))[:300]
+    return (
+        f"internal error: {type(exc).__name__}: {text} ({REPORT_URL_HINT}; "
+        "--debug shows the traceback)"
+    )
+
+
+def environment_error_line(exc: OSError) -> str:
+    """One line for an operating-system error outside the tool's checks (exit status 2)."""
+    where = f"{printable(os.fsdecode(exc.filename))}: " if exc.filename else ""
+    return f"{where}{exc.strerror or exc}"
+
+
 def main(argv: list[str] | None = None) -> int:
+    if argv is None:  # the real command line (tests call main with a list)
+        install_signal_handlers()
     parser = build_parser()
     args = parser.parse_args(argv)
     if not args.command:
@@ -64,19 +115,32 @@ def main(argv: list[str] | None = None) -> int:
     except ProfileError as exc:
         if args.debug:
             raise
-        for problem in exc.problems:
-            print(problem.render(), file=sys.stderr)
+        for line in exc.lines():
+            print(line, file=sys.stderr)
         return EXIT_BAD_INPUT
     except CheckFailed as exc:
         if args.debug:
             raise
         for line in exc.failures:
-            print(f"FAILED {line}", file=sys.stderr)
+            print(f"FAILED {printable(line)}", file=sys.stderr)
         return EXIT_CHECK_FAILED
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
-        return 130
+        return 128 + signal.SIGINT
+    except Stopped as exc:
+        print(f"stopped by {signal.Signals(exc.signum).name}", file=sys.stderr)
+        return 128 + exc.signum
     except BrokenPipeError:
         # The reader closed the pipe (`... | head`): not an error; silence the final flush.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         return 0
+    except OSError as exc:  # the environment: a disk, a permission, a device
+        if args.debug:
+            raise
+        print(environment_error_line(exc), file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except Exception as exc:
+        if args.debug:
+            raise
+        print(internal_error_line(exc), file=sys.stderr)
+        return EXIT_INTERNAL

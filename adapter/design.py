@@ -12,12 +12,12 @@ Nothing here imports build123d; the part builders take a `ResolvedDesign` and no
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Literal
 
 import numpy as np
 
-from adapter.profile.loader import LoadedProfile
+from adapter.profile.loader import LoadedProfile, origin_in
 from adapter.profile.schema import Profile
 from adapter.profile.schema_design import Fasteners, Fits, Printer, Targets
 from adapter.profile.schema_phone import Camera
@@ -145,6 +145,12 @@ class ResolvedDesign:
     camera_window_margin_mm: float
     targets: Targets
     printer: Printer
+    profile_file: str = ""
+    origins: dict[str, str] = field(default_factory=dict, compare=False, repr=False)
+
+    def origin_of(self, dotted_path: str) -> str:
+        """The file (or `FILE (--set)`) that set a profile value, for messages about it."""
+        return origin_in(self.origins, self.profile_file or self.name, dotted_path)
 
 
 class _Frame:
@@ -287,4 +293,6 @@ def resolve(loaded: LoadedProfile) -> ResolvedDesign:
         camera_window_margin_mm=d.camera_window_margin_mm,
         targets=p.targets,
         printer=p.printer,
+        profile_file=loaded.shown,
+        origins=dict(loaded.origins),
     )

@@ -19,6 +19,7 @@ from adapter.checks import target_checks
 from adapter.design import CAMERA_NAMES, ResolvedDesign, resolve
 from adapter.errors import ProfileError
 from adapter.optics import body_edge_occluders, camera_pose, design_rig, subject_direction
+from adapter.outputs import write_text_atomic
 from adapter.profile.loader import LoadedProfile, load_profile
 from analysis import layout_search, model
 
@@ -207,7 +208,7 @@ def write_overlay(
             "refuses an `extends` that leaves the overlay's folder",
         )
     extends = rel if must_load else profile.name
-    target.write_text(overlay_text(extends, best, command, tuple(overrides)))
+    write_text_atomic(target, overlay_text(extends, best, command, tuple(overrides)))
     if must_load:
         load_profile(target)
     return target

@@ -1,15 +1,34 @@
 """Errors a user sees. Each renders as one line without a traceback.
 
-`ProfileError` is bad input (exit status 2); `CheckFailed` is a design that does not meet a check
-(exit status 1).
+Exit statuses mean one thing each: 0 everything passed, 1 a design check failed (`CheckFailed`),
+2 bad input or environment (`ProfileError`: a profile, a --set, a name, an output folder that
+cannot be written, a full disk), 3 an unexpected error of ours (one line asking for a report;
+the traceback with --debug), 128 + N killed by signal N (130 for Ctrl-C).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-EXIT_BAD_INPUT = 2
+EXIT_OK = 0
 EXIT_CHECK_FAILED = 1
+EXIT_BAD_INPUT = 2
+EXIT_INTERNAL = 3
+MAX_PROBLEMS_SHOWN = 20
+"""At most this many problems are printed, then one line with the count of the rest: a file of
+a million unknown keys must not answer with a million lines."""
+
+
+def printable(text: str) -> str:
+    """`text` with every character that is not printable (control characters, line breaks,
+    the surrogates a non-UTF-8 file name decodes to) written as a backslash escape, so a
+    message stays on one line and can always be encoded."""
+    if text.isprintable():
+        return text
+    return "".join(
+        c if c.isprintable() else c.encode("unicode_escape", "backslashreplace").decode("ascii")
+        for c in text
+    )
 
 
 def format_value(value: object) -> str:
@@ -44,13 +63,15 @@ class Problem:
 
     def render(self) -> str:
         """One line: `file[:line]: path = value: rule` (value and path when known)."""
-        where = self.file if self.line is None else f"{self.file}:{self.line}"
-        rule = " ".join(self.rule.split())  # YAML library messages can span lines
-        if not self.path:
+        file = printable(self.file)
+        where = file if self.line is None else f"{file}:{self.line}"
+        rule = printable(" ".join(self.rule.split()))  # YAML library messages can span lines
+        path = printable(self.path)
+        if not path:
             return f"{where}: {rule}"
         if self.has_value:
-            return f"{where}: {self.path} = {format_value(self.value)}: {rule}"
-        return f"{where}: {self.path}: {rule}"
+            return f"{where}: {path} = {printable(format_value(self.value))}: {rule}"
+        return f"{where}: {path}: {rule}"
 
 
 class ProfileError(Exception):
@@ -74,6 +95,26 @@ class ProfileError(Exception):
         line: int | None = None,
     ) -> ProfileError:
         return cls([Problem(file, path, rule, value, has_value, line)])
+
+    def lines(self, limit: int = MAX_PROBLEMS_SHOWN) -> list[str]:
+        """The first `limit` problems, one line each, then a count of the others."""
+        out = [p.render() for p in self.problems[:limit]]
+        rest = len(self.problems) - limit
+        if rest > 0:
+            out.append(
+                f"{self.problems[limit].file}: ... and {rest} more problem"
+                f"{'s' if rest > 1 else ''} (only the first {limit} are shown)"
+            )
+        return out
+
+
+class OutputError(ProfileError):
+    """An output cannot be written where asked (not a folder, read-only, a full disk): the
+    environment, not the design, so exit status 2 like bad input."""
+
+    @classmethod
+    def at(cls, where: object, rule: str) -> OutputError:
+        return cls([Problem(str(where), "", rule)])
 
 
 class CheckFailed(Exception):

@@ -145,7 +145,7 @@ def rig_from_mirror_poses(design: ResolvedDesign, mirror2phone: dict[str, np.nda
         )
     except ValueError as exc:  # a design that cannot work: bad input, said in words
         raise ProfileError.single(
-            design.name,
+            design.origin_of("design.mirror_lip_mm"),
             "design.mirror_lip_mm",
             f"the {exc}; use a larger mirror, a larger "
             "angle_deg or distance_mm, or narrower and thinner lips (mirror_lip_mm, "

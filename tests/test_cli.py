@@ -13,7 +13,7 @@ def test_analyze_prints_table_and_writes_json(tmp_path):
     result = run_cli("analyze", "phones/mi_a2.yaml", "--out", str(tmp_path))
     assert result.returncode == 0, result.stderr
     assert "alpha_virtual" in result.stdout and "47.082" in result.stdout
-    data = json.loads((tmp_path / "mi_a2" / "analysis.json").read_text())
+    data = json.loads((tmp_path / "mi_a2.analysis" / "analysis.json").read_text())
     assert data["closed_form"]["front"]["alpha_virtual_deg"] == pytest.approx(47.082, abs=1e-3)
     assert data["inputs"]["mirror_angle_deg"] == 55
 
@@ -30,7 +30,7 @@ def test_analyze_json_to_stdout_equals_file(tmp_path):
     )
     assert result.returncode == 0, result.stderr
     printed = json.loads(result.stdout)
-    assert printed == json.loads((tmp_path / "mi_a2" / "analysis.json").read_text())
+    assert printed == json.loads((tmp_path / "mi_a2.analysis" / "analysis.json").read_text())
     assert printed["inputs"]["mirror_angle_deg"] == 50
     assert printed["overrides"] == ["design.mirror.angle_deg=50"]
 

@@ -26,7 +26,7 @@ def test_analyze_does_not_import_build123d_and_writes_pictures(tmp_path):
     p = run("-X", "importtime", "-m", "adapter", "analyze", str(PROFILE), "--out", str(tmp_path))
     assert p.returncode == 0, p.stderr
     assert "build123d" not in p.stderr
-    folder = tmp_path / "mi_a2"
+    folder = tmp_path / "mi_a2.analysis"
     for name in (
         "analysis.json",
         "ray_diagram.svg",
@@ -60,8 +60,8 @@ def test_svg_is_reproducible(tmp_path):
     for out in ("a", "b"):
         assert main(["analyze", str(PROFILE), "--out", str(tmp_path / out)]) == 0
     for name in ("ray_diagram.svg", "dmin_vs_beta.svg"):
-        assert (tmp_path / "a/mi_a2" / name).read_bytes() == (
-            tmp_path / "b/mi_a2" / name
+        assert (tmp_path / "a/mi_a2.analysis" / name).read_bytes() == (
+            tmp_path / "b/mi_a2.analysis" / name
         ).read_bytes()
 
 
@@ -88,14 +88,14 @@ def test_optimize_writes_an_overlay_that_loads(tmp_path, capsys):
     assert code == 0
     text = capsys.readouterr().out
     assert "current" in text and "#1" in text and "--set design.mirror.angle_deg=" in text
-    result = json.loads((tmp_path / "out/mi_a2/optimize.json").read_text())
+    result = json.loads((tmp_path / "out/mi_a2.optimize/optimize.json").read_text())
     best = result["candidates"][0]
     assert best["meets_targets"] and best["d_min_m"] < result["current"]["d_min_m"]
     assert best["side_mm"] in (20.0, 30.0)
     loaded = load_profile(overlay)
     assert loaded.profile.design.mirror.angle_deg == best["angle_deg"]
     assert loaded.profile.design.mirror.distance_mm == best["distance_mm"]
-    side = yaml.safe_load((tmp_path / "out/mi_a2/optimized.yaml").read_text())
+    side = yaml.safe_load((tmp_path / "out/mi_a2.optimize/optimized.yaml").read_text())
     assert side["extends"] == "mi_a2.yaml"
     assert side["design"]["mirror"]["side_mm"] == best["side_mm"]
 
@@ -141,7 +141,7 @@ def test_impossible_design_is_answered_in_words_without_nan(tmp_path, capsys):
     )
     out = capsys.readouterr().out
     assert "d_min: never (the views never overlap" in out
-    data = _strict_json(tmp_path / "mi_a2" / "analysis.json")
+    data = _strict_json(tmp_path / "mi_a2.analysis" / "analysis.json")
     assert data["model"]["d_min_m"] is None and "never" in data["model"]["d_min_reason"]
     assert data["closed_form"]["front"]["d_min_m"] is None
 
@@ -162,7 +162,7 @@ def test_optimize_json_is_strict(tmp_path):
         )
         == 0
     )
-    data = _strict_json(tmp_path / "mi_a2" / "optimize.json")
+    data = _strict_json(tmp_path / "mi_a2.optimize" / "optimize.json")
     [failed] = data["current"]["failed_targets"]  # the paper's design needs 4.5 m
     assert failed.startswith("optics.d_min: ") and "(target <= 4 m)" in failed
     assert set(data["sensitivity"]) == {"current", "best"}
@@ -186,7 +186,7 @@ def test_optimize_min_gap_and_subject_direction(tmp_path):
         )
         == 0
     )
-    data = _strict_json(tmp_path / "gap/mi_a2/optimize.json")
+    data = _strict_json(tmp_path / "gap/mi_a2.optimize/optimize.json")
     assert data["candidates"]
     for c in data["candidates"]:
         near = c["distance_mm"] - c["side_mm"] * math.sin(math.radians(c["angle_deg"])) / 2
@@ -211,7 +211,7 @@ def test_optimize_min_gap_and_subject_direction(tmp_path):
             )
             == 0
         )
-        data = _strict_json(out / "mi_a2/optimize.json")
+        data = _strict_json(out / "mi_a2.optimize/optimize.json")
         assert data["subject_along"] == along
         for c in data["candidates"]:
             assert check(c["subject_direction"])  # the Mi A2's cameras are offset across

@@ -31,7 +31,7 @@ def test_bad_profile_message(case, in_root):
     expected = (CORPUS / f"{case}.expected").read_text().strip()
     with pytest.raises(ProfileError) as info:
         load_profile(f"tests/bad_profiles/{case}.yaml")
-    assert "\n".join(p.render() for p in info.value.problems) == expected
+    assert "\n".join(info.value.lines()) == expected
 
 
 def _problem_line_ok(line: str) -> bool:

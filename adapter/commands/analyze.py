@@ -1,4 +1,5 @@
-"""`analyze`: the optics numbers of a profile's design, without CAD."""
+"""`analyze`: the optics numbers of a profile's design, without CAD, written (through the same
+staging as `build`) to DIR/<profile name>.analysis/, never into a build's folder."""
 
 from __future__ import annotations
 
@@ -33,9 +34,11 @@ def register(sub) -> None:
 def run(args) -> int:
     from adapter.design import resolve
     from adapter.optics_summary import closed_form_analysis, format_table, model_analysis
+    from adapter.outputs import staged_dir
     from adapter.profile import load_profile
 
     loaded = load_profile(args.profile, args.overrides)
+    folder = output_dir(args.out, f"{loaded.name}.analysis")
     design = resolve(loaded)
     result = {
         "profile": loaded.shown,
@@ -44,14 +47,14 @@ def run(args) -> int:
         **closed_form_analysis(design),
         "model": model_analysis(design),
     }
-    folder = output_dir(args.out, loaded.name)
-    target = folder / "analysis.json"
-    write_json(target, result)
-    written = [target]
-    if not args.no_plots:
-        from adapter.optics_pictures import write_pictures
+    with staged_dir(folder) as stage:
+        write_json(stage / "analysis.json", result)
+        written = [stage / "analysis.json"]
+        if not args.no_plots:
+            from adapter.optics_pictures import write_pictures
 
-        written += write_pictures(design, folder)
+            written += write_pictures(design, stage)
+    written = [folder / p.relative_to(stage) for p in written]
     if args.json:
         print(json.dumps(result, indent=2, sort_keys=True))
     else:

@@ -10,7 +10,7 @@ import sys
 from concurrent.futures import ProcessPoolExecutor
 
 from adapter.commands.common import add_profile_args, output_dir
-from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED
+from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, EXIT_INTERNAL
 
 HELP = "build the adapter, check it (design gate) and export the parts and the report"
 EXAMPLES = """examples:
@@ -77,7 +77,7 @@ def _build_one(
     except ProfileError as exc:
         if debug:
             raise
-        return EXIT_BAD_INPUT, [p.render() for p in exc.problems]
+        return EXIT_BAD_INPUT, exc.lines()
     except CheckFailed as exc:
         if debug:
             raise
@@ -150,6 +150,8 @@ def run(args) -> int:
             os.environ.setdefault(var, "1")
     # Import the CAD once here: forked workers inherit it instead of each paying the 3 s.
     import adapter.build  # noqa: F401
+    from adapter.cli import environment_error_line, internal_error_line
+    from adapter.errors import printable
 
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         # Longest first (a larger mirror means larger arms and more to trace), so the last job
@@ -163,10 +165,13 @@ def run(args) -> int:
         for path, future in futures.items():
             try:
                 results[path] = future.result()
+            except OSError as exc:  # the environment (a disk, a permission)
+                results[path] = (EXIT_BAD_INPUT, [environment_error_line(exc)])
             except Exception as exc:  # a crashed worker must not hide the other profiles
-                results[path] = (EXIT_CHECK_FAILED, [f"FAILED {path}: {type(exc).__name__}: {exc}"])
+                results[path] = (EXIT_INTERNAL, [f"{printable(path)}: {internal_error_line(exc)}"])
             _emit(*results[path], args.quiet)
     failed = [p for p, (code, _) in results.items() if code]
+    codes = {results[p][0] for p in failed}
     if not args.quiet or failed:
         print(
             f"built {len(results) - len(failed)} of {len(results)} profiles"
@@ -175,8 +180,8 @@ def run(args) -> int:
         )
     if not failed:
         return 0
-    return (
-        EXIT_CHECK_FAILED
-        if any(results[p][0] == EXIT_CHECK_FAILED for p in failed)
-        else EXIT_BAD_INPUT
-    )
+    # an error of ours first, then a failed check (as before), then bad input
+    for code in (EXIT_INTERNAL, EXIT_CHECK_FAILED, EXIT_BAD_INPUT):
+        if code in codes:
+            return code
+    return max(codes)

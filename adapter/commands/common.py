@@ -36,7 +36,12 @@ def add_profile_args(parser: argparse.ArgumentParser, *, many: bool = False) -> 
 
 
 def output_dir(out_root: str, name: str) -> Path:
-    """DIR/<name>, refusing a name that would leave DIR."""
+    """DIR/<name>, refusing a name that would leave DIR and a DIR that cannot take the outputs
+    (`adapter.outputs.check_output_root`: a file, read-only, a full disk), before any work.
+    Raises ProfileError (exit status 2)."""
+    from adapter.outputs import check_output_root
+
+    check_output_root(out_root)
     root = Path(out_root)
     target = root / name
     if (
@@ -52,8 +57,6 @@ def output_dir(out_root: str, name: str) -> Path:
 
 
 def write_json(path: Path, data: object) -> None:
-    """Write JSON with sorted keys and a final newline, via a temporary file and a rename."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".tmp")
-    tmp.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n")
-    tmp.replace(path)
+    """Write JSON with sorted keys and a final newline (into a staging folder: see
+    `adapter.outputs.staged_dir`)."""
+    path.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n")

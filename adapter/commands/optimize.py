@@ -1,4 +1,6 @@
-"""`optimize`: search beta, b_m and the mirror size for the smallest d_min (no CAD)."""
+"""`optimize`: search beta, b_m and the mirror size for the smallest d_min (no CAD). Writes
+(through the same staging as `build`) to DIR/<profile name>.optimize/, never into a build's
+folder; `--write-overlay` never replaces the profile or a file the tool did not write."""
 
 from __future__ import annotations
 
@@ -21,7 +23,7 @@ The search uses the 3D model (analysis/): the subject must fit in both views, bo
 inner and outer rays, the real fields of view, the mirror edges and the phone's clamped end
 edge (which can block the inner rays of a mirror close to the face). Every reported candidate is
 re-validated by the profile's rules. The table shows the best layout of each stock size.
-out/<name>/optimized.yaml extends the profile by file name:
+out/<name>.optimize/optimized.yaml extends the profile by file name:
 copy it next to the profile (or use --write-overlay there), or pass the printed --set flags.
 """
 DEFAULT_SIZES = "20,25,30,40,50"
@@ -75,6 +77,21 @@ def _entry(e) -> dict:
     }
 
 
+def _check_targets(args) -> Path | None:
+    """The output root and the overlay target, checked before the search (milliseconds): the
+    overlay never replaces the profile it is computed from, a file it extends, or a file the
+    tool did not write. Returns the overlay's path (None without --write-overlay)."""
+    from adapter.outputs import check_output_root, check_own_file_target
+    from adapter.profile import load_profile
+
+    check_output_root(args.out)
+    if not args.write_overlay:
+        return None
+    loaded = load_profile(args.profile, args.overrides)
+    protected = [Path(f) for f in loaded.chain]
+    return check_own_file_target(args.write_overlay, "--write-overlay", protected)
+
+
 def run(args) -> int:
     from adapter.design_search import (
         format_report,
@@ -83,7 +100,8 @@ def run(args) -> int:
         run_search,
         write_overlay,
     )
-    from adapter.errors import ProfileError
+    from adapter.errors import ProfileError, printable
+    from adapter.outputs import staged_dir
 
     sizes = parse_sizes(args.sizes, "optimize")
     if args.top < 1:
@@ -98,12 +116,13 @@ def run(args) -> int:
             value=args.min_gap_mm,
             has_value=True,
         )
+    overlay_target = _check_targets(args)
     current, chosen, sens, loaded = run_search(
         args.profile, args.overrides, sizes, args.top, args.min_gap_mm
     )
-    folder = output_dir(args.out, loaded.name)
-    command = "python -m adapter optimize " + shlex.join(
-        sys.argv[2:] if len(sys.argv) > 2 else [args.profile]
+    folder = output_dir(args.out, f"{loaded.name}.optimize")
+    command = "python -m adapter optimize " + printable(
+        shlex.join(sys.argv[2:] if len(sys.argv) > 2 else [args.profile])
     )
     result = {
         "profile": loaded.shown,
@@ -116,7 +135,13 @@ def run(args) -> int:
         "candidates": [_entry(c) for c in chosen],
         "sensitivity": sens,
     }
-    write_json(folder / "optimize.json", result)
+    with staged_dir(folder) as stage:
+        write_json(stage / "optimize.json", result)
+        if chosen:
+            write_overlay(
+                stage / "optimized.yaml", args.profile, chosen[0], command, False, args.overrides
+            )
+    overlay = folder / "optimized.yaml"
     if args.json:
         print(json.dumps(result, indent=2, sort_keys=True))
     else:
@@ -124,9 +149,6 @@ def run(args) -> int:
     if not chosen:
         return 0
     best = chosen[0]
-    overlay = write_overlay(
-        folder / "optimized.yaml", args.profile, best, command, False, args.overrides
-    )
     flags = " ".join(
         f"--set {s}" for s in mirror_overrides(best.angle_deg, best.distance_mm, best.side_mm)
     )
@@ -138,9 +160,7 @@ def run(args) -> int:
         file=out,
     )
     if args.write_overlay:
-        placed = write_overlay(
-            Path(args.write_overlay), args.profile, best, command, True, args.overrides
-        )
+        placed = write_overlay(overlay_target, args.profile, best, command, True, args.overrides)
         print(f"written: {placed}\napply it: python -m adapter analyze {placed}", file=out)
     extra = " ".join(f"--set {shlex.quote(o)}" for o in args.overrides)
     print(

@@ -6,14 +6,17 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from pydantic import BaseModel, ValidationError
 
-from adapter.errors import ProfileError
+from adapter.errors import Problem, ProfileError, printable
+from adapter.limits import MAX_EXTENDS_DEPTH
+from adapter.names import bad_text, check_path_text, check_stem
 from adapter.profile.messages import _strip_optional, problems_from
 from adapter.profile.rules import buildability_problems
 from adapter.profile.schema import Profile
@@ -28,7 +31,8 @@ class LoadedProfile:
     """A validated profile with where it came from.
 
     `chain` lists the files read, the root ancestor first; `data` is the merged input after
-    `extends` and `--set`, before defaults; `name` (the file stem) names the output folder.
+    `extends` and `--set`, before defaults; `name` (the file stem) names the output folder;
+    `origins` maps each YAML path to the file (or `FILE (--set)`) that set it.
     """
 
     profile: Profile
@@ -36,6 +40,12 @@ class LoadedProfile:
     chain: tuple[str, ...]
     overrides: tuple[str, ...]
     data: dict
+    origins: dict[str, str] = field(default_factory=dict, compare=False, repr=False)
+
+    def origin_of(self, dotted_path: str) -> str:
+        """The file (or `FILE (--set)`) that set `dotted_path` or its nearest parent; the
+        profile's own file when nothing did (a default)."""
+        return origin_in(self.origins, self.shown, dotted_path)
 
     @property
     def name(self) -> str:
@@ -107,11 +117,12 @@ def apply_overrides(
     for item in overrides:
         key, sep, text = item.partition("=")
         key = key.strip()
-        if not sep or not _SET_KEY.match(key):
+        if not sep or not _SET_KEY.fullmatch(key):
             raise ProfileError.single(
                 where,
                 "",
-                f"--set {item!r}: expected key=value, for example design.mirror.angle_deg=50",
+                f"--set {printable(item)!r}: expected key=value, for example "
+                "design.mirror.angle_deg=50",
             )
         rule = _schema_walk(key)
         if rule:
@@ -149,14 +160,22 @@ def load_profile_data(
     Returns (merged data, chain of files, origin of each leaf path, shown name of the file).
     Raises ProfileError.
     """
+    shown = os.fspath(path)
+    check_path_text(shown, printable(shown), "")
     path = Path(path)
-    shown = str(path)
+    check_stem(path.stem, shown)
     origins: dict[str, str] = {}
     chain_files: list[str] = []
 
     def read(p: Path, name: str, stack: list[Path]) -> dict:
         data = read_yaml_file(p, name)
         if EXTENDS_KEY in data:
+            if len(stack) >= MAX_EXTENDS_DEPTH:
+                raise ProfileError.single(
+                    name,
+                    EXTENDS_KEY,
+                    f"refused: an `extends` chain longer than {MAX_EXTENDS_DEPTH} files, the limit",
+                )
             base = _extends_target(p, name, data.pop(EXTENDS_KEY), root_dir, stack)
             merged_base = read(base, _shown(base), [*stack, base])
             chain_files.append(name)
@@ -183,6 +202,7 @@ def _extends_target(
             value=target_text,
             has_value=True,
         )
+    check_path_text(target_text, shown, EXTENDS_KEY)
     target = (path.parent / target_text).resolve()
     if Path(target_text).is_absolute() or not target.is_relative_to(root_dir):
         raise ProfileError.single(
@@ -197,38 +217,58 @@ def _extends_target(
         raise ProfileError.single(
             shown, EXTENDS_KEY, f"extends itself ({cycle})", value=target_text, has_value=True
         )
-    if not target.is_file():
+    try:
+        found = target.is_file()
+    except OSError:
+        found = False
+    if not found:
         raise ProfileError.single(
             shown, EXTENDS_KEY, "no such profile", value=target_text, has_value=True
         )
     return target
 
 
+def origin_in(origins: dict[str, str], shown: str, dotted_path: str) -> str:
+    """The file that set `dotted_path` (see `LoadedProfile.origin_of`)."""
+    # A group-level problem caused by an override inside the group is the override's.
+    if any(k.startswith(dotted_path + ".") for k, v in origins.items() if v.endswith("(--set)")):
+        return f"{shown} (--set)"
+    probe = dotted_path
+    while probe:
+        if probe in origins:
+            return origins[probe]
+        if probe.endswith("]"):
+            probe = re.sub(r"\[\d+\]$", "", probe)
+        else:
+            probe = probe.rsplit(".", 1)[0] if "." in probe else ""
+    return shown
+
+
+def _one_line_problems(profile: Profile, origin_of) -> list[Problem]:
+    """Names that are engraved, printed in tables or written into YAML comments must be one
+    line (a newline in `phone.name` would add keys to stereo_pair.yml)."""
+    named = [("phone.name", profile.phone.name)] + [
+        (f"phone.keep_out[{i}].name", zone.name) for i, zone in enumerate(profile.phone.keep_out)
+    ]
+    return [
+        Problem(origin_of(path), path, f"must be one line of text: it {why}", text, True)
+        for path, text in named
+        if (why := bad_text(text))
+    ]
+
+
 def load_profile(path: str | Path, overrides: Sequence[str] = ()) -> LoadedProfile:
     """Load and validate one profile file. Raises ProfileError listing every problem found."""
     data, chain, origins, shown = load_profile_data(path, overrides)
 
-    set_by_override = [k for k, v in origins.items() if v.endswith("(--set)")]
-
     def origin_of(dotted_path: str) -> str:
-        # A group-level problem caused by an override inside the group is the override's.
-        if any(k.startswith(dotted_path + ".") for k in set_by_override):
-            return f"{shown} (--set)"
-        probe = dotted_path
-        while probe:
-            if probe in origins:
-                return origins[probe]
-            if probe.endswith("]"):
-                probe = re.sub(r"\[\d+\]$", "", probe)
-            else:
-                probe = probe.rsplit(".", 1)[0] if "." in probe else ""
-        return shown
+        return origin_in(origins, shown, dotted_path)
 
     try:
         profile = Profile.model_validate(data)
     except ValidationError as exc:
         raise ProfileError(problems_from(exc, Profile, origin_of)) from None
-    problems = buildability_problems(profile, origin_of)
+    problems = _one_line_problems(profile, origin_of) + buildability_problems(profile, origin_of)
     if problems:
         raise ProfileError(problems)
-    return LoadedProfile(profile, shown, chain, tuple(overrides), data)
+    return LoadedProfile(profile, shown, chain, tuple(overrides), data, origins)

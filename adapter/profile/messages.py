@@ -61,6 +61,24 @@ def field_at(root: type[BaseModel], loc: tuple) -> FieldInfo | None:
     return info
 
 
+def model_at(root: type[BaseModel], loc: tuple) -> type[BaseModel] | None:
+    """The model whose keys are allowed at `loc` (through lists and dict values), or None."""
+    current: object = root
+    for part in loc:
+        current = _strip_optional(current)
+        if isinstance(part, int) or typing.get_origin(current) is dict:
+            args = typing.get_args(current)
+            current = args[-1] if args else None
+        elif isinstance(current, type) and issubclass(current, BaseModel):
+            if part not in current.model_fields:
+                return None
+            current = current.model_fields[part].annotation
+        else:
+            return None
+    current = _strip_optional(current)
+    return current if isinstance(current, type) and issubclass(current, BaseModel) else None
+
+
 def _number(x: float) -> str:
     return format_value(float(x))
 
@@ -114,13 +132,8 @@ def problems_from(
             what = f" ({info.description})" if info and info.description else ""
             rule, has_value = f"required key missing{what}", False
         elif kind == "extra_forbidden":
-            parent_info = field_at(root, loc[:-1]) if loc[:-1] else None
-            model = _strip_optional(parent_info.annotation) if parent_info else root
-            allowed = (
-                ", ".join(model.model_fields)
-                if isinstance(model, type) and issubclass(model, BaseModel)
-                else ""
-            )
+            model = model_at(root, loc[:-1])
+            allowed = ", ".join(model.model_fields) if model is not None else ""
             rule, has_value = f"unknown key (allowed here: {allowed})", False
         elif kind in ("greater_than", "greater_than_equal", "less_than", "less_than_equal"):
             rule = range_rule(info)

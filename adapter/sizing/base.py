@@ -16,5 +16,5 @@ ANGULAR_TOLERANCE_RAD = 0.25
 
 
 def fail(design: ResolvedDesign, path: str, rule: str) -> ProfileError:
-    """A ProfileError about `path` of the design's profile."""
-    return ProfileError.single(design.name, path, rule)
+    """A ProfileError about `path` of the design's profile, naming the file that set it."""
+    return ProfileError.single(design.origin_of(path), path, rule)

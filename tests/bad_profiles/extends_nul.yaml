@@ -1,0 +1,1 @@
+extends: "_good\0.yaml"

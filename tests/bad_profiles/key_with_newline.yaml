@@ -1,0 +1,2 @@
+extends: _good.yaml
+"bad\nkey": 1

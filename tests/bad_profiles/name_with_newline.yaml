@@ -1,0 +1,3 @@
+extends: _good.yaml
+phone:
+  name: "x\nimage_width_1: 1"

@@ -1,0 +1,5 @@
+extends: _good.yaml
+phone:
+  body:
+    provenance:
+      default: {status: measured, note: calipers, by: me}

@@ -1,0 +1,2 @@
+extends: _good.yaml
+notes: "red \e[31m text"
