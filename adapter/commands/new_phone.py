@@ -51,7 +51,7 @@ def check_name(name: str) -> None:
     """Raise ProfileError unless `name` is a simple file stem."""
     from adapter.errors import ProfileError
 
-    if NAME_PATTERN.match(name):
+    if NAME_PATTERN.fullmatch(name):  # not match: '$' also matches before a final newline
         return
     hint = ""
     if name.endswith((".yaml", ".yml")):
@@ -77,9 +77,11 @@ def write_new_phone(name: str, out_dir: str | Path) -> tuple[Path, Path | None]:
     """
     from adapter.commands.new_phone_template import render
     from adapter.errors import ProfileError
+    from adapter.outputs import check_output_root
 
     check_name(name)
     out = Path(out_dir)
+    check_output_root(out, "--out")
     target = out / f"{name}.yaml"
     if target.exists():
         raise ProfileError.single(
@@ -90,6 +92,15 @@ def write_new_phone(name: str, out_dir: str | Path) -> tuple[Path, Path | None]:
         )
     if out.exists() and not out.is_dir():
         raise ProfileError.single(str(out), "", "is not a folder (--out must name a folder)")
+    try:
+        return _write(name, out, target, render)
+    except OSError as exc:  # raced by another writer, or the disk filled meanwhile
+        raise ProfileError.single(str(target), "", f"cannot write it: {exc.strerror}") from None
+
+
+def _write(name: str, out: Path, target: Path, render) -> tuple[Path, Path | None]:
+    from adapter.errors import ProfileError
+
     base = out / BASE_RELATIVE
     copied = None
     if not base.exists():
@@ -106,12 +117,17 @@ def write_new_phone(name: str, out_dir: str | Path) -> tuple[Path, Path | None]:
     out.mkdir(parents=True, exist_ok=True)
     try:
         # "x": exclusive creation, so a file that appeared since the check is not overwritten.
-        with target.open("x", encoding="utf-8") as fh:
-            fh.write(render(name))
+        fh = target.open("x", encoding="utf-8")
     except FileExistsError:
         raise ProfileError.single(
             str(target), "", "already exists; new-phone never overwrites a profile"
         ) from None
+    try:
+        with fh:
+            fh.write(render(name))
+    except BaseException:
+        target.unlink(missing_ok=True)  # ours, half written (a full disk): not left behind
+        raise
     return target, copied
 
 

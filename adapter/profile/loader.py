@@ -116,6 +116,9 @@ def apply_overrides(
     where = f"{shown} (--set)"
     for item in overrides:
         key, sep, text = item.partition("=")
+        why = bad_text(key)
+        if why:
+            raise ProfileError.single(where, "", f"--set {printable(item)!r}: the key {why}")
         key = key.strip()
         if not sep or not _SET_KEY.fullmatch(key):
             raise ProfileError.single(

@@ -12,6 +12,21 @@ from adapter.errors import Problem
 from adapter.profile.schema import Profile
 from adapter.profile.schema_phone import Camera
 
+MIN_ROUND_RADIUS_MM = 0.1
+"""A corner radius is 0 (square) or at least this. OCCT's fillet fails (StdFail_NotDone) at
+1e-6 mm and below and builds from 1e-5 mm (measured on the Mi A2, body and bump); 0.1 mm, a
+quarter of the 0.4 mm nozzle, is the smallest round a print shows, so nothing is lost."""
+
+
+def _radius_problem(path: str, radius_mm: float, say) -> None:
+    if 0 < radius_mm < MIN_ROUND_RADIUS_MM:
+        say(
+            path,
+            radius_mm,
+            f"must be 0 (square corners) or at least {MIN_ROUND_RADIUS_MM:g} mm: smaller rounds "
+            "do not print and the CAD kernel cannot build them",
+        )
+
 
 def _camera_problems(name: str, cam: Camera, profile: Profile, say) -> None:
     body = profile.phone.body
@@ -45,6 +60,7 @@ def _camera_problems(name: str, cam: Camera, profile: Profile, say) -> None:
             or abs(oc.from_left_mm - bump.centre_from_left_mm) > half_w
         ):
             say(f"{base}.bump", None, "the optical centre is not on the bump")
+        _radius_problem(f"{base}.bump.corner_radius_mm", bump.corner_radius_mm, say)
         if bump.corner_radius_mm > min(half_w, half_l):
             say(
                 f"{base}.bump.corner_radius_mm",
@@ -101,6 +117,7 @@ def buildability_problems(profile: Profile, origin_of: Callable[[str], str]) -> 
         problems.append(Problem(origin_of(path), path, rule, value, value is not None))
 
     body = profile.phone.body
+    _radius_problem("phone.body.corner_radius_mm", body.corner_radius_mm, say)
     if body.corner_radius_mm * 2 >= body.width_mm:
         say(
             "phone.body.corner_radius_mm",

@@ -332,6 +332,12 @@ def read_yaml_text(text: str, shown: str) -> dict:
 
 def parse_scalar(text: str) -> object:
     """Read a `--set` value with the same scalar rules as a profile (`50` int, `1e-3` float,
-    `true` bool, `'abc'` str, `[1, 2]` list). Raises ProfileError on malformed YAML."""
+    `true` bool, `'abc'` str, `[1, 2]` list). Raises ProfileError on malformed YAML, a control
+    character (a newline would smuggle in more keys) or more than one value."""
+    why = bad_text(text)
+    if why:
+        raise ProfileError.single("--set", "", f"the value {why}")
     data = read_yaml_text(f"value: {text}", "--set")
+    if list(data) != ["value"]:  # pragma: no cover - one line holds one key
+        raise ProfileError.single("--set", "", "must be one value")
     return data["value"]
