@@ -306,3 +306,12 @@ def test_analyze_never_writes_into_a_builds_folder(tmp_path):
     assert _listing(build) == ["part.stl"]
     assert _listing(tmp_path / "_good.analysis") == ["analysis.json"]
     assert _listing(tmp_path) == ["_good", "_good.analysis"]
+
+
+def test_analyze_into_a_nearly_full_disk_that_holds_a_build(tmpfs, capsys):
+    disk = tmpfs("small", "size=1m")
+    build = _previous(disk, "_good")
+    assert main(["analyze", str(GOOD), "--out", str(disk)]) == 2
+    [line] = capsys.readouterr().err.strip().splitlines()
+    assert line.startswith(f"{disk}: only ")
+    assert _listing(disk) == ["_good"] and _listing(build) == ["part.stl"]

@@ -126,6 +126,16 @@ def _emit(code: int, lines: list[str], quiet: bool) -> None:
             print(line, file=sys.stderr)
 
 
+def _stop_workers(pool) -> None:
+    """Send SIGTERM to the pool's workers (each removes its staging folder on the way out, see
+    `adapter.cli.Stopped`) and drop the jobs not started."""
+    import multiprocessing
+
+    pool.shutdown(wait=False, cancel_futures=True)
+    for child in multiprocessing.active_children():
+        child.terminate()
+
+
 def run(args) -> int:
     if args.jobs < 1:
         from adapter.errors import ProfileError
@@ -162,14 +172,19 @@ def run(args) -> int:
             for p in ordered
         }
         futures = {p: submitted[p] for p in args.profiles}
-        for path, future in futures.items():
-            try:
-                results[path] = future.result()
-            except OSError as exc:  # the environment (a disk, a permission)
-                results[path] = (EXIT_BAD_INPUT, [environment_error_line(exc)])
-            except Exception as exc:  # a crashed worker must not hide the other profiles
-                results[path] = (EXIT_INTERNAL, [f"{printable(path)}: {internal_error_line(exc)}"])
-            _emit(*results[path], args.quiet)
+        try:
+            for path, future in futures.items():
+                try:
+                    results[path] = future.result()
+                except OSError as exc:  # the environment (a disk, a permission)
+                    results[path] = (EXIT_BAD_INPUT, [environment_error_line(exc)])
+                except Exception as exc:  # a crashed worker must not hide the other profiles
+                    line = f"{printable(path)}: {internal_error_line(exc)}"
+                    results[path] = (EXIT_INTERNAL, [line])
+                _emit(*results[path], args.quiet)
+        except BaseException:  # Ctrl-C, SIGTERM: stop the workers too (they clean up)
+            _stop_workers(pool)
+            raise
     failed = [p for p, (code, _) in results.items() if code]
     codes = {results[p][0] for p in failed}
     if not args.quiet or failed:
