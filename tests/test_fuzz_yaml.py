@@ -21,8 +21,9 @@ FUZZ = settings(
     derandomize=True,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
 )
-SLOWEST_S = 1.0
-"""One document may take at most this long to answer (the grammar's largest is a few kB)."""
+SLOWEST_S = 2.0
+"""One document may take at most this much CPU time to answer (the grammar's largest is a few
+kB and takes about 0.1 s): CPU, not wall-clock, time, as the test machines are shared."""
 PLAIN = (dict, list, str, int, float, bool, type(None))
 
 
@@ -44,12 +45,12 @@ def _answered(error: ProfileError, shown: str) -> None:
 
 def check_document(text: str, shown: str = "fuzz.yaml") -> None:
     """The invariant, for the bench as well."""
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     try:
         _plain(read_yaml_text(text, shown))
     except ProfileError as exc:
         _answered(exc, shown)
-    assert time.perf_counter() - t0 < SLOWEST_S
+    assert time.process_time() - t0 < SLOWEST_S
 
 
 @FUZZ

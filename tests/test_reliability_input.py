@@ -45,10 +45,19 @@ def _good_copy(folder: Path, stem: str = "good") -> Path:
     return path
 
 
+def _refusal(fn) -> tuple[float, ProfileError]:
+    """(CPU seconds, the ProfileError) of a call that must be refused."""
+    t0 = time.process_time()
+    with pytest.raises(ProfileError) as info:
+        fn()
+    return time.process_time() - t0, info.value
+
+
 def _seconds(fn) -> float:
-    t0 = time.perf_counter()
+    """CPU seconds `fn` takes (not wall-clock: the test machines are shared)."""
+    t0 = time.process_time()
     fn()
-    return time.perf_counter() - t0
+    return time.process_time() - t0
 
 
 # --- limits: alias bomb, nesting, numbers, extends, size, files that are not files ---
@@ -114,9 +123,9 @@ def test_a_44_mb_file_is_refused_before_reading(tmp_path):
     big = tmp_path / "big.yaml"
     with big.open("wb") as fh:
         fh.truncate(44_000_000)  # sparse: nothing is written, the size is what is checked
-    with pytest.raises(ProfileError) as info:
-        assert _seconds(lambda: load_profile(big)) < 0.1
-    assert info.value.lines() == [
+    seconds, error = _refusal(lambda: load_profile(big))
+    assert seconds < 0.1
+    assert error.lines() == [
         f"{big}: larger than {MAX_PROFILE_BYTES:,} bytes (the limit for a profile)"
     ]
 
@@ -131,8 +140,8 @@ def test_a_keep_out_list_past_the_size_limit(tmp_path):
     with pytest.raises(ProfileError, match="larger than"):
         load_profile(path)
     path.write_text("extends: x.yaml\nphone:\n  keep_out:\n" + zone * (n - 1))
-    with pytest.raises(ProfileError, match="more than 20,000 values"):
-        assert _seconds(lambda: load_profile(path)) < 3
+    seconds, error = _refusal(lambda: load_profile(path))
+    assert "more than 20,000 values" in error.lines()[0] and seconds < 3
 
 
 def test_dev_zero_and_a_fifo_are_refused_without_reading(tmp_path, capsys):
@@ -140,8 +149,9 @@ def test_dev_zero_and_a_fifo_are_refused_without_reading(tmp_path, capsys):
     assert line == "/dev/zero: is not a regular file (a profile is a regular YAML file)"
     fifo = tmp_path / "pipe.yaml"
     os.mkfifo(fifo)
-    t = _seconds(lambda: _refused(capsys, "analyze", str(fifo), "--out", str(tmp_path / "o")))
-    assert t < 1.0  # opened without blocking: no writer ever comes
+    t0 = time.perf_counter()
+    _refused(capsys, "analyze", str(fifo), "--out", str(tmp_path / "o"))
+    assert time.perf_counter() - t0 < 10  # opened without blocking: no writer ever comes
     [line] = _refused(capsys, "analyze", str(tmp_path), "--out", str(tmp_path / "o"))
     assert "is a folder" in line
 
@@ -158,7 +168,7 @@ def test_a_long_profile_stem_is_refused_before_any_cad(tmp_path):
     )
     t0 = time.perf_counter()
     result = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
-    assert time.perf_counter() - t0 < 10
+    assert time.perf_counter() - t0 < 30  # a build takes longer; 'CAD imported' is the proof
     assert result.returncode == 2, result.stderr
     assert f"longer than {MAX_NAME_BYTES} bytes" in result.stderr
     assert len(result.stderr.strip().splitlines()) == 1

@@ -128,7 +128,7 @@ def test_a_full_disk_is_refused_before_any_work(tmpfs, capsys):
     disk = tmpfs("small", "size=1m")
     t0 = time.perf_counter()
     assert main(["build", str(GOOD), "--out", str(disk)]) == 2
-    assert time.perf_counter() - t0 < 1.0  # the CAD is never imported, let alone run
+    assert time.perf_counter() - t0 < 5  # the CAD never runs (a build takes 15 s or more)
     [line] = capsys.readouterr().err.strip().splitlines()
     assert (
         line.startswith(f"{disk}: only ") and f"at least {MIN_FREE_BYTES // 10**6:.0f} MB" in line
