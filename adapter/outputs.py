@@ -167,8 +167,8 @@ def heal(parent: Path, name: str) -> list[str]:
     for entry in sorted(parent.iterdir()):
         if old.match(entry.name):
             # the previous output of a swap that did not finish
-            held = entry / name if (entry / name).is_dir() else entry
-            if not final.exists() and not final.is_symlink():
+            held = entry / name  # swap_in moves the old folder to .<name>.old-XXXXXXXX/<name>
+            if held.is_dir() and not final.exists() and not final.is_symlink():
                 os.rename(held, final)
                 done.append(f"restored {final} from {entry.name}")
             if entry.exists():
