@@ -42,9 +42,9 @@ def main() -> int:
     )
     @given(text=yaml_documents())
     def run(text: str) -> None:
-        t0 = time.perf_counter()
+        t0 = time.process_time()  # CPU time: the machines are shared
         check_document(text)
-        spent = time.perf_counter() - t0
+        spent = time.process_time() - t0
         if spent > slowest[0]:
             slowest[:] = [spent, text[:200]]
         try:
@@ -61,7 +61,7 @@ def main() -> int:
     print(f"{total} documents in {time.perf_counter() - t0:.1f} s, all answered")
     for rule, n in answers.most_common(12):
         print(f"  {n:6d}  {rule}")
-    print(f"slowest answer {slowest[0] * 1000:.1f} ms: {slowest[1]!r}")
+    print(f"slowest answer {slowest[0] * 1000:.1f} ms of CPU: {slowest[1]!r}")
     return 0
 
 
