@@ -315,3 +315,24 @@ def test_analyze_into_a_nearly_full_disk_that_holds_a_build(tmpfs, capsys):
     [line] = capsys.readouterr().err.strip().splitlines()
     assert line.startswith(f"{disk}: only ")
     assert _listing(disk) == ["_good"] and _listing(build) == ["part.stl"]
+
+
+def test_only_the_tools_own_single_files_may_be_replaced(tmp_path):
+    from adapter.outputs import check_own_file_target
+
+    profile = tmp_path / "p.yaml"
+    profile.write_text("# Written by `python -m adapter optimize p.yaml`\nextends: q.yaml\n")
+    ours = tmp_path / "overlay.yaml"
+    ours.write_text("# Written by `python -m adapter optimize p.yaml`\nextends: p.yaml\n")
+    assert check_own_file_target(ours, "--write-overlay", [profile]) == ours
+    assert check_own_file_target(tmp_path / "new.yaml", "--write-overlay", [profile])
+    with pytest.raises(OutputError, match="computed from"):  # even if the tool wrote it
+        check_own_file_target(profile, "--write-overlay", [profile])
+    link = tmp_path / "link.yaml"
+    link.symlink_to(profile)
+    with pytest.raises(OutputError, match="computed from"):
+        check_own_file_target(link, "--write-overlay", [profile])
+    theirs = tmp_path / "theirs.yaml"
+    theirs.write_text("# my own notes\n")
+    with pytest.raises(OutputError, match="not written by this tool"):
+        check_own_file_target(theirs, "--write-overlay", [profile])

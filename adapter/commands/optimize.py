@@ -16,8 +16,8 @@ HELP = "search the mirror angle, distance and size for the smallest d_min that m
 EXAMPLES = """examples:
   python -m adapter optimize phones/mi_a2.yaml
   python -m adapter optimize phones/mi_a2.yaml --sizes 20,25,30,40 --top 3
-  python -m adapter optimize phones/mi_a2.yaml --write-overlay phones/mi_a2_optimized.yaml
-  python -m adapter analyze phones/mi_a2_optimized.yaml
+  python -m adapter optimize phones/mi_a2.yaml --write-overlay phones/mi_a2_mine.yaml
+  python -m adapter analyze phones/mi_a2_mine.yaml
 
 The search uses the 3D model (analysis/): the subject must fit in both views, bounded by the
 inner and outer rays, the real fields of view, the mirror edges and the phone's clamped end
