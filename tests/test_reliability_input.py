@@ -364,3 +364,11 @@ def test_an_unexpected_error_exits_3_with_one_line(monkeypatch, capsys):
 def test_a_failing_check_and_bad_input_keep_their_statuses():
     assert run_cli("analyze", "phones/nope.yaml").returncode == 2
     assert run_cli("frobnicate").returncode == 2
+
+
+@pytest.mark.parametrize("out", ["out\nx", "out\udcff", "o" * 300, "out\x1b[31m"])
+def test_out_names_that_cannot_be_folders(capsys, tmp_path, monkeypatch, out):
+    monkeypatch.chdir(tmp_path)
+    [line] = _refused(capsys, "analyze", str(GOOD), "--out", out)
+    assert line.startswith("--out: ") and "\n" not in line
+    assert not any(tmp_path.iterdir())
