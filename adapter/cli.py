@@ -55,13 +55,26 @@ class Stopped(BaseException):
         self.signum = signum
 
 
+SIGNALS_RECEIVED: list[int] = []
+"""The stop signals this process received. Process-wide by nature (a signal is): an interrupt
+that lands inside a C extension's import surfaces as another error (measured: "ImportError:
+initialization failed" when Ctrl-C hits the build123d import), so `main` checks this list
+before calling an error ours."""
+
+
 def _stop(signum, _frame):
+    SIGNALS_RECEIVED.append(signum)
+    if signum == signal.SIGINT:
+        raise KeyboardInterrupt
     raise Stopped(signum)
 
 
 def install_signal_handlers() -> None:
-    """SIGTERM and SIGHUP stop the command the way Ctrl-C does (see `Stopped`)."""
-    for sig in (signal.SIGTERM, signal.SIGHUP):
+    """SIGTERM and SIGHUP stop the command the way Ctrl-C does (see `Stopped`); all three are
+    recorded in SIGNALS_RECEIVED."""
+    for sig in (signal.SIGTERM, signal.SIGHUP, signal.SIGINT):
+        if signal.getsignal(sig) is signal.SIG_IGN:
+            continue  # e.g. SIGINT in a background job: keep ignoring it, as asked
         signal.signal(sig, _stop)
 
 
@@ -137,10 +150,18 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:  # the environment: a disk, a permission, a device
         if args.debug:
             raise
+        if SIGNALS_RECEIVED:
+            signum = SIGNALS_RECEIVED[0]
+            print(f"stopped by {signal.Signals(signum).name}", file=sys.stderr)
+            return 128 + signum
         print(environment_error_line(exc), file=sys.stderr)
         return EXIT_BAD_INPUT
     except Exception as exc:
         if args.debug:
             raise
+        if SIGNALS_RECEIVED:  # the interrupt, disguised by the code it interrupted
+            signum = SIGNALS_RECEIVED[0]
+            print(f"stopped by {signal.Signals(signum).name}", file=sys.stderr)
+            return 128 + signum
         print(internal_error_line(exc), file=sys.stderr)
         return EXIT_INTERNAL

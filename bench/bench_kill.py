@@ -60,7 +60,9 @@ def main() -> int:
             _, err = proc.communicate(timeout=300)
             final = out / "mi_a2"
             left = sorted(p.name for p in out.iterdir() if p.name != "mi_a2")
-            ok = "Traceback" not in err and (not existed or complete(final))
+            statuses = (0, 128 + sig, -sig)  # done before the signal, stopped, or killed
+            ok = proc.returncode in statuses and "Traceback" not in err
+            ok = ok and (not existed or complete(final))
             if sig != signal.SIGKILL:
                 ok = ok and not left  # a handled signal cleans up on the way out
             else:

@@ -109,6 +109,18 @@ def _wait_for(predicate, timeout_s: float) -> bool:
     return False
 
 
+def test_ctrl_c_while_the_cad_is_imported_is_an_interrupt_not_an_error(tmp_path):
+    # Ctrl-C inside a C extension's import surfaced as "ImportError: initialization failed"
+    # (exit 3); it must read as what it is.
+    rng = random.Random(KILL_SEED)
+    proc = _build(tmp_path / "out")
+    time.sleep(rng.uniform(0.5, 3.0))
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=300)
+    assert proc.returncode in (0, 128 + signal.SIGINT), err
+    assert "internal error" not in err and "Traceback" not in err
+
+
 def test_killed_builds_are_healed_by_the_next(tmp_path):
     out = tmp_path / "out"
     rng = random.Random(KILL_SEED)
