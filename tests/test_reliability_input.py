@@ -372,3 +372,13 @@ def test_out_names_that_cannot_be_folders(capsys, tmp_path, monkeypatch, out):
     [line] = _refused(capsys, "analyze", str(GOOD), "--out", out)
     assert line.startswith("--out: ") and "\n" not in line
     assert not any(tmp_path.iterdir())
+
+
+def test_two_profiles_of_one_name_in_one_build_are_refused(capsys, tmp_path):
+    for folder in ("one", "two"):
+        (tmp_path / folder).mkdir()
+    a = _good_copy(tmp_path / "one", "p")
+    b = _good_copy(tmp_path / "two", "P")  # one folder where case does not count
+    [line] = _refused(capsys, "build", str(a), str(b), "--out", str(tmp_path / "out"))
+    assert line.startswith(f"{b}: has the same name as {a}")
+    assert not (tmp_path / "out").exists()

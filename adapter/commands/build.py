@@ -126,6 +126,26 @@ def _emit(code: int, lines: list[str], quiet: bool) -> None:
             print(line, file=sys.stderr)
 
 
+def _refuse_shared_folders(profiles: list[str], out: str) -> None:
+    """Two profiles with one file stem (phones/a.yaml, mine/a.yaml) would write one folder of
+    DIR: the second would silently replace the first. Refused before any work (exit 2)."""
+    from pathlib import Path
+
+    from adapter.errors import ProfileError, printable
+
+    seen: dict[str, str] = {}
+    for path in profiles:
+        stem = Path(path).stem.casefold()  # one folder on a case-insensitive file system too
+        if stem in seen and Path(seen[stem]).resolve() != Path(path).resolve():
+            raise ProfileError.single(
+                printable(path),
+                "",
+                f"has the same name as {printable(seen[stem])}: both would write "
+                f"{printable(out)}/{printable(Path(path).stem)}/ (build them into different --out)",
+            )
+        seen.setdefault(stem, path)
+
+
 def _stop_workers(pool) -> None:
     """Send SIGTERM to the pool's workers (each removes its staging folder on the way out, see
     `adapter.cli.Stopped`) and drop the jobs not started."""
@@ -143,6 +163,7 @@ def run(args) -> int:
         raise ProfileError.single(
             "build", "--jobs", "must be at least 1", value=args.jobs, has_value=True
         )
+    _refuse_shared_folders(args.profiles, args.out)
     show = not args.quiet and sys.stderr.isatty()
     if len(args.profiles) == 1:
         code, lines = _build_one(
