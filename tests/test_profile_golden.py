@@ -48,6 +48,10 @@ def _problem_line_ok(line: str) -> bool:
         "binary",
         "extends_self",
         "mirror_too_large",
+        "alias_bomb",
+        "deep_nesting",
+        "key_with_newline",
+        "extends_long_name",
     ],
 )
 def test_cli_rejects_with_status_2_no_traceback_no_output(case, tmp_path):
