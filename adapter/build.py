@@ -22,9 +22,9 @@ import trimesh
 from adapter.cad import stages
 from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter, build_parts, tessellate_all
 from adapter.design import resolve
-from adapter.errors import CheckFailed
+from adapter.errors import CheckFailed, printable
 from adapter.gate.run import GateResult, run_gate
-from adapter.outputs import staged_dir
+from adapter.outputs import remove_output, staged_dir
 from adapter.profile.loader import LoadedProfile
 
 FIGURE_DIR = "report_files"
@@ -112,7 +112,8 @@ def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[
         stereo_yaml(
             pair,
             [
-                f"Predicted stereo pair of {design.phone_name} "
+                # one line whatever the name holds: a newline would add keys to the file
+                f"Predicted stereo pair of {printable(design.phone_name)} "
                 f"(profile sha256 {loaded.digest()[:16]})",
                 "camera 1 = back, camera 2 = front; x2 = R x1 + T (mm); flip each image along "
                 f"{facts['stereo_pair']['flip_image_axis']} first",
@@ -147,10 +148,13 @@ def build_adapter(
     force: bool = False,
     progress: Callable[[str, float], None] | None = None,
     writers: stages.FileWriters | None = None,
+    after_exports: Callable[[Path], None] | None = None,
 ) -> BuildOutcome:
     """Build, gate, export and report one profile into `out_dir` (see the module docstring).
-    `writers` are the file writers and the written files' check (a seam: tests pass their own).
-    Raises CheckFailed (exit 1) for a failed check, ProfileError (exit 2) for bad input."""
+    `writers` are the file writers and the written files' check; `after_exports(stage)` runs
+    once the printable files are in the staging folder (seams for tests: their own writers, a
+    full disk, a kill). Raises CheckFailed (exit 1) for a failed check, ProfileError (exit 2)
+    for bad input, OutputError (exit 2) for a disk that cannot take the files."""
     seconds: dict[str, float] = {}
 
     def step(name: str, fn, *args):
@@ -164,7 +168,15 @@ def build_adapter(
     design = resolve(loaded)
     built, meshes, gate = build_and_gate(design, step)
     outcome = write_outputs(
-        loaded, built, meshes, gate, out_dir, force=force, step=step, writers=writers
+        loaded,
+        built,
+        meshes,
+        gate,
+        out_dir,
+        force=force,
+        step=step,
+        writers=writers,
+        after_exports=after_exports,
     )
     seconds.update(outcome.seconds)
     outcome = dataclasses.replace(outcome, seconds=seconds)
@@ -183,6 +195,7 @@ def write_outputs(
     force: bool = False,
     step=_untimed,
     writers: stages.FileWriters | None = None,
+    after_exports: Callable[[Path], None] | None = None,
 ) -> BuildOutcome:
     """Export a built and gated adapter and write its report (the second half of
     `build_adapter`): the printable files into `out_dir` when the gate passed (or `force`),
@@ -198,8 +211,10 @@ def write_outputs(
         if printed:
             names = step("exports", stages.export_printables, built, meshes, stage, timer, writers)
             files = {n: _sha256(stage / n) for n in names}
+        if after_exports is not None:
+            after_exports(stage)
         facts = step("report", _write_report, stage, loaded, design, built, gate, meshes, files)
     if gate.passed:
-        shutil.rmtree(out_dir.with_name(out_dir.name + ".rejected"), ignore_errors=True)
+        remove_output(out_dir.with_name(out_dir.name + ".rejected"))
     seconds = {f"  {k}": v for k, v in timer.seconds.items()}
     return BuildOutcome(folder, gate, facts, printed, seconds, built, meshes)

@@ -25,6 +25,7 @@ from adapter.optics import (
     search_space,
     subject_direction,
 )
+from adapter.outputs import write_text_atomic
 from adapter.profile.loader import LoadedProfile, load_profile
 from adapter.profile.ranges import schema_range
 from analysis import layout_search, model
@@ -215,7 +216,7 @@ def write_overlay(
             "refuses an `extends` that leaves the overlay's folder",
         )
     extends = rel if must_load else profile.name
-    target.write_text(overlay_text(extends, best, command, tuple(overrides)))
+    write_text_atomic(target, overlay_text(extends, best, command, tuple(overrides)))
     if must_load:
         load_profile(target)
     return target

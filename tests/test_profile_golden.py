@@ -31,7 +31,7 @@ def test_bad_profile_message(case, in_root):
     expected = (CORPUS / f"{case}.expected").read_text().strip()
     with pytest.raises(ProfileError) as info:
         load_profile(f"tests/bad_profiles/{case}.yaml")
-    assert "\n".join(p.render() for p in info.value.problems) == expected
+    assert "\n".join(info.value.lines()) == expected
 
 
 def _problem_line_ok(line: str) -> bool:
@@ -48,6 +48,10 @@ def _problem_line_ok(line: str) -> bool:
         "binary",
         "extends_self",
         "mirror_too_large",
+        "alias_bomb",
+        "deep_nesting",
+        "key_with_newline",
+        "extends_long_name",
     ],
 )
 def test_cli_rejects_with_status_2_no_traceback_no_output(case, tmp_path):

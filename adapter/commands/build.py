@@ -10,7 +10,7 @@ import sys
 from concurrent.futures import ProcessPoolExecutor
 
 from adapter.commands.common import add_profile_args, output_dir
-from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED
+from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, EXIT_INTERNAL
 
 HELP = "build the adapter, check it (design gate) and export the parts and the report"
 EXAMPLES = """examples:
@@ -77,7 +77,7 @@ def _build_one(
     except ProfileError as exc:
         if debug:
             raise
-        return EXIT_BAD_INPUT, [p.render() for p in exc.problems]
+        return EXIT_BAD_INPUT, exc.lines()
     except CheckFailed as exc:
         if debug:
             raise
@@ -126,6 +126,36 @@ def _emit(code: int, lines: list[str], quiet: bool) -> None:
             print(line, file=sys.stderr)
 
 
+def _refuse_shared_folders(profiles: list[str], out: str) -> None:
+    """Two profiles with one file stem (phones/a.yaml, mine/a.yaml) would write one folder of
+    DIR: the second would silently replace the first. Refused before any work (exit 2)."""
+    from pathlib import Path
+
+    from adapter.errors import ProfileError, printable
+
+    seen: dict[str, str] = {}
+    for path in profiles:
+        stem = Path(path).stem.casefold()  # one folder on a case-insensitive file system too
+        if stem in seen and Path(seen[stem]).resolve() != Path(path).resolve():
+            raise ProfileError.single(
+                printable(path),
+                "",
+                f"has the same name as {printable(seen[stem])}: both would write "
+                f"{printable(out)}/{printable(Path(path).stem)}/ (build them into different --out)",
+            )
+        seen.setdefault(stem, path)
+
+
+def _stop_workers(pool) -> None:
+    """Send SIGTERM to the pool's workers (each removes its staging folder on the way out, see
+    `adapter.cli.Stopped`) and drop the jobs not started."""
+    import multiprocessing
+
+    pool.shutdown(wait=False, cancel_futures=True)
+    for child in multiprocessing.active_children():
+        child.terminate()
+
+
 def run(args) -> int:
     if args.jobs < 1:
         from adapter.errors import ProfileError
@@ -133,6 +163,7 @@ def run(args) -> int:
         raise ProfileError.single(
             "build", "--jobs", "must be at least 1", value=args.jobs, has_value=True
         )
+    _refuse_shared_folders(args.profiles, args.out)
     show = not args.quiet and sys.stderr.isatty()
     if len(args.profiles) == 1:
         code, lines = _build_one(
@@ -150,6 +181,8 @@ def run(args) -> int:
             os.environ.setdefault(var, "1")
     # Import the CAD once here: forked workers inherit it instead of each paying the 3 s.
     import adapter.build  # noqa: F401
+    from adapter.cli import environment_error_line, internal_error_line
+    from adapter.errors import printable
 
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         # Longest first (a larger mirror means larger arms and more to trace), so the last job
@@ -160,13 +193,21 @@ def run(args) -> int:
             for p in ordered
         }
         futures = {p: submitted[p] for p in args.profiles}
-        for path, future in futures.items():
-            try:
-                results[path] = future.result()
-            except Exception as exc:  # a crashed worker must not hide the other profiles
-                results[path] = (EXIT_CHECK_FAILED, [f"FAILED {path}: {type(exc).__name__}: {exc}"])
-            _emit(*results[path], args.quiet)
+        try:
+            for path, future in futures.items():
+                try:
+                    results[path] = future.result()
+                except OSError as exc:  # the environment (a disk, a permission)
+                    results[path] = (EXIT_BAD_INPUT, [environment_error_line(exc)])
+                except Exception as exc:  # a crashed worker must not hide the other profiles
+                    line = f"{printable(path)}: {internal_error_line(exc)}"
+                    results[path] = (EXIT_INTERNAL, [line])
+                _emit(*results[path], args.quiet)
+        except BaseException:  # Ctrl-C, SIGTERM: stop the workers too (they clean up)
+            _stop_workers(pool)
+            raise
     failed = [p for p, (code, _) in results.items() if code]
+    codes = {results[p][0] for p in failed}
     if not args.quiet or failed:
         print(
             f"built {len(results) - len(failed)} of {len(results)} profiles"
@@ -175,8 +216,8 @@ def run(args) -> int:
         )
     if not failed:
         return 0
-    return (
-        EXIT_CHECK_FAILED
-        if any(results[p][0] == EXIT_CHECK_FAILED for p in failed)
-        else EXIT_BAD_INPUT
-    )
+    # an error of ours first, then a failed check (as before), then bad input
+    for code in (EXIT_INTERNAL, EXIT_CHECK_FAILED, EXIT_BAD_INPUT):
+        if code in codes:
+            return code
+    return max(codes)
