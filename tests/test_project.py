@@ -83,7 +83,9 @@ LANES = {
 def test_every_test_module_is_in_its_lanes():
     """A module that builds CAD (imports it or runs a command that does) carries
     `pytestmark = pytest.mark.cad`; one that drives the slicer or the browser carries that
-    mark on the module or on each test that does (the fast lane is -m "not cad and not slow")."""
+    mark on the module or on each test that does (the fast lane is -m "not cad and not slow").
+    A module whose `build` commands are all refused before any CAD work says so in a
+    module-level `NO_CAD_BECAUSE = "..."` instead."""
     missing = []
     for path in sorted((ROOT / "tests").glob("test_*.py")):
         text = path.read_text()
@@ -94,7 +96,7 @@ def test_every_test_module_is_in_its_lanes():
         for lane, needs in LANES.items():
             if not needs(text):
                 continue
-            if lane == "cad" and "cad" not in module_marks:
+            if lane == "cad" and "cad" not in module_marks and "\nNO_CAD_BECAUSE = " not in text:
                 missing.append(f"{path.name}: pytestmark = pytest.mark.cad")
             elif lane != "cad" and lane not in module_marks and f"mark.{lane}" not in text:
                 missing.append(f"{path.name}: pytest.mark.{lane}")

@@ -27,6 +27,8 @@ from adapter.outputs import (
 )
 from tests.conftest import ROOT
 
+NO_CAD_BECAUSE = "every build here is refused at the output check, before the CAD import"
+
 GOOD = ROOT / "tests" / "bad_profiles" / "_good.yaml"
 
 
