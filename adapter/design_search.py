@@ -1,33 +1,65 @@
-"""The `optimize` logic: search the mirror layout for a profile, validate the winners against
-the profile's own rules, compare them with the current design, and write a profile overlay.
+"""The `optimize` logic: search beta, b_m, the mirror stock and the slider travel for the best
+design that the sizing stage accepts, with the optics on the clear apertures as built over the
+whole slider travel.
 
-No CAD. The search screens with `analysis.layout_search` (vectorised full model) and a buildability
-mask that mirrors `adapter.profile.rules`; every reported candidate is then loaded through
-`load_profile` with `--set` overrides (so the real rules decide) and evaluated one at a time
-with the full model.
+No CAD. Per stock size, `analysis.layout_search.grid` scores a coarse grid of (beta, b_m) with
+the full model (each mirror cut to the clear aperture `adapter.optics.mirror_openings` leaves,
+at b_m and both ends of each travel); the layouts are then tried best first through the same
+rules as a build (`adapter.profile.rules`, `adapter.sizing.parts.resolve_dims`, the clear
+apertures of `adapter.optics.design_rig` at the slider's ends) until one is accepted, and the
+search is refined around it at the printing resolution (0.1 deg, 0.1 mm). Every candidate
+returned is accepted by all of those and re-evaluated one rig at a time with `analysis.model`.
 """
 
 from __future__ import annotations
 
-import os
-from dataclasses import dataclass
-from pathlib import Path
+import dataclasses
+import re
+from dataclasses import dataclass, field
 
 import numpy as np
 
 from adapter.checks import target_checks
 from adapter.design import CAMERA_NAMES, ResolvedDesign, resolve
 from adapter.errors import ProfileError
-from adapter.optics import body_edge_occluders, camera_pose, design_rig, subject_direction
+from adapter.optics import (
+    body_edge_occluders,
+    camera_pose,
+    design_rig,
+    mirror_openings,
+    subject_direction,
+)
 from adapter.profile.loader import LoadedProfile, load_profile
+from adapter.profile.rules import buildability_problems
+from adapter.sizing.parts import resolve_dims
 from analysis import layout_search, model
+from analysis.layout_search import Aperture, Goal, Objective, Scene
 
-ANGLE_KEY, DISTANCE_KEY, SIDE_KEY = (
+ANGLE_KEY, DISTANCE_KEY, SIDE_KEY, TRAVEL_KEY = (
     "design.mirror.angle_deg",
     "design.mirror.distance_mm",
     "design.mirror.side_mm",
+    "design.slider.travel_mm",
 )
 SIDE_LIMITS_MM = (10.0, 60.0)  # the schema's range for design.mirror.side_mm
+ANGLE_RANGE_DEG = (30.0, 75.0)  # the schema's range for design.mirror.angle_deg
+DISTANCE_RANGE_MM = (5.0, 80.0)  # the schema's range for design.mirror.distance_mm
+COARSE_ANGLE_STEP_DEG = 0.5
+"""Coarse grid: fine enough that the best region of every library phone is sampled."""
+COARSE_DISTANCE_STEP_MM = 1.0
+"""Coarse grid step of b_m; a whole millimetre, so the ends of whole-millimetre travels are
+points of the same grid (one evaluation serves all three slider positions)."""
+FINE_STEP_DEG, FINE_STEP_MM = 0.1, 0.1
+"""The printing resolution of the answer: a print holds beta and b_m no better than this."""
+TRAVEL_STEP_MM = 1.0
+"""The travels tried: the profile's, then this much less each time down to the search's
+`min_travel_mm` (whole millimetres match the rail's 1 mm ticks)."""
+MAX_TRIES_PER_SIZE = 400
+"""How many optically better layouts of one size the sizing stage may refuse before the size is
+given up (each try costs about 1 ms)."""
+_DIGITS = re.compile(r"\d")
+NEARER_REMEDY = "increase distance_mm"
+"""The remedy the sizing rules name when a mirror or its arm sits too near its camera."""
 
 
 def parse_sizes(text: str, shown: str) -> list[float]:
@@ -49,232 +81,359 @@ def parse_sizes(text: str, shown: str) -> list[float]:
     return sorted(set(sizes))
 
 
-def buildable_mask(design: ResolvedDesign, gap_mm: float = 0.0):
-    """Vectorised pre-screen equal to the mirror rules of adapter/profile/rules.py: 2 b_m >
-    l_m sin(beta), and the near edge clears each camera's bump (glass counted for a back-surface
-    mirror) by more than `gap_mm` extra (0: the rules exactly). The real rules re-check every
-    reported candidate."""
-    mirror = design.mirrors["front"]
-    bumps = [
-        design.cameras[n].bump.height_mm if design.cameras[n].bump else 0.0 for n in CAMERA_NAMES
+def mirror_overrides(
+    angle_deg: float, distance_mm: float, side_mm: float, travel_mm: float | None = None
+) -> list[str]:
+    out = [
+        f"{ANGLE_KEY}={angle_deg:g}",
+        f"{DISTANCE_KEY}={distance_mm:g}",
+        f"{SIDE_KEY}={side_mm:g}",
     ]
+    return out + ([f"{TRAVEL_KEY}={travel_mm:g}"] if travel_mm is not None else [])
 
-    def mask(a, d, s):
-        sb = np.sin(np.radians(a))
-        glass = (
-            mirror.thickness_mm * np.cos(np.radians(a)) if mirror.kind == "back_surface" else 0.0
-        )
-        near = d - s * sb / 2 - glass
-        return (2 * d > s * sb) & (near > max(bumps) + gap_mm)
 
-    return mask
+def with_layout(
+    loaded: LoadedProfile, angle_deg: float, distance_mm: float, side_mm: float, travel_mm: float
+) -> LoadedProfile:
+    """The profile with this mirror layout and slider travel, as `--set` would give it (the
+    values lie inside the schema's ranges, so no validation is skipped that could fail)."""
+    p = loaded.profile
+    mirror = p.design.mirror.model_copy(
+        update={"angle_deg": angle_deg, "distance_mm": distance_mm, "side_mm": side_mm}
+    )
+    slider = p.design.slider.model_copy(update={"travel_mm": travel_mm})
+    design = p.design.model_copy(update={"mirror": mirror, "slider": slider})
+    extra = mirror_overrides(angle_deg, distance_mm, side_mm, travel_mm)
+    return dataclasses.replace(
+        loaded,
+        profile=p.model_copy(update={"design": design}),
+        overrides=(*loaded.overrides, *extra),
+    )
+
+
+def refusal(cand: LoadedProfile) -> str | None:
+    """Why a build of this profile would be refused before any CAD (the profile's rules, the
+    sizing stage, a mirror its lips hide at the design b_m or an end of the travel), as the
+    user would read it; None if it is accepted."""
+    problems = buildability_problems(cand.profile, lambda _path: cand.shown)
+    if problems:
+        return problems[0].render()
+    try:
+        design = resolve(cand)
+        resolve_dims(design)
+        for off in (-design.slider_travel_mm, 0.0, design.slider_travel_mm):
+            design_rig(design, off)
+    except ProfileError as exc:
+        return exc.problems[0].render()
+    return None
 
 
 @dataclass(frozen=True)
 class Evaluated:
-    """A design as the full model sees it."""
+    """A design as the full model sees it, one rig at a time, at the design b_m and both ends
+    of its slider travel."""
 
     label: str
     angle_deg: float
     distance_mm: float
     side_mm: float
+    travel_mm: float
     overrides: tuple[str, ...]
     result: model.ModelResult
+    at_ends: tuple[model.ModelResult, model.ModelResult]
+    depth_error_m_per_px: float
     failed_targets: tuple[str, ...]
+    refused: str | None = None
 
     @property
     def meets_targets(self) -> bool:
         return not self.failed_targets
 
+    @property
+    def end_d_min_m(self) -> float | None:
+        ends = [r.d_min_m for r in self.at_ends]
+        return None if any(d is None for d in ends) else max(ends)
 
-def _evaluate(label: str, loaded: LoadedProfile) -> Evaluated:
+
+@dataclass(frozen=True)
+class SearchSetup:
+    """Everything the search needs from the profile."""
+
+    loaded: LoadedProfile
+    design: ResolvedDesign
+    scene: Scene
+    goal: Goal
+    sizes_mm: tuple[float, ...]
+
+
+def focal_px(design: ResolvedDesign) -> float:
+    """The coarser of the two cameras' focal lengths (px): the depth error per pixel of the
+    pair is set by it once both images are rectified to a common focal length."""
+    return min(design.cameras[n].focal_px for n in CAMERA_NAMES)
+
+
+def setup(
+    loaded: LoadedProfile,
+    sizes_mm: list[float] | None,
+    objective: Objective = "d_min",
+    distance_m: float | None = None,
+) -> SearchSetup:
+    """The scene, the goal and the sizes (`sizes_mm`, else the profile's search.stock_sides_mm,
+    with the profile's own side added)."""
     design = resolve(loaded)
-    r = model.evaluate(design_rig(design), subject_direction(design))
-    failed = [c.line() for c in target_checks(r, design.targets) if not c.passed]
-    m = design.mirrors["front"]
+    p = loaded.profile
+    t = design.targets
+    travels = []
+    x = design.slider_travel_mm
+    while x >= p.search.min_travel_mm - 1e-9:
+        travels.append(round(x, 6))
+        x -= TRAVEL_STEP_MM
+    if not travels:  # a profile travel below the least: keep the profile's
+        travels = [design.slider_travel_mm]
+    goal = Goal(
+        objective,
+        t.max_d_min_m,
+        t.min_baseline_mm,
+        t.min_common_fov_pct,
+        distance_m if distance_m is not None else t.max_d_min_m,
+        focal_px(design),
+        tuple(travels),
+        p.search.max_end_growth_pct,
+    )
+    scene = Scene(
+        tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES),
+        t.subject_height_m,
+        subject_direction(design),
+        body_edge_occluders(design),
+    )
+    sizes = sizes_mm if sizes_mm is not None else list(p.search.stock_sides_mm)
+    sizes = sorted({*sizes, design.mirrors["front"].side_mm})
+    return SearchSetup(loaded, design, scene, goal, tuple(sizes))
+
+
+def aperture(loaded: LoadedProfile, side_mm: float) -> Aperture:
+    """The clear-aperture bounds of a mirror of this side (the pocket the arm builds)."""
+    p = loaded.profile
+    mirror = p.design.mirror.model_copy(update={"side_mm": side_mm})
+    d = resolve(
+        dataclasses.replace(
+            loaded,
+            profile=p.model_copy(update={"design": p.design.model_copy(update={"mirror": mirror})}),
+        )
+    )
+    (uh, uz), (vh, vz) = mirror_openings(d).bounds()
+    return Aperture(side_mm / 2, uh, uz, vh, vz)
+
+
+@dataclass
+class SizeOutcome:
+    """What the search found for one stock size: the accepted layout (angle, distance,
+    travel) or None, and how many optically better layouts the sizing refused (with the most
+    frequent reason)."""
+
+    side_mm: float
+    best: tuple[float, float, float] | None = None
+    refused: int = 0
+    reasons: dict[str, int] = field(default_factory=dict)
+    examples: dict[str, str] = field(default_factory=dict)
+    coarse: layout_search.Grid | None = None
+
+    def note(self, why: str) -> None:
+        """Count a refusal; the first of each rule is kept as its example."""
+        self.refused += 1
+        k = _reason_key(why)
+        self.reasons[k] = self.reasons.get(k, 0) + 1
+        self.examples.setdefault(k, why)
+
+    def top_reason(self) -> str | None:
+        """The most frequent refusal (its first instance, numbers and all)."""
+        if not self.reasons:
+            return None
+        return self.examples[max(self.reasons, key=self.reasons.__getitem__)]
+
+
+def _reason_key(text: str) -> str:
+    """A refusal without its numbers, so the same rule counts once."""
+    return _DIGITS.sub("#", text)
+
+
+def _walk(
+    s: SearchSetup, g: layout_search.Grid, out: SizeOutcome, limit: int
+) -> tuple[float, float, float] | None:
+    """The first layout of `g`, best first, that the sizing accepts, with the largest allowed
+    travel it accepts.
+
+    Each layout is first asked at its smallest allowed travel (the sizing's rules only get
+    harder with travel: the arms reach further in). A refusal whose remedy is "increase
+    distance_mm" (the mirror or its arm too near the camera: every such rule gets only easier
+    with b_m) also settles every nearer b_m at that angle, which is then not asked again."""
+    too_near: dict[float, float] = {}
+    tries = 0
+    travels = s.goal.travels_mm
+    for i in g.order():
+        a, d = float(g.angle_deg[i]), float(g.distance_mm[i])
+        allowed = [j for j in range(len(travels)) if g.travel_ok[i, j]]
+        if d <= too_near.get(a, -np.inf):
+            out.refused += 1
+            continue
+        if tries >= limit:
+            return None
+        tries += 1
+        why = refusal(with_layout(s.loaded, a, d, g.side_mm, travels[allowed[-1]]))
+        if why is not None:
+            out.note(why)
+            if NEARER_REMEDY in why:
+                too_near[a] = max(d, too_near.get(a, -np.inf))
+            continue
+        for j in allowed[:-1]:  # largest first
+            if refusal(with_layout(s.loaded, a, d, g.side_mm, travels[j])) is None:
+                return a, d, travels[j]
+        return a, d, travels[allowed[-1]]
+    return None
+
+
+def search_size(s: SearchSetup, side_mm: float) -> SizeOutcome:
+    """The best accepted layout of one stock size (coarse grid, then refined)."""
+    ap = aperture(s.loaded, side_mm)
+    out = SizeOutcome(side_mm)
+    angles = layout_search.axis(*ANGLE_RANGE_DEG, COARSE_ANGLE_STEP_DEG)
+    dists = layout_search.axis(*DISTANCE_RANGE_MM, COARSE_DISTANCE_STEP_MM)
+    out.coarse = layout_search.grid(s.scene, angles, dists, side_mm, ap, s.goal)
+    seed = _walk(s, out.coarse, out, MAX_TRIES_PER_SIZE)
+    if seed is None:
+        return out
+    ca, cd, _ = seed
+    fa = layout_search.axis(
+        max(ANGLE_RANGE_DEG[0], ca - COARSE_ANGLE_STEP_DEG),
+        min(ANGLE_RANGE_DEG[1], ca + COARSE_ANGLE_STEP_DEG),
+        FINE_STEP_DEG,
+    )
+    fd = layout_search.axis(
+        max(DISTANCE_RANGE_MM[0], cd - COARSE_DISTANCE_STEP_MM),
+        min(DISTANCE_RANGE_MM[1], cd + COARSE_DISTANCE_STEP_MM),
+        FINE_STEP_MM,
+    )
+    fine = layout_search.grid(s.scene, fa, fd, side_mm, ap, s.goal)
+    out.best = _walk(s, fine, SizeOutcome(side_mm), MAX_TRIES_PER_SIZE) or seed
+    return out
+
+
+def evaluate(label: str, s: SearchSetup, cand: LoadedProfile) -> Evaluated:
+    """The full model one rig at a time at b_m and both ends of the travel; targets at b_m."""
+    design = resolve(cand)
+    direction = subject_direction(design)
+    t = design.slider_travel_mm
+    why = refusal(cand)
+    # raises ProfileError where the lips hide a mirror (the gate would refuse it too)
+    r0, lo, hi = (model.evaluate(design_rig(design, off), direction) for off in (0.0, -t, t))
+    failed = [c.line() for c in target_checks(r0, design.targets) if not c.passed]
+    depth = float(
+        layout_search.depth_error_m_per_px(
+            s.goal.working_distance_m, s.goal.focal_px, r0.baseline_mm
+        )
+    )
     return Evaluated(
         label,
         design.mirror_angle_deg,
         design.mirror_distance_mm,
-        m.side_mm,
-        loaded.overrides,
-        r,
+        design.mirrors["front"].side_mm,
+        t,
+        cand.overrides,
+        r0,
+        (lo, hi),
+        depth,
         tuple(failed),
+        why,
     )
 
 
-def mirror_overrides(angle_deg: float, distance_mm: float, side_mm: float) -> list[str]:
-    return [
-        f"{ANGLE_KEY}={angle_deg:g}",
-        f"{DISTANCE_KEY}={distance_mm:g}",
-        f"{SIDE_KEY}={side_mm:g}",
-    ]
+@dataclass(frozen=True)
+class SearchResult:
+    """The current design, the candidates best first (the best layout of each stock size) and
+    what each size's search found."""
+
+    setup: SearchSetup
+    current: Evaluated
+    candidates: tuple[Evaluated, ...]
+    sizes: tuple[SizeOutcome, ...]
+    sensitivity: dict
+
+
+def _score(s: SearchSetup, e: Evaluated) -> float:
+    return e.result.d_min_m if s.goal.objective == "d_min" else e.depth_error_m_per_px
 
 
 def run_search(
-    path: str, overrides: list[str], sizes: list[float], top: int, gap_mm: float = 0.0
-) -> tuple[Evaluated, list[Evaluated], dict, LoadedProfile]:
-    """(current design, validated candidates best first (the best layout of each stock size),
-    sensitivity {"current": ..., "best": ...}, profile). `gap_mm`: extra clearance between the
-    mirror's near edge and the camera (beyond the rules). The subject's direction is the
-    profile's `targets.subject_along`. Raises ProfileError for a bad profile."""
+    path: str,
+    overrides: list[str],
+    sizes: list[float] | None,
+    top: int,
+    objective: Objective = "d_min",
+    distance_m: float | None = None,
+) -> SearchResult:
+    """Search the profile at `path` (with `--set` overrides). Raises ProfileError for a bad
+    profile."""
     loaded = load_profile(path, overrides)
-    design = resolve(loaded)
-    direction = subject_direction(design)
-    cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
-    t = design.targets
-    found = layout_search.search(
-        cams,
-        t.subject_height_m,
-        sizes,
-        min_baseline_mm=t.min_baseline_mm,
-        min_common_fov_pct=t.min_common_fov_pct,
-        mask=buildable_mask(design, gap_mm),
-        occluders=body_edge_occluders(design),
-        subject_direction=direction,
-    )
-    current = _evaluate("current", loaded)
-    chosen: list[Evaluated] = []
-    for cand in found:
-        extra = mirror_overrides(cand.angle_deg, cand.distance_mm, cand.side_mm)
-        try:
-            cand_loaded = load_profile(path, [*overrides, *extra])
-            chosen.append(_evaluate(f"#{len(chosen) + 1}", cand_loaded))
-        except ProfileError:
-            continue  # the pre-screen let through something the real rules refuse
-        if len(chosen) >= top:
-            break
-    occ = body_edge_occluders(design)
-    sens = {
-        "current": layout_search.sensitivity(
-            cams,
-            t.subject_height_m,
-            current.angle_deg,
-            current.distance_mm,
-            current.side_mm,
-            occluders=occ,
-            subject_direction=direction,
-        )
-    }
+    s = setup(loaded, sizes, objective, distance_m)
+    current = evaluate("current", s, loaded)
+    outcomes = tuple(search_size(s, side) for side in s.sizes_mm)
+    found = []
+    for o in outcomes:
+        if o.best is not None:
+            a, d, t = o.best
+            found.append(evaluate("", s, with_layout(loaded, a, d, o.side_mm, t)))
+    found.sort(key=lambda e: (_score(s, e), -e.result.baseline_mm))
+    chosen = tuple(dataclasses.replace(e, label=f"#{i + 1}") for i, e in enumerate(found[:top]))
+    sens = {"current": sensitivity(s, current)}
     if chosen:
-        b = chosen[0]
-        sens["best"] = layout_search.sensitivity(
-            cams,
-            t.subject_height_m,
-            b.angle_deg,
-            b.distance_mm,
-            b.side_mm,
-            occluders=occ,
-            subject_direction=direction,
-        )
-    return current, chosen, sens, loaded
+        sens["best"] = sensitivity(s, chosen[0])
+    return SearchResult(s, current, chosen, outcomes, sens)
 
 
-def overlay_text(
-    extends: str, best: Evaluated, command: str, overrides: tuple[str, ...] = ()
-) -> str:
-    """A profile overlay that `build`/`analyze` accept, setting the optimized mirror. The
-    search's own --set overrides are listed in a comment (the overlay sets only the mirror)."""
-    note = "".join(f"# searched with --set {o} (not part of this overlay)\n" for o in overrides)
-    return (
-        f"# Written by `{command}`.\n{note}"
-        f"# d_min {best.result.d_min_m:.3f} m ({best.result.d_min_bound}), baseline "
-        f"{best.result.baseline_mm:.1f} mm.\n"
-        f"extends: {extends}\n"
-        "design:\n"
-        "  mirror:\n"
-        f"    angle_deg: {best.angle_deg:g}\n"
-        f"    distance_mm: {best.distance_mm:g}\n"
-        f"    side_mm: {best.side_mm:g}\n"
+def sensitivity(s: SearchSetup, e: Evaluated) -> dict:
+    """`analysis.layout_search.sensitivity` at a design (clear apertures), and what the sizing
+    says of its -1/+1 neighbours (None where it accepts them)."""
+    out = layout_search.sensitivity(
+        s.scene.cameras,
+        s.scene.subject_height_m,
+        e.angle_deg,
+        e.distance_mm,
+        e.side_mm,
+        subject_direction=s.scene.subject_direction,
+        occluders=s.scene.occluders,
+        aperture=aperture(s.loaded, e.side_mm),
     )
-
-
-def write_overlay(
-    target: Path, profile_path: str, best: Evaluated, command: str, must_load: bool, overrides=()
-) -> Path:
-    """Write the overlay at `target`, extending the profile by a relative path. With
-    `must_load`, the overlay must be loadable where it is (its `extends` stays inside its own
-    folder) and is loaded back as a check; raises ProfileError if it cannot be."""
-    profile = Path(profile_path).resolve()
-    target.parent.mkdir(parents=True, exist_ok=True)
-    rel = os.path.relpath(profile, target.parent.resolve())
-    if must_load and rel.startswith(".."):
-        raise ProfileError.single(
-            str(target),
-            "extends",
-            f"the overlay must be in the folder of "
-            f"{profile_path} (or below it) to extend it: the loader "
-            "refuses an `extends` that leaves the overlay's folder",
-        )
-    extends = rel if must_load else profile.name
-    target.write_text(overlay_text(extends, best, command, tuple(overrides)))
-    if must_load:
-        load_profile(target)
-    return target
-
-
-def _f(x, digits=3, unit=""):
-    return "never" if x is None else f"{x:.{digits}f}{unit}"
-
-
-def format_report(
-    name: str, current: Evaluated, chosen: list[Evaluated], sens: dict, sizes: list[float]
-) -> str:
-    """The comparison table and the sensitivity, as text."""
-    head = (
-        f"{'design':8s} {'beta':>6s} {'b_m':>6s} {'l_m':>5s} {'d_min':>8s} "
-        f"{'free':>7s} {'baseline':>9s} {'common':>7s} {'targets':>7s}  bound"
-    )
-    units = (
-        f"{'':8s} {'deg':>6s} {'mm':>6s} {'mm':>5s} {'m':>8s} {'m':>7s} {'mm':>9s} "
-        f"{'%':>7s} {'':>7s}"
-    )
-    lines = [
-        f"{name}: mirror sizes searched {', '.join(f'{s:g}' for s in sizes)} mm",
-        "",
-        head,
-        units,
-    ]
-    for e in [current, *chosen]:
-        r = e.result
-        lines.append(
-            f"{e.label:8s} {e.angle_deg:6.1f} {e.distance_mm:6.1f} {e.side_mm:5g} "
-            f"{_f(r.d_min_m, 3):>8s} {_f(r.d_min_free_m, 2):>7s} "
-            f"{r.baseline_mm:9.1f} {_f(r.common_fov_pct, 1):>7s} "
-            f"{'yes' if e.meets_targets else 'no':>7s}  "
-            f"{r.d_min_bound or r.d_min_reason}"
-        )
-        if e.failed_targets:
-            lines.append(f"{'':8s} misses: {', '.join(e.failed_targets)}")
-    if not chosen:
-        lines.append("\nno layout meets the targets and the profile's rules with these sizes")
-        return "\n".join(lines)
-    lines.append("")
-    for label, e, key in (("#1", chosen[0], "best"), ("current", current, "current")):
-        lines += _sensitivity_lines(label, e, sens[key])
-    return "\n".join(lines)
-
-
-def _sensitivity_lines(label: str, e: Evaluated, s: dict) -> list[str]:
-    out = [
-        f"sensitivity at {label} (beta {e.angle_deg:g} deg, b_m {e.distance_mm:g} mm), "
-        "for printing errors:"
-    ]
-    for key, unit, what in (("angle", "deg", "deg of beta"), ("distance", "mm", "mm of b_m")):
-        x = s[key]
-        below, above = x[f"d_min_m_per_{unit}_below"], x[f"d_min_m_per_{unit}_above"]
-        if x["kink"] and below is not None and above is not None:
-            rate = (
-                f"d_min changes {-below:+.3f} m per {unit} lower, {above:+.3f} m per {unit} "
-                "higher (a kink: the binding bound changes here)"
+    for key, unit in (("angle", "deg"), ("distance", "mm")):
+        for sign, word in ((-1, "minus"), (1, "plus")):
+            a = e.angle_deg + (sign if key == "angle" else 0)
+            d = e.distance_mm + (sign if key == "distance" else 0)
+            ok_range = (
+                ANGLE_RANGE_DEG[0] <= a <= ANGLE_RANGE_DEG[1]
+                and DISTANCE_RANGE_MM[0] <= d <= DISTANCE_RANGE_MM[1]
             )
-        else:
-            rate = (
-                f"d_min {_f(x[f'd_min_m_per_{unit}'], 3)} m ({_f(x[f'd_min_pct_per_{unit}'], 1)} %)"
+            why = (
+                refusal(with_layout(s.loaded, a, d, e.side_mm, e.travel_mm))
+                if ok_range
+                else "outside the schema's range"
             )
-        out.append(
-            f"  per {what}: {rate}, baseline {x[f'baseline_mm_per_{unit}']:.2f} mm; "
-            f"at -1/+1 {unit}: d_min {_f(x[f'd_min_m_at_minus_1{unit}'])} / "
-            f"{_f(x[f'd_min_m_at_plus_1{unit}'])} m"
-        )
+            out[key][f"refused_at_{word}_1{unit}"] = why
     return out
+
+
+def pareto_points(result: SearchResult) -> dict[str, np.ndarray]:
+    """All layouts of the coarse grids that meet the targets with an allowed travel: d_min (m),
+    depth error (m per px), baseline (mm), side (mm), and which of them form the Pareto front
+    of (d_min, depth error). Optics only: the sizing checks only the candidates."""
+    cols: dict[str, list] = {k: [] for k in ("d_min_m", "depth", "baseline_mm", "side_mm")}
+    for o in result.sizes:
+        g = o.coarse
+        if g is None:
+            continue
+        ok = g.meets_targets & g.travel_ok.any(axis=1)
+        cols["d_min_m"].append(g.d_min_m[ok])
+        cols["depth"].append(g.depth_error_m_per_px[ok])
+        cols["baseline_mm"].append(g.baseline_mm[ok])
+        cols["side_mm"].append(np.full(int(ok.sum()), g.side_mm))
+    arr = {k: np.concatenate(v) if v else np.zeros(0) for k, v in cols.items()}
+    arr["front"] = layout_search.pareto_front(arr["d_min_m"], arr["depth"])
+    return arr

@@ -5,14 +5,16 @@ from __future__ import annotations
 from pathlib import Path
 
 from adapter.design import CAMERA_NAMES, ResolvedDesign
-from adapter.optics import camera_pose, design_rig, subject_direction
+from adapter.optics import design_rig, subject_direction
 
 
-def write_pictures(design: ResolvedDesign, folder: Path, rig=None, result=None) -> list[Path]:
+def write_pictures(
+    design: ResolvedDesign, folder: Path, rig=None, result=None, optimum=None
+) -> list[Path]:
     """Write the ray diagram and the d_min-against-beta plot; returns the files written.
-    `rig` and `result` default to the design's own (the gate passes the rig as built)."""
-    from adapter.design_search import buildable_mask
-    from analysis import layout_search, model, plots
+    `rig` and `result` default to the design's own (the gate passes the rig as built);
+    `optimum` (beta, b_m, l_m), e.g. `optimize`'s #1, adds its curve to the plot."""
+    from analysis import model, plots
 
     rig = rig if rig is not None else design_rig(design)
     result = result if result is not None else model.evaluate(rig, subject_direction(design))
@@ -28,19 +30,6 @@ def write_pictures(design: ResolvedDesign, folder: Path, rig=None, result=None) 
         f"b_m {design.mirror_distance_mm:g} mm, l_m {m.side_mm:g} mm"
     )
     paths = plots.ray_diagram(rig, result, folder / "ray_diagram", title, box)
-    t = design.targets
-    cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
-    best = layout_search.search(
-        cams,
-        t.subject_height_m,
-        [m.side_mm],
-        min_baseline_mm=t.min_baseline_mm,
-        min_common_fov_pct=t.min_common_fov_pct,
-        mask=buildable_mask(design),
-        occluders=rig.occluders,
-        subject_direction=subject_direction(design),
-    )
-    optimum = (best[0].angle_deg, best[0].distance_mm, best[0].side_mm) if best else None
     paths += plots.dmin_vs_beta(
         rig,
         design.mirror_angle_deg,

@@ -40,21 +40,30 @@ def layout_rows(
     side_mm,
     fold=FOLD,
     occluders: tuple[Occluder, ...] = (),
+    aperture_mm=None,
 ):
     """(rows (N, 9 + len(occluders), 4), virtual centre (N, 3), virtual axis (N, 3), mirror
     normal (N, 3), camera in front of its mirror (N,) bool) for square mirrors of side
-    `side_mm`."""
+    `side_mm`, or, with `aperture_mm` (N, 4) = (u0, u1, v0, v1), for the rectangle
+    u0 <= u <= u1, v0 <= v <= v1 of each mirror's plane (mirror frame, mm from its centre):
+    the clear aperture a pocket leaves."""
     m2p = folded_mirror2phone(cam.centre_mm, cam.axis, angle_deg, distance_mm, fold)
     u, v, n, m = m2p[:, :3, 0], m2p[:, :3, 1], m2p[:, :3, 2], m2p[:, :3, 3]
     c = cam.centre_mm
-    side = np.asarray(side_mm, float)[:, None] / 2
+    if aperture_mm is None:
+        half = np.asarray(side_mm, float)[:, None] / 2
+        u0, u1, v0, v1 = -half, half, -half, half
+    else:
+        u0, u1, v0, v1 = (np.asarray(aperture_mm, float)[:, i, None] for i in range(4))
     cv = c - 2 * ((c - m) * n).sum(-1, keepdims=True) * n
     corners = np.stack(
-        [m + side * (u + v), m + side * (-u + v), m - side * (u + v), m + side * (u - v)], axis=1
+        [m + u1 * u + v1 * v, m + u0 * u + v1 * v, m + u0 * u + v0 * v, m + u1 * u + v0 * v],
+        axis=1,
     )
     rel = corners - cv[:, None]
     en = np.cross(rel, np.roll(rel, -1, axis=1))
-    flip = np.where(((m - cv)[:, None] * en).sum(-1) >= 0, 1.0, -1.0)
+    inside = m + (u0 + u1) / 2 * u + (v0 + v1) / 2 * v  # the aperture's centre
+    flip = np.where(((inside - cv)[:, None] * en).sum(-1) >= 0, 1.0, -1.0)
     en = _unit(en * flip[..., None])
     fr = cam.frustum_normals()
     fr_r = fr[None] - 2 * (fr[None] * n[:, None]).sum(-1)[..., None] * n[:, None]
@@ -87,17 +96,20 @@ def evaluate_layouts(
     fold=FOLD,
     subject_direction=None,
     occluders: tuple[tuple[Occluder, ...], tuple[Occluder, ...]] = ((), ()),
+    apertures=(None, None),
 ) -> BatchResult:
     """d_min and friends for each layout (arrays broadcast to (N,)); both mirrors share beta,
     b_m and l_m, as in the profile's design.mirror. `subject_direction` as in
-    `analysis.model.evaluate`; `occluders` as in `analysis.rig.Rig`."""
+    `analysis.model.evaluate`; `occluders` as in `analysis.rig.Rig`; `apertures` per camera
+    None (the whole square) or (N, 4) as `layout_rows`'s `aperture_mm`."""
     a, d, s = np.broadcast_arrays(
         np.atleast_1d(np.asarray(angle_deg, float)),
         np.atleast_1d(np.asarray(distance_mm, float)),
         np.atleast_1d(np.asarray(side_mm, float)),
     )
     per = [
-        layout_rows(cam, a, d, s, fold, occ) for cam, occ in zip(cameras, occluders, strict=True)
+        layout_rows(cam, a, d, s, fold, occ, ap)
+        for cam, occ, ap in zip(cameras, occluders, apertures, strict=True)
     ]
     n_rows = max(p[0].shape[1] for p in per)
     pad = np.array([0.0, 0.0, 0.0, 1.0])

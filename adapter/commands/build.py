@@ -9,6 +9,7 @@ import os
 import sys
 from concurrent.futures import ProcessPoolExecutor
 
+from adapter import check_status
 from adapter.commands.common import add_profile_args, output_dir
 from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED
 
@@ -79,6 +80,7 @@ def _build_one(
             raise
         return EXIT_BAD_INPUT, [p.render() for p in exc.problems]
     except CheckFailed as exc:
+        check_status.record(out, loaded, False, exc.failures)
         if debug:
             raise
         rejected = target.with_name(target.name + ".rejected")
@@ -87,6 +89,7 @@ def _build_one(
         return EXIT_CHECK_FAILED, [f"FAILED {f}" for f in exc.failures] + [
             f"{loaded.name}: design gate failed; report: {where}/report.html{tail}"
         ]
+    check_status.record(out, loaded, True)  # for `phones`: passes check
     if not quiet:
         m = outcome.gate.model
         d_min = "never" if m.d_min_m is None else f"{m.d_min_m:.2f} m"

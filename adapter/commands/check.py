@@ -35,6 +35,9 @@ def run(args) -> int:
     from adapter.errors import CheckFailed
 
     _, _, gate = build_and_gate(design)
+    from adapter import check_status
+
+    check_status.record(args.out, loaded, gate.passed, gate.failures())  # for `phones`
     for c in gate.checks:
         print(f"{'pass' if c.passed else 'FAIL'}  {c.line()}")
     if not gate.passed:

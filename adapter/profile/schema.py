@@ -8,6 +8,7 @@ from pydantic import Field
 from adapter.profile.fields import Strict, choice
 from adapter.profile.schema_design import Design, Printer, Targets
 from adapter.profile.schema_phone import Cameras, Phone
+from adapter.profile.schema_search import Search
 
 
 class Profile(Strict):
@@ -22,6 +23,9 @@ class Profile(Strict):
     design: Design = Field(description="the adapter's mirrors, slider, fits and fasteners")
     targets: Targets = Field(description="what the stereo pair must achieve")
     printer: Printer = choice("The printer.", default=Printer(), reason="see each field's reason.")
+    search: Search = choice(
+        "What `optimize` searches.", default=Search(), reason="see each field's reason."
+    )
     notes: str = Field(
         "",
         description="Free text about the profile (kept in the report).",
