@@ -211,18 +211,20 @@ def setup(
     return SearchSetup(loaded, design, scene, goal, tuple(sizes))
 
 
+def design_aperture(design: ResolvedDesign) -> Aperture:
+    """The clear-aperture bounds of the design's mirrors (the pocket the arm builds)."""
+    (uh, uz), (vh, vz) = mirror_openings(design).bounds()
+    return Aperture(design.mirrors["front"].side_mm / 2, uh, uz, vh, vz)
+
+
 def aperture(loaded: LoadedProfile, side_mm: float) -> Aperture:
-    """The clear-aperture bounds of a mirror of this side (the pocket the arm builds)."""
+    """The clear-aperture bounds of a mirror of this side in this profile's pocket."""
     p = loaded.profile
     mirror = p.design.mirror.model_copy(update={"side_mm": side_mm})
-    d = resolve(
-        dataclasses.replace(
-            loaded,
-            profile=p.model_copy(update={"design": p.design.model_copy(update={"mirror": mirror})}),
-        )
+    design = p.design.model_copy(update={"mirror": mirror})
+    return design_aperture(
+        resolve(dataclasses.replace(loaded, profile=p.model_copy(update={"design": design})))
     )
-    (uh, uz), (vh, vz) = mirror_openings(d).bounds()
-    return Aperture(side_mm / 2, uh, uz, vh, vz)
 
 
 @dataclass

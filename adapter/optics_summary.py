@@ -70,6 +70,7 @@ def model_analysis(design: ResolvedDesign) -> dict:
     """The 3D model's numbers for this design (JSON-ready), with the subject along the
     profile's `targets.subject_along`, plus d_min with the subject along the other direction
     (they differ when the cameras sit at different places across the phone)."""
+    from adapter.design_search import design_aperture
     from analysis.layout_search import sensitivity
 
     rig = design_rig(design)
@@ -85,6 +86,7 @@ def model_analysis(design: ResolvedDesign) -> dict:
         design.mirrors["front"].side_mm,
         occluders=rig.occluders,
         subject_direction=direction,
+        aperture=design_aperture(design),  # the same clear apertures as `result`
     )
     return {
         **result.as_dict(),

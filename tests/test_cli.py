@@ -62,7 +62,7 @@ def test_phones_lists_profiles():
     result = run_cli("phones")
     assert result.returncode == 0, result.stdout + result.stderr
     assert "mi_a2" in result.stdout and "Xiaomi Mi A2" in result.stdout
-    assert "valid" in result.stdout and "%" in result.stdout
+    assert "loads" in result.stdout and "%" in result.stdout
 
 
 @pytest.mark.parametrize(

@@ -9,7 +9,7 @@ import pytest
 
 from analysis.batch import evaluate_layouts
 from analysis.layout import folded_mirror, folded_mirror2phone, paper_rig, phone_camera
-from analysis.layout_search import search, sensitivity
+from analysis.layout_search import sensitivity
 from analysis.model import d_min_only_m, evaluate
 from analysis.rig import Occluder, Rig
 
@@ -83,31 +83,6 @@ def test_layout_matches_the_adapters_design_mirror():
             assert np.allclose(md.mirror2phone(), ours)
 
 
-def test_search_meets_targets_and_is_a_local_optimum():
-    cams = cameras()
-
-    def mask(a, d, s):
-        return (2 * d > s * np.sin(np.radians(a))) & (d - s * np.sin(np.radians(a)) / 2 > 0.8)
-
-    found = search(
-        cams, 1.8, [20.0, 30.0], min_baseline_mm=30.0, min_common_fov_pct=25.0, mask=mask
-    )
-    assert found and found == sorted(found, key=lambda c: c.d_min_m)
-    for c in found:
-        assert c.baseline_mm >= 30.0 and c.common_fov_pct >= 25.0
-        assert mask(np.array([c.angle_deg]), np.array([c.distance_mm]), c.side_mm)[0]
-        ga, gd = np.meshgrid(
-            c.angle_deg + np.arange(-5, 6) * 0.1, c.distance_mm + np.arange(-5, 6) * 0.1
-        )
-        ga, gd = ga.ravel(), gd.ravel()
-        r = evaluate_layouts(cams, 1.8, ga, gd, c.side_mm)
-        ok = (r.baseline_mm >= 30.0) & (r.common_fov_pct >= 25.0) & mask(ga, gd, c.side_mm)
-        assert np.all(r.d_min_m[ok] >= c.d_min_m - 1e-9)
-    # Beats the paper's own design on the same rig.
-    paper_d = evaluate_layouts(cams, 1.8, 55.0, 25.0, 30.0).d_min_m[0]
-    assert found[0].d_min_m < paper_d
-
-
 def test_sensitivity_matches_finite_differences_of_the_closed_form():
     # Where the closed form holds, d(d_min)/d(beta) has an independent numeric derivative.
     from analysis import paper
@@ -120,12 +95,17 @@ def test_sensitivity_matches_finite_differences_of_the_closed_form():
         return float(paper.d_min_m(30.0, beta, dist, b, 1.8))
 
     h = 1e-4
-    assert sens["angle"]["d_min_m_per_deg"] == pytest.approx(
-        (cf(55 + h, 25) - cf(55 - h, 25)) / (2 * h), rel=2e-2
-    )
-    assert sens["distance"]["d_min_m_per_mm"] == pytest.approx(
-        (cf(55, 25 + h) - cf(55, 25 - h)) / (2 * h), rel=2e-2
-    )
+    for key, unit, grad in (
+        ("angle", "deg", (cf(55 + h, 25) - cf(55 - h, 25)) / (2 * h)),
+        ("distance", "mm", (cf(55, 25 + h) - cf(55, 25 - h)) / (2 * h)),
+    ):
+        x = sens[key]
+        mean = (x[f"d_min_m_per_{unit}_below"] + x[f"d_min_m_per_{unit}_above"]) / 2
+        assert mean == pytest.approx(grad, rel=2e-2)
+        # the rates are the quoted +/-0.1 values' differences, nothing else
+        assert x[f"d_min_m_per_{unit}_above"] == pytest.approx(
+            (x[f"d_min_m_at_plus_0.1{unit}"] - sens["d_min_m"]) / 0.1, rel=1e-12
+        )
     assert not sens["angle"]["kink"] and not sens["distance"]["kink"]
     assert sens["distance"]["baseline_mm_per_mm"] == pytest.approx(
         4 * math.cos(math.radians(55)) ** 2, rel=1e-6

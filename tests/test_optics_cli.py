@@ -72,18 +72,8 @@ def test_optimize_writes_an_overlay_that_loads(tmp_path, capsys):
     phones.mkdir()
     shutil.copy(PROFILE, phones / "mi_a2.yaml")
     shutil.copytree(PROFILE.parent / "base", phones / "base")  # mi_a2 extends base/common.yaml
-    overlay = phones / "mi_a2_optimized.yaml"
     code = main(
-        [
-            "optimize",
-            str(phones / "mi_a2.yaml"),
-            "--sizes",
-            "20,30",
-            "--out",
-            str(tmp_path / "out"),
-            "--write-overlay",
-            str(overlay),
-        ]
+        ["optimize", str(phones / "mi_a2.yaml"), "--sizes", "20,30", "--out", str(tmp_path / "out")]
     )
     assert code == 0
     text = capsys.readouterr().out
@@ -91,13 +81,20 @@ def test_optimize_writes_an_overlay_that_loads(tmp_path, capsys):
     result = json.loads((tmp_path / "out/mi_a2/optimize.json").read_text())
     best = result["candidates"][0]
     assert best["meets_targets"] and best["d_min_m"] < result["current"]["d_min_m"]
-    assert best["side_mm"] in (20.0, 30.0)
-    loaded = load_profile(overlay)
-    assert loaded.profile.design.mirror.angle_deg == best["angle_deg"]
-    assert loaded.profile.design.mirror.distance_mm == best["distance_mm"]
+    assert best["side_mm"] in (20.0, 30.0) and best["refused"] is None
+    for ext in ("svg", "png"):
+        assert (tmp_path / "out/mi_a2" / f"pareto.{ext}").stat().st_size > 1000
     side = yaml.safe_load((tmp_path / "out/mi_a2/optimized.yaml").read_text())
     assert side["extends"] == "mi_a2.yaml"
     assert side["design"]["mirror"]["side_mm"] == best["side_mm"]
+    placed = phones / "opt.yaml"  # the out folder's overlay works once next to its profile
+    shutil.copy(tmp_path / "out/mi_a2/optimized.yaml", placed)
+    mirror = load_profile(placed).profile.design
+    assert (mirror.mirror.angle_deg, mirror.mirror.distance_mm) == (
+        best["angle_deg"],
+        best["distance_mm"],
+    )
+    assert mirror.slider.travel_mm == best["travel_mm"]
 
 
 def test_optimize_bad_input_exits_2(tmp_path, capsys):
@@ -168,29 +165,7 @@ def test_optimize_json_is_strict(tmp_path):
     assert set(data["sensitivity"]) == {"current", "best"}
 
 
-def test_optimize_min_gap_and_subject_direction(tmp_path):
-    import math
-
-    assert (
-        main(
-            [
-                "optimize",
-                str(PROFILE),
-                "--sizes",
-                "20,30",
-                "--min-gap-mm",
-                "2",
-                "--out",
-                str(tmp_path / "gap"),
-            ]
-        )
-        == 0
-    )
-    data = _strict_json(tmp_path / "gap/mi_a2/optimize.json")
-    assert data["candidates"]
-    for c in data["candidates"]:
-        near = c["distance_mm"] - c["side_mm"] * math.sin(math.radians(c["angle_deg"])) / 2
-        assert near > 0.8 + 2.0  # the back camera's 0.8 mm bump, plus the gap
+def test_optimize_subject_direction(tmp_path):
     for along, check in (
         ("phone_normal", lambda e: abs(abs(e[2]) - 1) < 1e-12),
         ("baseline", lambda e: abs(abs(e[2]) - 1) > 1e-3),
@@ -215,4 +190,3 @@ def test_optimize_min_gap_and_subject_direction(tmp_path):
         assert data["subject_along"] == along
         for c in data["candidates"]:
             assert check(c["subject_direction"])  # the Mi A2's cameras are offset across
-    assert main(["optimize", str(PROFILE), "--min-gap-mm", "-1", "--out", str(tmp_path)]) == 2

@@ -88,12 +88,12 @@ def test_base_is_not_a_phone():
     assert {p.path for p in err.value.problems} >= {"phone", "cameras"}
 
 
-def test_phones_command_lists_each_phone_with_its_estimated_share(capsys):
-    assert main(["phones", str(PHONES)]) == 0
+def test_phones_command_lists_each_phone_with_its_estimated_share(capsys, tmp_path):
+    assert main(["phones", str(PHONES), "--out", str(tmp_path)]) == 0  # an empty check cache
     out = capsys.readouterr().out
     for path in PROFILES:
         line = next(ln for ln in out.splitlines() if ln.startswith(path.stem + " "))
-        assert line.rstrip().endswith("valid") and "%" in line
+        assert " loads " in line and line.rstrip().endswith("not checked") and "%" in line
     assert "common" not in out, "the base must not be listed as a phone"
 
 
