@@ -1,0 +1,236 @@
+"""The optimizer without CAD: every candidate is one the sizing stage accepts, meets the targets
+over its slider travel, is the best accepted layout near it; the depth objective, the Pareto
+front, the sensitivity's own numbers, the overlay's refusals and the check-status cache."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from adapter import check_status
+from adapter.design import resolve
+from adapter.design_search import (
+    aperture,
+    refusal,
+    run_search,
+    with_layout,
+)
+from adapter.design_search_text import OVERLAY_MARK, format_report, overlay_target
+from adapter.errors import ProfileError
+from adapter.optics import clear_aperture, design_rig, mirror_openings, subject_direction
+from adapter.profile import load_profile
+from adapter.sweep_profiles import random_profile
+from analysis import layout_search, model
+
+ROOT = Path(__file__).resolve().parent.parent
+MI_A2 = ROOT / "phones" / "mi_a2.yaml"
+
+
+@pytest.fixture(scope="module")
+def mi_a2():
+    return run_search(str(MI_A2), [], None, 5)
+
+
+def _assert_sound(result):
+    s = result.setup
+    assert result.candidates, "no candidate"
+    for e in result.candidates:
+        cand = with_layout(s.loaded, e.angle_deg, e.distance_mm, e.side_mm, e.travel_mm)
+        assert refusal(cand) is None and e.refused is None
+        assert e.meets_targets, e.failed_targets
+        assert s.loaded.profile.search.min_travel_mm <= e.travel_mm <= s.design.slider_travel_mm
+        limit = (1 + s.goal.max_end_growth_pct / 100) * e.result.d_min_m
+        assert all(r.d_min_m is not None and r.d_min_m <= limit + 1e-9 for r in e.at_ends)
+
+
+def test_every_candidate_builds_by_the_sizing_rules_and_meets_the_targets(mi_a2):
+    _assert_sound(mi_a2)
+    scores = [e.result.d_min_m for e in mi_a2.candidates]
+    assert scores == sorted(scores)
+    assert mi_a2.candidates[0].result.d_min_m < mi_a2.current.result.d_min_m
+
+
+def test_the_vectorised_numbers_are_the_one_rig_model_on_the_clear_apertures(mi_a2):
+    s = mi_a2.setup
+    for e in mi_a2.candidates:
+        ap = aperture(s.loaded, e.side_mm)
+        t = e.travel_mm
+        got = layout_search.evaluate(
+            s.scene,
+            [e.angle_deg] * 3,
+            [e.distance_mm, e.distance_mm - t, e.distance_mm + t],
+            e.side_mm,
+            ap,
+        )
+        for k, r in enumerate((e.result, *e.at_ends)):
+            assert got.d_min_m[k] == pytest.approx(r.d_min_m, rel=1e-9)
+            assert got.baseline_mm[k] == pytest.approx(r.baseline_mm, rel=1e-12)
+        assert got.common_fov_pct[0] == pytest.approx(e.result.common_fov_pct, rel=1e-9)
+
+
+def test_the_layout_the_old_optimizer_proposed_is_refused():
+    # issue 12: its #1 (46.3 deg, 18.9 mm, 50 mm, +/-5 mm) did not build
+    loaded = load_profile(MI_A2)
+    why = refusal(with_layout(loaded, 46.3, 18.9, 50.0, 5.0))
+    assert why is not None and "into the cradle" in why
+
+
+def test_no_accepted_neighbour_is_better(mi_a2):
+    s, best = mi_a2.setup, mi_a2.candidates[0]
+    ap = aperture(s.loaded, best.side_mm)
+    g = layout_search.grid(
+        s.scene,
+        np.round(best.angle_deg + np.arange(-3, 4) * 0.1, 6),
+        np.round(best.distance_mm + np.arange(-3, 4) * 0.1, 6),
+        best.side_mm,
+        ap,
+        s.goal,
+    )
+    better = [i for i in g.order() if g.score[i] < best.result.d_min_m - 1e-9]
+    for i in better:
+        allowed = [t for j, t in enumerate(s.goal.travels_mm) if g.travel_ok[i, j]]
+        cand = with_layout(
+            s.loaded, float(g.angle_deg[i]), float(g.distance_mm[i]), best.side_mm, allowed[-1]
+        )
+        assert refusal(cand) is not None
+
+
+def test_clear_spans_are_the_adapters_clear_aperture():
+    rng = np.random.default_rng(3)
+    loaded = load_profile(MI_A2)
+    design = resolve(loaded)
+    bounds = mirror_openings(design).bounds()
+    (uh, uz), (vh, vz) = bounds
+    ap = layout_search.Aperture(15.0, uh, uz, vh, vz)
+    pose = np.eye(4)
+    rel = np.stack([rng.uniform(-20, 20, 200), rng.uniform(-20, 20, 200), rng.uniform(-2, 40, 200)])
+    spans, ok = layout_search.clear_spans(*rel, ap)
+    n_ok = 0
+    for i in range(200):
+        try:
+            m = clear_aperture("m", pose, 15.0, bounds, rel[:, i])
+        except ValueError:
+            assert not ok[i]
+            continue
+        n_ok += 1
+        assert ok[i]
+        u0, u1, v0, v1 = spans[i]
+        assert m.size_u_mm == pytest.approx(u1 - u0) and m.size_v_mm == pytest.approx(v1 - v0)
+        assert m.centre_mm[:2] == pytest.approx([(u0 + u1) / 2, (v0 + v1) / 2])
+    assert 50 < n_ok < 200
+
+
+def test_depth_objective_takes_the_longest_baseline_within_the_working_distance(mi_a2):
+    z = 3.0
+    r = run_search(str(MI_A2), [], None, 5, "depth_error", z)
+    _assert_sound(r)
+    best = r.candidates[0]
+    f = min(c.focal_px for c in r.setup.design.cameras.values())
+    assert best.depth_error_m_per_px == pytest.approx(z**2 / (f * best.result.baseline_mm / 1000))
+    assert best.result.d_min_m <= z
+    assert all(e.depth_error_m_per_px >= best.depth_error_m_per_px for e in r.candidates)
+    for e in mi_a2.candidates:  # d_min's own candidates that also fit at z do no better
+        if e.result.d_min_m <= z:
+            err = z**2 / (f * e.result.baseline_mm / 1000)
+            assert err >= best.depth_error_m_per_px - 1e-12
+
+
+def test_pareto_front_is_the_set_no_point_beats():
+    rng = np.random.default_rng(7)
+    x, y = rng.uniform(0, 1, 300), rng.uniform(0, 1, 300)
+    front = set(layout_search.pareto_front(x, y).tolist())
+    for i in range(300):
+        beaten = np.any((x <= x[i]) & (y <= y[i]) & ((x < x[i]) | (y < y[i])))
+        assert (i in front) == (not beaten)
+
+
+def test_sensitivity_lines_quote_rates_computed_from_their_own_values(mi_a2):
+    text = format_report(mi_a2)
+    lines = text.splitlines()
+    for i, line in enumerate(lines):
+        m = re.match(
+            r"\s+(beta|b_m) -1 / -0\.1 / design / \+0\.1 / \+1 (deg|mm): d_min (.*) m;", line
+        )
+        if not m:
+            continue
+        vals = [float(v) for v in m.group(3).split(" / ")]
+        rate = re.search(r"d_min ([+-][\d.]+) m per \w+ lower, ([+-][\d.]+) m per", lines[i + 1])
+        assert rate, lines[i + 1]
+        assert float(rate.group(1)) == pytest.approx((vals[1] - vals[2]) / 0.1, abs=0.011)
+        assert float(rate.group(2)) == pytest.approx((vals[3] - vals[2]) / 0.1, abs=0.011)
+    assert text.count("-1 / -0.1 / design / +0.1 / +1") == 4
+
+
+def test_overlay_target_refuses_the_profile_its_bases_and_foreign_files(tmp_path):
+    phones = tmp_path / "phones"
+    (phones / "base").mkdir(parents=True)
+    (phones / "base" / "common.yaml").write_text((ROOT / "phones/base/common.yaml").read_text())
+    (phones / "p.yaml").write_text(MI_A2.read_text())
+    loaded = load_profile(phones / "p.yaml")
+    for bad in (phones / "p.yaml", phones / "base" / "common.yaml"):
+        with pytest.raises(ProfileError, match="overwrite the profile"):
+            overlay_target(bad, str(phones / "p.yaml"), loaded.chain)
+    (phones / "mine.yaml").write_text("# my own notes\n")
+    with pytest.raises(ProfileError, match="not written by `optimize`"):
+        overlay_target(phones / "mine.yaml", str(phones / "p.yaml"), loaded.chain)
+    (phones / "ours.yaml").write_text(OVERLAY_MARK + " ...`\n")
+    assert overlay_target(phones / "ours.yaml", str(phones / "p.yaml"), loaded.chain) == "p.yaml"
+    with pytest.raises(ProfileError, match="folder of"):
+        overlay_target(phones / "sub" / "o.yaml", str(phones / "p.yaml"), loaded.chain)
+
+
+def test_check_status_is_per_profile_digest_and_code(tmp_path):
+    loaded = load_profile(MI_A2)
+    other = load_profile(MI_A2, ["design.mirror.angle_deg=50"])
+    assert check_status.lookup(tmp_path, loaded) is None
+    check_status.record(tmp_path, loaded, True)
+    check_status.record(tmp_path, other, False, ["optics.d_min: 9 m (target <= 5 m)"])
+    assert check_status.lookup(tmp_path, loaded).passed
+    st = check_status.lookup(tmp_path, other)
+    assert not st.passed and st.failures == ("optics.d_min: 9 m (target <= 5 m)",)
+    assert check_status.lookup(tmp_path, loaded, code="other code") is None  # stale
+    assert check_status.lookup(tmp_path, load_profile(MI_A2, ["targets.max_d_min_m=4"])) is None
+
+
+def test_phones_says_passes_fails_or_not_checked(tmp_path, capsys):
+    from adapter.cli import main
+
+    phones = tmp_path / "phones"
+    (phones / "base").mkdir(parents=True)
+    (phones / "base" / "common.yaml").write_text((ROOT / "phones/base/common.yaml").read_text())
+    for name in ("a", "b", "c"):
+        (phones / f"{name}.yaml").write_text(MI_A2.read_text())
+    (phones / "b.yaml").write_text(MI_A2.read_text().replace("angle_deg: 55", "angle_deg: 50"))
+    (phones / "c.yaml").write_text(MI_A2.read_text().replace("angle_deg: 55", "angle_deg: 52"))
+    out = tmp_path / "out"
+    check_status.record(out, load_profile(phones / "a.yaml"), True)
+    check_status.record(out, load_profile(phones / "b.yaml"), False, ["occlusion.front: x"])
+    assert main(["phones", str(phones), "--out", str(out)]) == 0
+    lines = {ln.split()[0]: ln for ln in capsys.readouterr().out.splitlines()[1:]}
+    assert "passes check" in lines["a"]
+    assert "FAILS check" in lines["b"] and "occlusion.front" in lines["b"]
+    assert lines["c"].rstrip().endswith("not checked")
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_random_phones_get_candidates_the_sizing_accepts(tmp_path, seed):
+    data = random_profile(np.random.default_rng(seed)).data
+    path = tmp_path / f"r{seed}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    r = run_search(str(path), [], None, 3)
+    if not r.candidates:  # said in words, per size
+        assert all(o.best is None for o in r.sizes)
+        assert "no layout meets the targets" in format_report(r)
+        return
+    _assert_sound(r)
+    d = resolve(with_layout(r.setup.loaded, *_layout(r.candidates[0])))
+    res = model.evaluate(design_rig(d), subject_direction(d))
+    assert res.d_min_m == pytest.approx(r.candidates[0].result.d_min_m, rel=1e-12)
+
+
+def _layout(e):
+    return e.angle_deg, e.distance_mm, e.side_mm, e.travel_mm
