@@ -44,8 +44,9 @@ ANGLE_KEY, DISTANCE_KEY, SIDE_KEY, TRAVEL_KEY = (
 SIDE_LIMITS_MM = (10.0, 60.0)  # the schema's range for design.mirror.side_mm
 ANGLE_RANGE_DEG = (30.0, 75.0)  # the schema's range for design.mirror.angle_deg
 DISTANCE_RANGE_MM = (5.0, 80.0)  # the schema's range for design.mirror.distance_mm
-COARSE_ANGLE_STEP_DEG = 0.5
-"""Coarse grid: fine enough that the best region of every library phone is sampled."""
+COARSE_ANGLE_STEP_DEG = 1.0
+"""Coarse grid step of beta; the refinement then searches +/- one step around the seed at
+0.1 deg, so a valley narrower than a degree is still found if it lies next to a coarse point."""
 COARSE_DISTANCE_STEP_MM = 1.0
 """Coarse grid step of b_m; a whole millimetre, so the ends of whole-millimetre travels are
 points of the same grid (one evaluation serves all three slider positions)."""
@@ -54,9 +55,11 @@ FINE_STEP_DEG, FINE_STEP_MM = 0.1, 0.1
 TRAVEL_STEP_MM = 1.0
 """The travels tried: the profile's, then this much less each time down to the search's
 `min_travel_mm` (whole millimetres match the rail's 1 mm ticks)."""
-MAX_TRIES_PER_SIZE = 400
-"""How many optically better layouts of one size the sizing stage may refuse before the size is
-given up (each try costs about 1 ms)."""
+MAX_TRIES_PER_SIZE = 150
+"""How many optically better layouts of one size the sizing stage may refuse (each try costs
+about 1 ms) before the size is given up: the library's phones need at most 80, and a size whose
+150 best layouts are all refused is nearly always one the phone cannot take at all (a cradle
+longer than half the phone, a window into its walls)."""
 _DIGITS = re.compile(r"\d")
 NEARER_REMEDY = "increase distance_mm"
 """The remedy the sizing rules name when a mirror or its arm sits too near its camera."""
@@ -111,17 +114,19 @@ def with_layout(
     )
 
 
-def refusal(cand: LoadedProfile) -> str | None:
+def refusal(cand: LoadedProfile, apertures: bool = True) -> str | None:
     """Why a build of this profile would be refused before any CAD (the profile's rules, the
-    sizing stage, a mirror its lips hide at the design b_m or an end of the travel), as the
-    user would read it; None if it is accepted."""
+    sizing stage, and with `apertures` a mirror its lips hide at the design b_m or an end of
+    the travel), as the user would read it; None if it is accepted. The search passes
+    `apertures=False` for layouts its grid scored: a finite d_min at b_m and both ends already
+    means the clear apertures exist there (`layout_search.clear_spans`)."""
     problems = buildability_problems(cand.profile, lambda _path: cand.shown)
     if problems:
         return problems[0].render()
     try:
         design = resolve(cand)
         resolve_dims(design)
-        for off in (-design.slider_travel_mm, 0.0, design.slider_travel_mm):
+        for off in (-design.slider_travel_mm, 0.0, design.slider_travel_mm) if apertures else ():
             design_rig(design, off)
     except ProfileError as exc:
         return exc.problems[0].render()
@@ -140,7 +145,7 @@ class Evaluated:
     travel_mm: float
     overrides: tuple[str, ...]
     result: model.ModelResult
-    at_ends: tuple[model.ModelResult, model.ModelResult]
+    end_d_mins_m: tuple[float | None, float | None]  # at -travel, +travel (None: never)
     depth_error_m_per_px: float
     failed_targets: tuple[str, ...]
     refused: str | None = None
@@ -151,8 +156,8 @@ class Evaluated:
 
     @property
     def end_d_min_m(self) -> float | None:
-        ends = [r.d_min_m for r in self.at_ends]
-        return None if any(d is None for d in ends) else max(ends)
+        ends = self.end_d_mins_m
+        return None if any(d is None for d in ends) else max(ends)  # type: ignore[type-var]
 
 
 @dataclass(frozen=True)
@@ -281,14 +286,14 @@ def _walk(
         if tries >= limit:
             return None
         tries += 1
-        why = refusal(with_layout(s.loaded, a, d, g.side_mm, travels[allowed[-1]]))
+        why = refusal(with_layout(s.loaded, a, d, g.side_mm, travels[allowed[-1]]), False)
         if why is not None:
             out.note(why)
             if NEARER_REMEDY in why:
                 too_near[a] = max(d, too_near.get(a, -np.inf))
             continue
         for j in allowed[:-1]:  # largest first
-            if refusal(with_layout(s.loaded, a, d, g.side_mm, travels[j])) is None:
+            if refusal(with_layout(s.loaded, a, d, g.side_mm, travels[j]), False) is None:
                 return a, d, travels[j]
         return a, d, travels[allowed[-1]]
     return None
@@ -321,13 +326,23 @@ def search_size(s: SearchSetup, side_mm: float) -> SizeOutcome:
 
 
 def evaluate(label: str, s: SearchSetup, cand: LoadedProfile) -> Evaluated:
-    """The full model one rig at a time at b_m and both ends of the travel; targets at b_m."""
+    """The full model, one rig at a time at b_m, and at both ends of the travel; the targets
+    at b_m (as the gate checks them)."""
     design = resolve(cand)
     direction = subject_direction(design)
     t = design.slider_travel_mm
     why = refusal(cand)
     # raises ProfileError where the lips hide a mirror (the gate would refuse it too)
-    r0, lo, hi = (model.evaluate(design_rig(design, off), direction) for off in (0.0, -t, t))
+    r0 = model.evaluate(design_rig(design, 0.0), direction)
+    # the ends by the vectorised model (tested equal to the one-rig model, 5x cheaper)
+    ends = layout_search.evaluate(
+        s.scene,
+        [design.mirror_angle_deg] * 2,
+        [design.mirror_distance_mm - t, design.mirror_distance_mm + t],
+        design.mirrors["front"].side_mm,
+        design_aperture(design),
+    ).d_min_m
+    lo, hi = (float(x) if np.isfinite(x) else None for x in ends)
     failed = [c.line() for c in target_checks(r0, design.targets) if not c.passed]
     depth = float(
         layout_search.depth_error_m_per_px(

@@ -10,6 +10,9 @@ import numpy as np
 
 from analysis.plots import _pyplot, _save
 
+MAX_CLOUD_POINTS = 1500
+"""At most this many of the layouts are drawn as the grey cloud."""
+
 
 def pareto(
     d_min_m: np.ndarray,
@@ -24,7 +27,17 @@ def pareto(
     d_min m, depth error mm/px), the first one the current design."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(8, 5))
-    ax.scatter(d_min_m, depth_mm_per_px, s=4, c="0.75", label="layouts meeting the targets")
+    # thinned evenly (the cloud's shape, not every point) and rasterised: a vector file with
+    # thousands of dots is slow to write and to open
+    step = max(1, len(d_min_m) // MAX_CLOUD_POINTS)
+    ax.scatter(
+        d_min_m[::step],
+        depth_mm_per_px[::step],
+        s=4,
+        c="0.75",
+        rasterized=True,
+        label="layouts meeting the targets" + (f" (every {step}th)" if step > 1 else ""),
+    )
     if len(front):
         ax.plot(
             d_min_m[front], depth_mm_per_px[front], "-", c="tab:blue", lw=1.5, label="Pareto front"

@@ -44,7 +44,7 @@ def _assert_sound(result):
         assert e.meets_targets, e.failed_targets
         assert s.loaded.profile.search.min_travel_mm <= e.travel_mm <= s.design.slider_travel_mm
         limit = (1 + s.goal.max_end_growth_pct / 100) * e.result.d_min_m
-        assert all(r.d_min_m is not None and r.d_min_m <= limit + 1e-9 for r in e.at_ends)
+        assert all(d is not None and d <= limit + 1e-9 for d in e.end_d_mins_m)
 
 
 def test_every_candidate_builds_by_the_sizing_rules_and_meets_the_targets(mi_a2):
@@ -66,10 +66,13 @@ def test_the_vectorised_numbers_are_the_one_rig_model_on_the_clear_apertures(mi_
             e.side_mm,
             ap,
         )
-        for k, r in enumerate((e.result, *e.at_ends)):
+        d = resolve(with_layout(s.loaded, e.angle_deg, e.distance_mm, e.side_mm, t))
+        for k, off in enumerate((0.0, -t, t)):
+            r = model.evaluate(design_rig(d, off), subject_direction(d))
             assert got.d_min_m[k] == pytest.approx(r.d_min_m, rel=1e-9)
             assert got.baseline_mm[k] == pytest.approx(r.baseline_mm, rel=1e-12)
-        assert got.common_fov_pct[0] == pytest.approx(e.result.common_fov_pct, rel=1e-9)
+            assert got.common_fov_pct[k] == pytest.approx(r.common_fov_pct, rel=1e-9)
+        assert e.end_d_mins_m == pytest.approx(list(got.d_min_m[1:]), rel=1e-12)
 
 
 def test_the_layout_the_old_optimizer_proposed_is_refused():

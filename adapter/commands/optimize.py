@@ -89,7 +89,7 @@ def _entry(e) -> dict:
         "failed_targets": list(e.failed_targets),
         "refused": e.refused,
         "depth_error_m_per_px": e.depth_error_m_per_px,
-        "d_min_m_at_ends": [r.d_min_m for r in e.at_ends],
+        "d_min_m_at_ends": list(e.end_d_mins_m),
         **e.result.as_dict(),
     }
 
