@@ -21,6 +21,7 @@ import numpy as np
 
 from adapter.checks import target_checks
 from adapter.design import CAMERA_NAMES, ResolvedDesign, resolve
+from adapter.design_clearance import cradle_edge_problem
 from adapter.errors import ProfileError
 from adapter.optics import (
     body_edge_occluders,
@@ -114,23 +115,28 @@ def with_layout(
     )
 
 
-def refusal(cand: LoadedProfile, apertures: bool = True) -> str | None:
-    """Why a build of this profile would be refused before any CAD (the profile's rules, the
-    sizing stage, and with `apertures` a mirror its lips hide at the design b_m or an end of
-    the travel), as the user would read it; None if it is accepted. The search passes
+def refusal(
+    cand: LoadedProfile, apertures: bool = True, d_min_by_offset=None, edge: bool = True
+) -> str | None:
+    """Why a build of this profile would be refused (the profile's rules, the sizing stage,
+    with `apertures` a mirror its lips hide at the design b_m or an end of the travel) or would
+    fail the gate's occlusion check on the cradle's end edge (`adapter.design_clearance`), as
+    the user would read it; None if it is accepted. The search passes
     `apertures=False` for layouts its grid scored: a finite d_min at b_m and both ends already
-    means the clear apertures exist there (`layout_search.clear_spans`)."""
+    means the clear apertures exist there (`layout_search.clear_spans`); `d_min_by_offset` as
+    in `cradle_edge_problem`; `edge=False` leaves the cradle's edge out (the sizing's own
+    words only)."""
     problems = buildability_problems(cand.profile, lambda _path: cand.shown)
     if problems:
         return problems[0].render()
     try:
         design = resolve(cand)
-        resolve_dims(design)
+        dims = resolve_dims(design)
         for off in (-design.slider_travel_mm, 0.0, design.slider_travel_mm) if apertures else ():
             design_rig(design, off)
     except ProfileError as exc:
         return exc.problems[0].render()
-    return None
+    return cradle_edge_problem(design, dims, d_min_by_offset) if edge else None
 
 
 @dataclass(frozen=True)
@@ -286,14 +292,20 @@ def _walk(
         if tries >= limit:
             return None
         tries += 1
-        why = refusal(with_layout(s.loaded, a, d, g.side_mm, travels[allowed[-1]]), False)
+        j0 = allowed[-1]
+        why = refusal(
+            with_layout(s.loaded, a, d, g.side_mm, travels[j0]),
+            False,
+            g.d_min_by_offset(i, j0, travels[j0]),
+        )
         if why is not None:
             out.note(why)
             if NEARER_REMEDY in why:
                 too_near[a] = max(d, too_near.get(a, -np.inf))
             continue
         for j in allowed[:-1]:  # largest first
-            if refusal(with_layout(s.loaded, a, d, g.side_mm, travels[j]), False) is None:
+            cand = with_layout(s.loaded, a, d, g.side_mm, travels[j])
+            if refusal(cand, False, g.d_min_by_offset(i, j, travels[j])) is None:
                 return a, d, travels[j]
         return a, d, travels[allowed[-1]]
     return None
@@ -331,7 +343,6 @@ def evaluate(label: str, s: SearchSetup, cand: LoadedProfile) -> Evaluated:
     design = resolve(cand)
     direction = subject_direction(design)
     t = design.slider_travel_mm
-    why = refusal(cand)
     # raises ProfileError where the lips hide a mirror (the gate would refuse it too)
     r0 = model.evaluate(design_rig(design, 0.0), direction)
     # the ends by the vectorised model (tested equal to the one-rig model, 5x cheaper)
@@ -343,6 +354,7 @@ def evaluate(label: str, s: SearchSetup, cand: LoadedProfile) -> Evaluated:
         design_aperture(design),
     ).d_min_m
     lo, hi = (float(x) if np.isfinite(x) else None for x in ends)
+    why = refusal(cand, d_min_by_offset={0.0: r0.d_min_m, -t: lo, t: hi})
     failed = [c.line() for c in target_checks(r0, design.targets) if not c.passed]
     depth = float(
         layout_search.depth_error_m_per_px(
@@ -409,7 +421,8 @@ def run_search(
 
 def sensitivity(s: SearchSetup, e: Evaluated) -> dict:
     """`analysis.layout_search.sensitivity` at a design (clear apertures), and what the sizing
-    says of its -1/+1 neighbours (None where it accepts them)."""
+    says of its -1/+1 neighbours (None where it accepts them; the cradle-edge clearance, which
+    needs the model at both ends of the travel, is not asked here)."""
     out = layout_search.sensitivity(
         s.scene.cameras,
         s.scene.subject_height_m,
@@ -429,7 +442,7 @@ def sensitivity(s: SearchSetup, e: Evaluated) -> dict:
                 and DISTANCE_RANGE_MM[0] <= d <= DISTANCE_RANGE_MM[1]
             )
             why = (
-                refusal(with_layout(s.loaded, a, d, e.side_mm, e.travel_mm))
+                refusal(with_layout(s.loaded, a, d, e.side_mm, e.travel_mm), edge=False)
                 if ok_range
                 else "outside the schema's range"
             )

@@ -158,6 +158,17 @@ class Grid:
     travel_ok: np.ndarray
     end_d_min_m: np.ndarray  # (N, T): the worse end's d_min at each travel
     score: np.ndarray
+    at_offsets_m: np.ndarray  # (N, 1 + 2T): d_min at 0, -t1, +t1, -t2, +t2, ...
+
+    def d_min_by_offset(self, i: int, j: int, travel_mm: float) -> dict[float, float | None]:
+        """{0: d_min, -travel: ..., +travel: ...} of layout `i` at travel index `j` (None
+        where never)."""
+        row = self.at_offsets_m[i]
+        vals = (row[0], row[1 + 2 * j], row[2 + 2 * j])
+        return {
+            off: (float(v) if np.isfinite(v) else None)
+            for off, v in zip((0.0, -travel_mm, travel_mm), vals, strict=True)
+        }
 
     def order(self) -> np.ndarray:
         """Indices of the scored layouts, best first (ties: larger baseline, then smaller
@@ -215,6 +226,7 @@ def grid(scene: Scene, angles_deg, distances_mm, side_mm: float, ap: Aperture, g
         travel_ok,
         ends,
         score,
+        dm.T.copy(),
     )
 
 

@@ -237,3 +237,21 @@ def test_random_phones_get_candidates_the_sizing_accepts(tmp_path, seed):
 
 def _layout(e):
     return e.angle_deg, e.distance_mm, e.side_mm, e.travel_mm
+
+
+def test_the_cradle_edge_check_refuses_a_view_the_gate_found_blocked():
+    # found by bench/bench_optimize.py before this check: the Galaxy S23's #1 then, whose back
+    # view the gate's ray trace found 0.38 % blocked by the cradle at -3 mm slider travel
+    loaded = load_profile(ROOT / "phones" / "samsung_galaxy_s23.yaml")
+    why = refusal(with_layout(loaded, 48.1, 27.3, 50.0, 3.0))
+    assert why is not None and "cradle's end edge" in why
+    from adapter.design_clearance import cradle_edge_problem, cradle_edges
+    from adapter.sizing.parts import resolve_dims
+
+    design = resolve(loaded)  # the paper-like design the library ships: its views clear it
+    dims = resolve_dims(design)
+    assert cradle_edge_problem(design, dims) is None
+    edges = cradle_edges(design, dims)
+    for e in edges.values():
+        assert e.point_mm[1] == dims.cradle.outer_y_max_mm  # the end wall's outer face
+        assert abs(e.point_mm[2]) >= dims.cradle.inner_half_z_mm
