@@ -255,3 +255,29 @@ def test_the_cradle_edge_check_refuses_a_view_the_gate_found_blocked():
     for e in edges.values():
         assert e.point_mm[1] == dims.cradle.outer_y_max_mm  # the end wall's outer face
         assert abs(e.point_mm[2]) >= dims.cradle.inner_half_z_mm
+
+
+@pytest.mark.parametrize("command", [["optimize", "phones/mi_a2.yaml"], ["phones"]])
+def test_optimize_and_phones_do_not_import_the_cad(tmp_path, command):
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from adapter.cli import main; "
+        f"rc = main({[*command, '--out', str(tmp_path)]!r}); "
+        "assert 'build123d' not in sys.modules and 'OCP' not in sys.modules, 'CAD imported'; "
+        "assert 'manifold3d' not in sys.modules, 'CAD imported'; "
+        "raise SystemExit(rc)"
+    )
+    result = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+
+
+def test_optimize_refuses_min_gap_and_bad_distance(tmp_path, capsys):
+    from adapter.cli import main
+
+    assert main(["optimize", str(MI_A2), "--distance-m", "0", "--out", str(tmp_path)]) == 2
+    assert "--distance-m" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:  # argparse: the folklore option is gone
+        main(["optimize", str(MI_A2), "--min-gap-mm", "12", "--out", str(tmp_path)])
+    assert exc.value.code == 2
