@@ -36,11 +36,16 @@ def pareto(
         s=4,
         c="0.75",
         rasterized=True,
-        label="layouts meeting the targets" + (f" (every {step}th)" if step > 1 else ""),
+        label="layouts whose optics meet the targets" + (f" (every {step}th)" if step > 1 else ""),
     )
     if len(front):
         ax.plot(
-            d_min_m[front], depth_mm_per_px[front], "-", c="tab:blue", lw=1.5, label="Pareto front"
+            d_min_m[front],
+            depth_mm_per_px[front],
+            "-",
+            c="tab:blue",
+            lw=1.5,
+            label="Pareto front of the optics (before the sizing rules; the candidates are built)",
         )
     for i, (label, x, y) in enumerate(marks):
         style = dict(marker="s", c="tab:red", s=50) if i == 0 else dict(marker="o", c="k", s=30)
