@@ -45,7 +45,7 @@ def pareto(
             "-",
             c="tab:blue",
             lw=1.5,
-            label="Pareto front of the optics (before the sizing rules; the candidates are built)",
+            label="Pareto front of the optics alone (the sizing refuses part of it)",
         )
     for i, (label, x, y) in enumerate(marks):
         style = dict(marker="s", c="tab:red", s=50) if i == 0 else dict(marker="o", c="k", s=30)
