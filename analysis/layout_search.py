@@ -94,7 +94,7 @@ def evaluate(scene: Scene, angle_deg, distance_mm, side_mm: float, ap: Aperture)
         m2p = folded_mirror2phone(cam.centre_mm, cam.axis, a, d, scene.fold)
         rel = cam.centre_mm - m2p[:, :3, 3]
         comps = [np.einsum("ij,ij->i", rel, m2p[:, :3, i]) for i in range(3)]
-        sp, ok = clear_spans(*comps, ap)
+        sp, ok = clear_spans(comps[0], comps[1], comps[2], ap)
         half = side_mm / 2
         spans.append(np.where(ok[:, None], sp, np.array([-half, half, -half, half])))
         oks &= ok
