@@ -21,28 +21,29 @@ import numpy as np
 
 from adapter.checks import target_checks
 from adapter.design import CAMERA_NAMES, ResolvedDesign, resolve
-from adapter.design_clearance import cradle_edge_problem
-from adapter.errors import ProfileError
+from adapter.design_candidate import (  # noqa: F401  (re-exported for the command and tests)
+    ANGLE_KEY,
+    DISTANCE_KEY,
+    SIDE_KEY,
+    SIDE_LIMITS_MM,
+    TRAVEL_KEY,
+    aperture,
+    design_aperture,
+    mirror_overrides,
+    parse_sizes,
+    refusal,
+    with_layout,
+)
 from adapter.optics import (
     body_edge_occluders,
     camera_pose,
     design_rig,
-    mirror_openings,
     subject_direction,
 )
 from adapter.profile.loader import LoadedProfile, load_profile
-from adapter.profile.rules import buildability_problems
-from adapter.sizing.parts import resolve_dims
 from analysis import layout_search, model
-from analysis.layout_search import Aperture, Goal, Objective, Scene
+from analysis.layout_search import Goal, Objective, Scene
 
-ANGLE_KEY, DISTANCE_KEY, SIDE_KEY, TRAVEL_KEY = (
-    "design.mirror.angle_deg",
-    "design.mirror.distance_mm",
-    "design.mirror.side_mm",
-    "design.slider.travel_mm",
-)
-SIDE_LIMITS_MM = (10.0, 60.0)  # the schema's range for design.mirror.side_mm
 ANGLE_RANGE_DEG = (30.0, 75.0)  # the schema's range for design.mirror.angle_deg
 DISTANCE_RANGE_MM = (5.0, 80.0)  # the schema's range for design.mirror.distance_mm
 COARSE_ANGLE_STEP_DEG = 1.0
@@ -64,79 +65,6 @@ longer than half the phone, a window into its walls)."""
 _DIGITS = re.compile(r"\d")
 NEARER_REMEDY = "increase distance_mm"
 """The remedy the sizing rules name when a mirror or its arm sits too near its camera."""
-
-
-def parse_sizes(text: str, shown: str) -> list[float]:
-    """'20,25,30' -> [20.0, 25.0, 30.0]. Raises ProfileError for anything else."""
-    try:
-        sizes = [float(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        sizes = []
-    lo, hi = SIDE_LIMITS_MM
-    if not sizes or any(not lo <= s <= hi for s in sizes):
-        raise ProfileError.single(
-            shown,
-            "--sizes",
-            f"expected mirror sides in mm between "
-            f"{lo:g} and {hi:g}, separated by commas (e.g. 20,25,30,40)",
-            value=text,
-            has_value=True,
-        )
-    return sorted(set(sizes))
-
-
-def mirror_overrides(
-    angle_deg: float, distance_mm: float, side_mm: float, travel_mm: float | None = None
-) -> list[str]:
-    out = [
-        f"{ANGLE_KEY}={angle_deg:g}",
-        f"{DISTANCE_KEY}={distance_mm:g}",
-        f"{SIDE_KEY}={side_mm:g}",
-    ]
-    return out + ([f"{TRAVEL_KEY}={travel_mm:g}"] if travel_mm is not None else [])
-
-
-def with_layout(
-    loaded: LoadedProfile, angle_deg: float, distance_mm: float, side_mm: float, travel_mm: float
-) -> LoadedProfile:
-    """The profile with this mirror layout and slider travel, as `--set` would give it (the
-    values lie inside the schema's ranges, so no validation is skipped that could fail)."""
-    p = loaded.profile
-    mirror = p.design.mirror.model_copy(
-        update={"angle_deg": angle_deg, "distance_mm": distance_mm, "side_mm": side_mm}
-    )
-    slider = p.design.slider.model_copy(update={"travel_mm": travel_mm})
-    design = p.design.model_copy(update={"mirror": mirror, "slider": slider})
-    extra = mirror_overrides(angle_deg, distance_mm, side_mm, travel_mm)
-    return dataclasses.replace(
-        loaded,
-        profile=p.model_copy(update={"design": design}),
-        overrides=(*loaded.overrides, *extra),
-    )
-
-
-def refusal(
-    cand: LoadedProfile, apertures: bool = True, d_min_by_offset=None, edge: bool = True
-) -> str | None:
-    """Why a build of this profile would be refused (the profile's rules, the sizing stage,
-    with `apertures` a mirror its lips hide at the design b_m or an end of the travel) or would
-    fail the gate's occlusion check on the cradle's end edge (`adapter.design_clearance`), as
-    the user would read it; None if it is accepted. The search passes
-    `apertures=False` for layouts its grid scored: a finite d_min at b_m and both ends already
-    means the clear apertures exist there (`layout_search.clear_spans`); `d_min_by_offset` as
-    in `cradle_edge_problem`; `edge=False` leaves the cradle's edge out (the sizing's own
-    words only)."""
-    problems = buildability_problems(cand.profile, lambda _path: cand.shown)
-    if problems:
-        return problems[0].render()
-    try:
-        design = resolve(cand)
-        dims = resolve_dims(design)
-        for off in (-design.slider_travel_mm, 0.0, design.slider_travel_mm) if apertures else ():
-            design_rig(design, off)
-    except ProfileError as exc:
-        return exc.problems[0].render()
-    return cradle_edge_problem(design, dims, d_min_by_offset) if edge else None
 
 
 @dataclass(frozen=True)
@@ -220,22 +148,6 @@ def setup(
     sizes = sizes_mm if sizes_mm is not None else list(p.search.stock_sides_mm)
     sizes = sorted({*sizes, design.mirrors["front"].side_mm})
     return SearchSetup(loaded, design, scene, goal, tuple(sizes))
-
-
-def design_aperture(design: ResolvedDesign) -> Aperture:
-    """The clear-aperture bounds of the design's mirrors (the pocket the arm builds)."""
-    (uh, uz), (vh, vz) = mirror_openings(design).bounds()
-    return Aperture(design.mirrors["front"].side_mm / 2, uh, uz, vh, vz)
-
-
-def aperture(loaded: LoadedProfile, side_mm: float) -> Aperture:
-    """The clear-aperture bounds of a mirror of this side in this profile's pocket."""
-    p = loaded.profile
-    mirror = p.design.mirror.model_copy(update={"side_mm": side_mm})
-    design = p.design.model_copy(update={"mirror": mirror})
-    return design_aperture(
-        resolve(dataclasses.replace(loaded, profile=p.model_copy(update={"design": design})))
-    )
 
 
 @dataclass
