@@ -99,10 +99,20 @@ def main() -> int:
     ap.add_argument("--random", type=int, default=30)
     ap.add_argument("--seed", type=int, default=12)
     ap.add_argument("--no-gate", action="store_true")
+    ap.add_argument(
+        "--skip", type=int, default=0, help="draw and drop this many random phones first"
+    )
+    ap.add_argument("--no-library", action="store_true", help="only the random phones")
+    ap.add_argument(
+        "--until-candidates",
+        action="store_true",
+        help="draw random phones until --random of them have a #1 (the others are listed)",
+    )
+    ap.add_argument("--no-timing", action="store_true", help="skip the whole-process timing")
     args = ap.parse_args()
 
     cmd = [sys.executable, "-m", "adapter", "optimize", str(MI_A2.relative_to(ROOT))]
-    times, cpu = wall(cmd, args.runs)
+    times, cpu = wall(cmd, args.runs) if not args.no_timing else ([0.0], [0.0])
     print(
         f"optimize phones/mi_a2.yaml, whole process: median {statistics.median(times):.3f} s "
         f"wall (min {min(times):.3f}, max {max(times):.3f}, {args.runs} runs), median "
@@ -119,16 +129,21 @@ def main() -> int:
         f"{'mm':>6s} {'mm':>6s}"
     )
     rows = []
-    for path in sorted((ROOT / "phones").glob("*.yaml")):
+    for path in [] if args.no_library else sorted((ROOT / "phones").glob("*.yaml")):
         rows.append(gate_one(path, not args.no_gate))
         print(line(rows[-1]), flush=True)
     rng = np.random.default_rng(args.seed)
+    for _ in range(args.skip):
+        random_profile(rng)
     with tempfile.TemporaryDirectory() as tmp:
-        for i in range(args.random):
+        i, found = args.skip, 0
+        while (found if args.until_candidates else i - args.skip) < args.random:
             path = Path(tmp) / f"random_{args.seed}_{i:02d}.yaml"
             path.write_text(yaml.safe_dump(random_profile(rng).data))
             rows.append(gate_one(path, not args.no_gate))
             print(line(rows[-1]), flush=True)
+            found += rows[-1]["best"] is not None
+            i += 1
     have = [r for r in rows if r["best"] is not None]
     passed = [r for r in have if r["verdict"] == "PASS"]
     print(
