@@ -41,11 +41,12 @@ from adapter.optics import (
     subject_direction,
 )
 from adapter.profile.loader import LoadedProfile, load_profile
+from adapter.profile.ranges import schema_range
 from analysis import layout_search, model
 from analysis.layout_search import Goal, Objective, Scene
 
-ANGLE_RANGE_DEG = (30.0, 75.0)  # the schema's range for design.mirror.angle_deg
-DISTANCE_RANGE_MM = (5.0, 80.0)  # the schema's range for design.mirror.distance_mm
+ANGLE_RANGE_DEG = schema_range(ANGLE_KEY)  # the search covers the schema's whole range
+DISTANCE_RANGE_MM = schema_range(DISTANCE_KEY)
 COARSE_ANGLE_STEP_DEG = 1.0
 """Coarse grid step of beta; the refinement then searches +/- one step around the seed at
 0.1 deg, so a valley narrower than a degree is still found if it lies next to a coarse point."""

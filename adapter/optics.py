@@ -15,8 +15,6 @@ import numpy as np
 
 from adapter.design import CAMERA_NAMES, CameraDesign, ResolvedDesign
 from adapter.errors import ProfileError
-from adapter.profile.ranges import schema_range
-from analysis.layout_search import SearchSpace
 from analysis.rig import CameraPose, MirrorPose, Occluder, Rig
 
 
@@ -168,11 +166,3 @@ def design_rig(design: ResolvedDesign, slider_offset_mm: float = 0.0) -> Rig:
         for n in CAMERA_NAMES
     }
     return rig_from_mirror_poses(design, poses)
-
-
-def search_space() -> SearchSpace:
-    """The optimizer's search ranges for beta and b_m: the profile schema's own."""
-    return SearchSpace(
-        angle_range_deg=schema_range("design.mirror.angle_deg"),
-        distance_range_mm=schema_range("design.mirror.distance_mm"),
-    )

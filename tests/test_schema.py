@@ -82,17 +82,15 @@ def test_json_schema_forbids_unknown_keys_and_has_extends():
 
 
 def test_ranges_are_read_from_the_schema_not_copied():
-    from adapter.design_search import SIDE_LIMITS_MM
-    from adapter.optics import search_space
+    from adapter.design_search import ANGLE_RANGE_DEG, DISTANCE_RANGE_MM, SIDE_LIMITS_MM
     from adapter.profile.ranges import schema_range
     from adapter.profile.schema_design import Mirror
 
     side = Mirror.model_json_schema()["properties"]["side_mm"]
     assert schema_range("design.mirror.side_mm") == (side["minimum"], side["maximum"])
     assert schema_range("design.mirror.side_mm") == SIDE_LIMITS_MM
-    space = search_space()
-    assert space.angle_range_deg == schema_range("design.mirror.angle_deg")
-    assert space.distance_range_mm == schema_range("design.mirror.distance_mm")
+    assert ANGLE_RANGE_DEG == schema_range("design.mirror.angle_deg") == (30, 75)
+    assert schema_range("design.mirror.distance_mm") == DISTANCE_RANGE_MM
     with pytest.raises(KeyError):
         schema_range("design.mirror.colour")
     with pytest.raises(ValueError):
