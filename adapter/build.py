@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from adapter.cad import stages
-from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all
+from adapter.cad.assembly import build_parts, tessellate_all
 from adapter.design import resolve
 from adapter.errors import CheckFailed
 from adapter.gate.run import GateResult, run_gate
@@ -40,59 +40,19 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def _figures(design, built, gate, stage: Path) -> dict:
-    """Ray diagram and d_min plot (of the rig as built), part and assembly pictures."""
-    from adapter.optics_pictures import write_pictures
-    from adapter.report.document import Figure
-    from adapter.report.part_pictures import render_png
-
-    figures: dict[str, Figure] = {}
-    tmp = stage / ".figures"
-    tmp.mkdir()
-    try:
-        write_pictures(design, tmp, gate.rig, gate.model)
-        captions = {
-            "ray_diagram": "Side view: the phone, the mirrors as built, the real and "
-            "virtual cameras, both views and the subject at d_min",
-            "dmin_vs_beta": "d_min against the mirror angle beta (3D model and the "
-            "paper's closed form), the design and the optimum marked",
-        }
-        for name, caption in captions.items():
-            figures[name] = Figure(
-                name,
-                caption,
-                png=(tmp / f"{name}.png").read_bytes(),
-                svg=(tmp / f"{name}.svg").read_text(),
-            )
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-    print_meshes = stages.print_meshes(built)
-    for n in PRINTED_PARTS:
-        figures[f"part_{n}"] = Figure(
-            f"part_{n}",
-            f"{n}, in its print orientation on the bed",
-            png=render_png({n: print_meshes[n]}, n),
-        )
-    placed = built.placed_meshes(0.0)
-    figures["assembly"] = Figure(
-        "assembly",
-        "The assembly at the design b_m, with the phone dummy",
-        png=render_png(placed, "assembly"),
-    )
-    return figures
-
-
 def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[str, str]) -> dict:
-    from adapter.report.facts import collect
+    from adapter.report.facts import collect, maker_facts
     from adapter.report.html import render_html
     from adapter.report.markdown import render_markdown
     from adapter.report.opencv_yaml import stereo_yaml
+    from adapter.report.pictures import report_figures
     from adapter.report.review import review_document
 
     cad = stages.build_report(built, meshes)
     facts, pair = collect(loaded, design, gate, gate.views, cad, files)
-    figures = _figures(design, built, gate, stage)
-    doc = review_document(facts, figures)
+    figures, view, screws = report_figures(design, built, gate, stage / ".figures")
+    facts["maker"] = maker_facts(design, facts, screws)
+    doc = review_document(facts, figures, view)
     (stage / "report.html").write_text(render_html(doc))
     text, fig_files = render_markdown(doc, FIGURE_DIR)
     (stage / "report.md").write_text(text)

@@ -8,11 +8,14 @@ from adapter.design import CAMERA_NAMES, ResolvedDesign
 from adapter.optics import camera_pose, design_rig, subject_direction
 
 
-def write_pictures(design: ResolvedDesign, folder: Path, rig=None, result=None) -> list[Path]:
+def write_pictures(
+    design: ResolvedDesign, folder: Path, rig=None, result=None, *, with_optimum: bool = True
+) -> list[Path]:
     """Write the ray diagram and the d_min-against-beta plot; returns the files written.
-    `rig` and `result` default to the design's own (the gate passes the rig as built)."""
-    from adapter.design_search import buildable_mask
-    from analysis import layout_search, model, plots
+    `rig` and `result` default to the design's own (the gate passes the rig as built).
+    `with_optimum` runs the optimizer's search to draw its layout as a second curve (about
+    1 s); the build's report leaves it out (the design's own curve is what it shows)."""
+    from analysis import model, plots
 
     rig = rig if rig is not None else design_rig(design)
     result = result if result is not None else model.evaluate(rig, subject_direction(design))
@@ -28,6 +31,26 @@ def write_pictures(design: ResolvedDesign, folder: Path, rig=None, result=None) 
         f"b_m {design.mirror_distance_mm:g} mm, l_m {m.side_mm:g} mm"
     )
     paths = plots.ray_diagram(rig, result, folder / "ray_diagram", title, box)
+    optimum = _optimum(design, rig) if with_optimum else None
+    paths += plots.dmin_vs_beta(
+        rig,
+        design.mirror_angle_deg,
+        design.mirror_distance_mm,
+        m.side_mm,
+        folder / "dmin_vs_beta",
+        title,
+        optimum,
+        subject_direction=subject_direction(design),
+    )
+    return paths
+
+
+def _optimum(design: ResolvedDesign, rig) -> tuple[float, float, float] | None:
+    """The optimizer's best (beta, b_m, l_m) at the design's mirror size, or None."""
+    from adapter.design_search import buildable_mask
+    from analysis import layout_search
+
+    m = design.mirrors["front"]
     t = design.targets
     cams = tuple(camera_pose(design.cameras[n]) for n in CAMERA_NAMES)
     best = layout_search.search(
@@ -40,15 +63,4 @@ def write_pictures(design: ResolvedDesign, folder: Path, rig=None, result=None) 
         occluders=rig.occluders,
         subject_direction=subject_direction(design),
     )
-    optimum = (best[0].angle_deg, best[0].distance_mm, best[0].side_mm) if best else None
-    paths += plots.dmin_vs_beta(
-        rig,
-        design.mirror_angle_deg,
-        design.mirror_distance_mm,
-        m.side_mm,
-        folder / "dmin_vs_beta",
-        title,
-        optimum,
-        subject_direction=subject_direction(design),
-    )
-    return paths
+    return (best[0].angle_deg, best[0].distance_mm, best[0].side_mm) if best else None

@@ -17,7 +17,11 @@ from tests import chromium
 from tests.conftest import MI_A2, run_cli
 from tests.test_stereo_pair import _read_opencv_yaml
 
-FIGURES = 6  # ray diagram, d_min plot, three parts, the assembly
+pytestmark = pytest.mark.cad
+
+FIGURES = 12
+"""ray diagram, d_min plot, three parts, the assembly, its 3D view's fallback, the exploded
+view and the step pictures (screws twice: steps 2 and 4)."""
 
 
 @pytest.fixture(scope="module")
@@ -78,6 +82,68 @@ def test_markdown_links_files_that_exist(build):
     assert "## Bill of materials" in text and "| optics.d_min | pass |" in text
 
 
+def test_maker_sections_come_first_then_the_evidence(build):
+    outcome, _ = build
+    heads = [
+        line
+        for line in (outcome.folder / "report.md").read_text().splitlines()
+        if line.startswith("## ") or line.startswith("# ")
+    ]
+    maker, evidence = heads.index("# For the maker"), heads.index("# Engineering evidence")
+    assert maker < evidence
+    assert heads[maker + 1 : maker + 5] == [
+        "## What you get",
+        "## What to buy",
+        "## Print the parts",
+        "## Assemble it",
+    ]
+    assert "## What each camera will see" in heads[maker:evidence]
+    assert heads[evidence + 1] == "## Checks and targets"
+
+
+def test_evidence_lists_every_check_of_the_gate(build):
+    outcome, _ = build
+    text = (outcome.folder / "report.md").read_text()
+    for c in outcome.gate.checks:
+        assert f"| {c.name} | {'pass' if c.passed else 'FAIL'} |" in text
+
+
+def test_numbered_steps_each_with_a_picture(build):
+    outcome, _ = build
+    lines = (outcome.folder / "report.md").read_text().splitlines()
+    steps = [i for i, line in enumerate(lines) if line.startswith("### Step ")]
+    assert [lines[i].split(":")[0] for i in steps] == [f"### Step {n}" for n in range(1, 7)]
+    for a, b in zip(steps, [*steps[1:], len(lines)], strict=True):
+        assert any(line.startswith("![") for line in lines[a:b]), lines[a]
+
+
+def test_depth_error_is_z_squared_over_f_b(build):
+    outcome, _ = build
+    facts = _strict((outcome.folder / "report.json").read_text())
+    m = facts["model_as_built"]
+    rows = facts["maker"]["measurement"]["depth_error"]
+    assert rows[0]["what"] == "d_min"
+    for r in rows:
+        z_mm = r["distance_m"] * 1000
+        assert r["dz_per_px_mm"] == pytest.approx(
+            z_mm**2 / (m["focal_px"] * m["baseline_mm"]), rel=1e-3
+        )
+    # farther is worse, quadratically
+    assert rows[-1]["dz_per_px_mm"] > rows[0]["dz_per_px_mm"]
+
+
+def test_shopping_list_says_what_each_item_is_for(build):
+    outcome, _ = build
+    facts = _strict((outcome.folder / "report.json").read_text())
+    items = facts["maker"]["shopping"]
+    assert all(x["for"] and x["tolerance"] and x["search"] for x in items)
+    assert "first surface mirror 30 x 30 mm" in items[0]["search"]
+    screws = sum(x["count"] for x in facts["maker"]["screws"])
+    assert screws == facts["bom"]["screws"]["count"] == 3
+    times = facts["maker"]["print_time"]
+    assert set(times["minutes"]) == set(facts["parts"]) and "estimate" in times["source"]
+
+
 def test_stereo_file_matches_the_report(build):
     outcome, _ = build
     data = _read_opencv_yaml((outcome.folder / "stereo_pair.yml").read_text())
@@ -96,6 +162,21 @@ def test_html_renders_with_its_pictures(build, tmp_path):
     dom = chromium.dump_dom(outcome.folder / "report.html", tmp_path / "chromium")
     assert f'data-images-loaded="{FIGURES}/{FIGURES}"' in dom
     assert "Design review: Xiaomi Mi A2" in dom
+
+
+@pytest.mark.browser
+@pytest.mark.skipif(
+    chromium.CHROMIUM is None, reason="chromium not installed (.ci/run installs it)"
+)
+def test_3d_view_draws_the_assembly_offline_without_errors(build, tmp_path):
+    outcome, _ = build
+    dom, console = chromium.run_page(outcome.folder / "report.html", tmp_path / "chromium")
+    viewer = chromium.attributes(dom, "viewer")
+    assert viewer["data-viewer"] == "ready", viewer
+    assert int(viewer["data-lit-pixels"]) > 20000  # the assembly fills a good part of it
+    assert "data-errors" not in chromium.attributes(dom, "body")
+    assert not console, console
+    assert 'data-group="rays"' in dom and 'data-group="slider +5 mm"' in dom
 
 
 def test_failing_gate_writes_only_a_report_beside_the_output(tmp_path):

@@ -44,13 +44,44 @@ class Figure:
             raise ValueError(f"figure {self.name!r} has no picture")
 
 
-Block = Paragraph | Table | Figure
+@dataclass(frozen=True)
+class Step:
+    """One numbered assembly step: what to do, and a picture of it."""
+
+    number: int
+    title: str
+    text: str
+    figure: Figure | None = None
+
+
+@dataclass(frozen=True)
+class Interactive:
+    """Live HTML (a script-driven view) for the HTML report; Markdown shows `fallback` and
+    says where the live view is."""
+
+    name: str
+    html: str
+    fallback: Figure
+    caption: str
+
+
+@dataclass(frozen=True)
+class Items:
+    """A bulleted list."""
+
+    items: tuple[str, ...]
+
+
+Block = Paragraph | Table | Figure | Step | Interactive | Items
 
 
 @dataclass(frozen=True)
 class Section:
+    """A titled part of the report; `part` groups sections ("maker" first, then "evidence")."""
+
     title: str
     blocks: tuple[Block, ...]
+    part: str = "evidence"
 
 
 @dataclass(frozen=True)
@@ -61,4 +92,14 @@ class Document:
     sections: tuple[Section, ...] = field(default_factory=tuple)
 
     def figures(self) -> list[Figure]:
-        return [b for s in self.sections for b in s.blocks if isinstance(b, Figure)]
+        """Every picture, those inside steps and live views included."""
+        out: list[Figure] = []
+        for s in self.sections:
+            for b in s.blocks:
+                if isinstance(b, Figure):
+                    out.append(b)
+                elif isinstance(b, Step) and b.figure is not None:
+                    out.append(b.figure)
+                elif isinstance(b, Interactive):
+                    out.append(b.fallback)
+        return out

@@ -128,6 +128,20 @@ def bom(design: ResolvedDesign, volumes_mm3: dict[str, float]) -> dict:
     }
 
 
+def maker_facts(design: ResolvedDesign, facts: dict, screws: list[dict]) -> dict:
+    """The maker's numbers (`adapter.report.maker_facts`) from the other facts; `screws` says
+    how many clamp screws each part takes (found on the built parts)."""
+    from adapter.report import maker_facts as mf
+
+    return {
+        "measurement": mf.measurement(facts["model_as_built"]),
+        "shopping": mf.shopping(design, facts["bom"]),
+        "print_time": mf.print_times(facts["parts"], facts["bom"]["filament_g"]),
+        "slider": mf.slider(design, facts["model_over_slider"]),
+        "screws": screws,
+    }
+
+
 def collect(
     loaded: LoadedProfile, design: ResolvedDesign, gate, views, cad: dict, files: dict[str, str]
 ) -> tuple[dict, object]:

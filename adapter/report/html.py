@@ -7,7 +7,7 @@ from __future__ import annotations
 import base64
 import html
 
-from adapter.report.document import Document, Figure, Paragraph, Table
+from adapter.report.document import Document, Figure, Interactive, Items, Paragraph, Step, Table
 
 _CSS = """
 body{font-family:system-ui,sans-serif;max-width:60rem;margin:2rem auto;padding:0 1rem;
@@ -20,6 +20,9 @@ text-align:left;vertical-align:top} th{background:#f2f2f2}
 td:not(:first-child){font-variant-numeric:tabular-nums}
 figure{margin:1rem 0} figure img{max-width:100%;border:1px solid #ddd}
 figcaption{font-size:.9rem;color:#555} caption{text-align:left;font-size:.9rem;color:#555}
+.step{border-left:4px solid #2a6fb0;padding:.1rem 0 .1rem .8rem;margin:1.2rem 0}
+.step h3{margin:.2rem 0} .part{margin-top:2.5rem;color:#2a6fb0;font-size:1.1rem;
+text-transform:uppercase;letter-spacing:.05em} nav ol{columns:2}
 """
 
 _SCRIPT = """window.addEventListener('load',function(){var i=[].slice.call(document.images);
@@ -49,6 +52,36 @@ def _table(table: Table) -> str:
     return f"<table>{caption}<thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
 
 
+PART_TITLES = {"maker": "For the maker", "evidence": "Engineering evidence"}
+"""Headings of the report's two parts, in order."""
+
+
+def _slug(title: str) -> str:
+    return "".join(c if c.isalnum() else "-" for c in title.lower()).strip("-")
+
+
+def _block(block) -> str:
+    if isinstance(block, Paragraph):
+        return f"<p>{html.escape(block.text)}</p>"
+    if isinstance(block, Table):
+        return _table(block)
+    if isinstance(block, Items):
+        return "<ul>" + "".join(f"<li>{html.escape(i)}</li>" for i in block.items) + "</ul>"
+    if isinstance(block, Step):
+        fig = _figure(block.figure) if block.figure is not None else ""
+        return (
+            f'<div class="step" id="step-{block.number}"><h3>Step {block.number}: '
+            f"{html.escape(block.title)}</h3><p>{html.escape(block.text)}</p>{fig}</div>"
+        )
+    if isinstance(block, Interactive):
+        cap = html.escape(block.caption)
+        return (
+            f'<figure id="live-{html.escape(block.name)}">{block.html}'
+            f"<figcaption>{cap}</figcaption></figure>"
+        )
+    return _figure(block)
+
+
 def render_html(doc: Document) -> str:
     """The whole report as one HTML string."""
     parts = [
@@ -60,14 +93,22 @@ def render_html(doc: Document) -> str:
         f'<p><span class="status {doc.status}">{doc.status}</span></p>',
         "<ul>" + "".join(f"<li>{html.escape(s)}</li>" for s in doc.summary) + "</ul>",
     ]
-    for section in doc.sections:
-        parts.append(f"<h2>{html.escape(section.title)}</h2>")
-        for block in section.blocks:
-            if isinstance(block, Paragraph):
-                parts.append(f"<p>{html.escape(block.text)}</p>")
-            elif isinstance(block, Table):
-                parts.append(_table(block))
-            else:
-                parts.append(_figure(block))
+    toc = []
+    for key, title in PART_TITLES.items():
+        entries = [s for s in doc.sections if s.part == key]
+        if entries:
+            toc.append(f"<li>{title}<ol>")
+            toc += [
+                f'<li><a href="#{_slug(s.title)}">{html.escape(s.title)}</a></li>' for s in entries
+            ]
+            toc.append("</ol></li>")
+    parts.append("<nav><ol>" + "".join(toc) + "</ol></nav>")
+    for key, title in PART_TITLES.items():
+        entries = [s for s in doc.sections if s.part == key]
+        if entries:
+            parts.append(f'<p class="part" id="part-{key}">{title}</p>')
+        for section in entries:
+            parts.append(f'<h2 id="{_slug(section.title)}">{html.escape(section.title)}</h2>')
+            parts += [_block(b) for b in section.blocks]
     parts.append("</body></html>")
     return "\n".join(parts) + "\n"

@@ -4,7 +4,8 @@
 from __future__ import annotations
 
 from adapter.gate.occlusion import RAY_PITCH_MM
-from adapter.report.document import Document, Figure, Paragraph, Section, Table
+from adapter.report import maker
+from adapter.report.document import Document, Figure, Interactive, Paragraph, Section, Table
 
 
 def _f(x, digits=3, unit="") -> str:
@@ -19,7 +20,15 @@ def _targets(facts: dict) -> Section:
         for c in facts["checks"]
     )
     return Section(
-        "Checks and targets", (Table(("check", "result", "value", "target", "detail"), rows),)
+        "Checks and targets",
+        (
+            Paragraph(
+                "Every check of the design gate, as it ran on the geometry that was built "
+                "(optics on the poses read off the arms, interference, occlusion, each part's "
+                "validity and printability, and any other check the gate runs)."
+            ),
+            Table(("check", "result", "value", "target", "detail"), rows),
+        ),
     )
 
 
@@ -88,7 +97,7 @@ def _optics(facts: dict, figures: dict[str, Figure]) -> Section:
             caption="Over the baseline slider's travel",
         ),
     ]
-    blocks += [figures[k] for k in ("ray_diagram", "dmin_vs_beta") if k in figures]
+    blocks += [figures[k] for k in ("dmin_vs_beta",) if k in figures]
     return Section("Optics", tuple(blocks))
 
 
@@ -171,8 +180,7 @@ def _parts(facts: dict, figures: dict[str, Figure]) -> Section:
             rows,
         )
     ]
-    blocks += [f for k, f in figures.items() if k.startswith("part_") or k == "assembly"]
-    return Section("Parts and printing", tuple(blocks))
+    return Section("Parts", tuple(blocks))
 
 
 def _bom(facts: dict) -> Section:
@@ -265,35 +273,54 @@ def _versions(facts: dict) -> Section:
     )
 
 
-def review_document(facts: dict, figures: dict[str, Figure]) -> Document:
-    """The report for one build."""
+def review_document(
+    facts: dict, figures: dict[str, Figure], view: Interactive | None = None
+) -> Document:
+    """The report for one build: the maker's sections first, then the engineering evidence.
+    `view` is the live 3D view (HTML only)."""
     m = facts["model_as_built"]
     failed = [c for c in facts["checks"] if not c["passed"]]
+    times = facts["maker"]["print_time"]
     summary = [
-        f"d_min {_f(m['d_min_m'], 2)} m, baseline {_f(m['baseline_mm'], 1)} mm, common FOV "
+        f"d_min {_f(m['d_min_m'], 2)} m, baseline {_f(m['baseline_mm'], 1)} mm, common view "
         f"{_f(m['common_fov_pct'], 1)} % (3D model on the geometry as built)",
         f"{len(facts['checks']) - len(failed)} of {len(facts['checks'])} checks pass"
         + (": failing " + ", ".join(c["name"] for c in failed) if failed else ""),
-        f"print {', '.join(facts['parts'])}; {facts['bom']['filament_total_g']:.0f} g of PLA; "
-        f"two {facts['bom']['mirrors']['size']} mirrors",
+        f"print {', '.join(facts['parts'])} ({facts['bom']['filament_total_g']:.0f} g of PLA, "
+        f"about {times['total_minutes'] / 60:.1f} h); buy two "
+        f"{facts['bom']['mirrors']['size']} mirrors and {facts['bom']['screws']['count']} M3 "
+        "screws with nuts or inserts",
     ]
     if failed:
         summary.append(
             "No printable file was written: fix the failing checks (or build with "
             "--force to print anyway)."
         )
+        if any(c["name"].startswith("optics.") for c in failed):
+            summary.append(
+                "An optics target fails: `python -m adapter optimize PROFILE` searches the "
+                "mirror angle, distance and size for a layout that meets it."
+            )
+    sections = [
+        maker.what_you_get(facts),
+        maker.what_to_buy(facts),
+        maker.how_to_print(facts, figures),
+        maker.assembly_steps(facts, figures),
+        maker.live_view(view),
+        maker.set_the_slider(facts),
+        maker.what_cameras_see(facts, figures),
+        _targets(facts),
+        _optics(facts, figures),
+        _occlusion(facts),
+        _parts(facts, figures),
+        _bom(facts),
+        _stereo(facts),
+        _profile(facts),
+        _versions(facts),
+    ]
     return Document(
         f"Design review: {facts['phone']}",
         facts["status"],
         tuple(summary),
-        (
-            _targets(facts),
-            _optics(facts, figures),
-            _occlusion(facts),
-            _parts(facts, figures),
-            _bom(facts),
-            _stereo(facts),
-            _profile(facts),
-            _versions(facts),
-        ),
+        tuple(s for s in sections if s is not None),
     )

@@ -1,0 +1,142 @@
+"""The maker's numbers of one build (`report.json` "maker"): what the adapter will measure,
+what to buy and why, how long each part prints, where each screw goes and what the slider
+does. Pure arithmetic on the facts the build already has; no CAD.
+"""
+
+from __future__ import annotations
+
+import math
+
+from adapter.design import ResolvedDesign
+
+WORKING_DISTANCES_M = (2.0, 3.0, 5.0)
+"""Distances (beyond d_min) at which the report gives the depth error per pixel."""
+PRINT_RATE_G_PER_H = 11.0
+"""A documented estimate of the print time: small PLA parts at 0.2 mm layers, 0.4 mm nozzle,
+3 perimeters and 20 % infill come out of PrusaSlicer (MK3S profile) at about 9-13 g of the
+part's solid mass per hour (walls dominate thin parts, so solid mass is the right measure).
+Slice plate.3mf for the real figure."""
+MINIMUM_PRINT_MIN = 10.0
+"""Heating, homing and the first layer: the least a print takes."""
+PRINT_SETTINGS = (
+    ("nozzle", "0.4 mm"),
+    ("material", "PLA, 200-215 C nozzle, 55-60 C bed"),
+    ("layer height", "0.2 mm (0.15 mm for a finer rail)"),
+    ("perimeters (walls)", "3"),
+    ("top / bottom layers", "5 / 4"),
+    ("infill", "20 % gyroid or grid"),
+    ("supports", "as each part's row below says"),
+    ("brim", "3 mm on the cradle if its first layer lifts at the corners"),
+    ("elephant's foot compensation", "0.2 mm (the fits are sized for it)"),
+)
+"""Print settings the fits and walls are sized for (FDM, 0.4 mm nozzle, PLA)."""
+MIRROR_SEARCH_TERMS = (
+    "first surface mirror {side} x {side} mm",
+    "front surface mirror glass {thickness} mm",
+    "front surface aluminium mirror, cut to size",
+)
+"""Words that find first-surface (front-coated) mirror glass in shops: ordinary mirrors are
+back-coated and give a ghost image."""
+BACK_SURFACE_SEARCH_TERMS = ("glass mirror {side} x {side} mm, {thickness} mm thick",)
+
+
+def depth_error_mm_per_px(distance_m: float, focal_px: float, baseline_mm: float) -> float:
+    """Depth change per pixel of disparity at `distance_m`: dZ = Z^2 / (f B), in mm."""
+    z_mm = distance_m * 1000.0
+    return z_mm * z_mm / (focal_px * baseline_mm)
+
+
+def measurement(model: dict) -> dict:
+    """Depth error per pixel of disparity at d_min and at the working distances."""
+    f, b, d_min = model["focal_px"], model["baseline_mm"], model["d_min_m"]
+    rows = []
+    if d_min is not None and b:
+        rows.append({"distance_m": round(d_min, 3), "what": "d_min"})
+    rows += [
+        {"distance_m": z, "what": "working distance"}
+        for z in WORKING_DISTANCES_M
+        if d_min is None or z > d_min
+    ]
+    for r in rows:
+        r["dz_per_px_mm"] = (
+            round(depth_error_mm_per_px(r["distance_m"], f, b), 2) if b and f else None
+        )
+    return {
+        "focal_px": round(f, 1),
+        "baseline_mm": round(b, 2) if b else None,
+        "depth_error": rows,
+        "formula": "dZ = Z^2 / (f B) per pixel of disparity",
+    }
+
+
+def shopping(design: ResolvedDesign, bom: dict) -> list[dict]:
+    """What to buy: each item with what it is for, its tolerance and search terms."""
+    m = design.mirrors["front"]
+    fits, f = design.fits, design.fasteners
+    clear = fits.mirror_pocket_clearance_mm
+    terms = MIRROR_SEARCH_TERMS if m.kind == "first_surface" else BACK_SURFACE_SEARCH_TERMS
+    items = [
+        {
+            **bom["mirrors"],
+            "for": "the two mirrors, one in each arm's pocket, reflecting side toward the camera",
+            "tolerance": (
+                f"side {m.side_mm - clear:.1f}-{m.side_mm + clear:.1f} mm (the pocket is "
+                f"{m.side_mm + 2 * clear:.1f} mm), thickness {m.thickness_mm:g} mm "
+                f"+/- {clear:g} mm"
+            ),
+            "search": [
+                t.format(side=f"{m.side_mm:g}", thickness=f"{m.thickness_mm:g}") for t in terms
+            ],
+        },
+        {
+            **bom["screws"],
+            "for": "one phone clamp in the cradle's side wall and one slider clamp in each arm",
+            "tolerance": f"length {f.screw_length_mm:g} mm or up to 2 mm longer",
+            "search": [f"M3x{f.screw_length_mm:g} socket head cap screw ISO 4762"],
+        },
+        {
+            **bom["nuts_or_inserts"],
+            "for": "one behind each clamp screw (in the slot beside its hole)",
+            "tolerance": "ISO 4032 (regular) nuts; thin nuts also fit"
+            if f.clamp == "nut"
+            else "the insert's data sheet must give the hole size in the profile",
+            "search": ["M3 hex nut ISO 4032"] if f.clamp == "nut" else ["M3 heat set insert brass"],
+        },
+        {
+            "item": "PLA filament",
+            "count": 1,
+            "size": f"{bom['filament_total_g']:.0f} g (solid; less with infill)",
+            "for": "the three printed parts",
+            "tolerance": "1.75 mm, any colour",
+            "search": ["PLA filament 1.75 mm"],
+        },
+    ]
+    return items
+
+
+def print_times(parts: dict, filament_g: dict) -> dict:
+    """Estimated print time per part (minutes), from its mass (`PRINT_RATE_G_PER_H`)."""
+    out = {
+        n: round(max(MINIMUM_PRINT_MIN, filament_g[n] / PRINT_RATE_G_PER_H * 60.0)) for n in parts
+    }
+    return {
+        "minutes": out,
+        "total_minutes": sum(out.values()),
+        "source": f"estimate: {PRINT_RATE_G_PER_H:g} g per hour of solid PLA "
+        "(slice plate.3mf in PrusaSlicer for the real time)",
+    }
+
+
+def slider(design: ResolvedDesign, model_over_slider: dict) -> dict:
+    """The slider's travel, ticks and what each end does to the optics."""
+    rows = [
+        {"offset_mm": float(off), **{k: v for k, v in r.items()}}
+        for off, r in sorted(model_over_slider.items(), key=lambda kv: float(kv[0]))
+    ]
+    return {
+        "travel_mm": design.slider_travel_mm,
+        "tick_pitch_mm": design.slider_tick_pitch_mm,
+        "ticks_each_way": int(math.floor(design.slider_travel_mm / design.slider_tick_pitch_mm)),
+        "design_b_m_mm": design.mirror_distance_mm,
+        "over_travel": rows,
+    }

@@ -1,0 +1,162 @@
+"""Every picture of the report of one build, and its 3D view: the optics plots (of the rig as
+built), each part in its print orientation, the assembly with its mirrors and screws, the
+exploded view and one picture per assembly step. Imports build123d (through the scene)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+from adapter.cad import stages
+from adapter.cad.arm import reflecting_plane_pose
+from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
+from adapter.design import CAMERA_NAMES
+from adapter.report.document import Figure, Interactive
+from adapter.report.part_pictures import View, render_png
+from adapter.report.scene import (
+    assembly_scene,
+    exploded_scene,
+    mirror_mesh,
+    screw_holes,
+    screw_mesh,
+)
+from adapter.report.viewer import viewer_html, viewer_items
+
+ASSEMBLY_VIEW = View(toward=(1.0, 0.5, 0.6), up=(0.0, 1.0, 0.0))
+"""The assembly seen from the phone's +x side, a little from above its clamped end and from
+the screen side: both arms, their mirrors and the screws show."""
+STEP_SIZE_PX = (640, 470)
+"""Size of the step pictures (smaller than the assembly's: there are several)."""
+PHONE_OUT_MM = 45.0
+"""How far out of the cradle the phone is drawn in the "put the phone in" step."""
+GLASS_OUT_MM = 18.0
+"""How far above its pocket the glass is drawn in the "put the glass in" step."""
+SCREW_OUT_MM = 10.0
+"""How far out of their holes the screws are drawn in the clamp step."""
+
+OPTICS_CAPTIONS = {
+    "ray_diagram": "Side view: the phone, the mirrors as built, the real and virtual cameras, "
+    "both views and the subject at d_min",
+    "dmin_vs_beta": "d_min against the mirror angle beta at the design's b_m and mirror size "
+    "(3D model and the paper's closed form), the design marked",
+}
+
+
+def optics_figures(design, gate, scratch: Path) -> dict[str, Figure]:
+    """The ray diagram and the d_min plot of the rig as built (no optimizer search: the
+    design's own curve is what the report shows)."""
+    from adapter.optics_pictures import write_pictures
+
+    scratch.mkdir()
+    try:
+        write_pictures(design, scratch, gate.rig, gate.model, with_optimum=False)
+        return {
+            name: Figure(
+                name,
+                caption,
+                png=(scratch / f"{name}.png").read_bytes(),
+                svg=(scratch / f"{name}.svg").read_text(),
+            )
+            for name, caption in OPTICS_CAPTIONS.items()
+        }
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+
+
+def _moved(mesh, shift):
+    m = mesh.copy()
+    m.apply_translation(shift)
+    return m
+
+
+def part_figures(built: BuiltAdapter) -> dict[str, Figure]:
+    meshes = stages.print_meshes(built)
+    return {
+        f"part_{n}": Figure(
+            f"part_{n}",
+            f"{n}, as it lies on the bed (print orientation)",
+            png=render_png({n: meshes[n]}, n, size_px=STEP_SIZE_PX),
+        )
+        for n in PRINTED_PARTS
+    }
+
+
+def assembly_figures(built: BuiltAdapter, scene: dict, holes: list) -> dict[str, Figure]:
+    """The assembly, the exploded view and the step pictures."""
+    v = ASSEMBLY_VIEW
+    out = {
+        "assembly": Figure(
+            "assembly",
+            "The assembled adapter at the design b_m (slider at its zero tick), with the "
+            "mirrors and screws",
+            png=render_png(scene, "assembly", view=v, legend=True),
+        ),
+        "exploded": Figure(
+            "exploded",
+            "Exploded view: the phone out of the cradle, each arm off its rail, each mirror "
+            "out of its pocket, each screw out of its hole",
+            png=render_png(exploded_scene(built, holes), "exploded view", view=v, legend=True),
+        ),
+    }
+    parts = {k: m for k, m in scene.items() if k in PRINTED_PARTS}
+    screws = {
+        f"screw_{i + 1}": screw_mesh(built, h, pulled_mm=SCREW_OUT_MM) for i, h in enumerate(holes)
+    }
+    out["step_screws"] = Figure(
+        "step_screws",
+        "Where each screw goes: one phone clamp in the cradle's side wall, one slider clamp in "
+        "each arm (screws drawn half out)",
+        png=render_png({**parts, **screws}, "clamp screws", STEP_SIZE_PX, v, legend=True),
+    )
+    arm = "arm_front"
+    normal = reflecting_plane_pose(built.arms[arm])[:3, 2]
+    glass = _moved(mirror_mesh(built, "front", 0.0), GLASS_OUT_MM * normal)
+    out["step_glass"] = Figure(
+        "step_glass",
+        "The glass goes into the arm's pocket, reflecting side out (the back arm is the same)",
+        png=render_png(
+            {arm: scene[arm], "mirror_front": glass},
+            "glass into its pocket",
+            STEP_SIZE_PX,
+            View(toward=tuple(normal + [0.6, 0.4, 0.0]), up=(0.0, 1.0, 0.0)),
+        ),
+    )
+    phone = {**scene, "phone_dummy": _moved(scene["phone_dummy"], (0.0, -PHONE_OUT_MM, 0.0))}
+    out["step_phone"] = Figure(
+        "step_phone",
+        "The phone slides into the cradle up to its end wall (drawn part way in)",
+        png=render_png(phone, "phone in", STEP_SIZE_PX, v),
+    )
+    return out
+
+
+def live_view(built: BuiltAdapter, scene: dict, gate, fallback: bytes) -> Interactive:
+    travel = built.design.slider_travel_mm
+    ends = {
+        off: {
+            f"arm_{c}": built.placed_meshes(off, with_phone=False)[f"arm_{c}"] for c in CAMERA_NAMES
+        }
+        for off in (-travel, travel)
+    }
+    html = viewer_html(viewer_items(scene, ends, gate.views), fallback)
+    return Interactive(
+        "assembly",
+        html,
+        Figure("assembly_3d", "The assembly (open report.html to turn it)", png=fallback),
+        "The assembly in 3D, with both ray bundles and the arms at the slider's ends",
+    )
+
+
+def report_figures(design, built: BuiltAdapter, gate, scratch: Path):
+    """(figures by name, the live 3D view, where the screws go: [{part, count}])."""
+    holes = screw_holes(built, 0.0)
+    scene = assembly_scene(built, 0.0, holes=holes)
+    figures = optics_figures(design, gate, scratch)
+    figures.update(part_figures(built))
+    figures.update(assembly_figures(built, scene, holes))
+    view = live_view(built, scene, gate, figures["assembly"].png)
+    counts: dict[str, int] = {}
+    for h in holes:
+        counts[h.part] = counts.get(h.part, 0) + 1
+    screws = [{"part": p, "count": n} for p, n in counts.items()]
+    return figures, view, screws

@@ -1,0 +1,176 @@
+"""The assembly as the maker sees it, for the report's pictures and its 3D view: the printed
+parts and the phone dummy placed at a slider offset, the two mirrors on the reflecting planes
+read off the built arms, and a screw in every clamp hole found on the built parts; and the
+same pulled apart (the exploded view).
+
+Everything is in the phone frame (mm, see `adapter.design`). The screws are found on the
+geometry, not from the sizing: every cylindrical face of the clamp screw's clearance diameter
+is a screw hole; its tip is the end that opens onto another part (the rail, the phone).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import trimesh
+
+from adapter.cad.arm import reflecting_plane_pose
+from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
+from adapter.design import CAMERA_NAMES
+
+M3_DIAMETER_MM = 3.0
+"""Nominal M3 thread diameter: the screw's shank in the pictures."""
+M3_HEAD_HEIGHT_MM = 3.0
+"""ISO 4762 M3 socket head height (k): the screw's head in the pictures."""
+HOLE_MATCH_MM = 0.01
+"""A cylindrical face within this of the clearance hole's radius is a screw hole."""
+PROBE_MM = 1.0
+"""How far past a hole's end a point is tested for another part (the screw tip's side)."""
+EXPLODE_MM = 28.0
+"""How far the exploded view pulls each part from its place."""
+
+
+@dataclass(frozen=True)
+class ScrewHole:
+    """A clamp screw hole in the phone frame: `tip_mm` the end the screw tip presses from,
+    `outward` the unit direction toward the head; `part` the printed part it is in."""
+
+    part: str
+    tip_mm: np.ndarray
+    outward: np.ndarray
+    length_mm: float
+
+
+def mirror_mesh(built: BuiltAdapter, camera: str, slider_offset_mm: float) -> trimesh.Trimesh:
+    """The glass of one mirror, on the reflecting plane read off its arm's joint."""
+    pose = reflecting_plane_pose(built.arms[f"arm_{camera}"], slider_offset_mm)
+    m = built.design.mirrors[camera]
+    reflect = built.arms[f"arm_{camera}"].dims.reflect_offset_mm
+    # The glass lies behind (first-surface) or in front of (back-surface) the reflecting plane.
+    centre_n = m.thickness_mm / 2 - reflect
+    box = trimesh.creation.box((m.side_mm, m.side_mm, m.thickness_mm))
+    box.apply_translation((0.0, 0.0, centre_n))
+    box.apply_transform(pose)
+    return box
+
+
+def screw_holes(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> list[ScrewHole]:
+    """Every clamp screw hole of the printed parts, in the phone frame at the slider offset."""
+    from build123d import GeomType, Vector
+
+    radius = built.design.fasteners.screw_clearance_hole_mm / 2
+    others = {n: built.solid(n) for n in (*PRINTED_PARTS, "phone_dummy")}
+    holes = []
+    for name in PRINTED_PARTS:
+        part2phone = built.part2phone(name, slider_offset_mm)
+        lines: list[tuple[np.ndarray, np.ndarray, list[float]]] = []
+        for face in built.solid(name).faces():
+            if face.geom_type != GeomType.CYLINDER or abs(face.radius - radius) > HOLE_MATCH_MM:
+                continue
+            axis = face.axis_of_rotation
+            p = np.array(tuple(axis.position))
+            d = np.array(tuple(axis.direction))
+            ts = [float(np.dot(np.array(tuple(v)) - p, d)) for v in face.vertices()]
+            for q, e, t in lines:  # the faces of one hole share its axis
+                if abs(abs(np.dot(e, d)) - 1) < 1e-6 and np.linalg.norm(np.cross(p - q, e)) < 1e-3:
+                    t += [float(np.dot(np.array(tuple(v)) - q, e)) for v in face.vertices()]
+                    break
+            else:
+                lines.append((p, d, ts))
+        for p, d, ts in lines:
+            a, b = p + min(ts) * d, p + max(ts) * d
+            ends = []
+            for end, out in ((a, -d), (b, d)):
+                probe = end + PROBE_MM * out
+                hit = any(
+                    solid.is_inside(
+                        Vector(
+                            *_apply(
+                                np.linalg.inv(built.part2phone(o, slider_offset_mm)) @ part2phone,
+                                probe,
+                            )
+                        )
+                    )
+                    for o, solid in others.items()
+                    if o != name
+                )
+                ends.append(hit)
+            tip, head = (b, a) if ends[1] and not ends[0] else (a, b)
+            r = part2phone[:3, :3]
+            holes.append(
+                ScrewHole(
+                    name,
+                    _apply(part2phone, tip),
+                    r @ ((head - tip) / np.linalg.norm(head - tip)),
+                    float(np.linalg.norm(head - tip)),
+                )
+            )
+    return holes
+
+
+def _apply(m: np.ndarray, p: np.ndarray) -> np.ndarray:
+    return m[:3, :3] @ p + m[:3, 3]
+
+
+def screw_mesh(built: BuiltAdapter, hole: ScrewHole, pulled_mm: float = 0.0) -> trimesh.Trimesh:
+    """A socket head cap screw in `hole`, its tip on the tip end, pulled out by `pulled_mm`."""
+    f = built.design.fasteners
+    z = hole.outward
+    x = np.cross(z, [1.0, 0, 0] if abs(z[0]) < 0.9 else [0, 1.0, 0])
+    x /= np.linalg.norm(x)
+    frame = np.eye(4)
+    frame[:3, :3] = np.column_stack([x, np.cross(z, x), z])
+    frame[:3, 3] = hole.tip_mm + pulled_mm * z
+    shank = trimesh.creation.cylinder(M3_DIAMETER_MM / 2, f.screw_length_mm, sections=20)
+    shank.apply_translation((0, 0, f.screw_length_mm / 2))
+    head = trimesh.creation.cylinder(f.screw_head_diameter_mm / 2, M3_HEAD_HEIGHT_MM, sections=24)
+    head.apply_translation((0, 0, f.screw_length_mm + M3_HEAD_HEIGHT_MM / 2))
+    screw = trimesh.util.concatenate([shank, head])
+    screw.apply_transform(frame)
+    return screw
+
+
+def assembly_scene(
+    built: BuiltAdapter,
+    slider_offset_mm: float = 0.0,
+    with_phone: bool = True,
+    holes: list[ScrewHole] | None = None,
+) -> dict[str, trimesh.Trimesh]:
+    """Named meshes of the assembled adapter (phone frame): parts, mirrors and screws
+    (`holes` as `screw_holes` gives them at this offset; found when not given)."""
+    out = built.placed_meshes(slider_offset_mm, with_phone)
+    for cam in CAMERA_NAMES:
+        out[f"mirror_{cam}"] = mirror_mesh(built, cam, slider_offset_mm)
+    holes = screw_holes(built, slider_offset_mm) if holes is None else holes
+    for i, hole in enumerate(holes):
+        out[f"screw_{i + 1}_{hole.part}"] = screw_mesh(built, hole)
+    return out
+
+
+def exploded_scene(
+    built: BuiltAdapter, holes: list[ScrewHole] | None = None
+) -> dict[str, trimesh.Trimesh]:
+    """The assembly pulled apart along the ways the parts go together: the phone out of the
+    cradle (-y), each arm off the end of its rail (+y) and away from the phone (its side of z),
+    each mirror out of its pocket along its normal, each screw out of its hole."""
+    e = EXPLODE_MM
+    shift = {"phone_dummy": np.array([0.0, -1.2 * e, 0.0]), "cradle": np.zeros(3)}
+    for cam in CAMERA_NAMES:
+        side = 1.0 if cam == "front" else -1.0
+        shift[f"arm_{cam}"] = np.array([0.0, e, side * 0.6 * e])
+    out = {}
+    for name, mesh in built.placed_meshes(0.0).items():
+        m = mesh.copy()
+        m.apply_translation(shift[name])
+        out[name] = m
+    for cam in CAMERA_NAMES:
+        m = mirror_mesh(built, cam, 0.0)
+        normal = reflecting_plane_pose(built.arms[f"arm_{cam}"], 0.0)[:3, 2]
+        m.apply_translation(shift[f"arm_{cam}"] + 0.8 * e * normal)
+        out[f"mirror_{cam}"] = m
+    for i, hole in enumerate(screw_holes(built, 0.0) if holes is None else holes):
+        m = screw_mesh(built, hole, pulled_mm=0.6 * e)
+        m.apply_translation(shift[hole.part])
+        out[f"screw_{i + 1}_{hole.part}"] = m
+    return out
