@@ -97,15 +97,25 @@ def build_adapter(
     out_dir: Path,
     *,
     force: bool = False,
-    progress: Callable[[str, float], None] | None = None,
+    progress: Callable[[str, float | None], None] | None = None,
+    started: Callable[[str], None] | None = None,
 ) -> BuildOutcome:
     """Build, gate, export and report one profile into `out_dir` (see the module docstring).
-    Raises CheckFailed (exit 1) for a failed check, ProfileError (exit 2) for bad input."""
+    `started(stage)` is called as each stage starts and `progress(stage, seconds)` as it ends
+    (seconds None if it raised). Raises CheckFailed (exit 1) for a failed check, ProfileError
+    (exit 2) for bad input."""
     seconds: dict[str, float] = {}
 
     def step(name: str, fn, *args):
+        if started:
+            started(name)
         t0 = time.perf_counter()
-        out = fn(*args)
+        try:
+            out = fn(*args)
+        except BaseException:
+            if progress:
+                progress(name, None)
+            raise
         seconds[name] = time.perf_counter() - t0
         if progress:
             progress(name, seconds[name])

@@ -1,7 +1,7 @@
 """The paper's 2D closed forms (section III), exactly as written there.
 
 They assume both mirrors at the same angle beta, the whole mirror inside the real FOV, the
-inner rays binding, and a baseline b given as an input. `../shared/notes/optics.md` lists where
+inner rays binding, and a baseline b given as an input. `docs/optics.md` lists where
 these stop being true; `analysis.model` is the 3D model that does not assume them.
 
 Every function takes and returns degrees and millimetres (metres for d_min, h_FOV and the

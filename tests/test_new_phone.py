@@ -21,7 +21,7 @@ from adapter.profile.schema import Profile
 from adapter.profile.summary import estimated_pct
 from adapter.profile.yaml_strict import read_yaml_text
 
-# The Google Pixel 7, from shared/data/phones-research.yaml (the numbers a user would type in
+# The Google Pixel 7, from the project's phone research notes (the numbers a user would type in
 # after reading the spec sheets), keyed by the template's YAML path.
 _SRC = "makeoverarena.com/google-pixel-7-2/"
 PIXEL_7 = {

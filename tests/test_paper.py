@@ -1,7 +1,7 @@
 """The paper's closed forms reproduce its own numbers (section III, "Selecting parameters"),
 and the places where the paper's printed numbers do not follow from its equations are recorded.
 
-Reference values: ../shared/notes/optics.md, computed independently from the paper's equations.
+Reference values (the project's optics notes), computed independently from the paper's equations.
 """
 
 from __future__ import annotations

@@ -31,6 +31,19 @@ def test_readme_first_command_uses_the_default_profile():
     assert "phones/mi_a2.yaml" in _readme_commands()[0]
 
 
+def test_readme_commands_make_and_use_a_venv_that_git_ignores():
+    """Debian and Ubuntu refuse `pip install` into the system Python (PEP 668): each command
+    makes the venv and runs everything from it, and the venv is never committed."""
+    for command in _readme_commands():
+        steps = [s.strip() for s in command.split("&&")]
+        assert steps[0] == "python3 -m venv .venv"
+        assert all(s.startswith(".venv/bin/") for s in steps[1:]), command
+    ignored = (ROOT / ".gitignore").read_text().split()
+    assert ".venv/" in ignored
+    text = (ROOT / "README.md").read_text()
+    assert "Python 3.11" in text and "minutes" in text
+
+
 @pytest.mark.skipif(
     shutil.which("ruff") is None
     and subprocess.run([sys.executable, "-m", "ruff", "--version"], capture_output=True).returncode

@@ -14,7 +14,7 @@ from adapter.errors import CheckFailed
 from adapter.profile import load_profile
 from adapter.report.facts import build_date
 from tests import chromium
-from tests.conftest import MI_A2, run_cli
+from tests.conftest import MI_A2, ROOT, run_cli
 from tests.test_stereo_pair import _read_opencv_yaml
 
 pytestmark = pytest.mark.cad
@@ -200,4 +200,61 @@ def test_cli_quiet_and_check_command(tmp_path):
     assert done.stdout == "" and done.stderr == ""
     check = run_cli("check", "phones/mi_a2.yaml", "--set", "design.mirror.angle_deg=58")
     assert check.returncode == 1
-    assert "FAILED optics.d_min:" in check.stderr and "pass  occlusion.front" in check.stdout
+    assert "pass  occlusion.front" in check.stdout
+    # each failure once (not also as a FAIL line on stdout), then the hint to optimize
+    assert check.stderr.count("optics.d_min:") == 1 and "FAIL " not in check.stdout
+    assert "FAILED optics.d_min:" in check.stderr
+    assert "python -m adapter optimize phones/mi_a2.yaml" in check.stderr.splitlines()[-1]
+    # the stages ran, shown as they ran
+    for stage in ("loading the CAD kernel...", "parts...", "gate..."):
+        assert stage in check.stderr
+
+
+def test_build_shows_its_stages_on_stderr_and_results_on_stdout(tmp_path):
+    done = run_cli("build", "phones/mi_a2.yaml", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    stages = [line.strip() for line in done.stderr.splitlines()[1:]]
+    names = [s.split("...")[0] for s in stages]
+    assert names == [
+        "loading the CAD kernel",
+        "parts",
+        "tessellate",
+        "print-checks",
+        "gate",
+        "exports",
+        "report",
+    ]
+    assert all(s.endswith(" s") for s in stages)
+    assert done.stdout.startswith("phones/mi_a2.yaml (Xiaomi Mi A2): all ")
+
+
+def test_design_rule_refusal_names_the_file_the_value_and_the_camera(tmp_path):
+    """A camera moved to mid-body makes the cradle too long: the refusal blames that camera's
+    position, in the user's file, with its value (not the body's height, not the profile's
+    name)."""
+    result = run_cli(
+        "check", "phones/mi_a2.yaml", "--set", "cameras.front.optical_centre.from_top_mm=70"
+    )
+    assert result.returncode == 2
+    assert result.stderr.splitlines()[-1].startswith(
+        "phones/mi_a2.yaml: cameras.front.optical_centre.from_top_mm = 70: the front camera "
+        "sits too far from the clamped end"
+    )
+
+
+def test_batch_build_counts_and_names_each_profile_by_its_file(tmp_path):
+    (tmp_path / "base").mkdir()
+    (tmp_path / "base" / "common.yaml").write_text((ROOT / "phones/base/common.yaml").read_text())
+    paths = []
+    for name in ("a", "b"):
+        (tmp_path / f"{name}.yaml").write_text((ROOT / "phones/mi_a2.yaml").read_text())
+        paths.append(str(tmp_path / f"{name}.yaml"))
+    over = ["--set", "cameras.front.optical_centre.from_top_mm=70"]
+    result = run_cli("build", *paths, *over, "--out", str(tmp_path / "out"), "--jobs", "2")
+    assert result.returncode == 2
+    counted = [line for line in result.stderr.splitlines() if line.startswith("[")]
+    assert [c.split("] ")[0] for c in counted] == ["[1/2", "[2/2"]
+    assert sorted(c.split("] ")[1] for c in counted) == sorted(f"{p}: FAILED" for p in paths)
+    assert all(
+        f"{p}: cameras.front.optical_centre.from_top_mm = 70" in result.stderr for p in paths
+    )

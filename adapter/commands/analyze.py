@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from adapter.commands.common import add_profile_args, output_dir, write_json
+from adapter.commands.common import add_profile_args, output_dir, sentence, write_json
 
 HELP = "print the optics numbers of a design (no CAD) and write them as JSON"
 EXAMPLES = """examples:
@@ -18,7 +18,7 @@ def register(sub) -> None:
     p = sub.add_parser(
         "analyze",
         help=HELP,
-        description=HELP.capitalize() + ".",
+        description=sentence(HELP),
         epilog=EXAMPLES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

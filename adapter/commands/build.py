@@ -7,9 +7,10 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
 
-from adapter.commands.common import add_profile_args, output_dir
+from adapter.commands.common import add_profile_args, located, output_dir, sentence
 from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED
 
 HELP = "build the adapter, check it (design gate) and export the parts and the report"
@@ -25,7 +26,7 @@ def register(sub) -> None:
     p = sub.add_parser(
         "build",
         help=HELP,
-        description=HELP.capitalize() + ".",
+        description=sentence(HELP),
         epilog=EXAMPLES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -46,6 +47,12 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
+OPTIMIZE_HINT = (
+    "hint: an optics target fails; `python -m adapter optimize {path}` searches the mirror "
+    "angle, distance and size for a layout that meets it"
+)
+
+
 def _build_one(
     path: str,
     overrides: list[str],
@@ -56,42 +63,51 @@ def _build_one(
     debug: bool = False,
 ) -> tuple[int, list[str]]:
     """Build one profile; returns (exit status, the lines to print). Runs in a worker process
-    for several profiles, so it reports instead of raising (unless `debug`)."""
+    for several profiles, so it reports instead of raising (unless `debug`). With
+    `show_progress` each stage is shown on stderr as it runs."""
     from adapter.design import resolve
     from adapter.errors import CheckFailed, ProfileError
     from adapter.profile import load_profile
+    from adapter.progress import Progress
 
+    shown = Progress(show_progress)
     lines: list[str] = []
+    loaded = None
     try:
         loaded = load_profile(path, overrides)
         resolve(loaded)  # bad input is reported before the 3 s CAD import
         target = output_dir(out, loaded.name)
-
-        def progress(stage: str, seconds: float) -> None:
-            if show_progress:
-                print(f"  {loaded.name}: {stage:14s} {seconds:6.2f} s", file=sys.stderr, flush=True)
-
+        shown.say(f"{path}: building into {target}/")
+        shown.started("loading the CAD kernel")
+        t0 = time.perf_counter()
         from adapter.build import build_adapter  # imports build123d
 
-        outcome = build_adapter(loaded, target, force=force, progress=progress)
+        shown.done("", time.perf_counter() - t0)
+        outcome = build_adapter(
+            loaded, target, force=force, progress=shown.done, started=shown.started
+        )
     except ProfileError as exc:
         if debug:
             raise
-        return EXIT_BAD_INPUT, [p.render() for p in exc.problems]
+        return EXIT_BAD_INPUT, [p.render() for p in located(exc, loaded).problems]
     except CheckFailed as exc:
         if debug:
             raise
         rejected = target.with_name(target.name + ".rejected")
         where = target if force else rejected
         tail = "" if force else f" (nothing printable written; {target} is as it was)"
-        return EXIT_CHECK_FAILED, [f"FAILED {f}" for f in exc.failures] + [
-            f"{loaded.name}: design gate failed; report: {where}/report.html{tail}"
+        out_lines = [f"FAILED {f}" for f in exc.failures]
+        if any(f.startswith("optics.") for f in exc.failures):
+            out_lines.append(OPTIMIZE_HINT.format(path=path))
+        return EXIT_CHECK_FAILED, [
+            *out_lines,
+            f"{path}: design gate failed; report: {where}/report.html{tail}",
         ]
     if not quiet:
         m = outcome.gate.model
         d_min = "never" if m.d_min_m is None else f"{m.d_min_m:.2f} m"
         lines.append(
-            f"{loaded.profile.phone.name}: all {len(outcome.gate.checks)} checks "
+            f"{path} ({loaded.profile.phone.name}): all {len(outcome.gate.checks)} checks "
             f"pass; d_min {d_min}, baseline {m.baseline_mm:.1f} mm"
         )
         for name, part in outcome.facts["parts"].items():
@@ -133,7 +149,7 @@ def run(args) -> int:
         raise ProfileError.single(
             "build", "--jobs", "must be at least 1", value=args.jobs, has_value=True
         )
-    show = not args.quiet and sys.stderr.isatty()
+    show = not args.quiet
     if len(args.profiles) == 1:
         code, lines = _build_one(
             args.profiles[0], args.overrides, args.out, args.force, args.quiet, show, args.debug
@@ -141,6 +157,11 @@ def run(args) -> int:
         _emit(code, lines, args.quiet)
         return code
     jobs = min(args.jobs, len(args.profiles))
+    from adapter.progress import Progress
+
+    shown = Progress(show)
+    n = len(args.profiles)
+    shown.say(f"building {n} profiles in {jobs} process{'es' if jobs > 1 else ''}")
     results = {}
     if jobs > 1:
         # One BLAS thread per worker: with as many workers as cores, OpenBLAS's own threads
@@ -149,23 +170,31 @@ def run(args) -> int:
         for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
             os.environ.setdefault(var, "1")
     # Import the CAD once here: forked workers inherit it instead of each paying the 3 s.
+    shown.started("loading the CAD kernel")
+    t0 = time.perf_counter()
     import adapter.build  # noqa: F401
+
+    shown.done("", time.perf_counter() - t0)
 
     with ProcessPoolExecutor(max_workers=jobs) as pool:
         # Longest first (a larger mirror means larger arms and more to trace), so the last job
-        # left running alone is a short one; results are still shown in the order given.
+        # left running alone is a short one; each result is shown as it ends, with a counter.
         ordered = sorted(args.profiles, key=_expected_cost, reverse=True)
         submitted = {
             p: pool.submit(_build_one, p, args.overrides, args.out, args.force, args.quiet, False)
             for p in ordered
         }
-        futures = {p: submitted[p] for p in args.profiles}
-        for path, future in futures.items():
+        by_future = {f: p for p, f in submitted.items()}
+        for done, future in enumerate(as_completed(by_future), 1):
+            path = by_future[future]
             try:
                 results[path] = future.result()
             except Exception as exc:  # a crashed worker must not hide the other profiles
                 results[path] = (EXIT_CHECK_FAILED, [f"FAILED {path}: {type(exc).__name__}: {exc}"])
+            code = results[path][0]
+            shown.say(f"[{done}/{n}] {path}: {'done' if code == 0 else 'FAILED'}")
             _emit(*results[path], args.quiet)
+        results = {p: results[p] for p in args.profiles}
     failed = [p for p, (code, _) in results.items() if code]
     if not args.quiet or failed:
         print(

@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
-from adapter.commands.common import add_profile_args
+from adapter.commands.common import add_profile_args, located
 
 HELP = "run the design gate (poses, optics, interference, occlusion, printability); no files"
 EXAMPLES = """examples:
@@ -17,26 +18,52 @@ def register(sub) -> None:
     p = sub.add_parser(
         "check",
         help=HELP,
-        description=HELP.capitalize() + ".",
+        description="Run the design gate (poses, optics, interference, occlusion, "
+        "printability) on the parts a build would print; writes no files.",
         epilog=EXAMPLES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    add_profile_args(p)
+    add_profile_args(p, with_out=False)
+    p.add_argument("--quiet", action="store_true", help="print only the failures")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
+    """Each passing check on stdout; each failure once, on stderr (`FAILED ...`), then a hint
+    to `optimize` when an optics target fails (exit status 1).
+    Stages on stderr as they run unless --quiet."""
+    import time
+
     from adapter.design import resolve
     from adapter.profile import load_profile
+    from adapter.progress import Progress
 
     loaded = load_profile(args.profile, args.overrides)
     design = resolve(loaded)
+    shown = Progress(not args.quiet)
+    shown.say(f"{args.profile}: checking")
+    shown.started("loading the CAD kernel")
+    t0 = time.perf_counter()
     from adapter.build import build_and_gate  # imports build123d
-    from adapter.errors import CheckFailed
+    from adapter.commands.build import OPTIMIZE_HINT
+    from adapter.errors import EXIT_CHECK_FAILED
 
-    _, _, gate = build_and_gate(design)
-    for c in gate.checks:
-        print(f"{'pass' if c.passed else 'FAIL'}  {c.line()}")
-    if not gate.passed:
-        raise CheckFailed(gate.failures())
-    return 0
+    shown.done("", time.perf_counter() - t0)
+    from adapter.errors import ProfileError
+
+    try:
+        _, _, gate = build_and_gate(design, shown.step)
+    except ProfileError as exc:
+        raise located(exc, loaded) from exc
+    if not args.quiet:
+        for c in gate.checks:
+            if c.passed:
+                print(f"pass  {c.line()}")
+    if gate.passed:
+        return 0
+    failures = gate.failures()
+    for line in failures:
+        print(f"FAILED {line}", file=sys.stderr)
+    if any(f.startswith("optics.") for f in failures):
+        print(OPTIMIZE_HINT.format(path=args.profile), file=sys.stderr)
+    return EXIT_CHECK_FAILED

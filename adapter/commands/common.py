@@ -7,11 +7,20 @@ import json
 import os
 from pathlib import Path
 
-from adapter.errors import ProfileError
+from adapter.errors import Problem, ProfileError
 
 
-def add_profile_args(parser: argparse.ArgumentParser, *, many: bool = False) -> None:
-    """The profile path(s), `--set key=value` overrides and `--out DIR`."""
+def sentence(text: str) -> str:
+    """`text` as a sentence: its first letter upper case, the rest as written ("no CAD"
+    stays), a final full stop."""
+    return text[:1].upper() + text[1:] + ("" if text.endswith(".") else ".")
+
+
+def add_profile_args(
+    parser: argparse.ArgumentParser, *, many: bool = False, with_out: bool = True
+) -> None:
+    """The profile path(s), `--set key=value` overrides and (unless `with_out` is off, for a
+    command that writes nothing) `--out DIR`."""
     if many:
         parser.add_argument("profiles", nargs="+", metavar="PROFILE", help="phone profile(s)")
     else:
@@ -27,6 +36,8 @@ def add_profile_args(parser: argparse.ArgumentParser, *, many: bool = False) -> 
         help="override one profile value, e.g. design.mirror.angle_deg=50 "
         "(repeatable; validated like the file)",
     )
+    if not with_out:
+        return
     parser.add_argument(
         "--out",
         default="out",
@@ -57,3 +68,38 @@ def write_json(path: Path, data: object) -> None:
     tmp = path.with_name(path.name + ".tmp")
     tmp.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n")
     tmp.replace(path)
+
+
+def located(exc: ProfileError, loaded) -> ProfileError:
+    """`exc` with every refusal of the design stages (which know the profile by name only)
+    told as the user's file and the value at its YAML path: `phones/x.yaml: design.mirror.
+    side_mm = 30: rule`. Problems already naming a file pass unchanged."""
+    if loaded is None:
+        return exc
+    data = loaded.profile.model_dump(mode="json")
+    out = []
+    for p in exc.problems:
+        if p.file == loaded.name and p.file != loaded.shown:
+            value, found = _at(data, p.path)
+            p = Problem(
+                loaded.shown,
+                p.path,
+                p.rule,
+                value if found else p.value,
+                found or p.has_value,
+                p.line,
+            )
+        out.append(p)
+    return ProfileError(out)
+
+
+def _at(data: object, path: str) -> tuple[object, bool]:
+    """(value, True) of the scalar at dotted `path` of `data`, else (None, False)."""
+    node = data
+    for key in path.split(".") if path else []:
+        if not isinstance(node, dict) or key not in node:
+            return None, False
+        node = node[key]
+    if isinstance(node, dict | list) or not path:
+        return None, False
+    return node, True

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import argparse
 
-from adapter.commands.common import add_profile_args, output_dir
+from adapter.commands.common import add_profile_args, output_dir, sentence
 
 HELP = "export a small test-fit coupon (cradle end, mirror pocket, rail and slider)"
 EXAMPLES = """examples:
@@ -19,7 +19,7 @@ def register(sub) -> None:
     p = sub.add_parser(
         "coupon",
         help=HELP,
-        description=HELP.capitalize() + ". The pieces are "
+        description=sentence(HELP) + " The pieces are "
         "the full parts intersected with boxes: the same fits, sizes and "
         "builders, so they check the fits before the full print.",
         epilog=EXAMPLES,

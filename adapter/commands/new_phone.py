@@ -11,6 +11,8 @@ import argparse
 import re
 from pathlib import Path
 
+from adapter.commands.common import sentence
+
 HELP = "write a commented profile for a new phone, with every value to fill in"
 
 #: A simple file stem: letters, digits, '_' and '-', starting with a letter or digit (no path,
@@ -25,7 +27,7 @@ def register(sub) -> None:
     p = sub.add_parser(
         "new-phone",
         help=HELP,
-        description=HELP.capitalize() + ". The file "
+        description=sentence(HELP) + " The file "
         "fails validation, naming each field, until every null is filled in.",
         epilog="examples:\n  python -m adapter new-phone google_pixel_9\n"
         "  python -m adapter new-phone my_phone --out my_phones/\n"

@@ -8,7 +8,7 @@ import shlex
 import sys
 from pathlib import Path
 
-from adapter.commands.common import add_profile_args, output_dir, write_json
+from adapter.commands.common import add_profile_args, output_dir, sentence, write_json
 
 HELP = "search the mirror angle, distance and size for the smallest d_min that meets the targets"
 EXAMPLES = """examples:
@@ -31,7 +31,7 @@ def register(sub) -> None:
     p = sub.add_parser(
         "optimize",
         help=HELP,
-        description=HELP.capitalize() + ".",
+        description=sentence(HELP),
         epilog=EXAMPLES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

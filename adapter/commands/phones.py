@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from adapter.commands.common import sentence
+
 HELP = "list the phone profiles with their status and how much of each is estimated"
 
 
@@ -12,7 +14,7 @@ def register(sub) -> None:
     p = sub.add_parser(
         "phones",
         help=HELP,
-        description=HELP.capitalize() + ".",
+        description=sentence(HELP),
         epilog="examples:\n  python -m adapter phones\n"
         "  python -m adapter phones --verbose\n"
         "  python -m adapter phones my_phones/",
@@ -36,6 +38,12 @@ def run(args) -> int:
     from adapter.profile.summary import estimated_fields, estimated_pct
 
     folder = Path(args.folder)
+    if not folder.exists():
+        raise ProfileError.single(str(folder), "", "no such folder")
+    if not folder.is_dir():
+        raise ProfileError.single(
+            str(folder), "", "is a file, not a folder of profiles (give its folder)"
+        )
     files = sorted(folder.glob("*.yaml"))
     if not files:
         raise ProfileError.single(str(folder), "", "no *.yaml profiles in this folder")

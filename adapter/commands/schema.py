@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 
+from adapter.commands.common import sentence
+
 HELP = "print the JSON Schema of a phone profile"
 
 
@@ -12,7 +14,7 @@ def register(sub) -> None:
     p = sub.add_parser(
         "schema",
         help=HELP,
-        description=HELP.capitalize() + ".",
+        description=sentence(HELP),
         epilog="example:\n  python -m adapter schema > profile.schema.json",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

@@ -65,6 +65,22 @@ class PartDims:
     chord_tolerance_mm: float
 
 
+def _too_long(by_camera: dict[str, float], length: float) -> tuple[str, str]:
+    """(YAML path, rule) for a cradle longer than half the phone: the camera whose rail sets
+    the length is what sits too far from the clamped end (not the body's height)."""
+    far = max(by_camera, key=lambda n: by_camera[n])
+    if by_camera[far] >= length - 1e-9:
+        return (
+            f"cameras.{far}.optical_centre.from_top_mm",
+            f"the {far} camera sits too far from the clamped end: its rail makes the cradle "
+            f"{length:.1f} mm long, more than half the phone",
+        )
+    return (
+        "phone.body.height_mm",
+        f"the cradle would be {length:.1f} mm long, more than half the phone",
+    )
+
+
 def resolve_dims(d: ResolvedDesign) -> PartDims:
     """All derived sizes of the parts. Raises ProfileError when a size cannot be met."""
     w, c = d.wall_thickness_mm, d.fits.phone_clearance_mm
@@ -118,15 +134,10 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
     clamp_y, bed_side = place.y_mm, -place.side
 
     arms = {n: arm_dims(d, n, bed_side, plate_outer_k, clamp) for n in CAMERA_NAMES}
-    length = max(-(d.cameras[n].centre_mm[1] + arms[n].rail_y_mm[0]) + w for n in CAMERA_NAMES)
-    length = max(length, -(clamp_y - hb))
+    by_camera = {n: -(d.cameras[n].centre_mm[1] + arms[n].rail_y_mm[0]) + w for n in CAMERA_NAMES}
+    length = max(max(by_camera.values()), -(clamp_y - hb))
     if length > d.body_height_mm / 2:
-        raise _fail(
-            d,
-            "phone.body.height_mm",
-            f"the cradle would be {length:.1f} mm long, more "
-            "than half the phone; the cameras sit too far from the clamped end",
-        )
+        raise _fail(d, *_too_long(by_camera, length))
 
     # openings of the cavity, merged where they meet: genus = openings - 1 (+ the clamp's)
     parent: dict[str, str] = {"rim": "rim"}
