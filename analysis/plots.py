@@ -21,15 +21,29 @@ from analysis.views import rig_views
 _SALT = "catadioptric-adapter"
 
 
-def _pyplot():
+class _Figures:
+    """The two pyplot calls used here (`subplots`, `close`) on plain Agg figures: importing
+    pyplot costs about 0.5 s (it sets up the GUI machinery) and a build draws these on every
+    run. Figures made here are never registered with pyplot, so there is nothing to close."""
+
+    @staticmethod
+    def subplots(*args, figsize=None, **kw):
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=figsize)
+        return fig, fig.subplots(*args, **kw)
+
+    @staticmethod
+    def close(fig) -> None:
+        del fig
+
+
+def _pyplot() -> _Figures:
     import matplotlib
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    plt.rcParams["svg.hashsalt"] = _SALT
-    plt.rcParams["svg.fonttype"] = "path"
-    return plt
+    matplotlib.rcParams["svg.hashsalt"] = _SALT
+    matplotlib.rcParams["svg.fonttype"] = "path"
+    return _Figures()
 
 
 def _save(fig, stem: Path) -> list[Path]:

@@ -4,6 +4,7 @@ and writes everything through a staging folder."""
 
 from __future__ import annotations
 
+import re
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -84,8 +85,6 @@ def plate(
 
 def _file_failures(built: BuiltAdapter, stage: Path) -> list[str]:
     """The checks on the written files, reloaded."""
-    from build123d import import_step
-
     out = []
     p = built.design.printer
     for n in PRINTED_PARTS:
@@ -115,8 +114,24 @@ def _file_failures(built: BuiltAdapter, stage: Path) -> list[str]:
                 f"3mf-{f}"
                 for f in mesh_failures(n, mesh, built.solid(n).volume, built.genus(n), None, None)
             ]
-    step = import_step(stage / "assembly.step")
-    names = sorted(c.label for c in step.children)
+    out += step_failures(stage / "assembly.step")
+    return out
+
+
+_STEP_PRODUCT = re.compile(r"\bPRODUCT\('([^']*)'")
+STEP_ROOT_LABEL = "adapter"
+"""The label of the STEP assembly's root (`adapter.cad.export.write_step`)."""
+
+
+def step_failures(path: Path) -> list[str]:
+    """The STEP file is complete and names every part once. Read as text: re-importing it
+    with OCCT took 0.54 s of a 4 s build, and the solids it holds are the ones checked above
+    (test_cad_export re-imports it and checks the names and volumes)."""
+    text = path.read_text(errors="replace")
+    out = []
+    if not text.startswith("ISO-10303-21;") or not text.rstrip().endswith("END-ISO-10303-21;"):
+        out.append("step-complete: the file is cut short")
+    names = sorted(n for n in _STEP_PRODUCT.findall(text) if n != STEP_ROOT_LABEL)
     want = sorted([*PRINTED_PARTS, "phone_dummy"])
     if names != want:
         out.append(f"step-names: {names} vs {want}")
