@@ -40,18 +40,19 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[str, str]) -> dict:
+def _write_report(
+    stage: Path, loaded, design, built, gate, meshes, files: dict[str, str], pending
+) -> dict:
     from adapter.report.facts import collect, maker_facts
     from adapter.report.html import render_html
     from adapter.report.markdown import render_markdown
     from adapter.report.opencv_yaml import stereo_yaml
-    from adapter.report.pictures import report_figures
     from adapter.report.review import review_document
 
     cad = stages.build_report(built, meshes)
     facts, pair = collect(loaded, design, gate, gate.views, cad, files)
-    figures, view, screws = report_figures(design, built, gate, stage / ".figures")
-    facts["maker"] = maker_facts(design, facts, screws)
+    figures, view = pending.result()
+    facts["maker"] = maker_facts(design, facts, pending.screws)
     doc = review_document(facts, figures, view)
     (stage / "report.html").write_text(render_html(doc))
     text, fig_files = render_markdown(doc, FIGURE_DIR)
@@ -72,6 +73,14 @@ def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[
         )
     )
     return facts
+
+
+def _start_pictures(design, built, gate, stage: Path, aside: bool):
+    """Take the scenes off the parts and start drawing them (see `PendingFigures`)."""
+    from adapter.report.pictures import PendingFigures, prepare_scenes
+
+    scenes = prepare_scenes(built)
+    return PendingFigures(design, gate, scenes, stage / ".figures", aside)
 
 
 def _untimed(name: str, fn, *args):
@@ -99,8 +108,12 @@ def build_adapter(
     force: bool = False,
     progress: Callable[[str, float | None], None] | None = None,
     started: Callable[[str], None] | None = None,
+    draw_aside: bool = False,
 ) -> BuildOutcome:
     """Build, gate, export and report one profile into `out_dir` (see the module docstring).
+    `draw_aside` draws the report's pictures in a forked process while the files are
+    exported (a single build on a machine with a core to spare; a batch already keeps
+    every core busy).
     `started(stage)` is called as each stage starts and `progress(stage, seconds)` as it ends
     (seconds None if it raised). Raises CheckFailed (exit 1) for a failed check, ProfileError
     (exit 2) for bad input."""
@@ -127,11 +140,14 @@ def build_adapter(
     folder = out_dir if printed else out_dir.with_name(out_dir.name + ".rejected")
     timer = stages.Timer()
     with staged_dir(folder) as stage:
+        pending = step("scenes", _start_pictures, design, built, gate, stage, draw_aside)
         files = {}
         if printed:
             names = step("exports", stages.export_printables, built, meshes, stage, timer)
             files = {n: _sha256(stage / n) for n in names}
-        facts = step("report", _write_report, stage, loaded, design, built, gate, meshes, files)
+        facts = step(
+            "report", _write_report, stage, loaded, design, built, gate, meshes, files, pending
+        )
     seconds.update({f"  {k}": v for k, v in timer.seconds.items()})
     if gate.passed:
         shutil.rmtree(out_dir.with_name(out_dir.name + ".rejected"), ignore_errors=True)

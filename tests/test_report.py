@@ -43,7 +43,15 @@ def _strict(text: str):
 
 def test_progress_names_each_stage(build):
     _, stages = build
-    assert stages == ["parts", "tessellate", "print-checks", "gate", "exports", "report"]
+    assert stages == [
+        "parts",
+        "tessellate",
+        "print-checks",
+        "gate",
+        "scenes",
+        "exports",
+        "report",
+    ]
 
 
 def test_json_has_every_check_and_number(build):
@@ -221,6 +229,7 @@ def test_build_shows_its_stages_on_stderr_and_results_on_stdout(tmp_path):
         "tessellate",
         "print-checks",
         "gate",
+        "scenes",
         "exports",
         "report",
     ]

@@ -61,10 +61,12 @@ def _build_one(
     quiet: bool,
     show_progress: bool,
     debug: bool = False,
+    aside: bool = False,
 ) -> tuple[int, list[str]]:
     """Build one profile; returns (exit status, the lines to print). Runs in a worker process
     for several profiles, so it reports instead of raising (unless `debug`). With
-    `show_progress` each stage is shown on stderr as it runs."""
+    `show_progress` each stage is shown on stderr as it runs; `aside` draws the report's
+    pictures in a second process while the files are written (a single build)."""
     from adapter.design import resolve
     from adapter.errors import CheckFailed, ProfileError
     from adapter.profile import load_profile
@@ -84,7 +86,12 @@ def _build_one(
 
         shown.done("", time.perf_counter() - t0)
         outcome = build_adapter(
-            loaded, target, force=force, progress=shown.done, started=shown.started
+            loaded,
+            target,
+            force=force,
+            progress=shown.done,
+            started=shown.started,
+            draw_aside=aside,
         )
     except ProfileError as exc:
         if debug:
@@ -152,7 +159,14 @@ def run(args) -> int:
     show = not args.quiet
     if len(args.profiles) == 1:
         code, lines = _build_one(
-            args.profiles[0], args.overrides, args.out, args.force, args.quiet, show, args.debug
+            args.profiles[0],
+            args.overrides,
+            args.out,
+            args.force,
+            args.quiet,
+            show,
+            args.debug,
+            aside=(os.cpu_count() or 1) > 1,
         )
         _emit(code, lines, args.quiet)
         return code

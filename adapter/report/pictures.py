@@ -4,7 +4,10 @@ exploded view and one picture per assembly step. Imports build123d (through the 
 
 from __future__ import annotations
 
+import multiprocessing
 import shutil
+import traceback
+from dataclasses import dataclass
 from pathlib import Path
 
 from adapter.cad import stages
@@ -69,68 +72,33 @@ def _moved(mesh, shift):
     return m
 
 
-def part_figures(built: BuiltAdapter) -> dict[str, Figure]:
-    meshes = stages.print_meshes(built)
-    return {
-        f"part_{n}": Figure(
-            f"part_{n}",
-            f"{n}, as it lies on the bed (print orientation)",
-            png=render_png({n: meshes[n]}, n, size_px=STEP_SIZE_PX),
-        )
-        for n in PRINTED_PARTS
-    }
+@dataclass(frozen=True)
+class Scenes:
+    """Every mesh the pictures and the 3D view draw (phone frame, mm), taken off the built
+    parts beforehand: drawing them then needs no CAD kernel (it may run in a child process)."""
+
+    print_meshes: dict
+    assembly: dict
+    exploded: dict
+    screws_out: dict
+    glass: dict
+    glass_view: View
+    phone_in: dict
+    slider_ends: dict
+    screws: list
 
 
-def assembly_figures(built: BuiltAdapter, scene: dict, holes: list) -> dict[str, Figure]:
-    """The assembly, the exploded view and the step pictures."""
-    v = ASSEMBLY_VIEW
-    out = {
-        "assembly": Figure(
-            "assembly",
-            "The assembled adapter at the design b_m (slider at its zero tick), with the "
-            "mirrors and screws",
-            png=render_png(scene, "assembly", view=v, legend=True),
-        ),
-        "exploded": Figure(
-            "exploded",
-            "Exploded view: the phone out of the cradle, each arm off its rail, each mirror "
-            "out of its pocket, each screw out of its hole",
-            png=render_png(exploded_scene(built, holes), "exploded view", view=v, legend=True),
-        ),
-    }
+def prepare_scenes(built: BuiltAdapter) -> Scenes:
+    """The scenes of one build (reads the mirror poses and the screw holes off the parts)."""
+    holes = screw_holes(built, 0.0)
+    scene = assembly_scene(built, 0.0, holes=holes)
     parts = {k: m for k, m in scene.items() if k in PRINTED_PARTS}
     screws = {
         f"screw_{i + 1}": screw_mesh(built, h, pulled_mm=SCREW_OUT_MM) for i, h in enumerate(holes)
     }
-    out["step_screws"] = Figure(
-        "step_screws",
-        "Where each screw goes: one phone clamp in the cradle's side wall, one slider clamp in "
-        "each arm (screws drawn half out)",
-        png=render_png({**parts, **screws}, "clamp screws", STEP_SIZE_PX, v, legend=True),
-    )
     arm = "arm_front"
     normal = reflecting_plane_pose(built.arms[arm])[:3, 2]
     glass = _moved(mirror_mesh(built, "front", 0.0), GLASS_OUT_MM * normal)
-    out["step_glass"] = Figure(
-        "step_glass",
-        "The glass goes into the arm's pocket, reflecting side out (the back arm is the same)",
-        png=render_png(
-            {arm: scene[arm], "mirror_front": glass},
-            "glass into its pocket",
-            STEP_SIZE_PX,
-            View(toward=tuple(normal + [0.6, 0.4, 0.0]), up=(0.0, 1.0, 0.0)),
-        ),
-    )
-    phone = {**scene, "phone_dummy": _moved(scene["phone_dummy"], (0.0, -PHONE_OUT_MM, 0.0))}
-    out["step_phone"] = Figure(
-        "step_phone",
-        "The phone slides into the cradle up to its end wall (drawn part way in)",
-        png=render_png(phone, "phone in", STEP_SIZE_PX, v),
-    )
-    return out
-
-
-def live_view(built: BuiltAdapter, scene: dict, gate, fallback: bytes) -> Interactive:
     travel = built.design.slider_travel_mm
     ends = {
         off: {
@@ -138,7 +106,73 @@ def live_view(built: BuiltAdapter, scene: dict, gate, fallback: bytes) -> Intera
         }
         for off in (-travel, travel)
     }
-    html = viewer_html(viewer_items(scene, ends, gate.views), fallback)
+    counts: dict[str, int] = {}
+    for h in holes:
+        counts[h.part] = counts.get(h.part, 0) + 1
+    return Scenes(
+        print_meshes=stages.print_meshes(built),
+        assembly=scene,
+        exploded=exploded_scene(built, holes),
+        screws_out={**parts, **screws},
+        glass={arm: scene[arm], "mirror_front": glass},
+        glass_view=View(toward=tuple(normal + [0.6, 0.4, 0.0]), up=(0.0, 1.0, 0.0)),
+        phone_in={
+            **scene,
+            "phone_dummy": _moved(scene["phone_dummy"], (0.0, -PHONE_OUT_MM, 0.0)),
+        },
+        slider_ends=ends,
+        screws=[{"part": p, "count": n} for p, n in counts.items()],
+    )
+
+
+def part_figures(sc: Scenes) -> dict[str, Figure]:
+    return {
+        f"part_{n}": Figure(
+            f"part_{n}",
+            f"{n}, as it lies on the bed (print orientation)",
+            png=render_png({n: sc.print_meshes[n]}, n, size_px=STEP_SIZE_PX),
+        )
+        for n in PRINTED_PARTS
+    }
+
+
+def assembly_figures(sc: Scenes) -> dict[str, Figure]:
+    """The assembly, the exploded view and the step pictures."""
+    v = ASSEMBLY_VIEW
+    return {
+        "assembly": Figure(
+            "assembly",
+            "The assembled adapter at the design b_m (slider at its zero tick), with the "
+            "mirrors and screws",
+            png=render_png(sc.assembly, "assembly", view=v, legend=True),
+        ),
+        "exploded": Figure(
+            "exploded",
+            "Exploded view: the phone out of the cradle, each arm off its rail, each mirror "
+            "out of its pocket, each screw out of its hole",
+            png=render_png(sc.exploded, "exploded view", view=v, legend=True),
+        ),
+        "step_screws": Figure(
+            "step_screws",
+            "Where each screw goes: one phone clamp in the cradle's side wall, one slider "
+            "clamp in each arm (screws drawn half out)",
+            png=render_png(sc.screws_out, "clamp screws", STEP_SIZE_PX, v, legend=True),
+        ),
+        "step_glass": Figure(
+            "step_glass",
+            "The glass goes into the arm's pocket, reflecting side out (the back arm is the same)",
+            png=render_png(sc.glass, "glass into its pocket", STEP_SIZE_PX, sc.glass_view),
+        ),
+        "step_phone": Figure(
+            "step_phone",
+            "The phone slides into the cradle up to its end wall (drawn part way in)",
+            png=render_png(sc.phone_in, "phone in", STEP_SIZE_PX, v),
+        ),
+    }
+
+
+def live_view(sc: Scenes, gate, fallback: bytes) -> Interactive:
+    html = viewer_html(viewer_items(sc.assembly, sc.slider_ends, gate.views), fallback)
     return Interactive(
         "assembly",
         html,
@@ -147,16 +181,52 @@ def live_view(built: BuiltAdapter, scene: dict, gate, fallback: bytes) -> Intera
     )
 
 
-def report_figures(design, built: BuiltAdapter, gate, scratch: Path):
-    """(figures by name, the live 3D view, where the screws go: [{part, count}])."""
-    holes = screw_holes(built, 0.0)
-    scene = assembly_scene(built, 0.0, holes=holes)
+def render_all(design, gate, sc: Scenes, scratch: Path) -> tuple[dict[str, Figure], Interactive]:
+    """Draw every picture and the 3D view (numpy, Pillow, matplotlib: no CAD kernel)."""
     figures = optics_figures(design, gate, scratch)
-    figures.update(part_figures(built))
-    figures.update(assembly_figures(built, scene, holes))
-    view = live_view(built, scene, gate, figures["assembly"].png)
-    counts: dict[str, int] = {}
-    for h in holes:
-        counts[h.part] = counts.get(h.part, 0) + 1
-    screws = [{"part": p, "count": n} for p, n in counts.items()]
-    return figures, view, screws
+    figures.update(part_figures(sc))
+    figures.update(assembly_figures(sc))
+    return figures, live_view(sc, gate, figures["assembly"].png)
+
+
+class PendingFigures:
+    """The pictures of a build being drawn, in a forked child process where the platform
+    forks (they take about as long as the exports they overlap), else at once, here."""
+
+    def __init__(self, design, gate, sc: Scenes, scratch: Path, in_child: bool):
+        self._result = None
+        self._child = None
+        self.screws = sc.screws  # where the screws go: [{part, count}]
+        if in_child and "fork" in multiprocessing.get_all_start_methods():
+            ctx = multiprocessing.get_context("fork")
+            self._recv, send = ctx.Pipe(duplex=False)
+            self._child = ctx.Process(
+                target=_draw_in_child, args=(send, design, gate, sc, scratch), daemon=True
+            )
+            self._child.start()
+            send.close()
+        else:
+            self._result = render_all(design, gate, sc, scratch)
+
+    def result(self) -> tuple[dict[str, Figure], Interactive]:
+        """The figures and the 3D view; raises RuntimeError with the child's traceback if
+        drawing failed there."""
+        if self._result is None:
+            try:
+                kind, payload = self._recv.recv()
+            except EOFError:
+                kind, payload = "error", "the picture process ended without a result"
+            self._child.join()
+            if kind == "error":
+                raise RuntimeError(f"drawing the report's pictures failed:\n{payload}")
+            self._result = payload
+        return self._result
+
+
+def _draw_in_child(send, design, gate, sc: Scenes, scratch: Path) -> None:
+    try:
+        send.send(("ok", render_all(design, gate, sc, scratch)))
+    except BaseException:
+        send.send(("error", traceback.format_exc()))
+    finally:
+        send.close()
