@@ -267,3 +267,16 @@ def test_batch_build_counts_and_names_each_profile_by_its_file(tmp_path):
     assert all(
         f"{p}: cameras.front.optical_centre.from_top_mm = 70" in result.stderr for p in paths
     )
+
+
+def test_slider_section_warns_where_the_travel_misses_the_target(build):
+    outcome, _ = build
+    facts = _strict((outcome.folder / "report.json").read_text())
+    target = facts["profile"]["resolved"]["targets"]["max_d_min_m"]
+    rows = facts["maker"]["slider"]["over_travel"]
+    assert [r["offset_mm"] for r in rows] == sorted(r["offset_mm"] for r in rows)
+    missing = [r for r in rows if r["d_min_m"] is None or r["d_min_m"] > target]
+    text = (outcome.folder / "report.md").read_text()
+    assert ("Off the mark the design can miss its targets" in text) == bool(missing)
+    for r in missing:
+        assert f"at {r['offset_mm']:+g} mm d_min is {r['d_min_m']:.2f} m" in text

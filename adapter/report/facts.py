@@ -134,7 +134,7 @@ def maker_facts(design: ResolvedDesign, facts: dict, screws: list[dict]) -> dict
     from adapter.report import maker_facts as mf
 
     return {
-        "measurement": mf.measurement(facts["model_as_built"]),
+        "measurement": mf.measurement(facts["model_as_built"], design.targets.max_d_min_m),
         "shopping": mf.shopping(design, facts["bom"]),
         "print_time": mf.print_times(facts["parts"], facts["bom"]["filament_g"]),
         "slider": mf.slider(design, facts["model_over_slider"]),

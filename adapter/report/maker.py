@@ -50,7 +50,7 @@ def what_you_get(facts: dict) -> Section:
                 )
             ),
             Table(
-                ("subject distance", "depth per pixel of disparity", ""),
+                ("subject distance", "depth per pixel of disparity", "(cm)"),
                 rows,
                 caption="Depth error per pixel of disparity error (a good calibration and "
                 "matcher reach a fraction of a pixel)",
@@ -96,7 +96,7 @@ def how_to_print(facts: dict, figures: dict[str, Figure]) -> Section:
     blocks = [
         Paragraph(
             "Print the three parts from plate.3mf (already laid out on the bed) or from one STL "
-            "each (already in print orientation, on z = 0). Times are "
+            "each (already in print orientation, on z = 0). Times: "
             f"{times['source']}; all three: about {times['total_minutes'] / 60:.1f} h."
         ),
         Table(
@@ -141,7 +141,9 @@ def assembly_steps(facts: dict, figures: dict[str, Figure]) -> Section:
             f"Each arm's pocket takes one {b['mirrors']['size']} mirror, reflecting side out "
             "(toward the camera, away from the pocket's floor). Slide it under the lip tabs "
             "at one edge and press it flat onto the seat; the push-out hole in the floor "
-            "lets you press it out again. Peel the film last.",
+            "lets you press it out again. Peel the film last. To tell the reflecting side: "
+            "touch it with a pen tip; on the coated side the tip meets its reflection with "
+            "no gap.",
             figures.get("step_glass"),
         ),
         Step(
@@ -205,6 +207,15 @@ def set_the_slider(facts: dict) -> Section:
         )
         for r in s["over_travel"]
     )
+    target = facts["profile"]["resolved"]["targets"]["max_d_min_m"]
+    off = [r for r in s["over_travel"] if r["d_min_m"] is None or r["d_min_m"] > target]
+    warn = (
+        "Off the mark the design can miss its targets: "
+        + ", ".join(f"at {r['offset_mm']:+g} mm d_min is {_f(r['d_min_m'])} m" for r in off)
+        + f" (target at most {target:g} m)."
+        if off
+        else f"Over the whole travel d_min stays within the {target:g} m target."
+    )
     return Section(
         "Set and check the slider",
         (
@@ -223,6 +234,7 @@ def set_the_slider(facts: dict) -> Section:
                 caption="What moving off the mark does (3D model on the poses read off the "
                 "built arms at each offset)",
             ),
+            Paragraph(warn),
         ),
         part="maker",
     )

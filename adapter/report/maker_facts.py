@@ -9,8 +9,9 @@ import math
 
 from adapter.design import ResolvedDesign
 
-WORKING_DISTANCES_M = (2.0, 3.0, 5.0)
-"""Distances (beyond d_min) at which the report gives the depth error per pixel."""
+WORKING_FACTORS = (1.5, 2.0)
+"""Working distances, as multiples of d_min, at which the report gives the depth error per
+pixel (besides d_min itself and the target distance `targets.max_d_min_m`)."""
 PRINT_RATE_G_PER_H = 11.0
 """A documented estimate of the print time: small PLA parts at 0.2 mm layers, 0.4 mm nozzle,
 3 perimeters and 20 % infill come out of PrusaSlicer (MK3S profile) at about 9-13 g of the
@@ -46,17 +47,19 @@ def depth_error_mm_per_px(distance_m: float, focal_px: float, baseline_mm: float
     return z_mm * z_mm / (focal_px * baseline_mm)
 
 
-def measurement(model: dict) -> dict:
-    """Depth error per pixel of disparity at d_min and at the working distances."""
+def measurement(model: dict, target_m: float) -> dict:
+    """Depth error per pixel of disparity at d_min, at the target distance and at working
+    distances beyond d_min."""
     f, b, d_min = model["focal_px"], model["baseline_mm"], model["d_min_m"]
     rows = []
     if d_min is not None and b:
         rows.append({"distance_m": round(d_min, 3), "what": "d_min"})
-    rows += [
-        {"distance_m": z, "what": "working distance"}
-        for z in WORKING_DISTANCES_M
-        if d_min is None or z > d_min
-    ]
+        rows += [
+            {"distance_m": round(k * d_min, 3), "what": f"{k:g} x d_min"} for k in WORKING_FACTORS
+        ]
+    if d_min is None or target_m > d_min:
+        rows.append({"distance_m": target_m, "what": "the target distance"})
+    rows.sort(key=lambda r: r["distance_m"])
     for r in rows:
         r["dz_per_px_mm"] = (
             round(depth_error_mm_per_px(r["distance_m"], f, b), 2) if b and f else None
