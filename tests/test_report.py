@@ -19,9 +19,9 @@ from tests.test_stereo_pair import _read_opencv_yaml
 
 pytestmark = pytest.mark.cad
 
-FIGURES = 12
-"""ray diagram, d_min plot, three parts, the assembly, its 3D view's fallback, the exploded
-view and the step pictures (screws twice: steps 2 and 4)."""
+FIGURES = 14
+"""ray diagram, d_min plot, what each camera sees (2), three parts, the assembly, its 3D
+view's fallback, the exploded view and the step pictures (screws twice: steps 2 and 4)."""
 
 
 @pytest.fixture(scope="module")
@@ -280,3 +280,20 @@ def test_slider_section_warns_where_the_travel_misses_the_target(build):
     assert ("Off the mark the design can miss its targets" in text) == bool(missing)
     for r in missing:
         assert f"at {r['offset_mm']:+g} mm d_min is {r['d_min_m']:.2f} m" in text
+
+
+def test_camera_view_drawing_agrees_with_the_model(build):
+    """The part of the mirror a camera sees, projected into its picture, lies inside the
+    picture and covers the share of it the optics model reports."""
+    from adapter.report.camera_views import project_px
+
+    outcome, _ = build
+    fill = {v["name"]: v["image_fill_pct"] for v in outcome.gate.model.as_dict()["views"]}
+    for v in outcome.gate.views:
+        px = project_px(v.camera, v.polygon_mm)
+        w, h = v.camera.width_px, v.camera.height_px
+        assert px[:, 0].min() >= -1 and px[:, 0].max() <= w + 1
+        assert px[:, 1].min() >= -1 and px[:, 1].max() <= h + 1
+        x, y = px[:, 0], px[:, 1]
+        area = 0.5 * abs(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
+        assert 100 * area / (w * h) == pytest.approx(fill[v.name], abs=1.0)

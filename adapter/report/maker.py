@@ -12,8 +12,9 @@ from adapter.report.document import Figure, Interactive, Items, Paragraph, Secti
 from adapter.report.maker_facts import PRINT_SETTINGS
 
 CAMERA_VIEW_FIGURES = ("camera_view_front", "camera_view_back")
-"""Figure names the "What each camera will see" section shows when the build provides them
-(e.g. rendered by the simulate command); without them the section gives the model's numbers."""
+"""Figure names the "What each camera will see" section shows: today drawn from the optics
+model (`adapter.report.camera_views`); the simulate command's rendered images can take their
+place under the same names."""
 
 
 def _f(x, digits=2, unit="") -> str:
@@ -253,8 +254,5 @@ def what_cameras_see(facts: dict, figures: dict[str, Figure]) -> Section:
             "from head to foot."
         )
     ]
-    shown = [figures[k] for k in CAMERA_VIEW_FIGURES if k in figures]
-    blocks += shown
-    if not shown:
-        blocks += [figures[k] for k in ("ray_diagram",) if k in figures]
+    blocks += [figures[k] for k in (*CAMERA_VIEW_FIGURES, "ray_diagram") if k in figures]
     return Section("What each camera will see", tuple(blocks), part="maker")

@@ -183,7 +183,17 @@ def live_view(sc: Scenes, gate, fallback: bytes) -> Interactive:
 
 def render_all(design, gate, sc: Scenes, scratch: Path) -> tuple[dict[str, Figure], Interactive]:
     """Draw every picture and the 3D view (numpy, Pillow, matplotlib: no CAD kernel)."""
+    from adapter.report.camera_views import camera_view_png
+
     figures = optics_figures(design, gate, scratch)
+    fill = {v["name"]: v["image_fill_pct"] for v in gate.model.as_dict()["views"]}
+    for v in gate.views:
+        figures[f"camera_view_{v.name}"] = Figure(
+            f"camera_view_{v.name}",
+            f"What the {v.name} camera sees (optics model): its picture, the mirror's outline "
+            "(dashed) and the part of the mirror it sees, where the scene appears",
+            png=camera_view_png(v, fill.get(v.name)),
+        )
     figures.update(part_figures(sc))
     figures.update(assembly_figures(sc))
     return figures, live_view(sc, gate, figures["assembly"].png)
