@@ -1,13 +1,18 @@
 """The whole `build phones/mi_a2.yaml` (a fresh process: Python start, imports, parts, gate,
-exports, report) against a bare `python -c "import build123d"`, as a ratio measured in one run:
-the two commands alternate, so a busy machine slows both alike. Target: at most 2x.
+exports, report) against a bare `python -c "import build123d"`, as ratios measured in one run:
+the commands alternate, so a busy machine slows them alike. Target: at most 2x (wall time).
 
-Run: python bench/bench_build_ratio.py [--runs 5]. Prints both medians and the ratio.
+Run: python bench/bench_build_ratio.py [--runs 5] [--also OTHER_CHECKOUT]. Prints medians of
+wall time and of CPU time (user + system of the process and its children: the CPU time is
+what a shared machine disturbs least; the wall time is what a user waits). `--also` times the
+same build from another checkout of the project (e.g. before a change) in the same run.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -18,38 +23,47 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def timed(cmd: list[str]) -> float:
+def timed(cmd: list[str], root: Path) -> tuple[float, float]:
+    """(wall seconds, CPU seconds) of `cmd` run in `root` with `root` first on the path."""
+    env = {**os.environ, "PYTHONPATH": str(root)}
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    done = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
-    seconds = time.perf_counter() - t0
+    done = subprocess.run(cmd, cwd=root, env=env, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed:\n{done.stderr}")
-    return seconds
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=5)
+    ap.add_argument("--also", type=Path, help="another checkout whose build is timed too")
     args = ap.parse_args()
-    bare, build = [], []
-    timed([sys.executable, "-c", "import build123d"])  # warm the file cache for both
+    bare = [sys.executable, "-c", "import build123d"]
+    timed(bare, ROOT)  # warm the file cache
+    roots = {"this checkout": ROOT}
+    if args.also:
+        roots[f"{args.also}"] = args.also.resolve()
+    results: dict[str, list[tuple[float, float]]] = {"import": []}
     for _ in range(args.runs):
-        bare.append(timed([sys.executable, "-c", "import build123d"]))
-        with tempfile.TemporaryDirectory() as tmp:
-            build.append(
-                timed(
-                    [sys.executable, "-m", "adapter", "build", "phones/mi_a2.yaml"]
-                    + ["--out", tmp, "--quiet"]
-                )
-            )
-    b, w = statistics.median(bare), statistics.median(build)
-
-    def runs(xs: list[float]) -> str:
-        return ", ".join(f"{x:.2f}" for x in xs)
-
-    print(f"python -c 'import build123d'      median {b:6.2f} s  ({runs(bare)})")
-    print(f"build phones/mi_a2.yaml (whole)   median {w:6.2f} s  ({runs(build)})")
-    print(f"ratio {w / b:.2f}x (target <= 2x)")
+        results["import"].append(timed(bare, ROOT))
+        for label, root in roots.items():
+            with tempfile.TemporaryDirectory() as tmp:
+                cmd = [sys.executable, "-m", "adapter", "build", "phones/mi_a2.yaml"]
+                results.setdefault(label, []).append(timed([*cmd, "--out", tmp, "--quiet"], root))
+    wall0 = statistics.median(w for w, _ in results["import"])
+    cpu0 = statistics.median(c for _, c in results["import"])
+    print(f"load average at the end: {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
+    print(f"{'':34s} {'wall':>8s} {'CPU':>8s} {'wall ratio':>11s} {'CPU ratio':>10s}")
+    for label, xs in results.items():
+        wall = statistics.median(w for w, _ in xs)
+        cpu = statistics.median(c for _, c in xs)
+        name = "python -c 'import build123d'" if label == "import" else f"build ({label})"
+        print(f"{name:34s} {wall:7.2f}s {cpu:7.2f}s {wall / wall0:10.2f}x {cpu / cpu0:9.2f}x")
+    print("target: build <= 2x the import (wall)")
     return 0
 
 
