@@ -9,12 +9,19 @@ from adapter.optics import camera_pose, design_rig, subject_direction
 
 
 def write_pictures(
-    design: ResolvedDesign, folder: Path, rig=None, result=None, *, with_optimum: bool = True
+    design: ResolvedDesign,
+    folder: Path,
+    rig=None,
+    result=None,
+    *,
+    with_optimum: bool = True,
+    formats: tuple[str, ...] = ("svg", "png"),
 ) -> list[Path]:
     """Write the ray diagram and the d_min-against-beta plot; returns the files written.
     `rig` and `result` default to the design's own (the gate passes the rig as built).
     `with_optimum` runs the optimizer's search to draw its layout as a second curve (about
-    1 s); the build's report leaves it out (the design's own curve is what it shows)."""
+    1 s); the build's report leaves it out (the design's own curve is what it shows).
+    `formats`: the files written per picture."""
     from analysis import model, plots
 
     rig = rig if rig is not None else design_rig(design)
@@ -30,7 +37,7 @@ def write_pictures(
         f"{design.phone_name}: beta {design.mirror_angle_deg:g} deg, "
         f"b_m {design.mirror_distance_mm:g} mm, l_m {m.side_mm:g} mm"
     )
-    paths = plots.ray_diagram(rig, result, folder / "ray_diagram", title, box)
+    paths = plots.ray_diagram(rig, result, folder / "ray_diagram", title, box, formats)
     optimum = _optimum(design, rig) if with_optimum else None
     paths += plots.dmin_vs_beta(
         rig,
@@ -41,6 +48,7 @@ def write_pictures(
         title,
         optimum,
         subject_direction=subject_direction(design),
+        formats=formats,
     )
     return paths
 

@@ -46,10 +46,15 @@ def _pyplot() -> _Figures:
     return _Figures()
 
 
-def _save(fig, stem: Path) -> list[Path]:
+FORMATS = ("svg", "png")
+"""Files each picture is written as, by default."""
+
+
+def _save(fig, stem: Path, formats: tuple[str, ...] = FORMATS) -> list[Path]:
     stem.parent.mkdir(parents=True, exist_ok=True)
     out = []
-    for ext, meta in (("svg", {"Date": None}), ("png", {"Software": None})):
+    meta_of = {"svg": {"Date": None}, "png": {"Software": None}}
+    for ext, meta in ((f, meta_of[f]) for f in formats):
         path = stem.with_suffix("." + ext)
         fig.savefig(path, format=ext, metadata=meta, dpi=120)
         out.append(path)
@@ -83,10 +88,16 @@ def _ccw(p: np.ndarray) -> np.ndarray:
 
 
 def ray_diagram(
-    rig: Rig, result: ModelResult, stem: Path, title: str = "", body_box_mm: tuple | None = None
+    rig: Rig,
+    result: ModelResult,
+    stem: Path,
+    title: str = "",
+    body_box_mm: tuple | None = None,
+    formats: tuple[str, ...] = FORMATS,
 ) -> list[Path]:
     """Side view: phone (the box (min corner, max corner) if given), mirrors, real and virtual
-    cameras, both views, their common region and a subject at d_min. Writes stem.svg/.png."""
+    cameras, both views, their common region and a subject at d_min. Writes stem.<format>
+    for each of `formats` (svg, png)."""
     plt = _pyplot()
     views = rig_views(rig)
     o, w, e, _, ok = stereo_frame(
@@ -201,7 +212,7 @@ def ray_diagram(
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    paths = _save(fig, stem)
+    paths = _save(fig, stem, formats)
     plt.close(fig)
     return paths
 
@@ -216,6 +227,7 @@ def dmin_vs_beta(
     optimum: tuple[float, float, float] | None = None,
     angles_deg=None,
     subject_direction=None,
+    formats: tuple[str, ...] = FORMATS,
 ) -> list[Path]:
     """d_min against beta at the design's b_m and l_m: the full model and the paper's closed
     form (with the model's baseline), the design and the best beta marked; `optimum`
@@ -308,6 +320,6 @@ def dmin_vs_beta(
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     fig.tight_layout()
-    paths = _save(fig, stem)
+    paths = _save(fig, stem, formats)
     plt.close(fig)
     return paths

@@ -22,8 +22,8 @@ SUPERSAMPLE = 2
 CREASE_DEG = 30.0
 """Edges between faces meeting at more than this angle are drawn as lines (CAD edges; the
 facets of a tessellated cylinder meet at less)."""
-MAX_EDGE_FRACTION = 1 / 25
-"""Triangles longer than this fraction of the scene's size are split before sorting: one long
+MAX_EDGE_FRACTION = 1 / 15
+"""Triangles longer than this fraction of their mesh's size are split before sorting: one long
 sliver beside small triangles is what a per-triangle sort gets wrong."""
 KEY_LIGHT = np.array([-0.45, 0.55, 0.70])
 FILL_LIGHT = np.array([0.6, -0.2, 0.4])
@@ -74,16 +74,23 @@ class View:
         return np.vstack([right, np.cross(toward, right), toward])
 
 
-def _split_long(
-    mesh: trimesh.Trimesh, max_edge: float
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(vertices, faces, index of the original face of each)."""
+def _split_long(mesh: trimesh.Trimesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(vertices, faces, index of the original face of each), split to `MAX_EDGE_FRACTION` of
+    the mesh's own size; kept in the mesh's metadata, as one part is drawn in several
+    pictures."""
+    # keyed by the vertices too: a copy moved after it was drawn carries the old metadata
+    key = ("render_split", MAX_EDGE_FRACTION, hash(mesh.vertices.tobytes()), len(mesh.faces))
+    if key in mesh.metadata:
+        return mesh.metadata[key]
+    max_edge = float(np.linalg.norm(mesh.extents)) * MAX_EDGE_FRACTION
     v, f, index = mesh.vertices, mesh.faces, np.arange(len(mesh.faces))
     if len(f) and float(mesh.edges_unique_length.max()) > max_edge:
         v, f, index = trimesh.remesh.subdivide_to_size(
             v, f, max_edge=max_edge, max_iter=8, return_index=True
         )
-    return np.asarray(v, float), np.asarray(f, np.int64), np.asarray(index)
+    out = (np.asarray(v, float), np.asarray(f, np.int64), np.asarray(index))
+    mesh.metadata[key] = out
+    return out
 
 
 def _stable_normals(mesh: trimesh.Trimesh) -> np.ndarray:
@@ -95,7 +102,7 @@ def _stable_normals(mesh: trimesh.Trimesh) -> np.ndarray:
     return normals
 
 
-def _scene(meshes: dict[str, trimesh.Trimesh], rot: np.ndarray, max_edge: float):
+def _scene(meshes: dict[str, trimesh.Trimesh], rot: np.ndarray):
     """Front-facing triangles of every mesh in view space (T, 3, 3) with the global index of
     the face each comes from, the colour of every face (F, 3) and the edges to draw: view-space
     ends (E, 2, 3) with the two faces each edge lies between (E, 2)."""
@@ -110,7 +117,7 @@ def _scene(meshes: dict[str, trimesh.Trimesh], rot: np.ndarray, max_edge: float)
         shade = 0.30 + 0.62 * np.clip(normals @ key, 0, 1) + 0.22 * np.clip(normals @ fill, 0, 1)
         spec = np.clip(normals @ half, 0, 1) ** 24
         colours.append(np.clip(shade[:, None] * colour(name) + 0.25 * spec[:, None], 0, 1))
-        v, f, origin = _split_long(src, max_edge)
+        v, f, origin = _split_long(src)
         keep = front[origin]
         tris.append((v @ rot.T)[f[keep]])
         owner.append(origin[keep] + offset)
@@ -149,8 +156,7 @@ def render_png(
     rot = view.world2view()
     lo = np.min([m.bounds[0] for m in meshes.values()], axis=0)
     hi = np.max([m.bounds[1] for m in meshes.values()], axis=0)
-    max_edge = float(np.linalg.norm(hi - lo)) * MAX_EDGE_FRACTION
-    tris, owner, face_rgb, edges, edge_faces = _scene(meshes, rot, max_edge)
+    tris, owner, face_rgb, edges, edge_faces = _scene(meshes, rot)
     s = SUPERSAMPLE
     w, h = size_px[0] * s, size_px[1] * s
     top = 34 * s  # room for the title
@@ -167,20 +173,17 @@ def render_png(
             [w / 2 + (p[..., 0] - cx) * scale, top + (h - top) / 2 - (p[..., 1] - cy) * scale], -1
         )
 
-    # Face numbers + 1 (0 = background) as 24-bit colours, far to near.
-    ids = Image.new("RGB", (w, h), (0, 0, 0))
+    # Face numbers + 1 (0 = background) into a 32-bit picture, far to near.
+    ids = Image.new("I", (w, h), 0)
     draw = ImageDraw.Draw(ids)
     order = np.argsort(tris[:, :, 2].mean(axis=1), kind="stable")
-    tri_px = px(tris)
-    code = owner + 1
-    rgb_code = np.stack([code & 255, (code >> 8) & 255, (code >> 16) & 255], -1)
-    for i in order:
-        c = tuple(int(x) for x in rgb_code[i])
-        draw.polygon([tuple(p) for p in tri_px[i]], fill=c, outline=c)
-    a = np.asarray(ids, dtype=np.int64)
-    shown = a[..., 0] + (a[..., 1] << 8) + (a[..., 2] << 16)
+    corners = px(tris)[order].reshape(-1, 6).tolist()
+    codes = (owner[order] + 1).tolist()
+    for xy, c in zip(corners, codes, strict=True):
+        draw.polygon(xy, fill=c, outline=c)
+    shown = np.asarray(ids, dtype=np.int32)
     lut = np.vstack([np.array(BACKGROUND, float) / 255, face_rgb])
-    img = Image.fromarray((lut[shown] * 255).round().astype(np.uint8), "RGB")
+    img = Image.fromarray((lut * 255).round().astype(np.uint8)[shown], "RGB")
     draw = ImageDraw.Draw(img)
     _draw_edges(draw, px(edges), edge_faces + 1, shown, s)
     font = _font(ImageFont, 15 * s)

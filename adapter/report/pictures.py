@@ -52,14 +52,11 @@ def optics_figures(design, gate, scratch: Path) -> dict[str, Figure]:
 
     scratch.mkdir()
     try:
-        write_pictures(design, scratch, gate.rig, gate.model, with_optimum=False)
+        # SVG only: the HTML shows it and code forges show it in the Markdown (a PNG of
+        # each costs about 0.4 s more)
+        write_pictures(design, scratch, gate.rig, gate.model, with_optimum=False, formats=("svg",))
         return {
-            name: Figure(
-                name,
-                caption,
-                png=(scratch / f"{name}.png").read_bytes(),
-                svg=(scratch / f"{name}.svg").read_text(),
-            )
+            name: Figure(name, caption, svg=(scratch / f"{name}.svg").read_text())
             for name, caption in OPTICS_CAPTIONS.items()
         }
     finally:
