@@ -37,9 +37,18 @@ class _Parser(argparse.ArgumentParser):
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
 
 
+SCRIPT = "catadioptric-adapter"
+"""The installed script's name (pyproject.toml [project.scripts])."""
+
+
+def _prog() -> str:
+    """How the user called us: the installed script's name, else `python -m adapter`."""
+    return SCRIPT if os.path.basename(sys.argv[0]) == SCRIPT else "python -m adapter"
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
-        prog="python -m adapter",
+        prog=_prog(),
         description="Generate a 3D-printable front/back mirror adapter that turns a "
         "smartphone into a stereo camera, from a YAML phone profile.",
         epilog=EPILOG,

@@ -61,3 +61,20 @@ def test_readme_command_table_names_every_command_and_option():
             if long:
                 assert long[0] in row, f"README's {name} row lacks {long[0]}"
     assert "catadioptric-adapter" in (ROOT / "README.md").read_text()
+
+
+def test_the_installed_script_names_itself_in_its_usage(tmp_path):
+    """`catadioptric-adapter --help` says `usage: catadioptric-adapter`, not `python -m`."""
+    import subprocess
+    import sys
+
+    script = tmp_path / "catadioptric-adapter"
+    script.write_text(
+        f"#!{sys.executable}\nimport sys\nsys.path.insert(0, {str(ROOT)!r})\n"
+        "from adapter.cli import main\nraise SystemExit(main())\n"
+    )
+    script.chmod(0o755)
+    done = subprocess.run([str(script), "--help"], capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0
+    assert done.stdout.startswith("usage: catadioptric-adapter ")
+    assert run_cli("--help").stdout.startswith("usage: python -m adapter ")
