@@ -13,10 +13,11 @@ WORKING_FACTORS = (1.5, 2.0)
 """Working distances, as multiples of d_min, at which the report gives the depth error per
 pixel (besides d_min itself and the target distance `targets.max_d_min_m`)."""
 PRINT_RATE_G_PER_H = 11.0
-"""A documented estimate of the print time: small PLA parts at 0.2 mm layers, 0.4 mm nozzle,
-3 perimeters and 20 % infill come out of PrusaSlicer (MK3S profile) at about 9-13 g of the
-part's solid mass per hour (walls dominate thin parts, so solid mass is the right measure).
-Slice plate.3mf for the real figure."""
+"""A documented estimate of the print time from the part's solid mass (walls dominate thin
+parts, so solid mass is the right measure). Measured with Debian's prusa-slicer (default
+printer, 0.2 mm layers, 3 perimeters, 20 % infill) on the Mi A2's parts: an arm 81 min for
+11.2 g (8.3 g/h), the cradle 145 min for 31.1 g (12.9 g/h), all three 11.2 g/h; so a part's
+estimate is within about 30 %. Slice plate.3mf for the real figure."""
 MINIMUM_PRINT_MIN = 10.0
 """Heating, homing and the first layer: the least a print takes."""
 PRINT_SETTINGS = (
