@@ -11,7 +11,6 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-import shutil
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -20,7 +19,7 @@ from pathlib import Path
 import trimesh
 
 from adapter.cad import stages
-from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter, build_parts, tessellate_all
+from adapter.cad.assembly import BuiltAdapter, build_parts, tessellate_all
 from adapter.design import resolve
 from adapter.errors import CheckFailed, printable
 from adapter.gate.run import GateResult, run_gate
@@ -48,50 +47,10 @@ def _sha256(path: Path) -> str:
     return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
-def _figures(design, built, gate, stage: Path) -> dict:
-    """Ray diagram and d_min plot (of the rig as built), part and assembly pictures."""
-    from adapter.optics_pictures import write_pictures
-    from adapter.report.document import Figure
-    from adapter.report.part_pictures import render_png
-
-    figures: dict[str, Figure] = {}
-    tmp = stage / ".figures"
-    tmp.mkdir()
-    try:
-        write_pictures(design, tmp, gate.rig, gate.model)
-        captions = {
-            "ray_diagram": "Side view: the phone, the mirrors as built, the real and "
-            "virtual cameras, both views and the subject at d_min",
-            "dmin_vs_beta": "d_min against the mirror angle beta (3D model and the "
-            "paper's closed form), the design and the optimum marked",
-        }
-        for name, caption in captions.items():
-            figures[name] = Figure(
-                name,
-                caption,
-                png=(tmp / f"{name}.png").read_bytes(),
-                svg=(tmp / f"{name}.svg").read_text(),
-            )
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-    print_meshes = stages.print_meshes(built)
-    for n in PRINTED_PARTS:
-        figures[f"part_{n}"] = Figure(
-            f"part_{n}",
-            f"{n}, in its print orientation on the bed",
-            png=render_png({n: print_meshes[n]}, n),
-        )
-    placed = built.placed_meshes(0.0)
-    figures["assembly"] = Figure(
-        "assembly",
-        "The assembly at the design b_m, with the phone dummy",
-        png=render_png(placed, "assembly"),
-    )
-    return figures
-
-
-def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[str, str]) -> dict:
-    from adapter.report.facts import collect
+def _write_report(
+    stage: Path, loaded, design, built, gate, meshes, files: dict[str, str], pending
+) -> dict:
+    from adapter.report.facts import collect, maker_facts
     from adapter.report.html import render_html
     from adapter.report.markdown import render_markdown
     from adapter.report.opencv_yaml import stereo_yaml
@@ -99,8 +58,9 @@ def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[
 
     cad = stages.build_report(built, meshes)
     facts, pair = collect(loaded, design, gate, gate.views, cad, files)
-    figures = _figures(design, built, gate, stage)
-    doc = review_document(facts, figures)
+    figures, view = pending.result()
+    facts["maker"] = maker_facts(design, facts, pending.screws)
+    doc = review_document(facts, figures, view)
     (stage / "report.html").write_text(render_html(doc))
     text, fig_files = render_markdown(doc, FIGURE_DIR)
     (stage / "report.md").write_text(text)
@@ -121,6 +81,14 @@ def _write_report(stage: Path, loaded, design, built, gate, meshes, files: dict[
         )
     )
     return facts
+
+
+def _start_pictures(design, built, gate, stage: Path, aside: bool):
+    """Take the scenes off the parts and start drawing them (see `PendingFigures`)."""
+    from adapter.report.pictures import PendingFigures, prepare_scenes
+
+    scenes = prepare_scenes(built)
+    return PendingFigures(design, gate, scenes, stage / ".figures", aside)
 
 
 def _untimed(name: str, fn, *args):
@@ -146,20 +114,33 @@ def build_adapter(
     out_dir: Path,
     *,
     force: bool = False,
-    progress: Callable[[str, float], None] | None = None,
+    progress: Callable[[str, float | None], None] | None = None,
+    started: Callable[[str], None] | None = None,
+    draw_aside: bool = False,
     writers: stages.FileWriters | None = None,
     after_exports: Callable[[Path], None] | None = None,
 ) -> BuildOutcome:
     """Build, gate, export and report one profile into `out_dir` (see the module docstring).
-    `writers` are the file writers and the written files' check; `after_exports(stage)` runs
-    once the printable files are in the staging folder (seams for tests: their own writers, a
-    full disk, a kill). Raises CheckFailed (exit 1) for a failed check, ProfileError (exit 2)
-    for bad input, OutputError (exit 2) for a disk that cannot take the files."""
+    `draw_aside` draws the report's pictures in a forked process while the files are
+    exported (a single build on a machine with a core to spare; a batch already keeps
+    every core busy). `started(stage)` is called as each stage starts and
+    `progress(stage, seconds)` as it ends (seconds None if it raised). `writers` are the file
+    writers and the written files' check; `after_exports(stage)` runs once the printable files
+    are in the staging folder (seams for tests: their own writers, a full disk, a kill).
+    Raises CheckFailed (exit 1) for a failed check, ProfileError (exit 2) for bad input,
+    OutputError (exit 2) for a disk that cannot take the files."""
     seconds: dict[str, float] = {}
 
     def step(name: str, fn, *args):
+        if started:
+            started(name)
         t0 = time.perf_counter()
-        out = fn(*args)
+        try:
+            out = fn(*args)
+        except BaseException:
+            if progress:
+                progress(name, None)
+            raise
         seconds[name] = time.perf_counter() - t0
         if progress:
             progress(name, seconds[name])
@@ -175,6 +156,7 @@ def build_adapter(
         out_dir,
         force=force,
         step=step,
+        draw_aside=draw_aside,
         writers=writers,
         after_exports=after_exports,
     )
@@ -194,6 +176,7 @@ def write_outputs(
     *,
     force: bool = False,
     step=_untimed,
+    draw_aside: bool = False,
     writers: stages.FileWriters | None = None,
     after_exports: Callable[[Path], None] | None = None,
 ) -> BuildOutcome:
@@ -207,13 +190,16 @@ def write_outputs(
     folder = out_dir if printed else out_dir.with_name(out_dir.name + ".rejected")
     timer = stages.Timer()
     with staged_dir(folder) as stage:
+        pending = step("scenes", _start_pictures, design, built, gate, stage, draw_aside)
         files = {}
         if printed:
             names = step("exports", stages.export_printables, built, meshes, stage, timer, writers)
             files = {n: _sha256(stage / n) for n in names}
         if after_exports is not None:
             after_exports(stage)
-        facts = step("report", _write_report, stage, loaded, design, built, gate, meshes, files)
+        facts = step(
+            "report", _write_report, stage, loaded, design, built, gate, meshes, files, pending
+        )
     if gate.passed:
         remove_output(out_dir.with_name(out_dir.name + ".rejected"))
     seconds = {f"  {k}": v for k, v in timer.seconds.items()}

@@ -9,11 +9,19 @@ from adapter.optics import design_rig, subject_direction
 
 
 def write_pictures(
-    design: ResolvedDesign, folder: Path, rig=None, result=None, optimum=None
+    design: ResolvedDesign,
+    folder: Path,
+    rig=None,
+    result=None,
+    optimum=None,
+    *,
+    formats: tuple[str, ...] = ("svg", "png"),
 ) -> list[Path]:
     """Write the ray diagram and the d_min-against-beta plot; returns the files written.
     `rig` and `result` default to the design's own (the gate passes the rig as built);
-    `optimum` (beta, b_m, l_m), e.g. `optimize`'s #1, adds its curve to the plot."""
+    `optimum` (beta, b_m, l_m), e.g. `optimize`'s #1, adds its curve to the plot (the build's
+    report leaves it out: the design's own curve is what it shows). `formats`: the files
+    written per picture."""
     from analysis import model, plots
 
     rig = rig if rig is not None else design_rig(design)
@@ -29,7 +37,7 @@ def write_pictures(
         f"{design.phone_name}: beta {design.mirror_angle_deg:g} deg, "
         f"b_m {design.mirror_distance_mm:g} mm, l_m {m.side_mm:g} mm"
     )
-    paths = plots.ray_diagram(rig, result, folder / "ray_diagram", title, box)
+    paths = plots.ray_diagram(rig, result, folder / "ray_diagram", title, box, formats)
     paths += plots.dmin_vs_beta(
         rig,
         design.mirror_angle_deg,
@@ -39,5 +47,6 @@ def write_pictures(
         title,
         optimum,
         subject_direction=subject_direction(design),
+        formats=formats,
     )
     return paths

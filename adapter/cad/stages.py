@@ -4,6 +4,7 @@ and writes everything through a staging folder."""
 
 from __future__ import annotations
 
+import re
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -87,14 +88,27 @@ def printables(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> list[
 
 def file_failures(built: BuiltAdapter, folder: Path) -> list[str]:
     """The checks of a written build folder, reloaded: the STL files and the 3MF plate
-    (`written_failures`) and the names in the STEP assembly."""
-    from build123d import import_step
-
+    (`written_failures`) and the STEP assembly (`step_failures`)."""
     p = built.design.printer
     items = printables(built, built.meshes)  # only the designed volume and genus are read
     out = written_failures(items, folder, PLATE_FILE, (p.bed_x_mm, p.bed_y_mm), p.max_height_mm)
-    step = import_step(folder / STEP_FILE)
-    names = sorted(c.label for c in step.children)
+    return out + step_failures(folder / STEP_FILE)
+
+
+_STEP_PRODUCT = re.compile(r"\bPRODUCT\('([^']*)'")
+STEP_ROOT_LABEL = "adapter"
+"""The label of the STEP assembly's root (`adapter.cad.export.write_step`)."""
+
+
+def step_failures(path: Path) -> list[str]:
+    """The STEP file is complete and names every part once. Read as text: re-importing it
+    with OCCT took 0.54 s of a 4 s build, and the solids it holds are the ones checked above
+    (test_cad_export re-imports it and checks the names and volumes)."""
+    text = path.read_text(errors="replace")
+    out = []
+    if not text.startswith("ISO-10303-21;") or not text.rstrip().endswith("END-ISO-10303-21;"):
+        out.append("step-complete: the file is cut short")
+    names = sorted(n for n in _STEP_PRODUCT.findall(text) if n != STEP_ROOT_LABEL)
     want = sorted([*PRINTED_PARTS, "phone_dummy"])
     if names != want:
         out.append(f"step-names: {names} vs {want}")

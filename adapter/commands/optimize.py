@@ -11,7 +11,7 @@ import shlex
 import sys
 from pathlib import Path
 
-from adapter.commands.common import add_profile_args, output_dir, write_json
+from adapter.commands.common import add_profile_args, output_dir, sentence, write_json
 
 HELP = (
     "search the mirror angle, distance, size and the slider travel for the best design "
@@ -41,7 +41,7 @@ def register(sub) -> None:
     p = sub.add_parser(
         "optimize",
         help=HELP,
-        description=HELP.capitalize() + ".",
+        description=sentence(HELP),
         epilog=EXAMPLES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )

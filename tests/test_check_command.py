@@ -1,0 +1,23 @@
+"""`check`: its `--out` holds only the verdict `phones` reads (honoured, not ignored)."""
+
+from __future__ import annotations
+
+import pytest
+
+from tests.conftest import run_cli
+
+pytestmark = pytest.mark.cad
+
+
+def test_check_out_holds_only_the_verdict_for_phones(tmp_path):
+    """`check --out` is honoured, not ignored: the verdict goes to DIR/.status/ (what
+    `phones` reads) and nothing else is written."""
+    result = run_cli("check", "phones/mi_a2.yaml", "--quiet", "--out", str(tmp_path))
+    assert result.returncode == 0, result.stderr
+    assert [p.relative_to(tmp_path).as_posix() for p in tmp_path.rglob("*") if p.is_file()] == [
+        ".status/check.json"
+    ]
+    listed = run_cli("phones", "phones", "--out", str(tmp_path))
+    assert "mi_a2.yaml" in listed.stdout
+    line = next(x for x in listed.stdout.splitlines() if "mi_a2.yaml" in x or " mi_a2 " in x)
+    assert "passes check" in line
