@@ -15,7 +15,8 @@ from analysis.model import ModelResult
 @dataclass(frozen=True)
 class Check:
     """One named check: its measured value, its target and whether it passed (all as text for
-    people; `number` and `limit` for scripts, None where undefined)."""
+    people; `number` and `limit` for scripts, None where undefined). An `advisory` check is
+    reported like any other but does not fail the gate."""
 
     name: str
     passed: bool
@@ -24,6 +25,12 @@ class Check:
     detail: str = ""
     number: float | None = None
     limit: float | None = None
+    advisory: bool = False
+
+    @property
+    def blocks(self) -> bool:
+        """Failed, and not advisory: the gate fails on it."""
+        return not self.passed and not self.advisory
 
     def line(self) -> str:
         """'name: value (target ...)' and the detail, for the failure list and the report."""
@@ -39,6 +46,7 @@ class Check:
             "detail": self.detail,
             "number": self.number,
             "limit": self.limit,
+            "advisory": self.advisory,
         }
 
 

@@ -36,7 +36,7 @@ def run(args) -> int:
 
     _, _, gate = build_and_gate(design)
     for c in gate.checks:
-        print(f"{'pass' if c.passed else 'FAIL'}  {c.line()}")
+        print(f"{'pass' if c.passed else 'warn' if c.advisory else 'FAIL'}  {c.line()}")
     if not gate.passed:
         raise CheckFailed(gate.failures())
     return 0

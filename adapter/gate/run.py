@@ -7,7 +7,9 @@
 3. Interference between all parts and the phone dummy at both ends of the slider travel.
 4. Occlusion: each view's rays against every part, the phone dummy and the other mirror
    (`adapter.gate.occlusion`), at the design b_m and both ends of the travel.
-5. Printability: one valid solid per part, watertight meshes of the designed genus on the bed.
+5. Stiffness: a voxel finite-element model of the load path from the phone to each mirror
+   (`adapter.gate.structure`): each mirror's tilt and the peak stress.
+6. Printability: one valid solid per part, watertight meshes of the designed genus on the bed.
 
 Every check becomes a `Check`; a failed one is one line naming it, the number and the target.
 """
@@ -26,7 +28,9 @@ from adapter.checks import Check, target_checks
 from adapter.design import CAMERA_NAMES
 from adapter.gate.occlusion import Bundle, BundleResult, trace
 from adapter.gate.poses import PoseReading, built_rig
+from adapter.gate.structure import structure_checks
 from adapter.optics import subject_direction
+from adapter.structure.model import StructureResult
 from analysis import model
 from analysis.model import ModelResult
 from analysis.rig import Rig
@@ -56,12 +60,14 @@ class GateResult:
     views: tuple[View, View]
     seconds: dict[str, float] = field(default_factory=dict)
 
+    structure: StructureResult | None = None
+
     @property
     def passed(self) -> bool:
-        return all(c.passed for c in self.checks)
+        return not any(c.blocks for c in self.checks)
 
     def failures(self) -> list[str]:
-        return [c.line() for c in self.checks if not c.passed]
+        return [c.line() for c in self.checks if c.blocks]
 
 
 def offsets(built: BuiltAdapter) -> tuple[float, float, float]:
@@ -248,6 +254,11 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
     checks += _occlusion_checks(occ)
     seconds["occlusion"] = time.perf_counter() - t0
 
+    t0 = time.perf_counter()
+    structure_found, structure = structure_checks(built, poses[0.0])
+    checks += structure_found
+    seconds["structure"] = time.perf_counter() - t0
+
     checks.append(
         Check(
             "print.parts",
@@ -259,5 +270,13 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
         )
     )
     return GateResult(
-        tuple(checks), result, by_offset, poses, occ, rigs[0.0], views_at[0.0], seconds
+        tuple(checks),
+        result,
+        by_offset,
+        poses,
+        occ,
+        rigs[0.0],
+        views_at[0.0],
+        seconds,
+        structure,
     )

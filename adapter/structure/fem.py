@@ -1,0 +1,241 @@
+"""Linear elasticity on a rectilinear voxel mesh: element matrices per distinct cell size,
+scattered with numpy, a sparse direct solve, element stresses. Pure numpy/scipy (no CAD).
+
+Element: the 8-node box with Wilson-Taylor incompatible modes (three bubble modes 1 - xi^2 per
+displacement component, condensed out). Plain trilinear boxes lock in bending (a wall one or two
+cells thick comes out several times too stiff); with the incompatible modes a box represents
+pure bending exactly, so a cantilever one cell thick is within 2 % of beam theory
+(tests/test_structure_fem.py). On boxes the element passes the patch test. Units: mm, N, MPa.
+
+Node order of an element: corners (0,0,0) (1,0,0) (1,1,0) (0,1,0) (0,0,1) (1,0,1) (1,1,1)
+(0,1,1) in cell steps; dof = 3 * node + component.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.sparse.csgraph import connected_components
+
+CORNERS = np.array(
+    [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
+)
+_GAUSS = np.array([-1.0, 1.0]) / np.sqrt(3.0)
+
+
+def elasticity_matrix(e_mpa: float, nu: float) -> np.ndarray:
+    """6x6 isotropic C (Voigt order xx, yy, zz, yz, xz, xy; engineering shear strains)."""
+    lam = e_mpa * nu / ((1 + nu) * (1 - 2 * nu))
+    mu = e_mpa / (2 * (1 + nu))
+    c = np.zeros((6, 6))
+    c[:3, :3] = lam
+    c[np.arange(3), np.arange(3)] += 2 * mu
+    c[np.arange(3, 6), np.arange(3, 6)] = mu
+    return c
+
+
+def _b_matrix(grads: np.ndarray) -> np.ndarray:
+    """6 x (3 n) strain-displacement matrix from shape-function gradients (n, 3)."""
+    n = len(grads)
+    b = np.zeros((6, 3 * n))
+    for a in range(n):
+        gx, gy, gz = grads[a]
+        b[0, 3 * a], b[1, 3 * a + 1], b[2, 3 * a + 2] = gx, gy, gz
+        b[3, 3 * a + 1], b[3, 3 * a + 2] = gz, gy
+        b[4, 3 * a], b[4, 3 * a + 2] = gz, gx
+        b[5, 3 * a], b[5, 3 * a + 1] = gy, gx
+    return b
+
+
+def _natural_b(xi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per axis a, the part of B (nodal and bubble) from d/dxi_a at natural point xi: (3, 6, 24)
+    and (3, 6, 9). Physical B = sum_a (2 / h_a) of them."""
+    s = 2 * CORNERS - 1.0
+    f = 1 + s * xi
+    d = np.empty((8, 3))
+    d[:, 0] = s[:, 0] * f[:, 1] * f[:, 2]
+    d[:, 1] = f[:, 0] * s[:, 1] * f[:, 2]
+    d[:, 2] = f[:, 0] * f[:, 1] * s[:, 2]
+    d *= 0.125
+    bq, ba = np.zeros((3, 6, 24)), np.zeros((3, 6, 9))
+    for a in range(3):
+        g = np.zeros((8, 3))
+        g[:, a] = d[:, a]
+        bq[a] = _b_matrix(g)
+        gb = np.zeros((3, 3))
+        gb[a, a] = -2 * xi[a]
+        ba[a] = _b_matrix(gb)
+    return bq, ba
+
+
+@lru_cache(maxsize=4)
+def _integrals(e_mpa: float, nu: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """sum over the 2x2x2 Gauss points of Bq_a' C Bq_b, Bq_a' C Ba_b, Ba_a' C Ba_b per axis
+    pair (a, b): (3, 3, 24, 24), (3, 3, 24, 9), (3, 3, 9, 9)."""
+    c = elasticity_matrix(e_mpa, nu)
+    qq, qa, aa = np.zeros((3, 3, 24, 24)), np.zeros((3, 3, 24, 9)), np.zeros((3, 3, 9, 9))
+    for x in _GAUSS:
+        for y in _GAUSS:
+            for z in _GAUSS:
+                bq, ba = _natural_b(np.array([x, y, z]))
+                qq += np.einsum("aji,jk,bkl->abil", bq, c, bq)
+                qa += np.einsum("aji,jk,bkl->abil", bq, c, ba)
+                aa += np.einsum("aji,jk,bkl->abil", ba, c, ba)
+    return qq, qa, aa
+
+
+def element_matrices(
+    sizes_mm: np.ndarray, e_mpa: float, nu: float, incompatible: bool = True
+) -> tuple[np.ndarray, np.ndarray]:
+    """For boxes of edges `sizes_mm` (t, 3): stiffness (t, 24, 24) in N/mm and the strain
+    matrices at the eight corners (t, 8, 6, 24). `incompatible=False` gives the plain
+    trilinear element (what scikit-fem's ElementHex1 assembles)."""
+    h = np.asarray(sizes_mm, float)
+    qq, qa, aa = _integrals(e_mpa, nu)
+    vol = h.prod(axis=1)
+    # Jacobian determinant vol / 8 times (2 / h_a)(2 / h_b)
+    coef = vol[:, None, None] / 2 / (h[:, :, None] * h[:, None, :])
+    k = np.einsum("tab,abij->tij", coef, qq)
+    inv_h = 2 / h  # (t, 3)
+    corner_q, corner_a = zip(*(_natural_b(xi) for xi in 2 * CORNERS - 1.0), strict=True)
+    cq = np.einsum("ta,paij->tpij", inv_h, np.array(corner_q))  # (t, 8, 6, 24)
+    if not incompatible:
+        return k, cq
+    kqa = np.einsum("tab,abij->tij", coef, qa)
+    kaa = np.einsum("tab,abij->tij", coef, aa)
+    modes = -np.linalg.solve(kaa, np.transpose(kqa, (0, 2, 1)))  # (t, 9, 24)
+    k = k + kqa @ modes
+    ca = np.einsum("ta,paij->tpij", inv_h, np.array(corner_a))  # (t, 8, 6, 9)
+    strain = cq + np.einsum("tpij,tjk->tpik", ca, modes)
+    return (k + np.transpose(k, (0, 2, 1))) / 2, strain
+
+
+@dataclass(frozen=True)
+class VoxelMesh:
+    """Box elements on a rectilinear grid: `nodes_mm` (n, 3), `elements` (m, 8) node ids in
+    `CORNERS` order, `scale` (m,) the filled share of each cell (stiffness and mass scale with
+    it), `kind` (m,) an index into `sizes_mm` (t, 3), the distinct cell edge lengths."""
+
+    nodes_mm: np.ndarray
+    elements: np.ndarray
+    scale: np.ndarray
+    kind: np.ndarray
+    sizes_mm: np.ndarray
+
+    def element_centres_mm(self) -> np.ndarray:
+        return self.nodes_mm[self.elements].mean(axis=1)
+
+    def volumes_mm3(self) -> np.ndarray:
+        """Material volume of each element (cell volume times fill)."""
+        return self.sizes_mm[self.kind].prod(axis=1) * self.scale
+
+    def subset(self, keep: np.ndarray) -> VoxelMesh:
+        return VoxelMesh(
+            self.nodes_mm, self.elements[keep], self.scale[keep], self.kind[keep], self.sizes_mm
+        )
+
+
+def connected_to(mesh: VoxelMesh, fixed_nodes: np.ndarray) -> np.ndarray:
+    """Boolean per element: joined to a fixed node through shared nodes."""
+    m, n = len(mesh.elements), len(mesh.nodes_mm)
+    rows = np.repeat(np.arange(m), 8)
+    graph = sp.coo_matrix((np.ones(8 * m), (rows, m + mesh.elements.ravel())), (m + n, m + n))
+    _, label = connected_components(graph, directed=False)
+    held = np.unique(label[m + np.asarray(fixed_nodes, dtype=np.int64)])
+    return np.isin(label[:m], held)
+
+
+def _dofs(mesh: VoxelMesh) -> np.ndarray:
+    return (3 * mesh.elements[:, :, None] + np.arange(3)).reshape(-1, 24)
+
+
+def stiffness(mesh: VoxelMesh, e_mpa: float, nu: float) -> sp.csr_matrix:
+    """Global stiffness (3 n x 3 n, N/mm)."""
+    ke, _ = element_matrices(mesh.sizes_mm, e_mpa, nu)
+    dofs = _dofs(mesh)
+    rows = np.repeat(dofs, 24, axis=1).ravel()
+    cols = np.tile(dofs, (1, 24)).ravel()
+    data = (mesh.scale[:, None, None] * ke[mesh.kind]).ravel()
+    n = 3 * len(mesh.nodes_mm)
+    return sp.csr_matrix((data, (rows, cols)), shape=(n, n))
+
+
+def rigid_body_modes(nodes_mm: np.ndarray) -> np.ndarray:
+    """(3 n, 6): the three translations and three small rotations of the nodes (the near null
+    space a smoothed-aggregation multigrid needs for elasticity)."""
+    n = len(nodes_mm)
+    r = nodes_mm - nodes_mm.mean(axis=0)
+    b = np.zeros((n, 3, 6))
+    for a in range(3):
+        b[:, a, a] = 1.0
+    x, y, z = r.T
+    b[:, 1, 3], b[:, 2, 3] = -z, y
+    b[:, 0, 4], b[:, 2, 4] = z, -x
+    b[:, 0, 5], b[:, 1, 5] = -y, x
+    return b.reshape(3 * n, 6)
+
+
+def solve(k: sp.csr_matrix, loads: np.ndarray, fixed_nodes: np.ndarray) -> np.ndarray:
+    """Displacements (3 n, cases) for loads (3 n, cases) with every dof of `fixed_nodes` held
+    at zero: one sparse LU (SuperLU in its symmetric mode: the matrix is symmetric positive
+    definite, so no pivoting is needed) and a solve per case. Raises ValueError if the free
+    part is singular (a piece held by nothing)."""
+    n = k.shape[0]
+    fixed = np.zeros(n, bool)
+    fixed[(3 * np.asarray(fixed_nodes, dtype=np.int64)[:, None] + np.arange(3)).ravel()] = True
+    free = np.flatnonzero(~fixed)
+    kff = k[free][:, free].tocsc()
+    try:
+        lu = spla.splu(
+            kff,
+            permc_spec="MMD_AT_PLUS_A",
+            diag_pivot_thresh=0.0,
+            options={"SymmetricMode": True},
+        )
+    except RuntimeError as exc:
+        raise ValueError(f"stiffness matrix is singular: {exc}") from exc
+    u = np.zeros((n, loads.shape[1]))
+    u[free] = lu.solve(np.ascontiguousarray(loads[free]))
+    if not np.all(np.isfinite(u)):
+        raise ValueError("stiffness matrix is singular: the solve gave non-finite values")
+    return u
+
+
+def von_mises_mpa(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np.ndarray:
+    """Von Mises stress (MPa) per element and load case, (m, cases): the largest of its eight
+    corners (a wall one cell thick bends about its centre, where the stress is zero; the
+    bubble modes give the linear stress through it). An element bends at constant curvature,
+    so along a beam it carries its centre's moment: the peak at a clamped root reads the moment
+    half a cell out (4 % low for a 40 mm cantilever in 3 mm cells). The material's stress, not
+    scaled by the fill."""
+    _, strain = element_matrices(mesh.sizes_mm, e_mpa, nu)
+    stress = np.einsum("ij,tpjk->tpik", elasticity_matrix(e_mpa, nu), strain)
+    ue = u[_dofs(mesh)]  # (m, 24, cases)
+    out = np.empty((len(mesh.elements), u.shape[1]))
+    for t in range(len(mesh.sizes_mm)):
+        sel = np.flatnonzero(mesh.kind == t)
+        if len(sel) == 0:
+            continue
+        s = np.tensordot(ue[sel], stress[t].reshape(48, 24), axes=([1], [1]))
+        xx, yy, zz, yz, xz, xy = np.moveaxis(s.reshape(len(sel), -1, 8, 6), 3, 0)
+        vm = 0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2) + 3 * (xy**2 + yz**2 + xz**2)
+        out[sel] = np.sqrt(vm.max(axis=2))
+    return out
+
+
+def rotation_fit(points_mm: np.ndarray, disp_mm: np.ndarray) -> np.ndarray:
+    """Least-squares small rotation vector (rad) of a rigid motion u = t + w x (p - c) fitted to
+    displacements (n, 3) of points (n, 3)."""
+    r = points_mm - points_mm.mean(axis=0)
+    d = disp_mm - disp_mm.mean(axis=0)
+    # w x r = -[r]x w: stack the skew matrices of -r
+    a = np.zeros((len(r), 3, 3))
+    a[:, 0, 1], a[:, 0, 2] = r[:, 2], -r[:, 1]
+    a[:, 1, 0], a[:, 1, 2] = -r[:, 2], r[:, 0]
+    a[:, 2, 0], a[:, 2, 1] = r[:, 1], -r[:, 0]
+    w, *_ = np.linalg.lstsq(a.reshape(-1, 3), d.reshape(-1), rcond=None)
+    return w

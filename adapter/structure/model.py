@@ -1,0 +1,288 @@
+"""The adapter's load path as a voxel finite-element model: the cradle and both arms in the
+assembled pose, the phone held fixed, the rig's own weight and a handling load at each arm tip;
+each mirror's tilt and the peak stress. No build123d (meshes in, numbers out).
+
+Model (phone frame, mm, N, MPa):
+- Parts: each part's triangle mesh is voxelised on one shared grid (`adapter.structure.voxels`,
+  fill fractions); a voxel's stiffness and mass scale with its fill. Each part has its own nodes,
+  so parts only touch where joined: an arm's carriage is bonded to its rail (nodes merged)
+  inside the carriage's box, as the clamped carriage is; elsewhere a gap narrower than a voxel
+  stays a gap.
+- Support: the phone is rigid and held fixed; the cradle is held where it bears on the phone
+  (`phone_contacts`): the datum side wall the clamp screw presses the phone against, and the
+  screw itself (its boss). The plates have play on the phone's faces, so they are not held.
+- Loads: gravity on PLA (`printer.filament_density_g_cm3`) and on each mirror's glass (on its
+  seat), and `HANDLING_LOAD_N` at each arm's tip. Each is solved for the three axis directions;
+  the reported figures are upper bounds over every direction of gravity and of each tip load
+  (the norm of the worst direction of each, added).
+- Tilt: a rigid rotation fitted to the seat's nodes; its component about the mirror's normal
+  moves nothing in the reflection (a plane mirror turned in its own plane is the same mirror),
+  so the tilt is the rest.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import trimesh
+
+from adapter.design import CAMERA_NAMES, ResolvedDesign
+from adapter.sizing.parts import ArmDims, PartDims
+from adapter.structure import fem
+from adapter.structure.voxels import Grid, face_planes, fill_fractions
+
+E_PLA_MPA = 2500.0
+"""Young's modulus of printed PLA (the issue's figure; datasheets give 2.3-3.5 GPa solid, a
+printed part with 100 % infill is near the low end)."""
+NU_PLA = 0.35
+"""Poisson's ratio of PLA (datasheets 0.33-0.36)."""
+GLASS_DENSITY_G_CM3 = 2.5
+"""Soda-lime float glass (mirror stock)."""
+HANDLING_LOAD_N = 2.0
+"""A hand touching an arm's tip (about 200 g force), in the worst direction."""
+GRAVITY_M_S2 = 9.81
+PITCH_MM = 3.0
+"""Voxel edge: the convergence study (bench/bench_structure.py, bench/RESULTS.md) has the tilt
+within a few % of the finer grids at 1.5 mm with the fill-weighted incompatible-mode hexahedra,
+and the gate's budget of about 3 s per phone allows no finer."""
+MIN_FILL = 0.02
+"""Voxels filled less than this are dropped (a sliver of a face, no stiffness to speak of)."""
+SEAT_DEPTH_VOXELS = 1.5
+"""The seat region: arm nodes up to this many voxels behind the seat plane, under the glass."""
+TIP_DEPTH_VOXELS = 1.0
+"""The tip region: arm nodes within this many voxels of the arm's farthest point from its
+carriage."""
+CONTACT_DEPTH_VOXELS = 1.0
+"""Cradle nodes within this many voxels of a phone contact face are held."""
+
+
+@dataclass(frozen=True)
+class Region:
+    """An axis-aligned box in the phone frame (mm) and what it is."""
+
+    name: str
+    lo_mm: tuple[float, float, float]
+    hi_mm: tuple[float, float, float]
+
+    def contains(self, p: np.ndarray, margin_mm: float = 0.0) -> np.ndarray:
+        lo, hi = np.array(self.lo_mm) - margin_mm, np.array(self.hi_mm) + margin_mm
+        return np.all((p >= lo) & (p <= hi), axis=1)
+
+
+def phone_contacts(dims: PartDims, design: ResolvedDesign) -> list[Region]:
+    """Where the cradle bears on the phone (phone frame): the datum side wall's inner face over
+    the phone's edge, and the clamp screw's boss around its axis."""
+    c = dims.cradle
+    s = c.bed_side
+    w, hz = design.body_width_mm / 2, design.body_thickness_mm / 2
+    x_datum = s * c.inner_half_x_mm
+    y0 = -c.length_mm
+    datum = Region(
+        "datum wall",
+        (min(x_datum, s * w), y0, -hz),
+        (max(x_datum, s * w), c.inner_y_max_mm, hz),
+    )
+    r = c.clamp.screw_hole_mm / 2
+    xs = sorted((-s * w, -s * (c.inner_half_x_mm + c.clamp.boss_length_mm)))
+    screw = Region(
+        "clamp screw",
+        (xs[0], c.clamp_y_mm - r, c.clamp_z_mm - r),
+        (xs[1], c.clamp_y_mm + r, c.clamp_z_mm + r),
+    )
+    return [datum, screw]
+
+
+def carriage_region(d: ArmDims, slider_offset_mm: float = 0.0) -> Region:
+    """The carriage's box (where it is clamped to its rail) in the phone frame."""
+    z0, z1 = d.z_carriage_mm
+    lo = (-d.carriage_half_x_mm, d.carriage_y_mm[0], z0)
+    hi = (d.carriage_half_x_mm, d.carriage_y_mm[1], z1)
+    corners = np.array(
+        [[x, y, z, 1.0] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])]
+    )
+    p = (d.arm2phone(slider_offset_mm) @ corners.T).T[:, :3]
+    return Region(f"{d.camera} carriage", tuple(p.min(0)), tuple(p.max(0)))
+
+
+@dataclass(frozen=True)
+class MirrorStructure:
+    camera: str
+    tilt_deg: float  # worst: gravity in any direction plus both tip loads in any direction
+    gravity_tilt_deg: float  # the rig's own weight alone, worst direction
+    seat_nodes: int
+
+
+@dataclass(frozen=True)
+class StructureResult:
+    mirrors: dict[str, MirrorStructure]
+    peak_stress_mpa: float
+    peak_stress_at_mm: tuple[float, float, float]
+    pitch_mm: float
+    elements: int
+    dofs: int
+    dropped_mm3: float  # volume in voxels not joined to the phone
+    mass_g: float
+    seconds: float
+
+
+def _node_keys(ijk: np.ndarray, shape: tuple[int, int, int]) -> np.ndarray:
+    corners = ijk[:, None, :] + fem.CORNERS
+    return (corners[..., 0] * (shape[1] + 1) + corners[..., 1]) * (shape[2] + 1) + corners[..., 2]
+
+
+def _worst(rot: np.ndarray) -> float:
+    """Largest |rot @ d| over unit vectors d: the largest singular value of a 3x3."""
+    return float(np.linalg.svd(rot, compute_uv=False)[0])
+
+
+def analyse(
+    meshes: dict[str, trimesh.Trimesh],
+    dims: PartDims,
+    design: ResolvedDesign,
+    mirror2phone: dict[str, np.ndarray],
+    pitch_mm: float = PITCH_MM,
+    contacts: list[Region] | None = None,
+    handling_load_n: float = HANDLING_LOAD_N,
+) -> StructureResult:
+    """The structural model of the cradle and both arms placed by `meshes` (phone frame, at the
+    slider offset the carriages are bonded at: 0). `mirror2phone` is each reflecting plane's
+    pose read back off the built arm. `contacts` overrides `phone_contacts` and
+    `handling_load_n` the tip load (seams for tests and studies).
+    Raises ValueError if an arm is not joined to the phone at all."""
+    import time
+
+    t0 = time.perf_counter()
+    parts = ("cradle", *(f"arm_{n}" for n in CAMERA_NAMES))
+    bounds = np.array([meshes[n].bounds for n in parts])
+    planes = [face_planes(meshes[n]) for n in parts]
+    grid = Grid.around(
+        np.array([bounds[:, 0].min(0), bounds[:, 1].max(0)]),
+        pitch_mm,
+        tuple(np.concatenate([pl[a] for pl in planes]) for a in range(3)),
+    )
+    n_grid = int(np.prod(np.array(grid.shape) + 1))
+    ijk, fill, part_of, keys = [], [], [], []
+    cradle_keys = np.zeros(0, np.int64)
+    for p, name in enumerate(parts):
+        f = fill_fractions(meshes[name].vertices, meshes[name].faces, grid)
+        idx = np.argwhere(f > MIN_FILL)
+        k = _node_keys(idx, grid.shape)
+        if p == 0:
+            cradle_keys = np.unique(k)
+            glob = k.copy()
+        else:
+            d = dims.arms[name[4:]]
+            pos = _key_to_mm(k, grid)
+            bond = carriage_region(d).contains(pos.reshape(-1, 3), pitch_mm).reshape(k.shape)
+            bond &= np.isin(k, cradle_keys)
+            glob = np.where(bond, k, k + p * n_grid)
+        ijk.append(idx)
+        fill.append(f[tuple(idx.T)])
+        part_of.append(np.full(len(idx), p))
+        keys.append(glob)
+    ijk, fill, part_of = np.concatenate(ijk), np.concatenate(fill), np.concatenate(part_of)
+    uk, inv = np.unique(np.concatenate(keys).ravel(), return_inverse=True)
+    elements = inv.reshape(-1, 8)
+    nodes = _key_to_mm(uk % n_grid, grid)
+    node_part = uk // n_grid  # 0 for the cradle's nodes (and bonded arm nodes)
+    sizes, kind = np.unique(np.round(grid.sizes_mm(ijk), 9), axis=0, return_inverse=True)
+
+    held = np.zeros(len(nodes), bool)
+    for region in contacts if contacts is not None else phone_contacts(dims, design):
+        held |= (node_part == 0) & region.contains(nodes, CONTACT_DEPTH_VOXELS * pitch_mm)
+    mesh = fem.VoxelMesh(nodes, elements, fill, kind.ravel(), sizes)
+    joined = fem.connected_to(mesh, np.flatnonzero(held))
+    dropped = float(mesh.volumes_mm3()[~joined].sum())
+    for p, name in enumerate(parts[1:], start=1):
+        if not joined[part_of == p].any():
+            raise ValueError(f"{name} is not joined to the phone (no load path)")
+    mesh = mesh.subset(joined)
+    part_of = part_of[joined]
+    used = np.unique(mesh.elements)
+
+    # loads: 3 gravity cases, then 3 per arm tip
+    n_dof = 3 * len(nodes)
+    loads = np.zeros((n_dof, 3 + 3 * len(CAMERA_NAMES)))
+    rho = design.printer.filament_density_g_cm3 * 1e-6  # kg/mm^3
+    weight = mesh.volumes_mm3() * rho * GRAVITY_M_S2
+    node_weight = np.bincount(mesh.elements.ravel(), np.repeat(weight / 8, 8), len(nodes))
+    mass_g = float(weight.sum() / GRAVITY_M_S2 * 1e3)
+    seats = {}
+    for i, cam in enumerate(CAMERA_NAMES):
+        p = 1 + i
+        arm_nodes = np.unique(mesh.elements[part_of == p])
+        d = dims.arms[cam]
+        pose = mirror2phone[cam]
+        rel = (nodes[arm_nodes] - pose[:3, 3]) @ pose[:3, :3]  # (u, v, n) from the plane
+        seat_n = -d.reflect_offset_mm
+        half = design.mirrors[cam].side_mm / 2
+        on_seat = (
+            (np.abs(rel[:, 0]) <= half)
+            & (np.abs(rel[:, 1]) <= half)
+            & (rel[:, 2] <= seat_n + 0.5 * pitch_mm)
+            & (rel[:, 2] >= seat_n - SEAT_DEPTH_VOXELS * pitch_mm)
+        )
+        seat = arm_nodes[on_seat]
+        if len(seat) < 3:
+            raise ValueError(f"arm_{cam}: no seat nodes found under the glass")
+        seats[cam] = seat
+        m = design.mirrors[cam]
+        glass_n = m.side_mm**2 * m.thickness_mm * GLASS_DENSITY_G_CM3 * 1e-6 * GRAVITY_M_S2
+        mass_g += glass_n / GRAVITY_M_S2 * 1e3
+        np.add.at(node_weight, seat, glass_n / len(seat))
+        centre = np.array(carriage_region(d).lo_mm) + np.array(carriage_region(d).hi_mm)
+        dist = np.linalg.norm(nodes[arm_nodes] - centre / 2, axis=1)
+        tip = arm_nodes[dist >= dist.max() - TIP_DEPTH_VOXELS * pitch_mm]
+        for axis in range(3):
+            loads[3 * tip + axis, 3 + 3 * i + axis] = handling_load_n / len(tip)
+    for axis in range(3):
+        loads[3 * np.arange(len(nodes)) + axis, axis] = node_weight
+
+    k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
+    keep = np.zeros(len(nodes), bool)
+    keep[used] = True
+    # nodes of dropped pieces carry no stiffness: hold them so the system stays regular
+    u = fem.solve(k, loads, np.flatnonzero(held | ~keep))
+
+    mirrors = {}
+    for cam in CAMERA_NAMES:
+        seat = seats[cam]
+        normal = mirror2phone[cam][:3, 2]
+        rot = np.array(
+            [
+                fem.rotation_fit(nodes[seat], u[:, c].reshape(-1, 3)[seat])
+                for c in range(loads.shape[1])
+            ]
+        ).T  # (3, cases)
+        rot -= np.outer(normal, normal @ rot)
+        grav = _worst(rot[:, :3])
+        tips = sum(_worst(rot[:, 3 + 3 * i : 6 + 3 * i]) for i in range(len(CAMERA_NAMES)))
+        mirrors[cam] = MirrorStructure(
+            cam, math.degrees(grav + tips), math.degrees(grav), int(len(seat))
+        )
+    vm = fem.von_mises_mpa(mesh, u, E_PLA_MPA, NU_PLA)
+    groups = [vm[:, 3 * g : 3 * g + 3] for g in range(1 + len(CAMERA_NAMES))]
+    bound = sum(np.sqrt((v**2).sum(axis=1)) for v in groups)
+    worst = int(np.argmax(bound))
+    return StructureResult(
+        mirrors,
+        float(bound[worst]),
+        tuple(float(x) for x in mesh.element_centres_mm()[worst]),
+        pitch_mm,
+        int(len(mesh.elements)),
+        int(3 * len(used)),
+        dropped,
+        mass_g,
+        time.perf_counter() - t0,
+    )
+
+
+def _key_to_mm(keys: np.ndarray, grid: Grid) -> np.ndarray:
+    nz1 = grid.shape[2] + 1
+    ny1 = grid.shape[1] + 1
+    i, rest = np.divmod(keys, ny1 * nz1)
+    j, k = np.divmod(rest, nz1)
+    xs, ys, zs = grid.axes_mm
+    return np.stack([xs[i], ys[j], zs[k]], axis=-1)

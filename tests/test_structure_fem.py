@@ -1,0 +1,154 @@
+"""The voxel finite-element model against closed forms: a printed rectangular cantilever
+(tip deflection P L^3 / 3 E I, tip slope P L^2 / 2 E I, bending stress M c / I), the element
+against scikit-fem's trilinear hexahedron, rigid-body motions, and the voxel fill against
+exact volumes. No CAD."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import trimesh
+
+from adapter.structure import fem
+from adapter.structure.model import E_PLA_MPA, NU_PLA
+from adapter.structure.voxels import Grid, face_planes, fill_fractions
+
+BEAM_L_MM, BEAM_B_MM, BEAM_T_MM = 40.0, 6.0, 2.0  # a printed strip, as thin as a wall
+TIP_LOAD_N = 1.0
+BEAM_TOLERANCE = 0.03
+"""Tip deflection, slope and mid-span surface stress within 3 % of Euler-Bernoulli: the
+model's clamped root (no warping, Poisson's ratio held at the wall) and shear make it about
+1.5 % stiffer than the beam formula."""
+ROOT_STRESS_TOLERANCE = 0.10
+"""The root stress sits on the clamp's corner (a stress singularity): within 10 %."""
+
+
+def _beam(
+    pitch_mm: float, rotated_deg: float = 0.0
+) -> tuple[fem.VoxelMesh, np.ndarray, np.ndarray]:
+    """The beam along +x from the wall at x = 0, voxelised from its triangle mesh; (mesh,
+    clamped nodes, tip nodes)."""
+    box = trimesh.creation.box((BEAM_L_MM, BEAM_B_MM, BEAM_T_MM))
+    box.apply_translation((BEAM_L_MM / 2, 0.3, 0.1))
+    # every face a grid plane (the end faces are below the default area): nodes on the wall
+    grid = Grid.around(box.bounds, pitch_mm, tuple(face_planes(box, min_area_mm2=1.0)))
+    fill = fill_fractions(box.vertices, box.faces, grid)
+    ijk = np.argwhere(fill > 0.02)
+    corners = ijk[:, None, :] + fem.CORNERS
+    ny1, nz1 = grid.shape[1] + 1, grid.shape[2] + 1
+    keys = (corners[..., 0] * ny1 + corners[..., 1]) * nz1 + corners[..., 2]
+    uk, inv = np.unique(keys.ravel(), return_inverse=True)
+    i, rest = np.divmod(uk, ny1 * nz1)
+    j, k = np.divmod(rest, nz1)
+    nodes = np.stack([grid.axes_mm[0][i], grid.axes_mm[1][j], grid.axes_mm[2][k]], axis=1)
+    sizes, kind = np.unique(np.round(grid.sizes_mm(ijk), 9), axis=0, return_inverse=True)
+    mesh = fem.VoxelMesh(nodes, inv.reshape(-1, 8), fill[tuple(ijk.T)], kind.ravel(), sizes)
+    clamped = np.flatnonzero(np.abs(nodes[:, 0]) < 1e-9)
+    assert len(clamped) >= 4
+    tip = np.flatnonzero(np.abs(nodes[:, 0] - BEAM_L_MM) < 1e-9)
+    return mesh, clamped, tip
+
+
+@pytest.mark.parametrize("pitch_mm", [3.0, 2.0, 1.0])
+def test_a_voxel_cantilever_bends_as_beam_theory_says(pitch_mm):
+    mesh, clamped, tip = _beam(pitch_mm)
+    assert mesh.volumes_mm3().sum() == pytest.approx(BEAM_L_MM * BEAM_B_MM * BEAM_T_MM, rel=1e-6)
+    k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
+    loads = np.zeros((k.shape[0], 1))
+    loads[3 * tip + 2, 0] = -TIP_LOAD_N / len(tip)
+    u = fem.solve(k, loads, clamped)
+    i = BEAM_B_MM * BEAM_T_MM**3 / 12
+    ei = E_PLA_MPA * i
+    deflection = -u[3 * tip + 2, 0].mean()
+    slope = fem.rotation_fit(mesh.nodes_mm[tip], u.reshape(-1, 3)[tip])[1]
+    assert deflection == pytest.approx(TIP_LOAD_N * BEAM_L_MM**3 / (3 * ei), rel=BEAM_TOLERANCE)
+    assert slope == pytest.approx(TIP_LOAD_N * BEAM_L_MM**2 / (2 * ei), rel=BEAM_TOLERANCE)
+    vm = fem.von_mises_mpa(mesh, u, E_PLA_MPA, NU_PLA)[:, 0]
+    # away from the root and the tip: an element carries its centre's bending moment (the
+    # incompatible modes bend it at constant curvature), M c / I on its surface
+    x = mesh.element_centres_mm()[:, 0]
+    mid = (x > BEAM_L_MM / 4) & (x < 3 * BEAM_L_MM / 4)
+    want = TIP_LOAD_N * (BEAM_L_MM - x[mid]) * (BEAM_T_MM / 2) / i
+    assert np.abs(vm[mid] / want - 1).max() < BEAM_TOLERANCE
+    root = TIP_LOAD_N * BEAM_L_MM * (BEAM_T_MM / 2) / i
+    assert vm.max() == pytest.approx(root, rel=ROOT_STRESS_TOLERANCE)
+
+
+def test_plain_trilinear_elements_lock_where_incompatible_modes_do_not():
+    """One element through the thickness: the plain hexahedron is several times too stiff."""
+    mesh, clamped, tip = _beam(2.0)
+    plain, _ = fem.element_matrices(mesh.sizes_mm, E_PLA_MPA, NU_PLA, incompatible=False)
+    full, _ = fem.element_matrices(mesh.sizes_mm, E_PLA_MPA, NU_PLA)
+    # the condensed modes only soften: K_plain - K_full is positive semidefinite
+    for a, b in zip(plain, full, strict=True):
+        assert np.linalg.eigvalsh(a - b).min() > -1e-9 * np.abs(a).max()
+    assert not np.allclose(plain, full)
+
+
+def test_the_plain_element_is_scikit_fems_hexahedron():
+    """Cross-check with scikit-fem: its ElementHex1 linear elasticity on one box."""
+    from skfem import Basis, ElementHex1, ElementVector, MeshHex, asm
+    from skfem.models.elasticity import lame_parameters, linear_elasticity
+
+    size = np.array([[1.5, 0.7, 2.0]])
+    sk_mesh = MeshHex.init_tensor(*(np.array([0.0, h]) for h in size[0]))
+    basis = Basis(sk_mesh, ElementVector(ElementHex1()))
+    k_sk = asm(linear_elasticity(*lame_parameters(E_PLA_MPA, NU_PLA)), basis).toarray()
+    ours, _ = fem.element_matrices(size, E_PLA_MPA, NU_PLA, incompatible=False)
+    # match our corners to skfem's nodes by position, then take each node's three dofs
+    p = sk_mesh.p.T
+    ours_xyz = fem.CORNERS * size
+    node = [int(np.argmin(np.linalg.norm(p - q, axis=1))) for q in ours_xyz]
+    assert np.allclose(p[node], ours_xyz)
+    perm = basis.nodal_dofs[:, node].T.ravel()
+    assert np.allclose(k_sk[np.ix_(perm, perm)], ours[0], rtol=1e-9, atol=1e-9 * np.abs(ours).max())
+
+
+def test_rigid_motions_need_no_force():
+    mesh, _, _ = _beam(2.0)
+    k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
+    modes = fem.rigid_body_modes(mesh.nodes_mm)
+    assert np.abs(k @ modes).max() < 1e-9 * np.abs(k).max() * 100
+
+
+def test_the_rotation_fit_reads_back_a_rotation():
+    rng = np.random.default_rng(0)
+    p = rng.uniform(-10, 10, (50, 3))
+    w = np.array([1e-3, -2e-3, 5e-4])
+    u = np.array([0.1, 0.2, -0.3]) + np.cross(w, p)
+    assert np.allclose(fem.rotation_fit(p, u), w, atol=1e-12)
+
+
+def test_an_unheld_piece_is_found():
+    mesh, clamped, _ = _beam(2.0)
+    assert fem.connected_to(mesh, clamped).all()
+    assert not fem.connected_to(mesh, np.zeros(0, int)).any()
+
+
+@pytest.mark.parametrize("pitch_mm", [2.0, 1.0])
+def test_fill_fractions_keep_a_slanted_solid_volume(pitch_mm):
+    """A sphere and a box turned 30 deg about two axes: the voxel fill sums to the volume."""
+    sphere = trimesh.creation.icosphere(subdivisions=4, radius=9.0)
+    box = trimesh.creation.box((20.0, 7.0, 2.0))
+    box.apply_transform(trimesh.transformations.euler_matrix(math.radians(30), math.radians(30), 0))
+    for m in (sphere, box):
+        grid = Grid.around(m.bounds, pitch_mm, tuple(face_planes(m)))
+        fill = fill_fractions(m.vertices, m.faces, grid)
+        cells = np.argwhere(fill > 0)
+        vol = (fill[tuple(cells.T)] * grid.sizes_mm(cells).prod(axis=1)).sum()
+        assert vol == pytest.approx(m.volume, rel=0.01)
+        assert fill.min() >= 0 and fill.max() <= 1
+
+
+def test_grid_planes_follow_the_walls():
+    """A wall's faces become grid planes, so its cells are whole (fill 1), not two halves."""
+    box = trimesh.creation.box((10.0, 10.0, 2.0))
+    box.apply_translation((0.37, 0.0, 0.55))
+    grid = Grid.around(box.bounds, 3.0, tuple(face_planes(box)))
+    fill = fill_fractions(box.vertices, box.faces, grid)
+    z = grid.axes_mm[2]
+    assert np.any(np.isclose(z, -0.45)) and np.any(np.isclose(z, 1.55))
+    assert np.isclose(fill[fill > 0].min(), 1.0) or np.allclose(fill[fill > 1e-9], 1.0)
+    assert np.diff(z).max() <= 3.0 + 1e-9
