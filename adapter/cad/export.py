@@ -71,9 +71,14 @@ def write_stl(mesh: trimesh.Trimesh, path: Path) -> None:
     path.write_bytes(mesh.export(file_type="stl"))
 
 
-def write_3mf(parts: list[tuple[str, trimesh.Trimesh]], path: Path) -> None:
+def write_3mf(
+    parts: list[tuple[str, trimesh.Trimesh]],
+    path: Path,
+    slicer_files: dict[str, str] | None = None,
+) -> None:
     """A 3MF plate: one named object per part, already placed on the bed (mm), identity build
-    transforms. Written by hand so ids and timestamps are fixed."""
+    transforms, and `slicer_files` (archive name -> text, e.g. PrusaSlicer's Metadata/ config
+    files) added as they are. Written by hand so ids and timestamps are fixed."""
     out = io.StringIO()
     out.write('<?xml version="1.0" encoding="UTF-8"?>\n')
     out.write(f'<model unit="millimeter" xml:lang="en-US" xmlns="{_NS_3MF}">\n')
@@ -111,6 +116,7 @@ def write_3mf(parts: list[tuple[str, trimesh.Trimesh]], path: Path) -> None:
             ("[Content_Types].xml", content_types),
             ("_rels/.rels", rels),
             ("3D/3dmodel.model", out.getvalue()),
+            *sorted((slicer_files or {}).items()),
         ):
             info = zipfile.ZipInfo(name, date_time=ZIP_DATE_TIME)
             info.compress_type = zipfile.ZIP_DEFLATED

@@ -23,6 +23,7 @@ from adapter.cad.export import (
     write_step,
     write_stl,
 )
+from adapter.cad.print_settings import model_config_text, plate_settings, print_config_text
 from adapter.cad.validity import mesh_failures, overhang_area_mm2
 from adapter.errors import CheckFailed
 
@@ -123,6 +124,17 @@ def _file_failures(built: BuiltAdapter, stage: Path) -> list[str]:
     return out
 
 
+def slicer_files(built: BuiltAdapter, laid: list[tuple[str, trimesh.Trimesh]]) -> dict[str, str]:
+    """PrusaSlicer's settings files for the plate (`adapter.cad.print_settings`)."""
+    settings = plate_settings(built.design)
+    return {
+        "Metadata/Slic3r_PE.config": print_config_text(settings),
+        "Metadata/Slic3r_PE_model.config": model_config_text(
+            settings, [(n, len(m.faces)) for n, m in laid]
+        ),
+    }
+
+
 def export_printables(
     built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh], folder: Path, timer: Timer
 ) -> list[str]:
@@ -133,7 +145,7 @@ def export_printables(
     for n in PRINTED_PARTS:
         timer.run("export-stl", write_stl, meshes[n], folder / f"{n}.stl")
         names.append(f"{n}.stl")
-    timer.run("export-3mf", write_3mf, laid, folder / "plate.3mf")
+    timer.run("export-3mf", write_3mf, laid, folder / "plate.3mf", slicer_files(built, laid))
     timer.run("export-step", write_step, built.assembly_solids(0.0), folder / "assembly.step")
     failures = timer.run("check-files", _file_failures, built, folder)
     if failures:
