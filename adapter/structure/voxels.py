@@ -71,11 +71,11 @@ class Grid:
         return np.stack([np.diff(self.axes_mm[a])[ijk[:, a]] for a in range(3)], axis=1)
 
 
-def face_planes(
-    mesh: trimesh.Trimesh, min_area_mm2: float = MIN_PLANE_AREA_MM2
-) -> list[np.ndarray]:
+def face_planes(mesh: trimesh.Trimesh, min_area_mm2: float | None = None) -> list[np.ndarray]:
     """Per axis, the coordinates of the mesh's faces normal to that axis (larger than
-    `min_area_mm2` in all, rounded to 1 um)."""
+    `min_area_mm2` in all, default `MIN_PLANE_AREA_MM2`; rounded to 1 um)."""
+    if min_area_mm2 is None:
+        min_area_mm2 = MIN_PLANE_AREA_MM2
     out = []
     normals, area = mesh.face_normals, mesh.area_faces
     centre = mesh.triangles_center

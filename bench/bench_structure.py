@@ -1,0 +1,84 @@
+"""Stiffness model benchmark: per library phone, the voxel finite-element model's time
+(median of repeats) and figures; with --convergence, the figures against the voxel pitch.
+
+    /tmp/v0/bin/python bench/bench_structure.py [--repeats 3] [--phones mi_a2,...]
+    /tmp/v0/bin/python bench/bench_structure.py --convergence mi_a2 [--pitches 4,3,2.5,2,1.5]
+
+Target: under about 3 s per phone at the gate's pitch (on a 2-core machine). Wall and CPU
+time are both printed: on a shared machine the wall time is mostly waiting for a core. The
+phones are built first (not timed). No assertions: this is a report, not a test.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from adapter.cad.assembly import build_parts, tessellate_all  # noqa: E402
+from adapter.design import CAMERA_NAMES, resolve  # noqa: E402
+from adapter.gate.poses import read_pose  # noqa: E402
+from adapter.profile import load_profile  # noqa: E402
+from adapter.structure.model import PITCH_MM, analyse  # noqa: E402
+
+
+def _inputs(name: str):
+    built = build_parts(resolve(load_profile(ROOT / "phones" / f"{name}.yaml")))
+    tessellate_all(built)
+    poses = {n: read_pose(built, n, 0.0).mirror2phone for n in CAMERA_NAMES}
+    return built.placed_meshes(0.0, with_phone=False), built.dims, built.design, poses
+
+
+def _row(name: str, pitch: float, repeats: int) -> str:
+    meshes, dims, design, poses = _inputs(name)
+    times, cpu, result = [], [], None
+    for _ in range(repeats):
+        t, c = time.perf_counter(), time.process_time()
+        result = analyse(meshes, dims, design, poses, pitch)
+        times.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
+    m = result.mirrors
+    return (
+        f"| {name} | {pitch:g} | {result.elements} | {result.dofs} | "
+        f"{m['front'].tilt_deg:.3f} / {m['back'].tilt_deg:.3f} | "
+        f"{m['front'].gravity_tilt_deg:.4f} / {m['back'].gravity_tilt_deg:.4f} | "
+        f"{result.peak_stress_mpa:.2f} | {statistics.median(times):.2f} s | "
+        f"{statistics.median(cpu):.2f} s |"
+    )
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--phones", default="")
+    ap.add_argument("--convergence", default="")
+    ap.add_argument("--pitches", default="4,3,2.5,2,1.5")
+    args = ap.parse_args()
+    print(f"load average before: {os.getloadavg()[0]:.1f}")
+    print(
+        "| phone | pitch mm | elements | unknowns | tilt front / back deg (weight + 2 N) "
+        "| weight alone deg | peak stress MPa | FEA wall time | FEA CPU time |"
+    )
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    if args.convergence:
+        for p in (float(x) for x in args.pitches.split(",")):
+            print(_row(args.convergence, p, 1), flush=True)
+        return
+    names = (
+        args.phones.split(",")
+        if args.phones
+        else sorted(p.stem for p in (ROOT / "phones").glob("*.yaml"))
+    )
+    for name in names:
+        print(_row(name, PITCH_MM, args.repeats), flush=True)
+    print(f"load average after: {os.getloadavg()[0]:.1f}")
+
+
+if __name__ == "__main__":
+    main()
