@@ -48,3 +48,13 @@ def test_never_overlapping_views_fail_in_words(result_and_targets):
     d_min, fov, _ = target_checks(never, targets)
     assert not d_min.passed and d_min.value.startswith("never") and "diverge" in d_min.line()
     assert not fov.passed and fov.value == "n/a"
+
+
+def test_an_advisory_check_is_reported_but_does_not_block():
+    from adapter.checks import Check
+
+    warn = Check("structure.mirror_tilt", False, "0.8 deg", "< 0.05 deg", "", 0.8, 0.05, True)
+    fail = Check("structure.stress", False, "12 MPa", "< 10 MPa", "", 12.0, 10.0)
+    ok = Check("optics.baseline", True, "1", ">= 1")
+    assert not warn.blocks and fail.blocks and not ok.blocks
+    assert warn.as_dict()["advisory"] is True and warn.as_dict()["passed"] is False

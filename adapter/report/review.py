@@ -13,10 +13,16 @@ def _f(x, digits=3, unit="") -> str:
     return f"{x:.{digits}f}{(' ' + unit) if unit else ''}"
 
 
+def _verdict(check: dict) -> str:
+    """pass, FAIL, or warn for a failed advisory check (reported, not blocking)."""
+    if check["passed"]:
+        return "pass"
+    return "warn" if check.get("advisory") else "FAIL"
+
+
 def _targets(facts: dict) -> Section:
     rows = tuple(
-        (c["name"], "pass" if c["passed"] else "FAIL", c["value"], c["target"], c["detail"])
-        for c in facts["checks"]
+        (c["name"], _verdict(c), c["value"], c["target"], c["detail"]) for c in facts["checks"]
     )
     return Section(
         "Checks and targets", (Table(("check", "result", "value", "target", "detail"), rows),)
@@ -268,12 +274,18 @@ def _versions(facts: dict) -> Section:
 def review_document(facts: dict, figures: dict[str, Figure]) -> Document:
     """The report for one build."""
     m = facts["model_as_built"]
-    failed = [c for c in facts["checks"] if not c["passed"]]
+    failed = [c for c in facts["checks"] if _verdict(c) == "FAIL"]
+    warned = [c for c in facts["checks"] if _verdict(c) == "warn"]
     summary = [
         f"d_min {_f(m['d_min_m'], 2)} m, baseline {_f(m['baseline_mm'], 1)} mm, common FOV "
         f"{_f(m['common_fov_pct'], 1)} % (3D model on the geometry as built)",
-        f"{len(facts['checks']) - len(failed)} of {len(facts['checks'])} checks pass"
-        + (": failing " + ", ".join(c["name"] for c in failed) if failed else ""),
+        f"{len(facts['checks']) - len(failed) - len(warned)} of {len(facts['checks'])} checks pass"
+        + (": failing " + ", ".join(c["name"] for c in failed) if failed else "")
+        + (
+            "; not yet met (reported, not blocking): " + ", ".join(c["name"] for c in warned)
+            if warned
+            else ""
+        ),
         f"print {', '.join(facts['parts'])}; {facts['bom']['filament_total_g']:.0f} g of PLA; "
         f"two {facts['bom']['mirrors']['size']} mirrors",
     ]
