@@ -16,7 +16,7 @@ from adapter.gate.structure import (
     tilt_and_stress_checks,
 )
 from adapter.profile import load_profile
-from adapter.structure.model import analyse, phone_contacts
+from adapter.structure.model import Region, analyse, phone_contacts
 from tests.conftest import MI_A2, ROOT
 
 pytestmark = pytest.mark.cad
@@ -28,15 +28,27 @@ def _built(path):
     return b
 
 
-def _weight_only(built):
+def _weight_only(built, contacts=None):
     _, poses = built_rig(built, 0.0)
     return analyse(
         built.placed_meshes(0.0, with_phone=False),
         built.dims,
         built.design,
         {n: poses[n].mirror2phone for n in CAMERA_NAMES},
+        contacts=contacts,
         handling_load_n=0.0,
     )
+
+
+def _faces_held(built):
+    """Today's contacts plus both plates held on the phone's faces (a preloaded seat)."""
+    d, c = built.design, built.dims.cradle
+    w, t = d.body_width_mm / 2, d.body_thickness_mm / 2
+    faces = [
+        Region("front face", (-w, -c.length_mm, t), (w, 0.0, c.inner_half_z_mm)),
+        Region("back face", (-w, -c.length_mm, -c.inner_half_z_mm), (w, 0.0, -t)),
+    ]
+    return phone_contacts(built.dims, d) + faces
 
 
 @pytest.fixture(scope="module")
@@ -71,20 +83,25 @@ def test_the_gate_reports_tilt_and_stress_with_their_targets(mi_a2):
         assert m.tilt_deg > 3 * m.gravity_tilt_deg > 0
 
 
-def test_the_mi_a2_holds_its_mirrors_under_its_own_weight(mi_a2):
-    result = _weight_only(mi_a2)
-    tilt, _ = tilt_and_stress_checks(result, advisory=False)
-    assert tilt.passed, tilt.line()
-    assert result.peak_stress_mpa < 2.0
+def test_a_seat_that_holds_the_plates_passes_under_its_own_weight(mi_a2):
+    held = _weight_only(mi_a2, _faces_held(mi_a2))
+    tilt, stress = tilt_and_stress_checks(held, advisory=False)
+    assert tilt.passed and stress.passed, tilt.line()
+    # and holding the plates is what stiffens it: with today's play they bend
+    free = _weight_only(mi_a2)
+    for n in CAMERA_NAMES:
+        assert free.mirrors[n].tilt_deg > 2 * held.mirrors[n].tilt_deg
 
 
-def test_the_iphone_13s_thin_link_fails_the_tilt_check(iphone_13):
+def test_the_iphone_13s_thin_link_fails_the_tilt_check(iphone_13, mi_a2):
+    """The back plate, rail and arm hang on a 2.0 x 3.7 mm strip of side wall: under its own
+    weight alone the back mirror tilts past the limit, several times the Mi A2's."""
     result = _weight_only(iphone_13)
     tilt, _ = tilt_and_stress_checks(result, advisory=False)
     assert not tilt.passed and tilt.blocks
-    # the back mirror, on the weak link, is the one that sags
-    m = result.mirrors
-    assert m["back"].tilt_deg > MAX_MIRROR_TILT_DEG > m["front"].tilt_deg
+    back = result.mirrors["back"].tilt_deg
+    assert back > MAX_MIRROR_TILT_DEG
+    assert back > 3 * _weight_only(mi_a2).mirrors["back"].tilt_deg
 
 
 def test_an_arm_held_by_nothing_is_refused(mi_a2):

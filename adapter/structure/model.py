@@ -44,9 +44,9 @@ HANDLING_LOAD_N = 2.0
 """A hand touching an arm's tip (about 200 g force), in the worst direction."""
 GRAVITY_M_S2 = 9.81
 PITCH_MM = 3.0
-"""Voxel edge: the convergence study (bench/bench_structure.py, bench/RESULTS.md) has the tilt
-within a few % of the finer grids at 1.5 mm with the fill-weighted incompatible-mode hexahedra,
-and the gate's budget of about 3 s per phone allows no finer."""
+"""Largest voxel edge: at 3 mm the tilts are 15-21 % below the 1.5 mm figures (converging from
+below, bench/RESULTS.md) for under a third of the CPU time of 2 mm; the gate's budget of about
+3 s per phone allows no finer."""
 MIN_FILL = 0.02
 """Voxels filled less than this are dropped (a sliver of a face, no stiffness to speak of)."""
 SEAT_DEPTH_VOXELS = 1.5
