@@ -25,7 +25,7 @@ from adapter.cad.assembly import build_parts, tessellate_all  # noqa: E402
 from adapter.design import CAMERA_NAMES, resolve  # noqa: E402
 from adapter.gate.poses import read_pose  # noqa: E402
 from adapter.profile import load_profile  # noqa: E402
-from adapter.structure.model import PITCH_MM, analyse  # noqa: E402
+from adapter.structure.model import MAX_ELEMENTS, PITCH_MM, analyse  # noqa: E402
 
 
 def _inputs(name: str):
@@ -35,17 +35,17 @@ def _inputs(name: str):
     return built.placed_meshes(0.0, with_phone=False), built.dims, built.design, poses
 
 
-def _row(name: str, pitch: float, repeats: int) -> str:
+def _row(name: str, pitch: float, repeats: int, max_elements: int = MAX_ELEMENTS) -> str:
     meshes, dims, design, poses = _inputs(name)
     times, cpu, result = [], [], None
     for _ in range(repeats):
         t, c = time.perf_counter(), time.process_time()
-        result = analyse(meshes, dims, design, poses, pitch)
+        result = analyse(meshes, dims, design, poses, pitch, max_elements=max_elements)
         times.append(time.perf_counter() - t)
         cpu.append(time.process_time() - c)
     m = result.mirrors
     return (
-        f"| {name} | {pitch:g} | {result.elements} | {result.dofs} | "
+        f"| {name} | {result.pitch_mm:g} | {result.elements} | {result.dofs} | "
         f"{m['front'].tilt_deg:.3f} / {m['back'].tilt_deg:.3f} | "
         f"{m['front'].gravity_tilt_deg:.4f} / {m['back'].gravity_tilt_deg:.4f} | "
         f"{result.peak_stress_mpa:.2f} | {statistics.median(times):.2f} s | "
@@ -68,7 +68,8 @@ def main() -> None:
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     if args.convergence:
         for p in (float(x) for x in args.pitches.split(",")):
-            print(_row(args.convergence, p, 1), flush=True)
+            # no size cap: the study is about the pitch
+            print(_row(args.convergence, p, 1, max_elements=10**9), flush=True)
         return
     names = (
         args.phones.split(",")

@@ -117,3 +117,17 @@ def test_an_arm_held_by_nothing_is_refused(mi_a2):
             {n: poses[n].mirror2phone for n in CAMERA_NAMES},
             contacts=[away],
         )
+
+
+def test_a_rig_too_large_for_the_budget_is_modelled_coarser(mi_a2):
+    _, poses = built_rig(mi_a2, 0.0)
+    result = analyse(
+        mi_a2.placed_meshes(0.0, with_phone=False),
+        mi_a2.dims,
+        mi_a2.design,
+        {n: poses[n].mirror2phone for n in CAMERA_NAMES},
+        max_elements=3000,
+    )
+    assert result.elements <= 3000 and result.pitch_mm > 3.0
+    tilt, _ = tilt_and_stress_checks(result, advisory=False)
+    assert f"at {result.pitch_mm:g} mm" in tilt.detail

@@ -47,6 +47,11 @@ PITCH_MM = 3.0
 """Largest voxel edge: at 3 mm the tilts are 15-21 % below the 1.5 mm figures (converging from
 below, bench/RESULTS.md) for under a third of the CPU time of 2 mm; the gate's budget of about
 3 s per phone allows no finer."""
+MAX_ELEMENTS = 12000
+"""Most elements the gate models (about 60,000 unknowns, a few CPU seconds): a larger rig is
+modelled at a coarser pitch (the pitch used is in the check's detail)."""
+PITCH_STEP = 1.25
+"""Factor by which the pitch grows until a large rig fits in `MAX_ELEMENTS`."""
 MIN_FILL = 0.02
 """Voxels filled less than this are dropped (a sliver of a face, no stiffness to speak of)."""
 SEAT_DEPTH_VOXELS = 1.5
@@ -145,28 +150,23 @@ def analyse(
     pitch_mm: float = PITCH_MM,
     contacts: list[Region] | None = None,
     handling_load_n: float = HANDLING_LOAD_N,
+    max_elements: int = MAX_ELEMENTS,
 ) -> StructureResult:
     """The structural model of the cradle and both arms placed by `meshes` (phone frame, at the
     slider offset the carriages are bonded at: 0). `mirror2phone` is each reflecting plane's
     pose read back off the built arm. `contacts` overrides `phone_contacts` and
-    `handling_load_n` the tip load (seams for tests and studies).
+    `handling_load_n` the tip load, `max_elements` the size cap (seams for tests and studies).
     Raises ValueError if an arm is not joined to the phone at all."""
     import time
 
     t0 = time.perf_counter()
     parts = ("cradle", *(f"arm_{n}" for n in CAMERA_NAMES))
-    bounds = np.array([meshes[n].bounds for n in parts])
-    planes = [face_planes(meshes[n]) for n in parts]
-    grid = Grid.around(
-        np.array([bounds[:, 0].min(0), bounds[:, 1].max(0)]),
-        pitch_mm,
-        tuple(np.concatenate([pl[a] for pl in planes]) for a in range(3)),
-    )
+    grid, fills, pitch_mm = _voxelise(meshes, parts, pitch_mm, max_elements)
     n_grid = int(np.prod(np.array(grid.shape) + 1))
     ijk, fill, part_of, keys = [], [], [], []
     cradle_keys = np.zeros(0, np.int64)
     for p, name in enumerate(parts):
-        f = fill_fractions(meshes[name].vertices, meshes[name].faces, grid)
+        f = fills[p]
         idx = np.argwhere(f > MIN_FILL)
         k = _node_keys(idx, grid.shape)
         if p == 0:
@@ -277,6 +277,24 @@ def analyse(
         mass_g,
         time.perf_counter() - t0,
     )
+
+
+def _voxelise(
+    meshes: dict[str, trimesh.Trimesh], parts: tuple[str, ...], pitch_mm: float, most: int
+) -> tuple[Grid, list[np.ndarray], float]:
+    """The shared grid and each part's fill, at `pitch_mm` or, for a rig too large to model
+    within `most` elements at that pitch, the first coarser pitch (steps of `PITCH_STEP`) that
+    is; and the pitch used."""
+    bounds = np.array([meshes[n].bounds for n in parts])
+    planes = [face_planes(meshes[n]) for n in parts]
+    box = np.array([bounds[:, 0].min(0), bounds[:, 1].max(0)])
+    axis_planes = tuple(np.concatenate([pl[a] for pl in planes]) for a in range(3))
+    while True:
+        grid = Grid.around(box, pitch_mm, axis_planes)
+        fills = [fill_fractions(meshes[n].vertices, meshes[n].faces, grid) for n in parts]
+        if sum(int((f > MIN_FILL).sum()) for f in fills) <= most:
+            return grid, fills, pitch_mm
+        pitch_mm *= PITCH_STEP
 
 
 def _key_to_mm(keys: np.ndarray, grid: Grid) -> np.ndarray:
