@@ -45,9 +45,12 @@ def write_printables(
     plate_file: str,
     writers: FileWriters,
     timer=None,
+    slicer_files: dict[str, str] | None = None,
 ) -> list[str]:
     """Write one STL per item and the 3MF plate `laid` (name, mesh on the bed) into `folder`;
-    `timer.run(name, fn, *args)` (optional) times each writer. Returns the file names."""
+    `timer.run(name, fn, *args)` (optional) times each writer; `slicer_files` are extra files
+    of the 3MF (PrusaSlicer's settings, `adapter.cad.print_settings`). Returns the file
+    names."""
 
     def run(name: str, fn, *args):
         return timer.run(name, fn, *args) if timer is not None else fn(*args)
@@ -56,7 +59,7 @@ def write_printables(
     for item in items:
         run("export-stl", writers.stl, item.mesh, folder / f"{item.name}.stl")
         names.append(f"{item.name}.stl")
-    run("export-3mf", writers.three_mf, laid, folder / plate_file)
+    run("export-3mf", writers.three_mf, laid, folder / plate_file, slicer_files)
     return [*names, plate_file]
 
 

@@ -18,6 +18,7 @@ from adapter.cad.assembly import (
     supports,
 )
 from adapter.cad.export import transformed
+from adapter.cad.print_settings import model_config_text, plate_settings, print_config_text
 from adapter.cad.printables import FileWriters, Printable, write_printables, written_failures
 from adapter.cad.validity import mesh_failures, overhang_area_mm2
 from adapter.errors import CheckFailed
@@ -115,6 +116,17 @@ def step_failures(path: Path) -> list[str]:
     return out
 
 
+def slicer_files(built: BuiltAdapter, laid: list[tuple[str, trimesh.Trimesh]]) -> dict[str, str]:
+    """PrusaSlicer's settings files for the plate (`adapter.cad.print_settings`)."""
+    settings = plate_settings(built.design)
+    return {
+        "Metadata/Slic3r_PE.config": print_config_text(settings),
+        "Metadata/Slic3r_PE_model.config": model_config_text(
+            settings, [(n, len(m.faces)) for n, m in laid]
+        ),
+    }
+
+
 def export_printables(
     built: BuiltAdapter,
     meshes: dict[str, trimesh.Trimesh],
@@ -124,10 +136,18 @@ def export_printables(
 ) -> list[str]:
     """Write the STL per part, the 3MF plate and the STEP assembly into `folder`, then reload
     and check them (`writers`: the real writers and `file_failures` unless a test passes its
-    own). Returns the names written; raises CheckFailed if a written file fails."""
+    own); the 3MF plate carries PrusaSlicer's settings (`slicer_files`). Returns the names
+    written; raises CheckFailed if a written file fails."""
     writers = writers or FileWriters()
+    laid = plate(built, meshes)
     names = write_printables(
-        printables(built, meshes), plate(built, meshes), folder, PLATE_FILE, writers, timer
+        printables(built, meshes),
+        laid,
+        folder,
+        PLATE_FILE,
+        writers,
+        timer,
+        slicer_files(built, laid),
     )
     timer.run("export-step", writers.step, built.assembly_solids(0.0), folder / STEP_FILE)
     failures = timer.run("check-files", writers.check or file_failures, built, folder)

@@ -67,8 +67,8 @@ def run(args) -> int:
     check_status.record(args.out, loaded, gate.passed, gate.failures())  # for `phones`
     if not args.quiet:
         for c in gate.checks:
-            if c.passed:
-                print(f"pass  {c.line()}")
+            if c.passed or c.advisory:  # a failed advisory check is reported, not blocking
+                print(f"{'pass' if c.passed else 'warn'}  {c.line()}")
     if gate.passed:
         return 0
     failures = gate.failures()

@@ -14,10 +14,16 @@ def _f(x, digits=3, unit="") -> str:
     return f"{x:.{digits}f}{(' ' + unit) if unit else ''}"
 
 
+def _verdict(check: dict) -> str:
+    """pass, FAIL, or warn for a failed advisory check (reported, not blocking)."""
+    if check["passed"]:
+        return "pass"
+    return "warn" if check.get("advisory") else "FAIL"
+
+
 def _targets(facts: dict) -> Section:
     rows = tuple(
-        (c["name"], "pass" if c["passed"] else "FAIL", c["value"], c["target"], c["detail"])
-        for c in facts["checks"]
+        (c["name"], _verdict(c), c["value"], c["target"], c["detail"]) for c in facts["checks"]
     )
     return Section(
         "Checks and targets",
@@ -279,13 +285,19 @@ def review_document(
     """The report for one build: the maker's sections first, then the engineering evidence.
     `view` is the live 3D view (HTML only)."""
     m = facts["model_as_built"]
-    failed = [c for c in facts["checks"] if not c["passed"]]
+    failed = [c for c in facts["checks"] if _verdict(c) == "FAIL"]
+    warned = [c for c in facts["checks"] if _verdict(c) == "warn"]
     times = facts["maker"]["print_time"]
     summary = [
         f"d_min {_f(m['d_min_m'], 2)} m, baseline {_f(m['baseline_mm'], 1)} mm, common view "
         f"{_f(m['common_fov_pct'], 1)} % (3D model on the geometry as built)",
-        f"{len(facts['checks']) - len(failed)} of {len(facts['checks'])} checks pass"
-        + (": failing " + ", ".join(c["name"] for c in failed) if failed else ""),
+        f"{len(facts['checks']) - len(failed) - len(warned)} of {len(facts['checks'])} checks pass"
+        + (": failing " + ", ".join(c["name"] for c in failed) if failed else "")
+        + (
+            "; not yet met (reported, not blocking): " + ", ".join(c["name"] for c in warned)
+            if warned
+            else ""
+        ),
         f"print {', '.join(facts['parts'])} ({facts['bom']['filament_total_g']:.0f} g of PLA, "
         f"about {times['total_minutes'] / 60:.1f} h); buy two "
         f"{facts['bom']['mirrors']['size']} mirrors and {facts['bom']['screws']['count']} M3 "
