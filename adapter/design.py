@@ -130,6 +130,9 @@ class ResolvedDesign:
     body_width_mm: float
     body_thickness_mm: float
     body_corner_radius_mm: float
+    case_thickness_mm: float
+    screen_top_bezel_mm: float | None
+    screen_y_mm: tuple[float, float]  # the screen's span along y (below the top bezel)
     keep_out: tuple[KeepOutDesign, ...]
     cameras: dict[CameraName, CameraDesign]
     mirrors: dict[CameraName, MirrorDesign]
@@ -145,6 +148,12 @@ class ResolvedDesign:
     camera_window_margin_mm: float
     targets: Targets
     printer: Printer
+
+    @property
+    def cavity_clearance_mm(self) -> float:
+        """Gap from the bare body to the cradle's cavity, per side (mm): the sliding fit plus
+        the case's wall, when the phone stays in a case."""
+        return self.fits.phone_clearance_mm + self.case_thickness_mm
 
 
 class _Frame:
@@ -263,6 +272,9 @@ def resolve(loaded: LoadedProfile) -> ResolvedDesign:
             xb, _ = frame.point(from_top, -body.width_mm / 2 + end)
             edge = "+y" if ya > -body.height_mm / 2 else "-y"
             keep.append(KeepOutDesign(zone.name, edge, (min(xa, xb), max(xa, xb))))
+    bezel = p.phone.screen_top_bezel_mm or 0.0
+    ys = sorted((frame.point(bezel, 0.0)[1], frame.point(body.height_mm, 0.0)[1]))
+    screen_y = (float(ys[0]), float(ys[1]))
     d = p.design
     return ResolvedDesign(
         name=loaded.name,
@@ -272,6 +284,9 @@ def resolve(loaded: LoadedProfile) -> ResolvedDesign:
         body_width_mm=body.width_mm,
         body_thickness_mm=body.thickness_mm,
         body_corner_radius_mm=body.corner_radius_mm,
+        case_thickness_mm=p.phone.case_thickness_mm,
+        screen_top_bezel_mm=p.phone.screen_top_bezel_mm,
+        screen_y_mm=screen_y,
         keep_out=tuple(keep),
         cameras=cams,
         mirrors=mirrors,

@@ -15,6 +15,9 @@ phone:
     provenance:
       default: {status: sourced, note: "LineageOS device tree README, github.com/xiaomi-sdm660/android_device_xiaomi_jasmine_sprout"}
       corner_radius_mm: {status: estimated, note: "about 8-9 mm from photos; unverified"}
+  # Estimated: a 5.99" 18:9 screen is about 136 mm tall in a 158.7 mm body; the front camera
+  # (8 mm from the top) sits in the top bezel, about 11 mm deep (judged from photos).
+  screen_top_bezel_mm: 11
   clamp_end: top
   keep_out:
     # Seen from the screen: power button and volume rocker on the right edge.

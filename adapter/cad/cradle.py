@@ -34,9 +34,11 @@ from adapter.cad.geom import (
     native_stderr_silenced,
     rounded_rectangle,
 )
+from adapter.cad.phone_seat import lead_in_cutter, relief_box, seat_domes, strip_box, tongue_cutters
 from adapter.design import CAMERA_NAMES
 from adapter.sizing.cradle import TRACE_LINE_PITCH
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims, PartDims, TraceLabel
+from adapter.sizing.seat import PhoneSeat
 
 VIEW_CUT_SIZE_MM = 1000.0
 """Half-size of the boxes that stand for half-spaces in the view cuts: larger than any phone."""
@@ -110,6 +112,7 @@ def build_cradle(dims: PartDims) -> Solid:
     """The cradle with both rails, in the phone frame (mm). Raises ValueError if a boolean
     does not give one valid solid."""
     c = dims.cradle
+    seat = c.seat if c.seat is not None else PhoneSeat((), None, (), {})
     w = c.wall_mm
     z0, z1 = c.plate_z_mm
     out_w = 2 * (c.inner_half_x_mm + w)
@@ -145,15 +148,24 @@ def build_cradle(dims: PartDims) -> Solid:
     cuts += clamp_cut
     for vc in c.view_cuts:
         zs = sorted((vc.sign * vc.face_z_mm, vc.sign * VIEW_CUT_SIZE_MM))
-        cuts.append(
-            box(
-                (-VIEW_CUT_SIZE_MM, vc.y_start_mm, zs[0]),
-                (VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM, zs[1]),
-            )
+        cutter = box(
+            (-VIEW_CUT_SIZE_MM, vc.y_start_mm, zs[0]),
+            (VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM, zs[1]),
         )
+        keep = [strip_box(s) for s in seat.strips if (s.z_mm[0] + s.z_mm[1]) * vc.sign > 0]
+        cuts.append(cutter.cut(*keep) if keep else cutter)
+    if seat.tongue is not None:
+        cuts += tongue_cutters(seat.tongue)
+    if seat.lead_in_mm > 0:
+        cuts.append(
+            lead_in_cutter(seat.lead_in_mm, c.inner_half_x_mm, c.inner_half_z_mm, -c.length_mm)
+        )
+    if seat.relief is not None:
+        cuts.append(relief_box(seat.relief, -c.length_mm - hidden - 1.0))
     if c.label is not None:
         cuts.append(label_cutter(c.label))
     solid = cut_all(solid, cuts, "cradle cuts")
+    solid = fuse_all(solid, seat_domes(seat), "cradle seat pads")
     if not solid.is_valid:
         raise ValueError("cradle: invalid solid")
     solid.label = "cradle"

@@ -62,6 +62,10 @@ phone:
       default: {status: null, note: null}
       # Give single numbers their own entry when they differ, e.g.
       # corner_radius_mm: {status: estimated, note: "traced corner, compared with a coin"}
+  # case_thickness_mm: 0       # schema default (bare phone); the case's wall thickness
+  #                            # to keep a thin case on (the cavity grows by it)
+  # screen_top_bezel_mm: null  # schema default (screen to the top edge); the top edge to the
+  #                            # screen's top when the front camera sits in a bezel above it
   # clamp_end: top             # schema default (the end that carries the cameras); set
   #                            # `bottom` only if the cameras are at the bottom end
   # Stretches of the side edges the cradle must leave free (buttons, ports, speakers), seen

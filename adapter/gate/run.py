@@ -25,6 +25,7 @@ from adapter.cad.validity import INTERFERENCE_LIMIT_MM3, interference_failures, 
 from adapter.checks import Check, target_checks
 from adapter.design import CAMERA_NAMES
 from adapter.gate.occlusion import Bundle, BundleResult, trace
+from adapter.gate.phone_seat import relieved_meshes, seat_checks
 from adapter.gate.poses import PoseReading, built_rig
 from adapter.optics import subject_direction
 from analysis import model
@@ -228,7 +229,8 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
     interference = []
     for off in offsets(built):
         if off != 0.0:
-            interference += interference_failures(built.placed_meshes(off), f"at-{off:+g}mm")
+            placed = relieved_meshes(built, built.placed_meshes(off))
+            interference += interference_failures(placed, f"at-{off:+g}mm")
     checks.append(
         Check(
             "assembly.interference",
@@ -239,6 +241,10 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
         )
     )
     seconds["interference"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    checks += seat_checks(built, rigs[0.0])
+    seconds["phone-seat"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
     occ = {

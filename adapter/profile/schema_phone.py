@@ -57,6 +57,25 @@ class Phone(Strict):
     keep_out: list[KeepOut] = Field(
         description="Side-edge zones the cradle leaves free (may be an empty list)."
     )
+    case_thickness_mm: float = quantity(
+        "Thickness of the case the phone stays in while in the cradle (per face and edge); the "
+        "cradle's cavity grows by it on every side.",
+        ge=0,
+        le=3,
+        default=0.0,
+        reason="the cradle locates on the bare body (a case's own play would let the phone "
+        "rock); give the case's wall thickness to keep a thin case on.",
+    )
+    screen_top_bezel_mm: float | None = quantity(
+        "Distance from the top edge to the top of the screen, when the front camera sits in a "
+        "bezel above the screen (the cradle may cover the bezel freely, the screen below it "
+        "counts as covered).",
+        ge=0,
+        le=60,
+        default=None,
+        reason="most current phones have the front camera inside the screen (a punch hole, "
+        "notch or island): the screen reaches the top edge.",
+    )
 
 
 class OpticalCentre(Strict):

@@ -236,9 +236,7 @@ def arm_dims(
     profile = (p1, f1, f2, (f2[0], z_top), (y_w, z_top))
     rail_top = z_top + d.slider_travel_mm
     web_dir = bed_side * s  # the bed side (phone x), in X_K
-    web_end = s * (
-        bed_side * (d.body_width_mm / 2 + fits.phone_clearance_mm + w) - cam.centre_mm[0]
-    )
+    web_end = s * (bed_side * (d.body_width_mm / 2 + d.cavity_clearance_mm + w) - cam.centre_mm[0])
     if web_end * web_dir < rail / 2 + w:
         raise _fail(
             d,

@@ -12,6 +12,7 @@ import numpy as np
 from adapter.design import CameraName, ResolvedDesign
 from adapter.sizing.arm import ClampDims
 from adapter.sizing.base import fail as _fail
+from adapter.sizing.seat import PhoneSeat
 
 KEEP_OUT_MARGIN_MM = 1.0
 """Extra room each side of a keep-out zone (button, port) so a finger or plug reaches it."""
@@ -134,6 +135,7 @@ class CradleDims:
     clamp_z_mm: float  # the screw axis off the phone's mid-plane (see `place_phone_clamp`)
     genus: int
     label: TraceLabel | None = None
+    seat: PhoneSeat | None = None
 
 
 def view_cut_start(d: ResolvedDesign, name: CameraName, z_out: float) -> float:
@@ -196,6 +198,11 @@ CLAMP_MAX_OFFSET_FRACTION = 0.25
 """The phone clamp's screw may sit off the phone's mid-plane by at most this fraction of the
 body thickness: its tip then still presses the flat middle half of the edge, clear of the
 rounded rims, and the push stays nearly square to the edge (no twist of the phone)."""
+
+
+CLAMP_SUPPORT_MARGIN_MM = 3.0
+"""The opposite side wall (the edge's datum) must stand at least this far either side of the
+clamp screw's line: a screw pushing beyond the wall's contact would turn the phone (yaw)."""
 
 
 @dataclass(frozen=True)
@@ -264,7 +271,14 @@ def place_phone_clamp(
             if z_axis is None:
                 continue
             longer = max(0.0, -(y - hb) - rails_length_mm)
-            key = (round(longer, 6), abs(z_axis) > 1e-9, -y, -side)
+            opposite = [z for z in d.keep_out if z.edge == ("-x" if side > 0 else "+x")]
+            m = CLAMP_SUPPORT_MARGIN_MM
+            supported = all(
+                y + m < z.span_mm[0] - KEEP_OUT_MARGIN_MM
+                or y - m > z.span_mm[1] + KEEP_OUT_MARGIN_MM
+                for z in opposite
+            )
+            key = (not supported, round(longer, 6), abs(z_axis) > 1e-9, -y, -side)
             if best_key is None or key < best_key:
                 best, best_key = ClampPlace(y, side, z_axis), key
     if best is None:

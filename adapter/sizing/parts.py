@@ -17,7 +17,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from adapter.design import CAMERA_NAMES, CameraName, ResolvedDesign
+from adapter.errors import ProfileError
 from adapter.sizing.arm import (  # noqa: F401  (re-exported)
     INSERT_WALL_MM,
     LIP_TAB_FRACTION,
@@ -54,6 +57,15 @@ from adapter.sizing.cradle import (  # noqa: F401  (re-exported)
     trace_label,
     view_cut_start,
 )
+from adapter.sizing.plate_cuts import link_strips, screen_relief
+from adapter.sizing.seat import (
+    LEAD_IN_MM,
+    PhoneSeat,
+    box_rects,
+    pad_triangles,
+    place_tongue,
+    seat_avoid,
+)
 
 
 @dataclass(frozen=True)
@@ -65,9 +77,69 @@ class PartDims:
     chord_tolerance_mm: float
 
 
+def rail_rects(arm: ArmDims) -> list[tuple[float, float, float, float]]:
+    """(x0, y0, x1, y1), phone frame, of the rail's head and of its web on their plate."""
+    hx, (y0, y1) = arm.rail_half_x_mm, arm.rail_y_mm
+    yc, hw = (y0 + y1) / 2, arm.web_half_y_mm
+    out = []
+    for pts in (
+        [(-hx, y0), (hx, y1)],
+        [(0.0, yc - hw), (arm.web_x_end_mm, yc + hw)],
+    ):
+        xy = np.array([(arm.k2phone @ np.array([x, y, 0.0, 1.0]))[:2] for x, y in pts])
+        lo, hi = xy.min(axis=0), xy.max(axis=0)
+        out.append((float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])))
+    return out
+
+
+def phone_seat(
+    d: ResolvedDesign,
+    gaps: list[tuple[str, float, float]],
+    steps: dict[CameraName, ViewCut],
+    length: float,
+    half_x: float,
+    plate_z: dict[CameraName, tuple[float, float]],
+    outer_y: float,
+    windows: dict[CameraName, Box3],
+    recesses: list[Box3],
+    arms: dict[CameraName, ArmDims],
+) -> PhoneSeat:
+    """The phone seat: datum pads on the back plate, the spring tongue in the front plate, link
+    strips for plates that hang on too little wall (`adapter.sizing.seat`)."""
+    avoid = {}
+    for n in CAMERA_NAMES:
+        s = float(d.cameras[n].axis[2])
+        mine = [r for r in recesses if (r.lo[2] + r.hi[2]) * s > 0]
+        avoid[n] = seat_avoid(d, s, [windows[n]], mine)
+    top = {n: (steps[n].y_start_mm if n in steps else 0.0) for n in CAMERA_NAMES}
+    strips, sections = link_strips(d, gaps, steps, length, half_x, plate_z, outer_y, avoid)
+    back_recesses = [r for r in recesses if r.lo[2] + r.hi[2] < 0]
+    # the tongue's slot goes through the plate: clear of the window and the rail's foot
+    keep = box_rects([windows["back"]]) + rail_rects(arms["back"])
+    triangles = pad_triangles(d, length, top["front"], avoid["front"], plate_z["front"][0])
+    for i, pads in enumerate(triangles):  # the largest triangle the tongue fits in
+        try:
+            tongue = place_tongue(
+                d, length, top["back"], keep, back_recesses, plate_z["back"], pads
+            )
+        except ProfileError:
+            if i == len(triangles) - 1:
+                raise
+            continue
+        pad_rects = [
+            (p.apex_mm[0] - r, p.apex_mm[1] - r, p.apex_mm[0] + r, p.apex_mm[1] + r)
+            for p in pads
+            for r in [p.base_radius_mm]
+        ]
+        front = avoid["front"] + pad_rects + rail_rects(arms["front"])
+        relief = screen_relief(d, length, top["front"], front, plate_z["front"])
+        return PhoneSeat(pads, tongue, strips, sections, relief, LEAD_IN_MM)
+    raise AssertionError("unreachable")
+
+
 def resolve_dims(d: ResolvedDesign) -> PartDims:
     """All derived sizes of the parts. Raises ProfileError when a size cannot be met."""
-    w, c = d.wall_thickness_mm, d.fits.phone_clearance_mm
+    w, c = d.wall_thickness_mm, d.cavity_clearance_mm
     ov = CUTTER_OVERLAP_MM
     if w < 1.2:  # the schema's floor; kept here so the builders never see a thinner wall
         raise _fail(d, "design.wall_thickness_mm", "walls must be at least 1.2 mm")
@@ -177,6 +249,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
             )
 
     cuts, gaps, end_cuts = [], [], []
+    side_links: list[tuple[str, CameraName, float]] = []
     for i, zone in enumerate(d.keep_out):
         key = f"keep-out-{i}"
         a, b = zone.span_mm[0] - KEEP_OUT_MARGIN_MM, zone.span_mm[1] + KEEP_OUT_MARGIN_MM
@@ -192,7 +265,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
             for n, cut in steps.items():
                 if b > cut.y_start_mm - ov:  # nothing above it there: one opening
                     b = max(b, cut.y_start_mm + ov)
-                    union(key, f"step-{n}")
+                    side_links.append((key, n, sx))
             gaps.append((("left" if sx < 0 else "right"), a, b))
             # deep enough to follow the wall round a rounded corner (inside is cavity anyway)
             xs = sorted((sx * (half_x - max(ov, r)), sx * (half_x + w + ov)))
@@ -209,10 +282,19 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
             cuts.append(Box3((a, c - max(ov, r), z0), (b, outer_y + ov, z1)))
             end_cuts.append((a, b))
     check_plates_attached(d, gaps, steps, length, w)
+    plate_z = {
+        "back": (-(half_z + plate_t["back"]), -half_z),
+        "front": (half_z, half_z + plate_t["front"]),
+    }
+    seat = phone_seat(d, gaps, steps, length, half_x, plate_z, outer_y, windows, recesses, arms)
+    strip_sides = {(s.camera, s.side) for s in seat.strips}
+    for key, n, sx in side_links:  # a link strip parts a side notch from its plate's cut-back
+        if (n, sx) not in strip_sides:
+            union(key, f"step-{n}")
     if len(steps) == 2:
         check_end_attached(d, gaps, max(v.y_start_mm for v in steps.values()), outer_y, half_x)
     openings = {find(k) for k in parent}
-    genus = len(openings) - 1 + clamp.genus
+    genus = len(openings) - 1 + clamp.genus + (seat.tongue is not None)
     inner_r = r + c if r > 0 else 0.0
     outer_r = inner_r + w if r > 0 else 0.0
     cradle = CradleDims(
@@ -235,5 +317,6 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         clamp_z_mm=place.z_mm,
         genus=genus,
         label=trace_label(d, half_x, half_z, outer_y, outer_r, end_cuts),
+        seat=seat,
     )
     return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)

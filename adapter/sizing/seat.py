@@ -1,0 +1,363 @@
+"""Sizes of the phone seat (phone frame, mm): three datum pads on the front plate, a spring
+tongue in the back plate that presses the phone onto them, and the link strips that tie a
+plate cut back for its view to the end wall when the keep-out notches leave it hanging on a
+sliver of side wall. Pure arithmetic; raises ProfileError.
+
+The seat is kinematic: the pads define the back face's plane (three points), the tongue's dome
+presses the phone onto them with `PRELOAD_INTERFERENCE_MM` of designed interference, the edge
+clamp (the side-wall screw) presses the edge onto the opposite side wall, and the end wall
+stops +y. Nothing hard touches the phone's finish: the pads and the tongue's contact are
+shallow domes (no edge), and the edge screw carries a felt or TPU pad (docs/adding-a-phone.md).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from adapter.design import CAMERA_NAMES, ResolvedDesign
+from adapter.sizing.base import CUTTER_OVERLAP_MM
+from adapter.sizing.base import fail as _fail
+from adapter.sizing.plate_cuts import LinkStrip, ScreenRelief
+
+DOME_BASE_RADIUS_MM = 3.0
+"""Footprint radius of a datum pad and of the tongue's contact: a shallow spherical cap (for
+0.3 mm of height its sphere's radius is 15 mm), so the phone meets a smooth crown, no edge."""
+PAD_EDGE_MARGIN_MM = 1.0
+"""Plain plate kept between a pad's footprint and a window, recess, cut-back or the body's edge."""
+SEAT_GRID_MM = 1.0
+"""Spacing of the candidate places for pads and the tongue."""
+PRELOAD_INTERFERENCE_MM = 0.5
+"""How far the tongue's dome reaches past the nominal body face: the tongue's deflection with a
+nominal phone in, and so its preload."""
+THICKNESS_TOLERANCE_MM = 0.2
+"""Spread of a phone's (or a case's) thickness the seat must take: a phone this much thinner is
+still pressed (PRELOAD_INTERFERENCE_MM exceeds it), one this much thicker still goes in (the
+tongue's strain is checked at interference + tolerance)."""
+PLA_STRAIN_LIMIT = 0.02
+"""Largest bending strain allowed in a printed PLA flexure: PLA yields at about 2-3 % (issue 11)."""
+TONGUE_DESIGN_STRAIN = 0.012
+"""Strain the tongue is sized for at its largest deflection: 60 % of the limit, for layer
+adhesion and creep (the tongue bends across the print's layers' direction)."""
+TONGUE_MIN_LENGTH_MM = 12.0
+"""Shortest tongue: long enough to give under a thumb when the phone goes in."""
+TONGUE_WIDTH_MM = 6.0
+"""Width of the tongue: room for its contact dome (TONGUE_DOME_RADIUS_MM) and half a perimeter
+each side."""
+TONGUE_DOME_RADIUS_MM = 2.5
+"""Footprint radius of the tongue's contact dome."""
+PRELOAD_INSIDE_MARGIN_MM = 1.0
+"""The tongue's dome apex (where the preload acts) lies at least this far inside the datum
+pads' triangle, so the push loads all three pads."""
+TONGUE_EDGE_MARGIN_MM = 0.8
+"""Plain plate kept between the tongue's slot and a window, a rail's foot or the body's edge:
+two 0.4 mm extrusions."""
+TONGUE_SLOT_MM = 0.8
+"""Width of the slot round the tongue: twice the 0.4 mm nozzle, so the slicer leaves it open
+(the tongue prints standing, the slot is a vertical gap between perimeters)."""
+LEAD_IN_MM = 0.6
+"""45 deg chamfer round the cradle's opening: the phone's edge finds its way in instead of
+catching on the plates' and walls' inner edges. Less than the tongue's and the pads' margin
+from the open end, so it never reaches them."""
+PLA_MODULUS_MPA = 2500.0
+"""Young's modulus of PLA (issue 11), for the tongue's preload force."""
+
+
+@dataclass(frozen=True)
+class Dome:
+    """A shallow spherical cap standing on a plate's inner face: apex at `apex_mm` (phone
+    frame), pointing along `sign` * z (toward the phone), `height_mm` above the face."""
+
+    apex_mm: tuple[float, float, float]
+    sign: float
+    base_radius_mm: float
+    height_mm: float
+
+    @property
+    def sphere_radius_mm(self) -> float:
+        a, h = self.base_radius_mm, self.height_mm
+        return (a * a + h * h) / (2 * h)
+
+
+@dataclass(frozen=True)
+class Tongue:
+    """The spring tongue: a cantilever cut free of the back plate by a U-shaped slot, its root
+    at `root_mm` (x, y), running `length_mm` along `direction` (a unit vector in x, y), with the
+    contact dome near its tip. `strain` is the bending strain at the largest deflection
+    (interference + tolerance), `preload_n` the force on a nominal phone."""
+
+    root_mm: tuple[float, float]
+    direction: tuple[float, float]
+    length_mm: float
+    width_mm: float
+    slot_mm: float
+    thickness_mm: float
+    z_mm: tuple[float, float]  # the plate's inner and outer face
+    dome: Dome
+    strain: float
+    preload_n: float
+    min_preload_n: float
+
+
+@dataclass(frozen=True)
+class PhoneSeat:
+    """The datum pads (front plate), the tongue (back plate), the link strips and the front
+    plate's screen relief."""
+
+    pads: tuple[Dome, ...]
+    tongue: Tongue | None
+    strips: tuple[LinkStrip, ...]
+    link_sections_mm2: dict[str, float]
+    relief: ScreenRelief | None = None
+    lead_in_mm: float = 0.0
+
+
+def _in_outline(d: ResolvedDesign, x: float, y: float, m: float, length: float) -> bool:
+    """Is (x, y) at least `m` inside the flat of the body's face within the cradle?"""
+    hw, r = d.body_width_mm / 2, d.body_corner_radius_mm
+    if abs(x) > hw - m or y > -m or y < -length + m:
+        return False
+    if y > -r and abs(x) > hw - r:
+        return math.hypot(abs(x) - (hw - r), y + r) <= r - m
+    return True
+
+
+def _clear_of(x: float, y: float, m: float, rects: list[tuple[float, float, float, float]]) -> bool:
+    return all(x < a - m or x > b + m or y < c - m or y > e + m for a, c, b, e in rects)
+
+
+def box_rects(boxes) -> list[tuple[float, float, float, float]]:
+    """(x0, y0, x1, y1) of boxes with `lo`/`hi` corners."""
+    return [(b.lo[0], b.lo[1], b.hi[0], b.hi[1]) for b in boxes]
+
+
+def seat_avoid(d: ResolvedDesign, sign: float, windows, recesses) -> list:
+    """Footprints on the `sign` face that a pad or tongue must stay clear of: that face's
+    windows, recesses and the phone's own bumps."""
+    out = box_rects(windows) + box_rects(recesses)
+    for n in CAMERA_NAMES:
+        b = d.cameras[n].bump
+        if b is not None and float(d.cameras[n].axis[2]) == sign:
+            out.append(
+                (
+                    b.centre_mm[0] - b.size_x_mm / 2,
+                    b.centre_mm[1] - b.size_y_mm / 2,
+                    b.centre_mm[0] + b.size_x_mm / 2,
+                    b.centre_mm[1] + b.size_y_mm / 2,
+                )
+            )
+    return out
+
+
+def _grid(d: ResolvedDesign, length: float) -> list[tuple[float, float]]:
+    hw = d.body_width_mm / 2
+    xs = np.arange(-hw, hw + 1e-9, SEAT_GRID_MM)
+    ys = np.arange(-length, 0.0 + 1e-9, SEAT_GRID_MM)
+    return [(float(x), float(y)) for y in ys for x in xs]
+
+
+def pad_triangles(
+    d: ResolvedDesign, length: float, y_top: float, avoid: list, face_z: float
+) -> list[tuple[Dome, ...]]:
+    """Candidate sets of three datum pads on the front plate's inner face (z = `face_z`; the
+    screen is flat glass everywhere, unlike the back with its camera bumps), largest triangle
+    first: on each diagonal of the plate (the farthest pair, and the farthest pair across it),
+    the point farthest from it on either side. Each pad clear of `avoid` and below `y_top` (the
+    plate's view cut-back). Raises ProfileError if the plate has no room for a triangle."""
+    m = DOME_BASE_RADIUS_MM + PAD_EDGE_MARGIN_MM
+    pts = np.array(
+        [
+            p
+            for p in _grid(d, length)
+            if _in_outline(d, *p, m, length) and p[1] < y_top - m and _clear_of(*p, m, avoid)
+        ]
+    )
+    if len(pts) < 3:
+        raise _fail(
+            d,
+            "design.mirror.distance_mm",
+            "the front plate left under the view cut-back has no room for the phone's three "
+            "datum pads; move the mirrors further out or the cameras away from the edges",
+        )
+    h = d.fits.phone_clearance_mm
+    out = []
+    for a, b in _diagonals(pts):
+        e = (b - a) / np.linalg.norm(b - a)
+        off = (pts - a) @ np.array([-e[1], e[0]])
+        for k in (int(np.argmax(off)), int(np.argmin(off))):
+            if abs(off[k]) < 2 * m:
+                continue
+            tri = tuple(
+                Dome((float(p[0]), float(p[1]), face_z - h), -1.0, DOME_BASE_RADIUS_MM, h)
+                for p in (a, b, pts[k])
+            )
+            out.append((abs(off[k]) * np.linalg.norm(b - a), tri))
+    if not out:
+        raise _fail(
+            d,
+            "design.mirror.distance_mm",
+            "the front plate's datum pads would stand in a line (no room for a triangle)",
+        )
+    return [tri for _, tri in sorted(out, key=lambda x: -x[0])]
+
+
+def _diagonals(pts: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The farthest pair of points, and the farthest pair across it (the other diagonal)."""
+    dist = np.linalg.norm(pts[:, None, :] - pts[None, :, :], axis=2)
+    i, j = np.unravel_index(int(np.argmax(dist)), dist.shape)
+    a, b = pts[i], pts[j]
+    e = (b - a) / np.linalg.norm(b - a)
+    side = (pts - a) @ np.array([-e[1], e[0]])
+    up, down = pts[side > 0], pts[side < 0]
+    out = [(a, b)]
+    if len(up) and len(down):
+        cross = np.linalg.norm(up[:, None, :] - down[None, :, :], axis=2)
+        k, m = np.unravel_index(int(np.argmax(cross)), cross.shape)
+        out.append((up[k], down[m]))
+    return out
+
+
+def _inside_triangle(p, tri, margin: float) -> bool:
+    """Is p inside the triangle `tri` (3 x 2) by at least `margin`?"""
+    tri = np.asarray(tri, float)
+    signs = []
+    for i in range(3):
+        a, b = tri[i], tri[(i + 1) % 3]
+        e = b - a
+        n = np.array([-e[1], e[0]]) / np.linalg.norm(e)
+        signs.append(float(n @ (np.asarray(p) - a)))
+    s = np.sign(sum(signs))
+    return all(s * v >= margin for v in signs)
+
+
+def tongue_strain(thickness_mm: float, deflection_mm: float, length_mm: float) -> float:
+    """Bending strain at the root of a cantilever with its tip deflected (fabrication notes):
+    1.5 t d / L^2."""
+    return 1.5 * thickness_mm * deflection_mm / length_mm**2
+
+
+def tongue_force_n(width: float, thickness: float, deflection: float, length: float) -> float:
+    """Tip force (N) of a rectangular PLA cantilever deflected `deflection`: 3 E I d / L^3."""
+    inertia = width * thickness**3 / 12
+    return 3 * PLA_MODULUS_MPA * inertia * deflection / length**3
+
+
+def _under(
+    d: ResolvedDesign, x: float, y: float, m: float, recesses: list
+) -> tuple[float, float] | None:
+    """(depth of the back plate's recess, height of the phone's surface) under (x, y) on the
+    back face, both as distances beyond the body face; None where a bump's or a recess's edge
+    is within `m` (the tongue's dome would straddle it)."""
+    depth = 0.0
+    for r in recesses:
+        dx = min(x - r.lo[0], r.hi[0] - x)
+        dy = min(y - r.lo[1], r.hi[1] - y)
+        if dx > m and dy > m:
+            depth = max(depth, r.hi[2] - r.lo[2] - CUTTER_OVERLAP_MM)
+        elif dx > -m and dy > -m:
+            return None
+    for n in CAMERA_NAMES:
+        b = d.cameras[n].bump
+        if b is None or float(d.cameras[n].axis[2]) > 0:
+            continue
+        dx, dy = abs(x - b.centre_mm[0]), abs(y - b.centre_mm[1])
+        hx, hy = b.size_x_mm / 2, b.size_y_mm / 2
+        if dx < hx - m and dy < hy - m:
+            return depth, b.height_mm
+        if dx < hx + m and dy < hy + m:
+            return None
+    return depth, 0.0
+
+
+def place_tongue(
+    d: ResolvedDesign,
+    length: float,
+    y_top: float,
+    avoid: list,
+    recesses: list,
+    plate_z: tuple[float, float],
+    pads: tuple[Dome, ...],
+) -> Tongue:
+    """The spring tongue in the back plate (z in `plate_z`, inner face plate_z[1]), its dome
+    as near the pads' centroid as the plate allows and inside their triangle (so the preload
+    cannot tip the phone off a pad); the tongue and its slot clear of the windows in `avoid`,
+    wholly in or wholly out of a bump recess, below `y_top`. Over a camera bump the dome presses
+    the bump's flat top. Raises ProfileError if none fits."""
+    travel = PRELOAD_INTERFERENCE_MM + THICKNESS_TOLERANCE_MM
+    bw, s = TONGUE_WIDTH_MM, TONGUE_SLOT_MM
+    tip_in = TONGUE_DOME_RADIUS_MM + 0.5  # dome centre back from the free end
+    tri = [p.apex_mm[:2] for p in pads]
+    centroid = np.mean(np.asarray(tri), axis=0)
+    rec = box_rects(recesses)
+    best, best_key = None, None
+    for p in _grid(d, length):
+        if not _inside_triangle(p, tri, PRELOAD_INSIDE_MARGIN_MM):
+            continue
+        under = _under(d, *p, TONGUE_DOME_RADIUS_MM + TONGUE_EDGE_MARGIN_MM, recesses)
+        if under is None:
+            continue
+        t = min(d.wall_thickness_mm, plate_z[1] - plate_z[0] - under[0])
+        lever = max(TONGUE_MIN_LENGTH_MM, math.sqrt(1.5 * t * travel / TONGUE_DESIGN_STRAIN))
+        lt = float(math.ceil(lever + tip_in))
+        for direction in ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)):
+            ux, uy = direction
+            root = (p[0] - ux * (lt - tip_in), p[1] - uy * (lt - tip_in))
+            tip = (root[0] + ux * (lt + s), root[1] + uy * (lt + s))
+            half = bw / 2 + s
+            xs = sorted((root[0], tip[0])) if ux else [p[0] - half, p[0] + half]
+            ys = sorted((root[1], tip[1])) if uy else [p[1] - half, p[1] + half]
+            corners = [(x, y) for x in xs for y in ys]
+            if not all(_in_outline(d, x, y, TONGUE_EDGE_MARGIN_MM, length) for x, y in corners):
+                continue
+            if ys[1] > y_top - TONGUE_EDGE_MARGIN_MM:
+                continue
+            if not all(
+                xs[1] < a - TONGUE_EDGE_MARGIN_MM
+                or xs[0] > b + TONGUE_EDGE_MARGIN_MM
+                or ys[1] < c - TONGUE_EDGE_MARGIN_MM
+                or ys[0] > e + TONGUE_EDGE_MARGIN_MM
+                for a, c, b, e in avoid
+            ):
+                continue
+            inside = [a <= xs[0] and xs[1] <= b and c <= ys[0] and ys[1] <= e for a, c, b, e in rec]
+            outside = [
+                xs[1] < a - TONGUE_EDGE_MARGIN_MM
+                or xs[0] > b + TONGUE_EDGE_MARGIN_MM
+                or ys[1] < c - TONGUE_EDGE_MARGIN_MM
+                or ys[0] > e + TONGUE_EDGE_MARGIN_MM
+                for a, c, b, e in rec
+            ]
+            if not all(i or o for i, o in zip(inside, outside, strict=True)):
+                continue
+            if (under[0] > 0) != any(inside):
+                continue
+            key = (round(float(np.hypot(*(np.asarray(p) - centroid))), 6), -uy, -ux)
+            if best_key is None or key < best_key:
+                best, best_key = (p, root, direction, t, lt, under), key
+    if best is None:
+        raise _fail(
+            d,
+            "design.mirror.distance_mm",
+            "no room in the back plate for the spring tongue that presses the phone onto its "
+            "datum pads; move the mirrors further out (a longer cradle)",
+        )
+    p, root, direction, t, lt, (recess, surface) = best
+    floor = plate_z[1] - recess
+    apex = -(d.body_thickness_mm / 2 + d.case_thickness_mm + surface) + PRELOAD_INTERFERENCE_MM
+    dome = Dome((p[0], p[1], apex), 1.0, TONGUE_DOME_RADIUS_MM, apex - floor)
+    lever = lt - tip_in
+    return Tongue(
+        root,
+        direction,
+        lt,
+        bw,
+        s,
+        t,
+        (plate_z[0], floor),
+        dome,
+        tongue_strain(t, travel, lever),
+        tongue_force_n(bw, t, PRELOAD_INTERFERENCE_MM, lever),
+        tongue_force_n(bw, t, PRELOAD_INTERFERENCE_MM - THICKNESS_TOLERANCE_MM, lever),
+    )
