@@ -115,8 +115,11 @@ def test_screen_relief_uncovers_screen_and_lead_in_chamfers_the_mouth(built):
     assert seat.relief is not None
     covered = _with_seat(built, relief=None)
     x0, x1 = seat.relief.x_mm
-    freed = 100 * (x1 - x0) * (seat.relief.y_top_mm + c.length_mm) / (
-        built.design.body_width_mm * (built.design.screen_y_mm[1] - built.design.screen_y_mm[0])
+    freed = (
+        100
+        * (x1 - x0)
+        * (seat.relief.y_top_mm + c.length_mm)
+        / (built.design.body_width_mm * (built.design.screen_y_mm[1] - built.design.screen_y_mm[0]))
     )
     gain = screen_coverage_pct(covered) - screen_coverage_pct(built)
     assert gain == pytest.approx(freed, rel=0.05)
