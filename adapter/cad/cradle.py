@@ -1,9 +1,13 @@
 """Cradle: a cap over the clamped end of the phone that carries the two slider rails.
 
-Built in the phone frame. The cavity is the body + `phone_clearance_mm` per side with the
-body's corner radius followed; the front and back plates cover the faces (the lip that keeps
-the phone from moving along z), the end wall stops it along +y, and a screw clamp in a side
-wall presses the phone's edge against the opposite wall so it cannot slide out. Each plate has
+Built in the phone frame. The cavity is the body (and its case, `phone.case_thickness_mm`) +
+`phone_clearance_mm` per side with the body's corner radius followed, its mouth chamfered
+(lead-in). The phone seat (`adapter.cad.phone_seat`, sizes in `adapter.sizing.seat`): three
+domed datum pads on the front plate touch the screen, a spring tongue cut in the back plate
+presses the phone onto them, the end wall stops it along +y, and a screw clamp in a side
+wall presses the phone's edge against the opposite wall. A screen relief notch takes the front
+plate off the screen where nothing needs it; link strips keep a plate tied to the end wall
+where keep-out notches would leave it on a sliver of side wall. Each plate has
 a window sized from its camera's ray bundle toward its mirror (both slider ends) plus
 `camera_window_margin_mm`, a recess lets a camera bump slide in, keep-out zones are cut free.
 Each rail stands on its plate behind its mirror, with a web down to the bed side so the cradle
