@@ -122,7 +122,7 @@ def test_clear_aperture_matches_traced_rays():
 
 
 def test_gate_times_each_of_its_parts(gate):
-    assert set(gate.seconds) == {"poses-and-optics", "interference", "occlusion"}
+    assert set(gate.seconds) == {"poses-and-optics", "interference", "phone-seat", "occlusion"}
     assert all(v > 0 for v in gate.seconds.values())
 
 
