@@ -203,14 +203,34 @@ def pad_triangles(
     return [tri for _, tri in sorted(out, key=lambda x: -x[0])]
 
 
+def _hull(pts: np.ndarray) -> np.ndarray:
+    """The convex hull's vertices of 2D points (Andrew's monotone chain)."""
+    order = sorted(map(tuple, pts))
+
+    def half(seq):
+        out: list = []
+        for p in seq:
+            while len(out) >= 2:
+                (ax, ay), (bx, by) = out[-2], out[-1]
+                if (bx - ax) * (p[1] - ay) - (by - ay) * (p[0] - ax) > 0:
+                    break
+                out.pop()
+            out.append(p)
+        return out[:-1]
+
+    return np.array(half(order) + half(order[::-1]))
+
+
 def _diagonals(pts: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
-    """The farthest pair of points, and the farthest pair across it (the other diagonal)."""
-    dist = np.linalg.norm(pts[:, None, :] - pts[None, :, :], axis=2)
+    """The farthest pair of points, and the farthest pair across it (the other diagonal);
+    both lie on the points' convex hull."""
+    hull = _hull(pts)
+    dist = np.linalg.norm(hull[:, None, :] - hull[None, :, :], axis=2)
     i, j = np.unravel_index(int(np.argmax(dist)), dist.shape)
-    a, b = pts[i], pts[j]
+    a, b = hull[i], hull[j]
     e = (b - a) / np.linalg.norm(b - a)
-    side = (pts - a) @ np.array([-e[1], e[0]])
-    up, down = pts[side > 0], pts[side < 0]
+    side = (hull - a) @ np.array([-e[1], e[0]])
+    up, down = hull[side > 1e-9], hull[side < -1e-9]
     out = [(a, b)]
     if len(up) and len(down):
         cross = np.linalg.norm(up[:, None, :] - down[None, :, :], axis=2)
@@ -219,17 +239,20 @@ def _diagonals(pts: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
     return out
 
 
-def _inside_triangle(p, tri, margin: float) -> bool:
-    """Is p inside the triangle `tri` (3 x 2) by at least `margin`?"""
-    tri = np.asarray(tri, float)
-    signs = []
+def _inside_triangle(pts, tri, margin: float) -> np.ndarray:
+    """Which of the points `pts` (n x 2) lie inside the triangle `tri` (3 x 2) by at least
+    `margin`?"""
+    tri, pts = np.asarray(tri, float), np.atleast_2d(np.asarray(pts, float))
+    dists = []
     for i in range(3):
         a, b = tri[i], tri[(i + 1) % 3]
         e = b - a
         n = np.array([-e[1], e[0]]) / np.linalg.norm(e)
-        signs.append(float(n @ (np.asarray(p) - a)))
-    s = np.sign(sum(signs))
-    return all(s * v >= margin for v in signs)
+        dists.append((pts - a) @ n)
+    d = np.array(dists)  # 3 x n
+    (ux, uy), (vx, vy) = tri[1] - tri[0], tri[2] - tri[0]
+    orient = np.sign(ux * vy - uy * vx)  # +1 counter-clockwise: the normals point inward
+    return np.all(orient * d >= margin, axis=0)
 
 
 def tongue_strain(thickness_mm: float, deflection_mm: float, length_mm: float) -> float:
@@ -292,9 +315,9 @@ def place_tongue(
     centroid = np.mean(np.asarray(tri), axis=0)
     rec = box_rects(recesses)
     best, best_key = None, None
-    for p in _grid(d, length):
-        if not _inside_triangle(p, tri, PRELOAD_INSIDE_MARGIN_MM):
-            continue
+    grid = _grid(d, length)
+    inside = _inside_triangle(grid, tri, PRELOAD_INSIDE_MARGIN_MM)
+    for p in (q for q, ok in zip(grid, inside, strict=True) if ok):
         under = _under(d, *p, TONGUE_DOME_RADIUS_MM + TONGUE_EDGE_MARGIN_MM, recesses)
         if under is None:
             continue
