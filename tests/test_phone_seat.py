@@ -129,3 +129,19 @@ def test_screen_relief_uncovers_screen_and_lead_in_chamfers_the_mouth(built):
     e = seat.lead_in_mm
     rim = 4 * (c.inner_half_x_mm + c.inner_half_z_mm)
     assert 0.2 * rim * e**2 / 2 < removed < rim * e**2 / 2 * 1.05
+
+
+def test_preload_relief_hides_only_the_tongue_contact(built):
+    """The interference check ignores the tongue's designed preload zone and nothing else: the
+    tongue overlaps the phone as built, a phone pushed into a side wall still interferes."""
+    from adapter.cad.validity import interference_failures, intersection_volume
+    from adapter.gate.phone_seat import relieved_meshes
+
+    placed = built.placed_meshes(0.0)
+    assert intersection_volume(placed["cradle"], placed["phone_dummy"]) > 1.0  # the preload
+    pair = {n: placed[n] for n in ("cradle", "phone_dummy")}
+    assert interference_failures(relieved_meshes(built, pair), "seat") == []
+    pushed = dict(pair)
+    pushed["phone_dummy"] = placed["phone_dummy"].copy()
+    pushed["phone_dummy"].apply_translation((0.8, 0.0, 0.0))  # past the 0.3 mm side gap
+    assert interference_failures(relieved_meshes(built, pushed), "seat")
