@@ -1,9 +1,13 @@
 """Cradle: a cap over the clamped end of the phone that carries the two slider rails.
 
-Built in the phone frame. The cavity is the body + `phone_clearance_mm` per side with the
-body's corner radius followed; the front and back plates cover the faces (the lip that keeps
-the phone from moving along z), the end wall stops it along +y, and a screw clamp in a side
-wall presses the phone's edge against the opposite wall so it cannot slide out. Each plate has
+Built in the phone frame. The cavity is the body (and its case, `phone.case_thickness_mm`) +
+`phone_clearance_mm` per side with the body's corner radius followed, its mouth chamfered
+(lead-in). The phone seat (`adapter.cad.phone_seat`, sizes in `adapter.sizing.seat`): three
+domed datum pads on the front plate touch the screen, a spring tongue cut in the back plate
+presses the phone onto them, the end wall stops it along +y, and a screw clamp in a side
+wall presses the phone's edge against the opposite wall. A screen relief notch takes the front
+plate off the screen where nothing needs it; link strips keep a plate tied to the end wall
+where keep-out notches would leave it on a sliver of side wall. Each plate has
 a window sized from its camera's ray bundle toward its mirror (both slider ends) plus
 `camera_window_margin_mm`, a recess lets a camera bump slide in, keep-out zones are cut free.
 Each rail stands on its plate behind its mirror, with a web down to the bed side so the cradle
@@ -34,9 +38,11 @@ from adapter.cad.geom import (
     native_stderr_silenced,
     rounded_rectangle,
 )
+from adapter.cad.phone_seat import lead_in_cutter, relief_box, seat_domes, strip_box, tongue_cutters
 from adapter.design import CAMERA_NAMES
 from adapter.sizing.cradle import TRACE_LINE_PITCH
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims, PartDims, TraceLabel
+from adapter.sizing.seat import PhoneSeat
 
 VIEW_CUT_SIZE_MM = 1000.0
 """Half-size of the boxes that stand for half-spaces in the view cuts: larger than any phone."""
@@ -110,6 +116,7 @@ def build_cradle(dims: PartDims) -> Solid:
     """The cradle with both rails, in the phone frame (mm). Raises ValueError if a boolean
     does not give one valid solid."""
     c = dims.cradle
+    seat = c.seat if c.seat is not None else PhoneSeat((), None, (), {})
     w = c.wall_mm
     z0, z1 = c.plate_z_mm
     out_w = 2 * (c.inner_half_x_mm + w)
@@ -145,15 +152,24 @@ def build_cradle(dims: PartDims) -> Solid:
     cuts += clamp_cut
     for vc in c.view_cuts:
         zs = sorted((vc.sign * vc.face_z_mm, vc.sign * VIEW_CUT_SIZE_MM))
-        cuts.append(
-            box(
-                (-VIEW_CUT_SIZE_MM, vc.y_start_mm, zs[0]),
-                (VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM, zs[1]),
-            )
+        cutter = box(
+            (-VIEW_CUT_SIZE_MM, vc.y_start_mm, zs[0]),
+            (VIEW_CUT_SIZE_MM, VIEW_CUT_SIZE_MM, zs[1]),
         )
+        keep = [strip_box(s) for s in seat.strips if (s.z_mm[0] + s.z_mm[1]) * vc.sign > 0]
+        cuts.append(cutter.cut(*keep) if keep else cutter)
+    if seat.tongue is not None:
+        cuts += tongue_cutters(seat.tongue)
+    if seat.lead_in_mm > 0:
+        cuts.append(
+            lead_in_cutter(seat.lead_in_mm, c.inner_half_x_mm, c.inner_half_z_mm, -c.length_mm)
+        )
+    if seat.relief is not None:
+        cuts.append(relief_box(seat.relief, -c.length_mm - hidden - 1.0))
     if c.label is not None:
         cuts.append(label_cutter(c.label))
     solid = cut_all(solid, cuts, "cradle cuts")
+    solid = fuse_all(solid, seat_domes(seat), "cradle seat pads")
     if not solid.is_valid:
         raise ValueError("cradle: invalid solid")
     solid.label = "cradle"
