@@ -32,6 +32,7 @@ def register(sub) -> None:
 
 def run(args) -> int:
     from adapter.design import resolve
+    from adapter.measurement_prediction import format_predicted, predicted_errors
     from adapter.optics_summary import closed_form_analysis, format_table, model_analysis
     from adapter.profile import load_profile
 
@@ -43,6 +44,7 @@ def run(args) -> int:
         "overrides": list(loaded.overrides),
         **closed_form_analysis(design),
         "model": model_analysis(design),
+        "predicted_measurement_error": predicted_errors(design),
     }
     folder = output_dir(args.out, loaded.name)
     target = folder / "analysis.json"
@@ -56,6 +58,7 @@ def run(args) -> int:
         print(json.dumps(result, indent=2, sort_keys=True))
     else:
         print(format_table(design.phone_name, result))
+        print("\n".join(format_predicted(result["predicted_measurement_error"])))
         print()
         for path in written:
             print(f"written: {path}")

@@ -1,0 +1,211 @@
+"""Calibration boards: the `--board` spec, the board's corners in its own frame and detection.
+
+Specs:
+- `chessboard:COLSxROWS:SQUARE_MM`: COLS x ROWS inner corners (the paper's board), squares of
+  SQUARE_MM. A chessboard decodes the same mirrored, so a wrong flip shows only as a bad fit.
+- `charuco:COLSxROWS:SQUARE_MM:MARKER_MM:DICT`: COLS x ROWS squares, ArUco markers of MARKER_MM
+  from dictionary DICT (for example DICT_5X5_100 or 5X5_100). Markers decode only the right
+  way round, so a wrong flip is detected (`detect` tries the other flip and says so).
+
+Corners are in mm in the board frame (z = 0, x along the columns, y along the rows).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import numpy as np
+
+from adapter.errors import ProfileError
+
+DEFAULT_BOARD = "chessboard:9x6:40"
+"""The simulator's and calibrate's default: 9 x 6 inner corners of 40 mm (a 400 x 280 mm board
+printed on A3 and mounted flat fits the common view of the paper's rig from about 1 m)."""
+
+MIN_CORNERS = 6
+"""Fewest corners of one view worth using (a homography needs 4; 6 leave a check)."""
+
+BOARD_MARGIN_SQUARES = 0.5
+"""White margin around the outer squares, in squares (the detectors need a light border)."""
+
+
+@dataclass(frozen=True)
+class BoardSpec:
+    """A parsed `--board` spec (see the module docstring)."""
+
+    kind: str
+    cols: int
+    rows: int
+    square_mm: float
+    marker_mm: float = 0.0
+    dictionary: str = ""
+
+    @property
+    def text(self) -> str:
+        size = f"{self.cols}x{self.rows}:{self.square_mm:g}"
+        if self.kind == "chessboard":
+            return f"chessboard:{size}"
+        return f"charuco:{size}:{self.marker_mm:g}:{self.dictionary}"
+
+    @property
+    def squares(self) -> tuple[int, int]:
+        """Squares along x and y."""
+        if self.kind == "chessboard":
+            return self.cols + 1, self.rows + 1
+        return self.cols, self.rows
+
+    def object_points(self) -> np.ndarray:
+        """(N, 3) corners in the board frame, in detection order (charuco: by corner id)."""
+        nx, ny = (
+            (self.cols, self.rows) if self.kind == "chessboard" else (self.cols - 1, self.rows - 1)
+        )
+        xs, ys = np.meshgrid(np.arange(1, nx + 1), np.arange(1, ny + 1))
+        pts = np.stack([xs.ravel(), ys.ravel(), np.zeros(xs.size)], axis=1) * self.square_mm
+        return pts
+
+    def extent_mm(self) -> tuple[float, float]:
+        """Board size with its margin (mm, along x and y)."""
+        sx, sy = self.squares
+        return (
+            (sx + 2 * BOARD_MARGIN_SQUARES) * self.square_mm,
+            (sy + 2 * BOARD_MARGIN_SQUARES) * self.square_mm,
+        )
+
+    def outline_mm(self) -> np.ndarray:
+        """(4, 3) corners of the board with its margin, board frame."""
+        m = BOARD_MARGIN_SQUARES * self.square_mm
+        sx, sy = self.squares
+        x0, y0, x1, y1 = -m, -m, sx * self.square_mm + m, sy * self.square_mm + m
+        return np.array([[x0, y0, 0], [x1, y0, 0], [x1, y1, 0], [x0, y1, 0]], float)
+
+
+_DIMS = re.compile(r"^(\d+)x(\d+)$")
+
+
+def _bad(spec: str, rule: str) -> ProfileError:
+    return ProfileError.single("--board", "", f"{spec!r}: {rule}")
+
+
+def _positive(spec: str, text: str, what: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise _bad(spec, f"{what} {text!r} is not a number") from None
+    if not (np.isfinite(value) and value > 0):
+        raise _bad(spec, f"{what} must be a positive number of mm")
+    return value
+
+
+def parse_board(spec: str) -> BoardSpec:
+    """Parse a `--board` spec. Raises ProfileError (one line, exit 2) naming what is wrong."""
+    parts = spec.strip().split(":")
+    kind = parts[0].lower()
+    shapes = {
+        "chessboard": "chessboard:COLSxROWS:SQUARE_MM",
+        "charuco": "charuco:COLSxROWS:SQUARE_MM:MARKER_MM:DICT",
+    }
+    if kind not in shapes:
+        raise _bad(
+            spec, f"unknown board kind {parts[0]!r}; expected {' or '.join(shapes.values())}"
+        )
+    want = 3 if kind == "chessboard" else 5
+    if len(parts) != want:
+        raise _bad(spec, f"expected {shapes[kind]}")
+    m = _DIMS.match(parts[1].lower())
+    if not m:
+        raise _bad(spec, f"size {parts[1]!r} must be COLSxROWS, for example 9x6")
+    cols, rows = int(m.group(1)), int(m.group(2))
+    low = 2 if kind == "chessboard" else 3
+    if cols < low or rows < low or cols * rows > 10000:
+        raise _bad(spec, f"{cols}x{rows}: need at least {low}x{low} and at most 10000 in all")
+    square = _positive(spec, parts[2], "SQUARE_MM")
+    if kind == "chessboard":
+        return BoardSpec(kind, cols, rows, square)
+    marker = _positive(spec, parts[3], "MARKER_MM")
+    if marker >= square:
+        raise _bad(spec, "MARKER_MM must be smaller than SQUARE_MM")
+    name = parts[4].upper()
+    name = name if name.startswith("DICT_") else "DICT_" + name
+    import cv2
+
+    if not hasattr(cv2.aruco, name):
+        raise _bad(spec, f"unknown ArUco dictionary {parts[4]!r} (for example DICT_5X5_100)")
+    board = BoardSpec(kind, cols, rows, square, marker, name)
+    needed = (cols * rows) // 2 + 1
+    size = cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, name)).bytesList.shape[0]
+    if size < needed:
+        raise _bad(spec, f"{name} has {size} markers; a {cols}x{rows} board needs {needed}")
+    return board
+
+
+def charuco_board(board: BoardSpec):
+    """The OpenCV CharucoBoard of a charuco spec."""
+    import cv2
+
+    dictionary = cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, board.dictionary))
+    return cv2.aruco.CharucoBoard(
+        (board.cols, board.rows), board.square_mm, board.marker_mm, dictionary
+    )
+
+
+def pattern_image(board: BoardSpec, px_per_mm: float) -> np.ndarray:
+    """The board's printed pattern with its margin (uint8, row 0 at board y = -margin)."""
+
+    w_mm, h_mm = board.extent_mm()
+    w, h = int(round(w_mm * px_per_mm)), int(round(h_mm * px_per_mm))
+    margin = int(round(BOARD_MARGIN_SQUARES * board.square_mm * px_per_mm))
+    if board.kind == "charuco":
+        return charuco_board(board).generateImage((w, h), marginSize=margin, borderBits=1)
+    y, x = np.mgrid[0:h, 0:w]
+    bx = np.floor(
+        ((x + 0.5) / px_per_mm - BOARD_MARGIN_SQUARES * board.square_mm) / board.square_mm
+    )
+    by = np.floor(
+        ((y + 0.5) / px_per_mm - BOARD_MARGIN_SQUARES * board.square_mm) / board.square_mm
+    )
+    sx, sy = board.squares
+    inside = (bx >= 0) & (by >= 0) & (bx < sx) & (by < sy)
+    return np.where(inside & ((bx + by) % 2 == 0), 0, 255).astype(np.uint8)
+
+
+@dataclass(frozen=True)
+class Detection:
+    """One view's corners: pixels (N, 2) of the image as given, the board corners (N, 3, mm) they
+    match, and the corner ids (indices into `BoardSpec.object_points`)."""
+
+    image_px: np.ndarray
+    object_mm: np.ndarray
+    ids: np.ndarray
+
+
+def detect(board: BoardSpec, gray: np.ndarray) -> Detection | None:
+    """Find the board in a grey image (uint8, already flipped to the proper view); None if it
+    is not there (fewer than `MIN_CORNERS` corners)."""
+    import cv2
+
+    obj = board.object_points()
+    if board.kind == "chessboard":
+        flags = cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_EXHAUSTIVE | cv2.CALIB_CB_ACCURACY
+        ok, corners = cv2.findChessboardCornersSB(gray, (board.cols, board.rows), flags=flags)
+        if not ok:
+            return None
+        px = corners.reshape(-1, 2).astype(float)
+        return Detection(px, obj, np.arange(len(obj)))
+    detector = cv2.aruco.CharucoDetector(charuco_board(board))
+    corners, ids, _, _ = detector.detectBoard(gray)
+    if ids is None or len(ids) < MIN_CORNERS:
+        return None
+    ids = ids.ravel().astype(int)
+    return Detection(corners.reshape(-1, 2).astype(float), obj[ids], ids)
+
+
+def markers_found(board: BoardSpec, gray: np.ndarray) -> int:
+    """How many ArUco markers of a charuco board decode in `gray` (0 for a chessboard)."""
+    if board.kind != "charuco":
+        return 0
+    import cv2
+
+    dictionary = cv2.aruco.getPredefinedDictionary(getattr(cv2.aruco, board.dictionary))
+    _, ids, _ = cv2.aruco.ArucoDetector(dictionary).detectMarkers(gray)
+    return 0 if ids is None else len(ids)
