@@ -17,7 +17,19 @@ import sys
 
 from adapter.errors import EXIT_BAD_INPUT, EXIT_CHECK_FAILED, CheckFailed, ProfileError
 
-COMMANDS = ("build", "check", "coupon", "analyze", "optimize", "schema", "phones", "new-phone")
+COMMANDS = (
+    "build",
+    "check",
+    "coupon",
+    "analyze",
+    "optimize",
+    "schema",
+    "phones",
+    "new-phone",
+    "simulate",
+    "calibrate",
+    "measure",
+)
 
 EPILOG = """examples:
   python -m adapter analyze phones/mi_a2.yaml

@@ -2,7 +2,7 @@
 standing figure, with their ground truth (the `simulate` command's logic).
 
 The rig is given (the designed one, or the one read off the built arms by the command); the
-adapter's and the phone's meshes come in as a `blocker` (`analysis.render`). Images are at
+adapter's and the phone's meshes come in as an `overlay_maker` (`analysis.render`). Images are at
 `scale` times the profile's image size (the size is `round(width_px * scale)` x
 `round(height_px * scale)`, intrinsics from the same FOV), in the sensor's orientation, as the
 phone saves them (no flip). Ground truth is in the phone frame and in the back virtual camera's
@@ -16,11 +16,12 @@ import numpy as np
 from adapter.calibration.boards import BOARD_MARGIN_SQUARES, BoardSpec, pattern_image
 from adapter.design import CAMERA_NAMES, ResolvedDesign
 from adapter.measurement_prediction import subject_pose
+from adapter.optics import subject_direction
 from analysis.body import BODY_25, figure_capsules, segment_lengths_mm, standing_keypoints
 from analysis.measurement_error import placed_keypoints
 from analysis.model import evaluate
 from analysis.pinhole import Camera, flip_x
-from analysis.render import Blocker, Board, Scene, render
+from analysis.render import Board, OverlayMaker, Scene, render
 from analysis.scenes import board_poses
 from analysis.stereo import Intrinsics
 from analysis.views import rig_views
@@ -65,11 +66,17 @@ def simulate(
     seed: int,
     scale: float,
     supersample: int,
-    blocker: Blocker | None = None,
+    overlay_maker: OverlayMaker | None = None,
 ) -> tuple[dict[str, np.ndarray], dict]:
     """({relative image path: RGB image}, ground truth JSON). Raises ValueError if the board
     does not fit in the common view."""
     cams = scaled_cameras(design, rig, scale)
+    overlays = {
+        n: None
+        if overlay_maker is None
+        else overlay_maker(n, c["k"], c["real"].camera2phone, c["size"])
+        for n, c in cams.items()
+    }
     views = rig_views(rig)
     up = design.cameras["front"].axis  # the phone lies flat, its normal up (the paper's rig)
     margin = BOARD_MARGIN_SQUARES * board.square_mm
@@ -99,14 +106,14 @@ def simulate(
             c = cams[n]
             img, _ = render(
                 c["k"], c["real"].camera2phone, c["size"], c["mirror"], scene,
-                supersample=supersample, blocker=blocker,
+                supersample=supersample, overlay=overlays[n],
             )  # fmt: skip
             images[f"pairs/{name}_{n}.png"] = img
             px, vis = raw_pixels(c, corners)
             entry[f"corners_{n}_px"] = _round(px, 4)
             entry[f"corners_{n}_visible"] = bool(vis.all())
         truth["pairs"][name] = entry
-    d_min = evaluate(rig).d_min_m
+    d_min = evaluate(rig, subject_direction(design)).d_min_m
     if d_min is not None:
         h_mm = design.targets.subject_height_m * 1000
         pose = subject_pose(design, d_min, rig)
@@ -129,7 +136,7 @@ def simulate(
             c = cams[n]
             img, _ = render(
                 c["k"], c["real"].camera2phone, c["size"], c["mirror"], scene,
-                supersample=supersample, blocker=blocker,
+                supersample=supersample, overlay=overlays[n],
             )  # fmt: skip
             images[f"figure/figure_{n}.png"] = img
             px, vis = raw_pixels(c, pts)

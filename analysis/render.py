@@ -34,8 +34,12 @@ ADAPTER_GREY = 150.0
 CHUNK_RAYS = 400_000
 """Rays traced at once (bounds the memory: about 100 bytes a ray)."""
 
-Blocker = Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
-"""blocker(origins (N, 3), directions (N, 3)) -> (hit (N,) bool, facing (N,) in [0, 1])."""
+Overlay = tuple[np.ndarray, np.ndarray]
+"""(blocked (H, W) bool, facing (H, W) in [0, 1]): which pixels' direct rays hit the adapter or
+the phone first, and how squarely (for flat shading); made once per camera by the caller."""
+
+OverlayMaker = Callable[[str, np.ndarray, np.ndarray, tuple[int, int]], Overlay]
+"""overlay_maker(camera name, K, camera2world, (width, height)) -> Overlay."""
 
 
 @dataclass(frozen=True)
@@ -189,15 +193,16 @@ def render(
     scene: Scene,
     *,
     supersample: int = 1,
-    blocker: Blocker | None = None,
+    overlay: Overlay | None = None,
     start_mm: float = 0.5,
 ) -> tuple[np.ndarray, np.ndarray]:
     """(image (H, W, 3) uint8, through-mirror fraction (H, W) in [0, 1]) of one real camera.
 
     Every pixel's centre ray is traced; pixels next to a board, the figure or the mirror's
     edge are traced again with `supersample` x `supersample` rays and averaged (anti-aliased
-    edges, for sub-pixel corners). `blocker` is asked only about pixel centres that miss the
-    clear aperture (the gate checks that nothing blocks the mirror's rays). Rays start
+    edges, for sub-pixel corners). `overlay` greys the pixels whose centres miss the clear
+    aperture and hit the adapter or the phone (the gate checks that nothing blocks the mirror's
+    rays). Rays start
     `start_mm` in front of the lens (its own rim belongs to the camera)."""
     w, h = size
     vv, uu = np.mgrid[0:h, 0:w]
@@ -221,12 +226,10 @@ def render(
             rgb[sel], through[sel], _ = _trace(
                 k, camera2world, u[sel], v[sel], mirror, scene, supersample, start_mm
             )
-    if blocker is not None:
-        missed = np.flatnonzero(through < 0.5)
-        if len(missed):
-            origin, dirs = pixel_rays(k, camera2world, u[missed], v[missed], 1)
-            blocked, facing = blocker(origin + start_mm * dirs, dirs)
-            rgb[missed[blocked]] = ADAPTER_GREY * (0.45 + 0.55 * facing[blocked, None])
+    if overlay is not None:
+        blocked, facing = overlay[0].ravel(), overlay[1].ravel()
+        sel = np.flatnonzero((through < 0.5) & blocked)
+        rgb[sel] = ADAPTER_GREY * (0.45 + 0.55 * facing[sel, None])
     image = np.clip(np.rint(rgb), 0, 255).astype(np.uint8).reshape(h, w, 3)
     return image, through.reshape(h, w)
 
