@@ -1,0 +1,89 @@
+"""Projection, triangulation, the body model and the predicted measurement error (no CAD)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from adapter.calibration.predicted import design_pair, mirror_dihedral_deg
+from adapter.design import resolve
+from adapter.measurement_prediction import predicted_errors, virtual_cameras
+from adapter.profile import load_profile
+from analysis.body import (
+    BODY_25,
+    PAPER_PERSON_CM,
+    PAPER_SEGMENT,
+    segment_lengths_mm,
+    standing_keypoints,
+)
+from analysis.measurement_error import segment_errors
+from analysis.pinhole import Camera, flip_x, pose_from_rt, rotation_about, triangulate
+from tests.conftest import MI_A2, ROOT
+
+
+def _pair():
+    k = np.array([[800.0, 0, 320], [0, 800.0, 240], [0, 0, 1]])
+    r = rotation_about(np.array([0.0, 1.0, 0.0]), math.radians(-3))
+    cam2 = Camera(k, pose_from_rt(r, np.array([-60.0, 0, 0])), 640, 480)
+    return Camera(k, np.eye(4), 640, 480), cam2
+
+
+def test_triangulation_inverts_projection():
+    c1, c2 = _pair()
+    rng = np.random.default_rng(1)
+    pts = rng.uniform([-500, -400, 1500], [500, 400, 4000], (50, 3))
+    got = triangulate(c1.projection(), c2.projection(), c1.project(pts), c2.project(pts))
+    assert np.allclose(got, pts, atol=1e-6 * 4000)
+    assert np.all(np.isnan(triangulate(c1.projection(), c2.projection(),
+                                       np.full((2, 2), np.nan), c2.project(pts[:2]))))  # fmt: skip
+
+
+def test_flip_is_an_involution():
+    uv = np.array([[0.0, 1.0], [639.0, 5.0], [100.25, 3.0]])
+    assert np.allclose(flip_x(flip_x(uv, 640), 640), uv)
+    assert flip_x(uv, 640)[0, 0] == 639.0
+
+
+def test_body_model_has_the_papers_lengths():
+    lengths = segment_lengths_mm(standing_keypoints(1800.0))
+    for seg, mm in lengths.items():
+        assert mm / 10 == pytest.approx(PAPER_PERSON_CM[PAPER_SEGMENT[seg]], abs=1e-9)
+    tall = segment_lengths_mm(standing_keypoints(1900.0))
+    assert tall["upper_leg_left"] / lengths["upper_leg_left"] == pytest.approx(1900 / 1800)
+    assert len(standing_keypoints(1700.0)) == len(BODY_25) == 25
+
+
+def test_monte_carlo_error_scales_with_noise_and_vanishes_without_it():
+    c1, c2 = _pair()
+    pts = np.array([standing_keypoints(1800.0)[n] for n in BODY_25])
+    pts = pts[:, [0, 2, 1]] * [1, -1, 1] + [0, 900, 3000]  # upright in front of the cameras
+    zero = segment_errors(c1, c2, pts, 0.0, 10, 0)
+    assert all(abs(e.rms_mm) < 1e-6 for e in zero.values())
+    one = segment_errors(c1, c2, pts, 0.02, 4000, 0)
+    two = segment_errors(c1, c2, pts, 0.04, 4000, 0)  # small: linear
+    for n in one:  # depth errors enter a length across the view at second order: not linear
+        assert one[n].rms_mm < two[n].rms_mm < 4.5 * one[n].rms_mm
+    assert segment_errors(c1, c2, pts, 1.0, 200, 7) == segment_errors(c1, c2, pts, 1.0, 200, 7)
+
+
+def test_predicted_error_grows_with_distance_and_shrinks_with_the_optimized_design():
+    paper = predicted_errors(resolve(load_profile(str(MI_A2), [])), trials=400)
+    opt = resolve(load_profile(str(ROOT / "phones" / "mi_a2_optimized.yaml"), []))
+    better = predicted_errors(opt, trials=400)
+    assert paper["at"]["d_min"]["distance_m"] < paper["at"]["working_distance"]["distance_m"]
+    assert paper["at"]["d_min"]["mean_abs_cm"] < paper["at"]["working_distance"]["mean_abs_cm"]
+    # larger baseline and a nearer d_min: the optimized Mi A2 measures far better at its d_min
+    assert better["at"]["d_min"]["mean_abs_cm"] < 0.2 * paper["at"]["d_min"]["mean_abs_cm"]
+    assert set(paper["at"]["d_min"]["segments"]) == set(PAPER_SEGMENT)
+
+
+def test_dihedral_from_the_relative_rotation_is_the_mirrors_angle():
+    for angle in (50.0, 55.0):
+        design = resolve(load_profile(str(MI_A2), [f"design.mirror.angle_deg={angle}"]))
+        n1, n2 = (design.mirrors[n].normal for n in ("front", "back"))
+        want = math.degrees(math.acos(abs(float(n1 @ n2))))
+        assert mirror_dihedral_deg(design, design_pair(design).rotation) == pytest.approx(want)
+    cams = virtual_cameras(design)
+    assert np.linalg.det(cams["back"].camera2world[:3, :3]) == pytest.approx(1.0)

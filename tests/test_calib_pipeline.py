@@ -1,0 +1,196 @@
+"""Calibrate and measure on simulated images of the paper's design (no CAD: the designed rig,
+rendered in numpy), and their bad input. Small images, seeded."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from adapter.calibration.boards import parse_board
+from adapter.design import resolve
+from adapter.errors import ProfileError
+from adapter.optics import design_rig
+from adapter.profile import load_profile
+from adapter.simulation import openpose_json, simulate
+from tests.conftest import MI_A2, ROOT, run_cli
+
+SCALE = 0.15
+PAIRS = 6
+
+
+@pytest.fixture(scope="module")
+def sim(tmp_path_factory):
+    """Simulated pairs and figure of the Mi A2 written as a user's folder, once per module."""
+    loaded = load_profile(str(MI_A2), [])
+    design = resolve(loaded)
+    board = parse_board("chessboard:9x6:40")
+    images, truth = simulate(design, design_rig(design), board, PAIRS, 3, SCALE, 3)
+    root = tmp_path_factory.mktemp("sim")
+    for rel, img in images.items():
+        (root / rel).parent.mkdir(parents=True, exist_ok=True)
+        Image.fromarray(img).save(root / rel)
+    fig = truth["figure"]
+    for n in ("front", "back"):
+        data = openpose_json(fig[f"keypoints_{n}_px"], fig[f"keypoints_{n}_visible"])
+        (root / "figure" / f"{n}.json").write_text(json.dumps(data))
+    return root, truth, design
+
+
+@pytest.fixture(scope="module")
+def calibrated(sim, tmp_path_factory):
+    root, truth, _ = sim
+    out = tmp_path_factory.mktemp("out")
+    r = run_cli("calibrate", str(MI_A2), str(root / "pairs"), "--out", str(out))
+    assert r.returncode == 0, r.stderr
+    return out / "mi_a2.calibration", r
+
+
+def test_ground_truth_corners_are_where_the_detector_finds_them(sim):
+    """The renderer and the ground-truth projection agree to a fraction of a pixel."""
+    import cv2
+
+    from adapter.calibration.boards import detect
+
+    root, truth, _ = sim
+    board = parse_board(truth["board"])
+    name = "pair01"
+    for cam in ("back", "front"):
+        gray = np.asarray(Image.open(root / "pairs" / f"{name}_{cam}.png").convert("L"))
+        det = detect(board, np.ascontiguousarray(gray[:, ::-1]))
+        assert det is not None
+        true = np.array(truth["pairs"][name][f"corners_{cam}_px"])
+        true[:, 0] = gray.shape[1] - 1 - true[:, 0]
+        err = min(np.abs(det.image_px - true).max(), np.abs(det.image_px[::-1] - true).max())
+        assert err < 0.6, (cam, err)
+        assert cv2 is not None
+
+
+def test_calibration_recovers_the_design_noise_free(calibrated):
+    folder, _ = calibrated
+    cal = json.loads((folder / "calibration.json").read_text())
+    vs = cal["vs_design"]
+    assert abs(vs["baseline_mm"]["measured"] - vs["baseline_mm"]["design"]) < 0.5
+    axes = vs["virtual_axes_angle_deg"]
+    assert abs(axes["measured"] - axes["design"]) < 0.1
+    assert abs(vs["mirror_dihedral_deg"]["measured"] - vs["mirror_dihedral_deg"]["design"]) < 0.1
+    est = vs["equal_mirrors_estimate"]
+    assert abs(est["angle_deg"] - 55) < 0.2 and abs(est["distance_mm"] - 25) < 1.0
+    assert cal["rms_px"] < 0.5
+    assert sorted(cal["per_pair_rms_px"]) == sorted(cal["plane_distance_mm"])
+    assert len(cal["pairs_used"]) == PAIRS
+    assert (folder / "reprojection_errors.png").stat().st_size > 1000
+
+
+def test_stereo_calibration_yml_reads_with_opencv(calibrated, sim):
+    import cv2
+
+    folder, _ = calibrated
+    _, truth, _ = sim
+    fs = cv2.FileStorage(str(folder / "stereo_calibration.yml"), cv2.FILE_STORAGE_READ)
+    t = fs.getNode("T").mat().ravel()
+    r = fs.getNode("R").mat()
+    assert np.allclose(r.T @ r, np.eye(3), atol=1e-9)
+    assert fs.getNode("camera_1").string() == "back"
+    assert int(fs.getNode("image_width_1").real()) == truth["image_size_px"]["back"][0]
+    assert fs.getNode("profile_sha256").string() == load_profile(str(MI_A2), []).digest()
+    e, f = fs.getNode("E").mat(), fs.getNode("F").mat()
+    assert e.shape == f.shape == (3, 3)
+    assert 40 < np.linalg.norm(t) < 50
+    fs.release()
+
+
+def test_measure_recovers_the_figure(calibrated, sim, tmp_path):
+    folder, _ = calibrated
+    root, truth, _ = sim
+    r = run_cli(
+        "measure", str(MI_A2), "--calibration", str(folder / "stereo_calibration.yml"),
+        "--front", str(root / "figure" / "front.json"), "--back", str(root / "figure" / "back.json"),
+        "--keypoint-noise-px", "0.3", "--out", str(tmp_path),
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    m = json.loads((tmp_path / "mi_a2.measure" / "measure.json").read_text())
+    true = truth["figure"]["segments_cm"]
+    errs = [abs(s["length_cm"] - true[n]) for n, s in m["segments_cm"].items()]
+    # noise-free keypoints: only the calibration's own error (sub-pixel at a 0.15 scale)
+    assert np.mean(errs) < 3.0, errs
+    pts = np.array(truth["figure"]["keypoints_back_mm"])
+    got = np.array([m["keypoints_3d_mm"][k] for k in truth["figure"]["keypoints"]])
+    assert np.median(np.linalg.norm(got - pts, axis=1)) < 0.03 * np.median(pts[:, 2])
+    assert all(s["uncertainty_cm"] > 0 for s in m["segments_cm"].values())
+
+
+def _write_kp(path, count):
+    path.write_text(json.dumps({"people": [{"pose_keypoints_2d": [1.0] * (3 * count)}]}))
+
+
+@pytest.mark.parametrize(
+    "case, needle",
+    [
+        ("wrong_length", "75 values"),
+        ("other_phone", "not of"),
+        ("missing_file", "no such keypoint file"),
+    ],
+)
+def test_measure_bad_input_exits_2_and_writes_nothing(calibrated, tmp_path, case, needle):
+    folder, _ = calibrated
+    cal = folder / "stereo_calibration.yml"
+    front, back = tmp_path / "f.json", tmp_path / "b.json"
+    _write_kp(front, 25)
+    _write_kp(back, 24 if case == "wrong_length" else 25)
+    profile = str(ROOT / "phones" / "google_pixel_7.yaml") if case == "other_phone" else str(MI_A2)
+    if case == "missing_file":
+        back.unlink()
+    out = tmp_path / "out"
+    r = run_cli("measure", profile, "--calibration", str(cal), "--front", str(front),
+                "--back", str(back), "--out", str(out))  # fmt: skip
+    assert r.returncode == 2, r.stderr
+    assert needle in r.stderr and "Traceback" not in r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_calibrate_bad_input(sim, tmp_path):
+    root, _, _ = sim
+    out = tmp_path / "out"
+    # a wrong board spec
+    r = run_cli(
+        "calibrate", str(MI_A2), str(root / "pairs"), "--board", "chess:9x6", "--out", str(out)
+    )
+    assert r.returncode == 2 and "unknown board kind" in r.stderr
+    # a missing partner, an unreadable image
+    bad = tmp_path / "bad"
+    bad.mkdir()
+    for p in sorted((root / "pairs").iterdir())[:4]:
+        (bad / p.name).write_bytes(p.read_bytes())
+    (bad / "lonely_front.png").write_bytes((root / "pairs" / "pair01_front.png").read_bytes())
+    r = run_cli("calibrate", str(MI_A2), str(bad), "--out", str(out))
+    assert r.returncode == 2 and "lonely_back" in r.stderr
+    (bad / "lonely_back.png").write_bytes(b"not a png")
+    r = run_cli("calibrate", str(MI_A2), str(bad), "--out", str(out))
+    assert r.returncode == 2 and "cannot read the image" in r.stderr
+    # too few pairs (two), a pair whose board is missing in one view named and skipped
+    (bad / "lonely_front.png").unlink()
+    (bad / "lonely_back.png").unlink()
+    r = run_cli("calibrate", str(MI_A2), str(bad), "--out", str(out))
+    assert r.returncode == 2 and "at least 3" in r.stderr
+    assert not out.exists()
+
+
+def test_board_specs():
+    b = parse_board("charuco:8x6:40:30:5X5_100")
+    assert b.dictionary == "DICT_5X5_100" and b.object_points().shape == (35, 3)
+    assert parse_board("chessboard:9x6:25").object_points().shape == (54, 3)
+    for spec, rule in [
+        ("chessboard:9x6", "expected chessboard"),
+        ("chessboard:9by6:25", "COLSxROWS"),
+        ("chessboard:9x6:-1", "positive"),
+        ("charuco:8x6:40:50:5X5_100", "smaller than SQUARE_MM"),
+        ("charuco:8x6:40:30:NOPE", "unknown ArUco dictionary"),
+        ("charuco:30x30:40:30:4X4_50", "needs"),
+    ]:
+        with pytest.raises(ProfileError) as exc:
+            parse_board(spec)
+        assert rule in str(exc.value)
