@@ -84,16 +84,28 @@ def predicted_errors(
         "at": {},
     }
     for label, d in distances.items():
-        pts = placed_keypoints(subject_pose(design, d, rig), h_mm)
+        try:
+            pose = subject_pose(design, d, rig)
+        except ValueError as exc:  # no stereo frame: nothing to predict, said in words
+            out["reason"] = str(exc)
+            break
+        pts = placed_keypoints(pose, h_mm)
         errs = segment_errors(cams["back"], cams["front"], pts, noise_px, trials, seed)
         out["at"][label] = {
             "distance_m": round(float(d), 4),
-            "mean_abs_cm": round(mean_abs_cm(errs), 3),
+            "mean_abs_cm": _finite(mean_abs_cm(errs)),
+            "segments_out_of_view": sorted(
+                n for n, e in errs.items() if not np.isfinite(e.mean_abs_mm)
+            ),
             "segments": {
                 n: {**e.as_dict_cm(), "paper_column": PAPER_SEGMENT[n]} for n, e in errs.items()
             },
         }
     return out
+
+
+def _finite(x: float) -> float | None:
+    return round(float(x), 3) if np.isfinite(x) else None
 
 
 def format_predicted(pred: dict) -> list[str]:
@@ -103,10 +115,19 @@ def format_predicted(pred: dict) -> list[str]:
         f"{pred['trials']} seeded trials; paper's measured mean: 2.1 cm)"
     ]
     for label, at in pred["at"].items():
-        segs = at["segments"]
+        segs = {n: s for n, s in at["segments"].items() if s["rms_cm"] is not None}
+        where = f"  at {label.replace('_', ' ')} {at['distance_m']:.2f} m"
+        if not segs:
+            lines.append(f"{where}: the figure is not in both views")
+            continue
         worst = max(segs, key=lambda n: segs[n]["rms_cm"])
         lines.append(
-            f"  at {label.replace('_', ' ')} {at['distance_m']:.2f} m: mean |error| "
-            f"{at['mean_abs_cm']:.2f} cm, worst {worst} rms {segs[worst]['rms_cm']:.2f} cm"
+            f"{where}: mean |error| {at['mean_abs_cm']:.2f} cm, worst {worst} rms "
+            f"{segs[worst]['rms_cm']:.2f} cm"
+            + (
+                f" ({len(at['segments_out_of_view'])} out of view)"
+                if at["segments_out_of_view"]
+                else ""
+            )
         )
     return lines

@@ -48,14 +48,16 @@ class SegmentError:
     rms_mm: float
     mean_abs_mm: float
 
-    def as_dict_cm(self) -> dict[str, float]:
+    def as_dict_cm(self) -> dict[str, float | None]:
+        """In cm, JSON-ready: None where a keypoint is outside a view (NaN)."""
         return {
-            "true_cm": round(self.true_mm / 10, 3),
-            "bias_cm": round(self.bias_mm / 10, 3),
-            "std_cm": round(self.std_mm / 10, 3),
-            "rms_cm": round(self.rms_mm / 10, 3),
-            "mean_abs_cm": round(self.mean_abs_mm / 10, 3),
+            f"{k}_cm": _cm(getattr(self, f"{k}_mm"))
+            for k in ("true", "bias", "std", "rms", "mean_abs")
         }
+
+
+def _cm(mm: float) -> float | None:
+    return round(mm / 10, 3) if np.isfinite(mm) else None
 
 
 def segment_errors(

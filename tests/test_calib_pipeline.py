@@ -107,7 +107,8 @@ def test_measure_recovers_the_figure(calibrated, sim, tmp_path):
     root, truth, _ = sim
     r = run_cli(
         "measure", str(MI_A2), "--calibration", str(folder / "stereo_calibration.yml"),
-        "--front", str(root / "figure" / "front.json"), "--back", str(root / "figure" / "back.json"),
+        "--front", str(root / "figure" / "front.json"),
+        "--back", str(root / "figure" / "back.json"),
         "--keypoint-noise-px", "0.3", "--out", str(tmp_path),
     )  # fmt: skip
     assert r.returncode == 0, r.stderr

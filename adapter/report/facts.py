@@ -16,6 +16,7 @@ import numpy as np
 
 from adapter import __version__
 from adapter.design import CAMERA_NAMES, ResolvedDesign
+from adapter.measurement_prediction import predicted_errors
 from adapter.optics_summary import closed_form_analysis
 from adapter.profile.loader import LoadedProfile
 from adapter.profile.summary import estimated_fields, estimated_pct
@@ -191,6 +192,7 @@ def collect(
         "parts": cad["parts"],
         "bom": bom(design, volumes),
         "stereo_pair": stereo,
+        "predicted_measurement_error": predicted_errors(design),
         "files_sha256": files,
         "versions": versions(),
         "build_date": build_date(),

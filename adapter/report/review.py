@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from adapter.gate.occlusion import RAY_PITCH_MM
 from adapter.report.document import Document, Figure, Paragraph, Section, Table
+from adapter.report.measurement import measurement_section
 
 
 def _f(x, digits=3, unit="") -> str:
@@ -293,6 +294,7 @@ def review_document(facts: dict, figures: dict[str, Figure]) -> Document:
             _parts(facts, figures),
             _bom(facts),
             _stereo(facts),
+            measurement_section(facts),
             _profile(facts),
             _versions(facts),
         ),
