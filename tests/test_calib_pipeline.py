@@ -195,3 +195,45 @@ def test_board_specs():
         with pytest.raises(ProfileError) as exc:
             parse_board(spec)
         assert rule in str(exc.value)
+
+
+def test_charuco_markers_catch_an_app_that_mirrors_its_front_images(tmp_path):
+    """A front camera app that saves mirrored images: the markers decode only unflipped, so
+    that view is not flipped again, and the calibration still finds the design."""
+    from adapter.calibration.run import run_calibration
+
+    loaded = load_profile(str(MI_A2), [])
+    design = resolve(loaded)
+    board = parse_board("charuco:8x6:50:37:DICT_5X5_100")
+    images, _ = simulate(design, design_rig(design), board, 4, 2, SCALE, 3)
+    (tmp_path / "pairs").mkdir()
+    for rel, img in images.items():
+        if rel.startswith("pairs/"):
+            img = img[:, ::-1] if rel.endswith("_front.png") else img
+            Image.fromarray(np.ascontiguousarray(img)).save(tmp_path / rel)
+    out = run_calibration(
+        loaded, lambda extra: load_profile(str(MI_A2), extra), tmp_path / "pairs", board,
+        tmp_path / "cal",
+    )  # fmt: skip
+    assert (
+        out["flips"]["front"]["axis"] == "none"
+        and "already mirrored" in out["flips"]["front"]["why"]
+    )
+    assert out["flips"]["back"]["axis"] == "x"
+    vs = out["vs_design"]
+    assert abs(vs["baseline_mm"]["measured"] - vs["baseline_mm"]["design"]) < 3.0
+    assert abs(vs["mirror_dihedral_deg"]["measured"] - vs["mirror_dihedral_deg"]["design"]) < 0.5
+
+
+def test_exif_orientation_is_applied_and_reported(tmp_path):
+    from adapter.calibration.images import load_image
+
+    upright = np.zeros((30, 40), np.uint8)
+    upright[:5, :5] = 255  # a white top-left corner
+    im = Image.fromarray(upright[::-1, ::-1].copy())  # stored rotated by 180 deg
+    exif = Image.Exif()
+    exif[0x0112] = 3
+    im.save(tmp_path / "x.jpg", exif=exif, quality=100)
+    got = load_image(tmp_path / "x.jpg")
+    assert got.orientation_applied == "rotated 180 deg"
+    assert got.gray[:5, :5].mean() > 200 and got.gray[-5:, -5:].mean() < 50

@@ -177,6 +177,8 @@ class Detection:
     image_px: np.ndarray
     object_mm: np.ndarray
     ids: np.ndarray
+    two_orders: bool = False
+    """True for a chessboard: its corners may come back in either of two orders."""
 
 
 def detect(board: BoardSpec, gray: np.ndarray) -> Detection | None:
@@ -191,7 +193,7 @@ def detect(board: BoardSpec, gray: np.ndarray) -> Detection | None:
         if not ok:
             return None
         px = corners.reshape(-1, 2).astype(float)
-        return Detection(px, obj, np.arange(len(obj)))
+        return Detection(px, obj, np.arange(len(obj)), two_orders=True)
     detector = cv2.aruco.CharucoDetector(charuco_board(board))
     corners, ids, _, _ = detector.detectBoard(gray)
     if ids is None or len(ids) < MIN_CORNERS:

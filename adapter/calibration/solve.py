@@ -120,12 +120,16 @@ def match_order(
 ) -> Detection:
     """The front detection with its corners in the order that matches the back one. A
     chessboard's corners come back in either of two orders (its 180 deg symmetry); the one whose
-    board pose agrees with the predicted pair (x2 = R0 x1 + T0) is kept."""
+    board pose agrees with the predicted pair (x2 = R0 x1 + T0) is kept. Charuco corners carry
+    their ids and come back as they are."""
+    if not front.two_orders:
+        return front
     obj, px_b, _ = _common(back, front)
     rb, tb = _pose(Detection(px_b, obj, np.arange(len(obj))), k["back"], d["back"])
     expected = (r0 @ (rb @ obj.T + tb[:, None])).T + t0
     best, best_err = front, math.inf
-    for cand in (front, Detection(front.image_px[::-1].copy(), front.object_mm, front.ids)):
+    flipped = Detection(front.image_px[::-1].copy(), front.object_mm, front.ids, True)
+    for cand in (front, flipped):
         rf, tf = _pose(cand, k["front"], d["front"])
         err = float(np.mean(np.linalg.norm((rf @ cand.object_mm.T).T + tf - expected, axis=1)))
         if err < best_err:
