@@ -48,8 +48,8 @@ def one(profile: str, args, corner_noise: float, work: Path, images=None) -> dic
         maker = None
         if args.cad:
             from adapter.cad.assembly import build_parts, tessellate_all
-            from adapter.commands.simulate import mesh_overlay_maker
             from adapter.gate.poses import built_rig
+            from adapter.simulation import mesh_overlay_maker
 
             built = build_parts(design)
             tessellate_all(built)

@@ -55,48 +55,6 @@ def register(sub) -> None:
     p.set_defaults(run=run)
 
 
-NEAR_MM = 0.5
-"""Triangles closer to a lens than this are not drawn (its own rim belongs to the camera)."""
-
-
-def mesh_overlay_maker(meshes: dict):
-    """An `analysis.render.OverlayMaker` over the placed meshes: every triangle projected by the
-    real pinhole camera and filled far to near (painter's order), shaded by how squarely it
-    faces the camera. Triangles reaching behind the lens are left out."""
-    import cv2
-    import numpy as np
-    import trimesh
-
-    mesh = trimesh.util.concatenate(list(meshes.values()))
-    tris = mesh.triangles
-    normals = mesh.face_normals
-
-    def make(name, k, camera2world, size):
-        w, h = size
-        r, c = camera2world[:3, :3], camera2world[:3, 3]
-        cam = (tris - c) @ r
-        z = cam[..., 2]
-        keep = np.all(z > NEAR_MM, axis=1)
-        uv = cam[keep, :, :2] / z[keep, :, None] * [k[0, 0], k[1, 1]] + k[:2, 2]
-        centre = tris[keep].mean(axis=1) - c
-        facing = np.abs(np.einsum("ij,ij->i", normals[keep], centre))
-        facing /= np.maximum(np.linalg.norm(centre, axis=1), 1e-9)
-        depth = z[keep].mean(axis=1)
-        order = np.argsort(-depth)
-        shade = np.zeros((h, w), np.uint8)
-        mask = np.zeros((h, w), np.uint8)
-        shift = 4  # sub-pixel vertices for fillPoly (1/16 px)
-        pts = np.rint(uv * (1 << shift)).astype(np.int64)
-        inside = np.all(np.abs(pts) < (1 << 28), axis=(1, 2))
-        for i in order[inside[order]]:
-            val = int(1 + 254 * facing[i])
-            cv2.fillPoly(shade, [pts[i].astype(np.int32)], val, lineType=cv2.LINE_8, shift=shift)
-            cv2.fillPoly(mask, [pts[i].astype(np.int32)], 1, lineType=cv2.LINE_8, shift=shift)
-        return mask.astype(bool), (shade.astype(float) - 1) / 254
-
-    return make
-
-
 def run(args) -> int:
     import json
 
@@ -107,7 +65,7 @@ def run(args) -> int:
     from adapter.errors import ProfileError
     from adapter.outputs import staged_dir
     from adapter.profile import load_profile
-    from adapter.simulation import openpose_json, simulate
+    from adapter.simulation import mesh_overlay_maker, openpose_json, simulate
 
     loaded = load_profile(args.profile, args.overrides)
     design = resolve(loaded)
