@@ -87,3 +87,17 @@ def test_dihedral_from_the_relative_rotation_is_the_mirrors_angle():
         assert mirror_dihedral_deg(design, design_pair(design).rotation) == pytest.approx(want)
     cams = virtual_cameras(design)
     assert np.linalg.det(cams["back"].camera2world[:3, :3]) == pytest.approx(1.0)
+
+
+def test_calibrate_measure_and_the_prediction_do_not_import_the_cad():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, adapter.calibration.run, adapter.calibration.keypoints, adapter.simulation, "
+        "adapter.measurement_prediction, adapter.report.measurement, adapter.commands.calibrate, "
+        "adapter.commands.measure, adapter.commands.simulate; "
+        "assert 'build123d' not in sys.modules and 'OCP' not in sys.modules, 'CAD imported'"
+    )
+    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
