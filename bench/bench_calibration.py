@@ -73,12 +73,16 @@ def one(profile: str, args, corner_noise: float, work: Path, images=None) -> dic
     stored = read_calibration(target / "stereo_calibration.yml", loaded.name, loaded.digest())
     fig = truth["figure"]
     rng = np.random.default_rng(args.seed)
-    kp = {}
-    for n in ("front", "back"):
-        px = np.array(fig[f"keypoints_{n}_px"]) + rng.normal(0, args.keypoint_noise, (25, 2))
-        kp[n] = np.hstack([px, np.ones((25, 1))])
-    m = measure(stored, kp["front"], kp["back"], BODY_25, 0.1, args.keypoint_noise, 500, 1)
-    body = {s: abs(v["length_cm"] - fig["segments_cm"][s]) for s, v in m["segments_cm"].items()}
+    body: dict = {}
+    for label, noise in (("true", 0.0), ("noisy", args.keypoint_noise)):
+        kp = {}
+        for n in ("front", "back"):
+            px = np.array(fig[f"keypoints_{n}_px"]) + rng.normal(0, noise, (25, 2))
+            kp[n] = np.hstack([px, np.ones((25, 1))])
+        m = measure(stored, kp["front"], kp["back"], BODY_25, 0.1, args.keypoint_noise, 500, 1)
+        segs = m["segments_cm"]
+        body[label] = {s: abs(v["length_cm"] - fig["segments_cm"][s]) for s, v in segs.items()}
+        body[f"{label}_std"] = float(np.mean([v["uncertainty_cm"] for v in segs.values()]))
     return {
         "truth": (imgs, truth),
         "cal": cal,
@@ -157,16 +161,30 @@ def main() -> None:
         "3.49 / 3.51 / 3.79",
         lambda r: " / ".join(f"{r['cal']['plane_distance_mean_mm'][k]:.2f}" for k in "XYZ"),
     )
-    line("figure distance (m)", "about 3.7-4.5", lambda r: f"{r['d_min_m']:.2f}")
     line(
-        "body lengths mean abs error (cm, Table II)",
-        "2.1",
-        lambda r: f"{np.mean(list(r['body_err_cm'].values())):.2f}",
+        "distance from the calibrated plane, mean (mm)",
+        "-",
+        lambda r: f"{r['cal']['plane_distance_mean_mm']['plane']:.2f}",
+    )
+    line("figure distance (m)", "about 3.7-4.5", lambda r: f"{r['d_min_m']:.2f}")
+    body = lambda r, k: np.mean(list(r["body_err_cm"][k].values()))  # noqa: E731
+    line(
+        "body lengths, true keypoints: mean abs error (cm)", "-", lambda r: f"{body(r, 'true'):.2f}"
+    )
+    line(
+        f"body lengths, {args.keypoint_noise} px keypoint noise: mean abs error (cm)",
+        "2.1 (Table II)",
+        lambda r: f"{body(r, 'noisy'):.2f}",
     )
     line(
         "  worst segment (cm)",
         "5.1 (lower leg)",
-        lambda r: "{} {:.2f}".format(*max(r["body_err_cm"].items(), key=lambda kv: kv[1])),
+        lambda r: "{} {:.2f}".format(*max(r["body_err_cm"]["noisy"].items(), key=lambda kv: kv[1])),
+    )
+    line(
+        "  predicted std per segment, mean (cm)",
+        "-",
+        lambda r: f"{r['body_err_cm']['noisy_std']:.2f}",
     )
     line("simulate / calibrate (s)", "-", lambda r: "{:.0f} / {:.0f}".format(*r["seconds"]))
 
