@@ -237,3 +237,31 @@ def test_exif_orientation_is_applied_and_reported(tmp_path):
     got = load_image(tmp_path / "x.jpg")
     assert got.orientation_applied == "rotated 180 deg"
     assert got.gray[:5, :5].mean() > 200 and got.gray[-5:, -5:].mean() < 50
+
+
+def test_measure_reads_coco17_as_well(calibrated, sim):
+    """The same figure's keypoints in COCO-17 order give the same lengths as in BODY_25."""
+    from adapter.calibration.files import read_calibration
+    from adapter.calibration.keypoints import measure
+    from analysis.body import BODY_25, COCO_17
+
+    folder, _ = calibrated
+    _, truth, _ = sim
+    loaded = load_profile(str(MI_A2), [])
+    cal = read_calibration(folder / "stereo_calibration.yml", loaded.name, loaded.digest())
+    fig = truth["figure"]
+    kp = {
+        n: np.hstack([np.array(fig[f"keypoints_{n}_px"]), np.ones((25, 1))])
+        for n in ("front", "back")
+    }
+    body = measure(cal, kp["front"], kp["back"], BODY_25, 0.3, 0.3, 50, 0)
+    order = [BODY_25.index(n) for n in COCO_17]
+    coco = measure(cal, kp["front"][order], kp["back"][order], COCO_17, 0.3, 0.3, 50, 0)
+    for seg, s in body["segments_cm"].items():
+        assert coco["segments_cm"][seg]["length_cm"] == pytest.approx(s["length_cm"], abs=1e-6)
+    # a keypoint under the threshold in one view drops the segments through it
+    kp["front"][BODY_25.index("LKnee"), 2] = 0.1
+    low = measure(cal, kp["front"], kp["back"], BODY_25, 0.3, 0.3, 50, 0)
+    assert low["keypoints_3d_mm"]["LKnee"] is None
+    assert low["segments_cm"]["lower_leg_left"]["length_cm"] is None
+    assert low["segments_cm"]["lower_leg_right"]["length_cm"] is not None
