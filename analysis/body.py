@@ -103,22 +103,25 @@ def standing_keypoints(height_mm: float) -> dict[str, np.ndarray]:
     head_y = 0.05 * height_mm
     eye, nose = EYE_FRACTION * height_mm, NOSE_FRACTION * height_mm
     foot = 0.11 * height_mm
-    pts = {"Nose": (0, head_y + 0.02 * height_mm, nose), "Neck": (0, 0, NECK_FRACTION * height_mm)}
+    pts: dict[str, tuple[float, float, float]] = {
+        "Nose": (0.0, head_y + 0.02 * height_mm, nose),
+        "Neck": (0.0, 0.0, NECK_FRACTION * height_mm),
+    }
     for side, sign in (("L", -1.0), ("R", 1.0)):
         pts |= {
-            f"{side}Shoulder": (sign * sx, 0, shoulder),
-            f"{side}Elbow": (sign * elbow_x, 0, elbow_z),
-            f"{side}Wrist": (sign * wrist_x, 0, wrist_z),
-            f"{side}Hip": (sign * hx, 0, hip),
-            f"{side}Knee": (sign * hx, 0, knee),
-            f"{side}Ankle": (sign * hx, 0, ankle),
+            f"{side}Shoulder": (sign * sx, 0.0, shoulder),
+            f"{side}Elbow": (sign * elbow_x, 0.0, elbow_z),
+            f"{side}Wrist": (sign * wrist_x, 0.0, wrist_z),
+            f"{side}Hip": (sign * hx, 0.0, hip),
+            f"{side}Knee": (sign * hx, 0.0, knee),
+            f"{side}Ankle": (sign * hx, 0.0, ankle),
             f"{side}Eye": (sign * 0.018 * height_mm, head_y + 0.04 * height_mm, eye),
             f"{side}Ear": (sign * 0.042 * height_mm, head_y, eye - 0.01 * height_mm),
             f"{side}BigToe": (sign * (hx - 0.01 * height_mm), foot, 0.0),
             f"{side}SmallToe": (sign * (hx + 0.02 * height_mm), 0.9 * foot, 0.0),
             f"{side}Heel": (sign * hx, -0.03 * height_mm, 0.0),
         }
-    pts["MidHip"] = (0, 0, hip)
+    pts["MidHip"] = (0.0, 0.0, hip)
     return {n: np.array(pts[n], float) for n in BODY_25}
 
 
