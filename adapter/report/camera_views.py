@@ -20,16 +20,19 @@ FIGURE_NAME = "camera_views"
 
 def camera_view_figures(design, built, rig) -> dict[str, Figure]:
     """{"camera_views": one PNG with the back and front images side by side}, or {} when the
-    design has no d_min (no figure to place)."""
+    design has no d_min or no stereo frame (no figure to place)."""
     from PIL import Image
 
     from adapter.calibration.boards import parse_board
     from adapter.simulation import mesh_overlay_maker, simulate
 
     maker = mesh_overlay_maker(built.placed_meshes(0.0))
-    images, truth = simulate(  # no board pairs: only the figure
-        design, rig, parse_board("chessboard:4x3:20"), 0, 0, CAMERA_VIEW_SCALE, 2, maker
-    )
+    try:
+        images, truth = simulate(  # no board pairs: only the figure
+            design, rig, parse_board("chessboard:4x3:20"), 0, 0, CAMERA_VIEW_SCALE, 2, maker
+        )
+    except ValueError:  # no stereo frame to place the figure in: a failing design's report
+        return {}
     if "figure" not in truth:
         return {}
     back, front = images["figure/figure_back.png"], images["figure/figure_front.png"]
