@@ -115,3 +115,16 @@ def test_analyze_gives_the_predicted_error(tmp_path):
     pred = data["predicted_measurement_error"]
     assert set(pred["at"]) == {"d_min", "working_distance"}
     assert pred["at"]["working_distance"]["distance_m"] == 5.0
+
+
+def test_report_section_of_the_predicted_error():
+    from adapter.report.document import Table
+    from adapter.report.measurement import measurement_section
+
+    pred = predicted_errors(resolve(load_profile(str(MI_A2), [])), trials=100)
+    section = measurement_section({"predicted_measurement_error": pred})
+    table = next(b for b in section.blocks if isinstance(b, Table))
+    assert len(table.rows) == len(PAPER_SEGMENT) + 1 and len(table.headers) == 3
+    assert "d min 4.50 m" in table.headers[1]
+    empty = measurement_section({"predicted_measurement_error": {**pred, "at": {}}})
+    assert "No prediction" in empty.blocks[0].text
