@@ -96,6 +96,16 @@ def simulate(
         "in the back virtual camera's frame (camera 1); pixels in the raw images as saved",
         "pairs": {},
     }
+    from adapter.calibration.predicted import axes_angle_deg, design_pair, mirror_dihedral_deg
+
+    pair = design_pair(design, rig)
+    truth["simulated_pair"] = {
+        "R": _round(pair.rotation, 9),
+        "T_mm": _round(pair.translation_mm, 4),
+        "baseline_mm": round(pair.baseline_mm, 4),
+        "virtual_axes_angle_deg": round(axes_angle_deg(pair.rotation), 4),
+        "mirror_dihedral_deg": round(mirror_dihedral_deg(design, pair.rotation), 4),
+    }
     obj = board.object_points()
     for i, pose in enumerate(poses):
         name = f"pair{i + 1:02d}"

@@ -84,6 +84,7 @@ def one(profile: str, args, corner_noise: float, work: Path, images=None) -> dic
         body[label] = {s: abs(v["length_cm"] - fig["segments_cm"][s]) for s, v in segs.items()}
         body[f"{label}_std"] = float(np.mean([v["uncertainty_cm"] for v in segs.values()]))
     return {
+        "sim": truth["simulated_pair"],
         "truth": (imgs, truth),
         "cal": cal,
         "body_err_cm": body,
@@ -138,6 +139,13 @@ def main() -> None:
         lambda r: (
             f"{vs(r)['virtual_axes_angle_deg']['measured']:.3f} / "
             f"{vs(r)['virtual_axes_angle_deg']['design']:.3f}"
+        ),
+    )
+    line(
+        "baseline / axes angle of the simulated rig (mirrors as built)",
+        "-",
+        lambda r: (
+            f"{r['sim']['baseline_mm']:.2f} mm / {r['sim']['virtual_axes_angle_deg']:.3f} deg"
         ),
     )
     line(
