@@ -38,7 +38,8 @@ def register(sub) -> None:
         "--keypoint-noise-px",
         type=float,
         default=3.0,
-        help="keypoint noise behind each length's uncertainty (px, default 3: OpenPose's few px)",
+        help="keypoint noise behind each length's uncertainty, in the images' own pixels "
+        "(default 3: OpenPose's few px at full size)",
     )
     p.set_defaults(run=run)
 
