@@ -202,6 +202,22 @@ def calibrate_pairs(
             f"the board is found in both views of {len(both)} pair(s); calibration needs at "
             f"least {MIN_PAIRS} (the paper used 14)",
         )
+    try:
+        return _calibrate(pairs, both, sizes, predicted, free_principal_point)
+    except cv2.error as exc:  # degenerate views (all boards alike, too few corners)
+        reason = str(exc).strip().splitlines()[-1][:160]
+        raise ProfileError.single(
+            source,
+            "",
+            f"OpenCV could not calibrate from these pairs ({reason}); take more "
+            "pairs with the board tilted in different directions",
+        ) from None
+
+
+def _calibrate(pairs, both, sizes, predicted, free_principal_point) -> Calibration:
+    """Each camera alone, then the pair (see `calibrate_pairs`)."""
+    import cv2
+
     k0 = {"back": predicted.camera1.matrix(), "front": predicted.camera2.matrix()}
     k, d, single = {}, {}, {}
     for n in ("back", "front"):
