@@ -265,3 +265,22 @@ def test_measure_reads_coco17_as_well(calibrated, sim):
     assert low["keypoints_3d_mm"]["LKnee"] is None
     assert low["segments_cm"]["lower_leg_left"]["length_cm"] is None
     assert low["segments_cm"]["lower_leg_right"]["length_cm"] is not None
+
+
+def test_a_pair_without_the_board_in_one_view_is_named_and_skipped(sim, tmp_path):
+    from adapter.calibration.run import run_calibration
+
+    root, _, _ = sim
+    pairs = tmp_path / "pairs"
+    pairs.mkdir()
+    for p in (root / "pairs").iterdir():
+        (pairs / p.name).write_bytes(p.read_bytes())
+    blank = np.full_like(np.asarray(Image.open(pairs / "pair02_front.png")), 128)
+    Image.fromarray(blank).save(pairs / "pair02_front.png")
+    loaded = load_profile(str(MI_A2), [])
+    out = run_calibration(
+        loaded, lambda extra: load_profile(str(MI_A2), extra), pairs,
+        parse_board("chessboard:9x6:40"), tmp_path / "cal",
+    )  # fmt: skip
+    assert out["pairs_skipped"] == {"pair02": "no board found in the front view"}
+    assert "pair02" not in out["pairs_used"] and len(out["pairs_used"]) == PAIRS - 1
