@@ -43,7 +43,6 @@ def _sha256(path: Path) -> str:
 def _figures(design, built, gate, stage: Path) -> dict:
     """Ray diagram and d_min plot (of the rig as built), part and assembly pictures."""
     from adapter.optics_pictures import write_pictures
-    from adapter.report.camera_views import camera_view_figures
     from adapter.report.document import Figure
     from adapter.report.part_pictures import render_png
 
@@ -74,7 +73,6 @@ def _figures(design, built, gate, stage: Path) -> dict:
             f"{n}, in its print orientation on the bed",
             png=render_png({n: print_meshes[n]}, n),
         )
-    figures.update(camera_view_figures(design, built, gate.rig))
     placed = built.placed_meshes(0.0)
     figures["assembly"] = Figure(
         "assembly",

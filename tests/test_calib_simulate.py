@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 
 import numpy as np
@@ -43,3 +44,30 @@ def test_simulate_refuses_a_bad_scale(tmp_path):
     r = run_cli("simulate", str(MI_A2), "--scale", "3", "--no-cad", "--out", str(tmp_path))
     assert r.returncode == 2 and "--scale" in r.stderr
     assert not any(tmp_path.iterdir())
+
+
+def test_simulated_camera_views_for_the_report(built_mi_a2_for_views):
+    from adapter.report.simulated_views import CAMERA_VIEW_NAMES, simulated_view_figures
+
+    design, rig, meshes = built_mi_a2_for_views
+    figs = simulated_view_figures(design, rig, meshes)
+    assert set(figs) == set(CAMERA_VIEW_NAMES.values())
+    back = np.asarray(Image.open(io.BytesIO(figs["camera_view_back"].png)))
+    assert back.shape[:2] == (180, 240)
+    grey = (back[..., 0] == back[..., 1]) & (back[..., 1] == back[..., 2])
+    figure = back[..., 0] > back[..., 2] + 60  # the orange figure in the mirror
+    assert grey.mean() > 0.02 and figure.sum() > 20
+
+
+@pytest.fixture(scope="module")
+def built_mi_a2_for_views():
+    from adapter.cad.assembly import build_parts, tessellate_all
+    from adapter.design import resolve
+    from adapter.gate.poses import built_rig
+    from adapter.profile import load_profile
+
+    design = resolve(load_profile(str(MI_A2), []))
+    built = build_parts(design)
+    tessellate_all(built)
+    rig, _ = built_rig(built)
+    return design, rig, built.placed_meshes(0.0)

@@ -17,7 +17,7 @@ from tests import chromium
 from tests.conftest import MI_A2, run_cli
 from tests.test_stereo_pair import _read_opencv_yaml
 
-FIGURES = 7  # ray diagram, d_min plot, three parts, the assembly, the camera views
+FIGURES = 6  # ray diagram, d_min plot, three parts, the assembly
 
 
 @pytest.fixture(scope="module")

@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 from adapter.gate.occlusion import RAY_PITCH_MM
-from adapter.report.camera_views import camera_views_section
 from adapter.report.document import Document, Figure, Paragraph, Section, Table
 from adapter.report.measurement import measurement_section
 
@@ -293,7 +292,6 @@ def review_document(facts: dict, figures: dict[str, Figure]) -> Document:
             _optics(facts, figures),
             _occlusion(facts),
             _parts(facts, figures),
-            *camera_views_section(figures),
             _bom(facts),
             _stereo(facts),
             measurement_section(facts),
