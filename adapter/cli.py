@@ -28,7 +28,19 @@ from adapter.errors import (
     printable,
 )
 
-COMMANDS = ("build", "check", "coupon", "analyze", "optimize", "schema", "phones", "new-phone")
+COMMANDS = (
+    "build",
+    "check",
+    "coupon",
+    "analyze",
+    "optimize",
+    "schema",
+    "phones",
+    "new-phone",
+    "simulate",
+    "calibrate",
+    "measure",
+)
 REPORT_URL_HINT = "please report it with the command line and the profile"
 
 EPILOG = """examples:

@@ -6,6 +6,7 @@ from __future__ import annotations
 from adapter.gate.occlusion import RAY_PITCH_MM
 from adapter.report import maker
 from adapter.report.document import Document, Figure, Interactive, Paragraph, Section, Table
+from adapter.report.measurement import measurement_section
 
 
 def _f(x, digits=3, unit="") -> str:
@@ -327,6 +328,7 @@ def review_document(
         _parts(facts, figures),
         _bom(facts),
         _stereo(facts),
+        measurement_section(facts),
         _profile(facts),
         _versions(facts),
     ]
