@@ -18,6 +18,5 @@ def test_check_out_holds_only_the_verdict_for_phones(tmp_path):
         ".status/check.json"
     ]
     listed = run_cli("phones", "phones", "--out", str(tmp_path))
-    assert "mi_a2.yaml" in listed.stdout
-    line = next(x for x in listed.stdout.splitlines() if "mi_a2.yaml" in x or " mi_a2 " in x)
+    [line] = [x for x in listed.stdout.splitlines() if x.split()[:1] == ["mi_a2"]]
     assert "passes check" in line

@@ -29,7 +29,11 @@ def test_readme_quick_start_is_two_commands_and_ci_runs_the_test_one():
 
 def test_ci_checks_lint_format_and_types():
     ci = (ROOT / ".ci" / "run").read_text().splitlines()
-    for line in ("python3 -m ruff check .", "python3 -m ruff format --check .", "python3 -m mypy"):
+    for line in (
+        ".venv/bin/python -m ruff check .",
+        ".venv/bin/python -m ruff format --check .",
+        ".venv/bin/python -m mypy",
+    ):
         assert line in ci, line
 
 

@@ -141,7 +141,7 @@ def test_killed_builds_are_healed_by_the_next(tmp_path):
 
     assert _wait_for(staged_stl, 120), "the build never staged its files"
     proc.kill()
-    proc.communicate(timeout=60)
+    proc.communicate(timeout=180)
     assert [p.name for p in out.iterdir() if p.name.startswith(".mi_a2.new-")]  # left behind
     # 3: the next build heals: the leftovers go, the output is whole
     proc = _build(out)

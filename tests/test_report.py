@@ -246,8 +246,8 @@ def test_design_rule_refusal_names_the_file_the_value_and_the_camera(tmp_path):
     )
     assert result.returncode == 2
     assert result.stderr.splitlines()[-1].startswith(
-        "phones/mi_a2.yaml: cameras.front.optical_centre.from_top_mm = 70: the front camera "
-        "sits too far from the clamped end"
+        "phones/mi_a2.yaml (--set): cameras.front.optical_centre.from_top_mm = 70: the front "
+        "camera sits too far from the clamped end"
     )
 
 
@@ -265,7 +265,8 @@ def test_batch_build_counts_and_names_each_profile_by_its_file(tmp_path):
     assert [c.split("] ")[0] for c in counted] == ["[1/2", "[2/2"]
     assert sorted(c.split("] ")[1] for c in counted) == sorted(f"{p}: FAILED" for p in paths)
     assert all(
-        f"{p}: cameras.front.optical_centre.from_top_mm = 70" in result.stderr for p in paths
+        f"{p} (--set): cameras.front.optical_centre.from_top_mm = 70" in result.stderr
+        for p in paths
     )
 
 

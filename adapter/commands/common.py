@@ -74,24 +74,19 @@ def write_json(path: Path, data: object) -> None:
 
 
 def located(exc: ProfileError, loaded) -> ProfileError:
-    """`exc` with every refusal of the design stages (which know the profile by name only)
-    told as the user's file and the value at its YAML path: `phones/x.yaml: design.mirror.
-    side_mm = 30: rule`. Problems already naming a file pass unchanged."""
+    """`exc` with the value at each problem's YAML path filled in from the loaded profile, for
+    the refusals of the design stages (they name the file that set a value, `FILE` or
+    `FILE (--set)`, but not the value): `phones/x.yaml: design.mirror.side_mm = 30: rule`.
+    Problems that already carry a value, or whose path holds no scalar, pass unchanged."""
     if loaded is None:
         return exc
     data = loaded.profile.model_dump(mode="json")
     out = []
     for p in exc.problems:
-        if p.file == loaded.name and p.file != loaded.shown:
+        if not p.has_value and p.path:
             value, found = _at(data, p.path)
-            p = Problem(
-                loaded.shown,
-                p.path,
-                p.rule,
-                value if found else p.value,
-                found or p.has_value,
-                p.line,
-            )
+            if found:
+                p = Problem(p.file, p.path, p.rule, value, True, p.line)
         out.append(p)
     return ProfileError(out)
 

@@ -4,8 +4,11 @@ exploded view and one picture per assembly step. Imports build123d (through the 
 
 from __future__ import annotations
 
+import ctypes
 import multiprocessing
+import os
 import shutil
+import signal
 import traceback
 from dataclasses import dataclass
 from pathlib import Path
@@ -208,7 +211,9 @@ class PendingFigures:
             ctx = multiprocessing.get_context("fork")
             self._recv, send = ctx.Pipe(duplex=False)
             self._child = ctx.Process(
-                target=_draw_in_child, args=(send, design, gate, sc, scratch), daemon=True
+                target=_draw_in_child,
+                args=(send, design, gate, sc, scratch, os.getpid()),
+                daemon=True,
             )
             self._child.start()
             send.close()
@@ -230,7 +235,30 @@ class PendingFigures:
         return self._result
 
 
-def _draw_in_child(send, design, gate, sc: Scenes, scratch: Path) -> None:
+PR_SET_PDEATHSIG = 1
+"""prctl(2) option: the signal a Linux child gets when its parent dies."""
+
+
+def _die_with_parent(parent_pid: int) -> None:
+    """Tie the drawing child to the build: on Linux it gets SIGKILL when the build dies, even
+    by SIGKILL (a daemon child only ends at a normal exit), so a killed build leaves no process
+    drawing into its staging folder; its standard streams go to /dev/null so it holds no
+    caller's pipe open. Elsewhere only the streams are released."""
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    except (OSError, AttributeError):  # not Linux: no prctl
+        pass
+    if os.getppid() != parent_pid:  # the parent died before prctl took hold
+        os._exit(1)
+    devnull = os.open(os.devnull, os.O_RDWR)
+    for fd in (0, 1, 2):
+        os.dup2(devnull, fd)
+    os.close(devnull)
+
+
+def _draw_in_child(send, design, gate, sc: Scenes, scratch: Path, parent_pid: int) -> None:
+    _die_with_parent(parent_pid)
     try:
         send.send(("ok", render_all(design, gate, sc, scratch)))
     except BaseException:
