@@ -19,7 +19,7 @@ import numpy as np
 
 from adapter.profile.loader import LoadedProfile
 from adapter.profile.schema import Profile
-from adapter.profile.schema_design import Fasteners, Fits, Printer, Targets
+from adapter.profile.schema_design import Fasteners, Fits, MirrorMount, Printer, Targets
 from adapter.profile.schema_phone import Camera
 
 CameraName = Literal["front", "back"]
@@ -143,6 +143,7 @@ class ResolvedDesign:
     mirror_lip_mm: float
     mirror_lip_thickness_mm: float
     camera_window_margin_mm: float
+    mount: MirrorMount
     targets: Targets
     printer: Printer
 
@@ -285,6 +286,7 @@ def resolve(loaded: LoadedProfile) -> ResolvedDesign:
         mirror_lip_mm=d.mirror_lip_mm,
         mirror_lip_thickness_mm=d.mirror_lip_thickness_mm,
         camera_window_margin_mm=d.camera_window_margin_mm,
+        mount=d.mount,
         targets=p.targets,
         printer=p.printer,
     )

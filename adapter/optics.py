@@ -15,44 +15,56 @@ import numpy as np
 
 from adapter.design import CAMERA_NAMES, CameraDesign, ResolvedDesign
 from adapter.errors import ProfileError
+from adapter.sizing.mount import mount_dims
 from analysis.rig import CameraPose, MirrorPose, Occluder, Rig
 
 
 @dataclass(frozen=True)
 class MirrorOpenings:
     """What stands proud of a mirror's reflecting plane in its pocket (mm, in the mirror frame,
-    heights along the normal from the reflecting plane): the two lip tabs on the +/-u edges and
-    the pocket's rim on the +/-v edges. The arm is built from these (`adapter.sizing.arm`)."""
+    heights along the normal from the reflecting plane): the datum pads on the +/-u edges
+    (modelled as lips along the whole edge: a conservative bound) and the pocket's rim, flush
+    with the glass's front face, on the +/-v edges. The arm is built from the same mount sizes
+    (`adapter.sizing.mount`)."""
 
     seat_n_mm: float
     lip_inner_half_mm: float
     lip_under_mm: float
     lip_top_mm: float
     pocket_half_mm: float
+    v_wall_half_mm: float
 
     @property
     def rim_top_mm(self) -> float:
-        return self.lip_under_mm  # the rim stops flush with the lips' underside
+        return self.lip_under_mm  # the rim stops flush with the pads' underside
 
     def bounds(self) -> tuple[tuple[float, float], tuple[float, float]]:
         """(half-size, height) of the opening that bounds the view along u and along v."""
-        return (self.lip_inner_half_mm, self.lip_top_mm), (self.pocket_half_mm, self.rim_top_mm)
+        return (self.lip_inner_half_mm, self.lip_top_mm), (self.v_wall_half_mm, self.rim_top_mm)
 
 
 def mirror_openings(design: ResolvedDesign) -> MirrorOpenings:
-    """The pocket's lips and rim around the reflecting plane: a first-surface mirror reflects
+    """The pocket's pads and rim around the reflecting plane: a first-surface mirror reflects
     at its front face (the glass lies behind it), a back-surface one at its rear face (the glass
-    lies in front of it, toward the camera)."""
+    lies in front of it, toward the camera); either way the pads touch the front face."""
     m = design.mirrors["front"]
-    clearance = design.fits.mirror_pocket_clearance_mm
-    seat = -m.thickness_mm if m.kind == "first_surface" else 0.0
-    under = seat + m.thickness_mm + clearance
+    mount = mount_dims(
+        m.side_mm,
+        m.thickness_mm,
+        m.kind,
+        design.fits.mirror_pocket_clearance_mm,
+        design.mirror_lip_mm,
+        design.mirror_lip_thickness_mm,
+        design.wall_thickness_mm,
+        design.mount,
+    )
     return MirrorOpenings(
-        seat,
+        mount.floor_n_mm,
         m.side_mm / 2 - design.mirror_lip_mm,
-        under,
-        under + design.mirror_lip_thickness_mm,
-        m.side_mm / 2 + clearance,
+        mount.datum_n_mm,
+        mount.pad_top_n_mm,
+        mount.pocket_u_half_mm,
+        -mount.pocket_v0_mm,
     )
 
 

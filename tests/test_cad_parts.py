@@ -77,15 +77,16 @@ def test_reflecting_plane_read_back_matches_design(built, camera):
         pose = reflecting_plane_pose(arm, off)  # the joint a later design gate reads
         assert np.allclose(pose[:3, 3], want[:3, 3], atol=1e-6)
         assert np.allclose(pose[:3, :3], want[:3, :3], atol=1e-9)
-    # the seat is where the glass's rear face lies: the reflecting plane is in front of it by
-    # the glass thickness for a first-surface mirror, on it for a back-surface one
-    face = arm.seat_face
-    c = np.array(tuple(face.center()))
-    n = np.array(tuple(face.normal_at(face.center())))
+    # the datum pads touch the glass's front face: the reflecting plane itself for a
+    # first-surface mirror, the glass thickness in front of it for a back-surface one
     refl = arm.dims.mirror_in_k
-    offset = np.dot(refl[:3, 3] - c, n)
-    expected = mirror.thickness_mm if mirror.kind == "first_surface" else 0.0
-    assert offset == pytest.approx(expected, abs=1e-9)
+    want_n = mirror.thickness_mm if mirror.kind == "back_surface" else 0.0
+    assert len(arm.datum_faces) == 3
+    for face in arm.datum_faces:
+        c = np.array(tuple(face.center()))
+        n = np.array(tuple(face.normal_at(face.center())))
+        assert np.allclose(n, -refl[:3, 2], atol=1e-9)
+        assert np.dot(c - refl[:3, 3], refl[:3, 2]) == pytest.approx(want_n, abs=1e-9)
 
 
 def test_printed_meshes_valid_with_designed_genus(built):
@@ -203,10 +204,11 @@ def test_walls_at_least_the_minimum(built):
         assert a.lip_top_n_mm - a.lip_under_n_mm == pytest.approx(d.mirror_lip_thickness_mm)
         assert a.carriage_half_x_mm - a.cavity_half_x_mm >= w - 1e-9
         assert a.web_half_y_mm * 2 >= w
-        # on the geometry: behind the seat (off the push-out hole) there is at least a wall of
+        # on the geometry: behind the seat (off the flexures) there is at least a wall of
         # solid arm
         m = a.mirror_in_k
-        q = m[:3, 3] + a.seat_n_mm * m[:3, 2] + 0.7 * a.lip_inner_half_mm * m[:3, 0]
+        u_off = max(f.u_mm[1] + f.slot_mm for f in a.mount.flexures)  # off the flexures
+        q = m[:3, 3] + a.seat_n_mm * m[:3, 2] + (u_off + a.pocket_half_mm) / 2 * m[:3, 0]
         probe = _probe(q - (w / 2) * m[:3, 2], m[:3, :3].T, (0.1, 0.1, w - 0.02))
         assert intersection_volume(probe, built.meshes[f"arm_{n}"]) > 0.99 * probe.volume
 
@@ -325,31 +327,46 @@ def test_clamp_holes_match_the_fasteners(built):
 
 @pytest.mark.parametrize("camera", CAMERA_NAMES)
 def test_mirror_glass_sits_in_its_pocket_with_the_fit_clearance(built, camera):
-    """The glass (side x side x thickness, on the reflecting plane's correct side for its kind)
-    fits the pocket at both slider ends; the same glass grown past the clearance does not."""
+    """The glass (side x side x thickness, its front face on the datum pads, against the -v end
+    wall) fits the pocket at both slider ends touching only the springs, which it pushes down by
+    the preload and the thickness tolerance; grown across u by 0.9 of the clearance it still
+    fits, grown past the clearance it does not."""
     mirror = built.design.mirrors[camera]
     cam = built.design.cameras[camera]
     c = built.design.fits.mirror_pocket_clearance_mm
     t = built.design.slider_travel_mm
-    n0 = -mirror.thickness_mm if mirror.kind == "first_surface" else 0.0
+    mount = built.arms[f"arm_{camera}"].dims.mount
+    tol = built.design.mount.glass_thickness_tolerance_mm
+    n1 = mirror.thickness_mm if mirror.kind == "back_surface" else 0.0
+    n0 = n1 - mirror.thickness_mm
+    e = 1e-3
+
+    def mirror_box(lo, hi, off: float) -> trimesh.Trimesh:
+        g = trimesh.creation.box(bounds=[lo, hi])
+        g.apply_transform(mirror.mirror2phone(off, cam.axis))
+        return g
 
     def glass(grow: float, off: float) -> trimesh.Trimesh:
-        m = mirror.mirror2phone(off, cam.axis)
-        side = mirror.side_mm + 2 * grow
-        g = trimesh.creation.box(
-            bounds=[
-                (-side / 2, -side / 2, n0 + 1e-3),
-                (side / 2, side / 2, n0 + mirror.thickness_mm),
-            ]
-        )
-        g.apply_transform(m)
-        return g
+        h = mirror.side_mm / 2
+        return mirror_box((-h - grow, -h + e, n0 + e), (h + grow, h, n1 - e), off)
 
     for off in (-t, t):
         arm = built.placed_meshes(off, with_phone=False)[f"arm_{camera}"]
-        assert intersection_volume(glass(0.0, off), arm) <= 1e-3
-        assert intersection_volume(glass(0.9 * c, off), arm) <= 1e-3
-        assert intersection_volume(glass(c + 0.05, off), arm) > 1e-3
+        springs = [f for f in mount.flexures if f.role == "spring"]
+        on_springs = 0.0
+        for f in springs:
+            lo, hi = f.zone()
+            nub = mirror_box(lo, hi, off)
+            got = trimesh.boolean.intersection([glass(0.0, off), nub, arm], engine="manifold")
+            assert len(got.vertices) > 0, f.name  # the spring presses the glass
+            on_springs += got.volume
+            span = (got.vertices - mirror.mirror2phone(off, cam.axis)[:3, 3]) @ (
+                mirror.mirror2phone(off, cam.axis)[:3, 2]
+            )
+            assert span.max() - span.min() == pytest.approx(tol + mount.preload_mm, abs=2e-3)
+        assert intersection_volume(glass(0.0, off), arm) == pytest.approx(on_springs, abs=1e-3)
+        assert intersection_volume(glass(0.9 * c, off), arm) == pytest.approx(on_springs, abs=1e-3)
+        assert intersection_volume(glass(c + 0.05, off), arm) > on_springs + 1e-3
 
 
 def test_phone_clamp_is_clear_of_keep_outs_and_view_cuts(built):

@@ -1,19 +1,21 @@
-"""Mirror arm: a mirror pocket on a solid wedge, and the carriage that slides on its rail.
+"""Mirror arm: a mirror mount on a solid wedge, and the carriage that slides on its rail.
 
 Built in the camera frame K (see `adapter.sizing.parts`), the same shape for both cameras:
-- the pocket holds the square glass on its seat (pocket = stock + fit clearance); its rim stops
-  flush with the glass's front face, and two thin lip tabs on the +/-u edges reach
-  `mirror_lip_mm` over the glass (`mirror_lip_thickness_mm` thick); a push-out hole runs from the
-  seat to the bed face;
+- the mount (`adapter.cad.mount`, sized in `adapter.sizing.mount`): a pocket open at its +v
+  end, so the glass slides in down the mirror's slope; two floor springs press it onto three
+  datum pads over its front face, a floor latch catches its +v edge. The rim stops flush with
+  the glass's front face; only the pads (`mirror_lip_mm` over the glass,
+  `mirror_lip_thickness_mm` thick) rise above it;
 - behind the seat (away from the camera) a wedge fills the corner between the seat, the
   carriage face (Y = const) and the bed face (Z = const, the highest Z), so all structure stays
   behind the mirror plane or beside the mirror, out of both ray bundles;
 - the carriage is a C-channel round the rail's head (slot for the rail's web), with a screw
   clamp (nut slot or heat-set insert) bearing on the rail.
 
-The seat face is picked from the finished B-rep once, right after the last boolean, and a
-`RigidJoint` "reflecting_plane" is made on it: the mirror's reflecting plane (the seat for a
-back-surface mirror, the seat + glass thickness for a first-surface one).
+The datum faces (the pads' undersides) are picked from the finished B-rep once, right after the
+last boolean, and a `RigidJoint` "reflecting_plane" is made on the plane through them: the
+mirror's reflecting plane (the datum for a first-surface mirror, the datum less the glass
+thickness for a back-surface one).
 """
 
 from __future__ import annotations
@@ -23,20 +25,17 @@ from dataclasses import dataclass
 
 import numpy as np
 from build123d import (
-    Align,
-    Cylinder,
     Face,
-    GeomType,
     Location,
     Plane,
     Polygon,
-    Pos,
     RigidJoint,
     Solid,
     extrude,
 )
 
 from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc
+from adapter.cad.mount import find_datum_faces, mount_adds, mount_cuts
 from adapter.design import CameraName
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims, PartDims
 
@@ -45,12 +44,12 @@ JOINT_LABEL = "reflecting_plane"
 
 @dataclass
 class BuiltArm:
-    """A built arm in its build frame K, with a handle to its seat face and its joint."""
+    """A built arm in its build frame K, with handles to its datum faces and its joint."""
 
     name: str
     dims: ArmDims
     part: Solid
-    seat_face: Face
+    datum_faces: tuple[Face, ...]
     volume_mm3: float
 
     @property
@@ -65,37 +64,21 @@ class BuiltArm:
         return out
 
 
-def _mirror_box(d: ArmDims, lo, hi) -> Solid:
-    return loc(d.mirror_in_k) * box(lo, hi)
-
-
-def _tabs(d: ArmDims) -> list[Solid]:
-    """The two lip tabs on the +/-u edges, standing on the rim's top (overlapping it by the
-    cutter overlap so the fuse is a clean volume) and reaching `lip` over the glass."""
-    ov, t = CUTTER_OVERLAP_MM, d.lip_tab_length_mm / 2
-    a, li, n0, n1 = d.rim_half_mm, d.lip_inner_half_mm, d.lip_under_n_mm - ov, d.lip_top_n_mm
-    return [_mirror_box(d, (li, -t, n0), (a, t, n1)), _mirror_box(d, (-a, -t, n0), (-li, t, n1))]
-
-
-def find_seat_face(part: Solid, d: ArmDims) -> Face:
-    """The pocket's floor: the largest planar face facing +n at the seat plane (build frame)."""
-    m = d.mirror_in_k
-    n, centre = m[:3, 2], m[:3, 3]
-    best, best_area = None, 0.0
-    for f in part.faces():
-        if f.geom_type != GeomType.PLANE:
-            continue
-        c = f.center()
-        normal = np.array(tuple(f.normal_at(c)))
-        if np.dot(normal, n) < 1 - 1e-9:
-            continue
-        if abs(np.dot(np.array(tuple(c)) - centre, n) - d.seat_n_mm) > 1e-6:
-            continue
-        if f.area > best_area:
-            best, best_area = f, f.area
-    if best is None:
-        raise ValueError(f"{d.camera} arm: no seat face found")
-    return best
+def datum_plane(
+    faces: list[Face], mirror2part: np.ndarray, reflect_offset_mm: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """(centre, normal toward the camera) of the reflecting plane from the datum faces' B-rep
+    (in the faces' frame): the plane through the pads' undersides, at the point nearest the
+    designed mirror centre (the glass's place in its plane is set by the pocket walls), moved
+    `reflect_offset_mm` along the normal. Raises ValueError if the faces are not coplanar."""
+    centres = np.array([tuple(f.center()) for f in faces])
+    normals = np.array([tuple(f.normal_at(f.center())) for f in faces])
+    normal = -normals[0]
+    if np.any(normals @ -normal < 1 - 1e-9) or np.ptp(centres @ normal) > 1e-6:
+        raise ValueError("the datum pads are not coplanar")
+    c0 = mirror2part[:3, 3]
+    on_plane = c0 - ((c0 - centres[0]) @ normal) * normal
+    return on_plane + reflect_offset_mm * normal, normal
 
 
 def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
@@ -116,11 +99,6 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     boss, clamp_cut = clamp_solids(d.clamp, clamp2k, (z0 - d.clamp_z_mm, z1 - d.clamp_z_mm))
     solid = fuse_all(body, [carriage, boss], f"{camera} arm body")
 
-    pocket = _mirror_box(
-        d,
-        (-d.pocket_half_mm, -d.pocket_half_mm, d.seat_n_mm),
-        (d.pocket_half_mm, d.pocket_half_mm, d.lip_under_n_mm + ov),
-    )
     cavity = box(
         (-d.cavity_half_x_mm, d.cavity_y_mm[0], z0 - ov),
         (d.cavity_half_x_mm, d.cavity_y_mm[1], z1 + ov),
@@ -129,13 +107,7 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     slot = box(
         (sx[0], rail_yc - d.slot_half_y_mm, z0 - ov), (sx[1], rail_yc + d.slot_half_y_mm, z1 + ov)
     )
-    hy, _ = d.push_hole_yz_mm
-    hole = Pos(0, hy, d.push_hole_z0_mm) * Cylinder(
-        d.push_hole_mm / 2,
-        d.z_top_mm + ov - d.push_hole_z0_mm,
-        align=(Align.CENTER, Align.CENTER, Align.MIN),
-    )
-    cuts = [pocket, cavity, slot, hole, *clamp_cut]
+    cuts = [*mount_cuts(d), cavity, slot, *clamp_cut]
     if d.hollow_yz_mm is not None:
         cuts.append(
             extrude(
@@ -145,14 +117,12 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
             )
         )
     solid = cut_all(solid, cuts, f"{camera} arm cuts")
-    solid = fuse_all(solid, _tabs(d), f"{camera} arm lips")
+    solid = fuse_all(solid, mount_adds(d), f"{camera} arm mount")
     if not solid.is_valid:
         raise ValueError(f"{camera} arm: invalid solid")
 
-    seat = find_seat_face(solid, d)
-    c = seat.center()
-    normal = np.array(tuple(seat.normal_at(c)))
-    origin = np.array(tuple(c)) + d.reflect_offset_mm * normal
+    datums = find_datum_faces(solid, d)
+    origin, normal = datum_plane(datums, d.mirror_in_k, d.reflect_offset_mm)
     solid.label = f"arm_{camera}"
     RigidJoint(
         JOINT_LABEL,
@@ -161,7 +131,7 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
             Plane(origin=tuple(origin), x_dir=tuple(d.mirror_in_k[:3, 0]), z_dir=tuple(normal))
         ),
     )
-    return BuiltArm(f"arm_{camera}", d, solid, seat, solid.volume)
+    return BuiltArm(f"arm_{camera}", d, solid, tuple(datums), solid.volume)
 
 
 def joint_matrix(location: Location) -> np.ndarray:
@@ -183,12 +153,11 @@ def reflecting_plane_pose(built: BuiltArm, slider_offset_mm: float = 0.0) -> np.
 def seat_pose_from_brep(
     built: BuiltArm, slider_offset_mm: float = 0.0
 ) -> tuple[np.ndarray, np.ndarray]:
-    """(centre, normal) of the reflecting plane computed from the seat face's B-rep moved to the
-    slider offset: centre = face.center() + offset along face.normal_at()."""
-    face = built.seat_face.moved(loc(built.dims.arm2phone(slider_offset_mm)))
-    c = face.center()
-    normal = np.array(tuple(face.normal_at(c)))
-    return np.array(tuple(c)) + built.dims.reflect_offset_mm * normal, normal
+    """(centre, normal) of the reflecting plane computed from the datum faces' B-rep moved to
+    the slider offset (`datum_plane`)."""
+    place = built.dims.arm2phone(slider_offset_mm)
+    faces = [f.moved(loc(place)) for f in built.datum_faces]
+    return datum_plane(faces, place @ built.dims.mirror_in_k, built.dims.reflect_offset_mm)
 
 
 def print2part_arm(d: ArmDims) -> np.ndarray:

@@ -79,8 +79,20 @@ def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid]]:
                 (xs[1], y0 + d.tick_depth_mm, z + d.tick_width_mm / 2),
             )
         )
+    ticks.append(stop_groove_cutter(d))
     place = loc(d.k2phone)
     return [place * rail, place * web], [place * t for t in ticks]
+
+
+def stop_groove_cutter(d: ArmDims) -> Solid:
+    """The end-stop groove in the rail's screw-side face (K): the clamp screw's tip runs in it
+    and its closed ends stop the arm (`adapter.sizing.slider`)."""
+    ov, g = CUTTER_OVERLAP_MM, d.stop
+    yc = (d.rail_y_mm[0] + d.rail_y_mm[1]) / 2
+    xs = sorted(
+        (-d.web_dir_x * (d.rail_half_x_mm + ov), -d.web_dir_x * (d.rail_half_x_mm - g.depth_mm))
+    )
+    return box((xs[0], yc - g.half_y_mm, g.z_mm[0]), (xs[1], yc + g.half_y_mm, g.z_mm[1]))
 
 
 def label_cutter(lab: TraceLabel) -> Shape:

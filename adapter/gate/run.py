@@ -4,7 +4,8 @@
    design b_m and at both ends of the slider travel, and compared with the design.
 2. The full optics model runs on those poses (clear apertures as built) and is compared with
    the targets (`adapter.checks`).
-3. Interference between all parts and the phone dummy at both ends of the slider travel.
+3. Interference between all parts and the phone dummy at both ends of the slider travel; the
+   mirror mounts: the glass's way in and its capture at the seat (`adapter.gate.mirror_mount`).
 4. Occlusion: each view's rays against every part, the phone dummy and the other mirror
    (`adapter.gate.occlusion`), at the design b_m and both ends of the travel.
 5. Printability: one valid solid per part, watertight meshes of the designed genus on the bed.
@@ -24,8 +25,10 @@ from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
 from adapter.cad.validity import INTERFERENCE_LIMIT_MM3, interference_failures, to_manifold
 from adapter.checks import Check, target_checks
 from adapter.design import CAMERA_NAMES
+from adapter.gate.mirror_mount import mount_checks
 from adapter.gate.occlusion import Bundle, BundleResult, trace
 from adapter.gate.poses import PoseReading, built_rig
+from adapter.gate.slider import slider_checks
 from adapter.optics import subject_direction
 from analysis import model
 from analysis.model import ModelResult
@@ -143,6 +146,10 @@ def _occlusion(
         if view.empty_reason is not None:
             continue
         obstacles = {**placed, **{k: v for k, v in glass.items() if k != f"mirror_{cam}"}}
+        # assembled, the glass presses its springs out of its own volume (the insertion check
+        # proves only flexures reach into it): the own arm as assembled is the arm less it
+        own = f"arm_{cam}"
+        obstacles[own] = placed[own] - glass[f"mirror_{cam}"]
         bundle = Bundle(
             cam,
             design.cameras[cam].centre_mm,
@@ -239,6 +246,11 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
         )
     )
     seconds["interference"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
+    checks += mount_checks(built)
+    checks += slider_checks(built)
+    seconds["mirror-mount"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
     occ = {

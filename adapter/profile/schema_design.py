@@ -123,6 +123,59 @@ class Fasteners(Strict):
     )
 
 
+class MirrorMount(Strict):
+    """How each glass is held: it slides into its pocket along the mirror's slope, is pressed by
+    two flexure springs onto three datum pads on its reflecting side, and a flexure latch stops
+    it sliding out. No glue needed."""
+
+    glass_thickness_tolerance_mm: float = quantity(
+        "Tolerance (+/-) of the glass's thickness the pocket takes.",
+        ge=0,
+        le=1,
+        default=0.2,
+        reason="cut float and first-surface mirror glass is sold at +/-0.2 mm.",
+    )
+    preload_mm: float = quantity(
+        "How far each spring is pushed down by the thinnest glass (the least preload travel).",
+        ge=0.05,
+        le=1,
+        default=0.2,
+        reason="0.2 mm of spring travel presses a 50 mm glass with over ten times its weight "
+        "and still leaves a printed spring far below PLA's yield strain.",
+    )
+    latch_catch_mm: float = quantity(
+        "How far the latch's catch rises past the rear face of the thinnest glass.",
+        ge=0.3,
+        le=2,
+        default=0.6,
+        reason="three 0.2 mm layers: a catch a fingernail presses down, that a knock does not "
+        "ride over.",
+    )
+    flexure_thickness_mm: float = quantity(
+        "Thickness of the printed springs and latch (their bending direction).",
+        ge=0.8,
+        le=3,
+        default=1.2,
+        reason="three 0.4 mm extrusions: stiff enough to preload, thin enough to stay under 2 % "
+        "strain when the glass goes in.",
+    )
+    flexure_slot_mm: float = quantity(
+        "Gap cut round each spring and the latch.",
+        ge=0.4,
+        le=2,
+        default=0.6,
+        reason="wider than one 0.4 mm extrusion, so the slicer leaves it open and the flexure "
+        "prints free.",
+    )
+    hood: bool = choice(
+        "A hood on each arm past the mirror's far edge that blocks the camera's direct view "
+        "past the mirror (stray light).",
+        default=False,
+        reason="the hood is extra plastic beside the views; most scenes need only exposure "
+        "locked, so it is opt-in.",
+    )
+
+
 class Design(Strict):
     """The adapter's design: the optics-defining mirror pose and the print parameters."""
 
@@ -131,6 +184,11 @@ class Design(Strict):
     fits: Fits = choice("Print fits.", default=Fits(), reason="see each field's reason.")
     fasteners: Fasteners = choice(
         "Clamp hardware.", default=Fasteners(), reason="see each field's reason."
+    )
+    mount: MirrorMount = choice(
+        "How the glass is held in its pocket.",
+        default=MirrorMount(),
+        reason="see each field's reason.",
     )
     wall_thickness_mm: float = quantity(
         "Smallest wall anywhere in a printed part.",
@@ -141,14 +199,14 @@ class Design(Strict):
         "the mirror angle holds.",
     )
     mirror_lip_mm: float = quantity(
-        "How far the pocket's retaining lips reach over the mirror's edge.",
+        "How far the three datum pads reach over the mirror's edge.",
         ge=0.3,
         le=1.5,
         default=1.0,
         reason="holds the glass while covering little of it (at most 1.5 mm).",
     )
     mirror_lip_thickness_mm: float = quantity(
-        "Thickness of the retaining lips over the mirror's front face.",
+        "Thickness of the datum pads over the mirror's front face.",
         ge=0.4,
         le=3.0,
         default=0.8,

@@ -12,20 +12,13 @@ from adapter.design import CameraName, ResolvedDesign
 from adapter.optics import mirror_openings
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.base import fail as _fail
+from adapter.sizing.mount import MountDims, mount_dims
+from adapter.sizing.slider import StopGroove, stop_groove
 
 NUT_SLOT_CLEARANCE_MM = 0.2
 """Extra width and depth of a nut slot so an ISO nut drops in by hand."""
 INSERT_WALL_MM = 1.6
 """Least plastic around a heat-set insert (common insert data sheets)."""
-PUSH_OUT_HOLE_MAX_MM = 6.0
-"""Largest push-out hole behind the mirror: a pencil tip pushes the glass out through it."""
-PUSH_OUT_HOLE_MIN_MM = 1.5
-"""Smallest useful push-out hole: a straightened paper clip."""
-LIP_TAB_FRACTION = 1.0 / 3.0
-"""Each of the two lip tabs spans this fraction of the mirror's side, so the rim flexes when
-the glass is snapped in (a continuous lip would not let it in). The tabs sit on the two edges
-across the figure plane (at +/-u): there the camera looks nearly square-on, so a tab shades
-little; on the +/-v edges it would cut the figure-plane view the optics depend on."""
 HOLLOW_MIN_BETA_DEG = 45.0
 """The wedge behind the seat is hollowed from the bed face only when beta >= this: the hollow's
 ceiling (the seat plate's rear) then overhangs at most 45 deg and prints without support."""
@@ -65,15 +58,15 @@ class ArmDims:
     b_m_mm: float
     travel_mm: float
     kind: str
-    seat_n_mm: float  # seat plane (glass rear face) in mirror n
-    reflect_offset_mm: float  # reflecting plane = seat + this along n
+    seat_n_mm: float  # the pocket's floor in mirror n
+    reflect_offset_mm: float  # reflecting plane = datum (pads' undersides) + this along n
     pocket_half_mm: float
     lip_top_n_mm: float
     lip_under_n_mm: float
     rear_n_mm: float
     rim_half_mm: float
     lip_inner_half_mm: float
-    lip_tab_length_mm: float
+    mount: MountDims
     profile_yz_mm: tuple[tuple[float, float], ...]  # arm body outline in (Y, Z), extruded on X
     hollow_yz_mm: tuple[tuple[float, float], ...] | None  # the wedge's hollow, open at the bed
     hollow_half_x_mm: float
@@ -96,11 +89,9 @@ class ArmDims:
     tick_zero_index: int
     tick_depth_mm: float
     tick_width_mm: float
-    push_hole_mm: float
-    push_hole_yz_mm: tuple[float, float]  # where the hole meets the seat, (Y, Z)
-    push_hole_z0_mm: float
     clamp: ClampDims
     clamp_z_mm: float
+    stop: StopGroove  # the end-stop groove the clamp screw's tip runs in
     min_z_mm: float
     genus: int
 
@@ -175,9 +166,28 @@ def rail_low_y_mm(d: ResolvedDesign, name: CameraName) -> float:
     beta = math.radians(d.mirror_angle_deg)
     w, c_s = d.wall_thickness_mm, d.fits.slider_clearance_mm
     rim = d.mirrors[name].side_mm / 2 + d.fits.mirror_pocket_clearance_mm + w
-    seat_n = -d.mirrors[name].thickness_mm if d.mirrors[name].kind == "first_surface" else 0.0
-    y_w = -rim * math.cos(beta) + (seat_n - w) * math.sin(beta)
+    y_w = -rim * math.cos(beta) + _rear_n_mm(d, name) * math.sin(beta)
     return y_w - w - 2 * c_s - rail_width_mm(d) + c_s
+
+
+def _mount(d: ResolvedDesign, name: CameraName) -> MountDims:
+    m = d.mirrors[name]
+    return mount_dims(
+        m.side_mm,
+        m.thickness_mm,
+        m.kind,
+        d.fits.mirror_pocket_clearance_mm,
+        d.mirror_lip_mm,
+        d.mirror_lip_thickness_mm,
+        d.wall_thickness_mm,
+        d.mount,
+    )
+
+
+def _rear_n_mm(d: ResolvedDesign, name: CameraName) -> float:
+    """The seat plate's rear face in mirror n: a wall below the floor (the flexures' room
+    reaches below it, into the wedge or the hollow)."""
+    return _mount(d, name).floor_n_mm - d.wall_thickness_mm
 
 
 def _k2phone(d: ResolvedDesign, name: CameraName) -> np.ndarray:
@@ -203,24 +213,31 @@ def arm_dims(
     if not np.allclose(k2p @ m_in_k, mirror.mirror2phone(), atol=1e-9):
         raise AssertionError(f"{name}: the camera frame does not reproduce MirrorDesign")
 
-    w, lip = d.wall_thickness_mm, d.mirror_lip_mm
+    w = d.wall_thickness_mm
     fits = d.fits
     side = mirror.side_mm
-    opening = mirror_openings(d)  # shared with the optics, so both see the same lips
-    seat_n = opening.seat_n_mm
-    reflect_offset = -seat_n
-    lip_under = opening.lip_under_mm  # the rim's top, too
-    lip_top = opening.lip_top_mm
-    rear = seat_n - w
-    a_p = opening.pocket_half_mm
+    opening = mirror_openings(d)  # shared with the optics, so both see the same pads
+    mount = _mount(d, name)
+    seat_n = mount.floor_n_mm
+    datum = mount.datum_n_mm
+    reflect_offset = -datum
+    lip_top = mount.pad_top_n_mm
+    rear = _rear_n_mm(d, name)
+    a_p = mount.pocket_u_half_mm
     rim = a_p + w
 
     def yz(v: float, n: float) -> tuple[float, float]:
         return v * cb + n * sb, b_m + v * sb - n * cb
 
-    # The rim stops flush with the glass's front face (plus the pocket clearance): anything
-    # standing proud of the reflecting plane shades its edges. Only the lip tabs rise above it.
-    p1, f1, f2, p2 = yz(-rim, rear), yz(-rim, lip_under), yz(rim, lip_under), yz(rim, rear)
+    # The rim stops flush with the glass's front face (the datum): anything standing proud of
+    # the reflecting plane shades its edges. Only the three datum pads rise above it.
+    p1, f1, f2, p2 = yz(-rim, rear), yz(-rim, datum), yz(rim, datum), yz(rim, rear)
+    # the flexures' cuts must stay inside the arm: below its bed face by a wall
+    cut_z = max(
+        yz(v, f.relief_n_mm)[1]
+        for f in mount.flexures
+        for v in (f.v_root_mm, f.v_tip_mm + f.slot_mm)
+    )
 
     c_s = fits.slider_clearance_mm
     rail = rail_width_mm(d)
@@ -232,7 +249,12 @@ def arm_dims(
     rail_y = (cav_y[0] + c_s, cav_y[1] - c_s)
     car_half_x = rail / 2 + c_s + w
     z_lo = p1[1]
-    z_top = max(p2[1], z_lo + 2 * clamp.boss_half_y_mm, z_lo + MIN_CARRIAGE_LENGTH_FACTOR * rail)
+    z_top = max(
+        p2[1],
+        z_lo + 2 * clamp.boss_half_y_mm,
+        z_lo + MIN_CARRIAGE_LENGTH_FACTOR * rail,
+        cut_z + w,
+    )
     profile = (p1, f1, f2, (f2[0], z_top), (y_w, z_top))
     rail_top = z_top + d.slider_travel_mm
     web_dir = bed_side * s  # the bed side (phone x), in X_K
@@ -272,24 +294,8 @@ def arm_dims(
     n_ticks = int(math.floor(travel / d.slider_tick_pitch_mm + 1e-9))
     ticks = tuple(z_lo + k * d.slider_tick_pitch_mm for k in range(-n_ticks, n_ticks + 1))
 
-    hole = min(PUSH_OUT_HOLE_MAX_MM, (side / 2 - lip) * cb)
-    if hole < PUSH_OUT_HOLE_MIN_MM:
-        raise _fail(
-            d,
-            "design.mirror.angle_deg",
-            f"the push-out hole behind the mirror would be {hole:.2f} mm (< "
-            f"{PUSH_OUT_HOLE_MIN_MM:g} mm) at this steep angle and small mirror; lower "
-            "angle_deg or use a larger mirror",
-        )
-    seat_c = yz(0.0, seat_n)
-    if seat_c[0] - hole / 2 < y_w + w:
-        raise _fail(d, "design.mirror.side_mm", "no room for the push-out hole behind the mirror")
-    push_z0 = seat_c[1] - (hole / 2) * math.tan(beta) - CUTTER_OVERLAP_MM
-
-    genus = 1 + clamp.genus  # push-out hole + clamp (the hollow opens at the bed: no handle)
-
     # the hollow: behind the seat plate's rear face, a wall's width inside the carriage face,
-    # out through the bed face; the push-out hole then runs seat -> hollow
+    # out through the bed face; each flexure's cut that reaches it is a through hole
     hollow = None
     if d.mirror_angle_deg >= HOLLOW_MIN_BETA_DEG:
         ya = y_w + w
@@ -298,6 +304,9 @@ def arm_dims(
         yb = ((zb - b_m) * cb + rear) / sb
         if zb - za > 2 * w and yb - ya > 2 * w and yb < f2[0] - w:
             hollow = ((ya, za), (yb, zb), (ya, zb))
+    genus = clamp.genus + sum(
+        1 for f in mount.flexures if hollow is not None and _cut_reaches(f, hollow, yz)
+    )
     return ArmDims(
         camera=name,
         sign=s,
@@ -311,11 +320,11 @@ def arm_dims(
         reflect_offset_mm=reflect_offset,
         pocket_half_mm=a_p,
         lip_top_n_mm=lip_top,
-        lip_under_n_mm=lip_under,
+        lip_under_n_mm=datum,
         rear_n_mm=rear,
         rim_half_mm=rim,
         lip_inner_half_mm=opening.lip_inner_half_mm,
-        lip_tab_length_mm=side * LIP_TAB_FRACTION,
+        mount=mount,
         profile_yz_mm=profile,
         hollow_yz_mm=hollow,
         hollow_half_x_mm=rim - w,
@@ -338,14 +347,31 @@ def arm_dims(
         tick_zero_index=n_ticks,
         tick_depth_mm=d.printer.nozzle_mm,
         tick_width_mm=d.printer.nozzle_mm,
-        push_hole_mm=hole,
-        push_hole_yz_mm=seat_c,
-        push_hole_z0_mm=push_z0,
         clamp=clamp,
         clamp_z_mm=z_lo + clamp.boss_half_y_mm,
+        stop=stop_groove(
+            d.fasteners.screw_clearance_hole_mm, c_s, z_lo + clamp.boss_half_y_mm, travel
+        ),
         min_z_mm=min_z,
         genus=genus,
     )
+
+
+def _cut_reaches(f, hollow, yz) -> bool:
+    """Whether a flexure's cut (a box in the mirror frame, seen in (Y, Z)) overlaps the hollow
+    (a triangle in (Y, Z)): separating-axis test of two convex polygons, with a margin so that
+    a touch does not count."""
+    (_, v0, n0), (_, v1, n1) = f.slot_box()
+    box = [yz(v0, n0), yz(v1, n0), yz(v1, n1), yz(v0, n1)]
+    for poly in (box, list(hollow)):
+        for i in range(len(poly)):
+            (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % len(poly)]
+            ax = np.array((y1 - y0, x0 - x1))
+            pa = [float(np.dot(ax, p)) for p in box]
+            pb = [float(np.dot(ax, p)) for p in hollow]
+            if max(pa) <= min(pb) + 1e-6 or max(pb) <= min(pa) + 1e-6:
+                return False
+    return True
 
 
 @dataclass(frozen=True)

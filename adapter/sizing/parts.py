@@ -20,11 +20,8 @@ from dataclasses import dataclass
 from adapter.design import CAMERA_NAMES, CameraName, ResolvedDesign
 from adapter.sizing.arm import (  # noqa: F401  (re-exported)
     INSERT_WALL_MM,
-    LIP_TAB_FRACTION,
     MIN_CARRIAGE_LENGTH_FACTOR,
     NUT_SLOT_CLEARANCE_MM,
-    PUSH_OUT_HOLE_MAX_MM,
-    PUSH_OUT_HOLE_MIN_MM,
     ArmDims,
     ClampDims,
     arm_dims,
