@@ -48,16 +48,7 @@ def mirror_openings(design: ResolvedDesign) -> MirrorOpenings:
     at its front face (the glass lies behind it), a back-surface one at its rear face (the glass
     lies in front of it, toward the camera); either way the pads touch the front face."""
     m = design.mirrors["front"]
-    mount = mount_dims(
-        m.side_mm,
-        m.thickness_mm,
-        m.kind,
-        design.fits.mirror_pocket_clearance_mm,
-        design.mirror_lip_mm,
-        design.mirror_lip_thickness_mm,
-        design.wall_thickness_mm,
-        design.mount,
-    )
+    mount = mount_dims(design, "front")
     return MirrorOpenings(
         mount.floor_n_mm,
         m.side_mm / 2 - design.mirror_lip_mm,

@@ -82,7 +82,7 @@ EXTREMES: dict[str, dict] = {
     # clearances; window margin 4 mm (10, the schema's top, makes the front window reach the
     # end wall on the Mi A2)
     "long_travel_inserts": {
-        "design.slider": {"travel_mm": 20, "tick_pitch_mm": 0.5},
+        "design.slider": {"travel_mm": 20, "tick_pitch_mm": 1},
         "design.mirror.distance_mm": 45,
         "design.fasteners": {"clamp": "heat_set_insert", "screw_length_mm": 12},
         "design.wall_thickness_mm": 1.2,

@@ -245,7 +245,7 @@ def test_cradle_prints_on_its_bed_side_with_the_rail_webs_on_the_bed(built):
 @pytest.mark.parametrize(
     "overrides, path",
     [
-        (["design.mirror.side_mm=10", "design.mirror.angle_deg=75"], "design.mirror.angle_deg"),
+        (["design.mirror.side_mm=10", "design.mount.flexure_slot_mm=2"], "design.mirror.side_mm"),
         (
             [
                 "design.mirror.side_mm=60",
@@ -291,14 +291,17 @@ def test_rail_ticks_every_pitch_over_the_travel(built, camera):
     # tick 0 is where the carriage's lower end sits at the design b_m
     assert z[d.tick_zero_index] == pytest.approx(d.z_carriage_mm[0])
     mesh = built.meshes["cradle"]
-    y_face = d.rail_y_mm[0]
-    x_half = -d.web_dir_x * d.rail_half_x_mm / 2  # on the half every tick crosses
+    # the lines are cut into the rail's screw-side face (its top as printed), across the strip
+    # between the face's -Y edge and the stop groove
+    x_face = -d.web_dir_x * (d.rail_half_x_mm - d.tick_depth_mm / 2)
+    y_strip = (d.rail_y_mm[0] + (d.rail_y_mm[0] + d.rail_y_mm[1]) / 2 - d.stop.half_y_mm) / 2
     for k in (0, d.tick_zero_index, len(z) - 1):
-        groove = (d.k2phone @ np.array([x_half, y_face + d.tick_depth_mm / 2, z[k], 1.0]))[:3]
-        assert _outside(mesh, groove), k
+        line = (d.k2phone @ np.array([x_face, y_strip, z[k], 1.0]))[:3]
+        assert _outside(mesh, line), k
+    assert d.tick_width_mm >= 0.45 and d.tick_depth_mm >= 0.4  # a 0.4 mm nozzle's line, 2 layers
     if len(z) > 1:
         between = (z[0] + z[1]) / 2
-        solid = (d.k2phone @ np.array([x_half, y_face + d.tick_depth_mm / 2, between, 1.0]))[:3]
+        solid = (d.k2phone @ np.array([x_face, y_strip, between, 1.0]))[:3]
         assert _inside(mesh, solid)
 
 

@@ -19,6 +19,7 @@ from adapter.cad.validity import intersection_volume
 from adapter.cli import main
 from adapter.design import resolve
 from adapter.errors import CheckFailed
+from adapter.gate.mirror_mount import capture, insertion
 from adapter.profile import load_profile
 
 SLICER = shutil.which("prusa-slicer")
@@ -125,38 +126,19 @@ def test_cradle_end_has_the_cradles_inner_size_and_wall(pieces):
     assert _outside(mesh, centre)
 
 
-def test_pocket_fits_the_glass_with_the_pocket_clearance(pieces, design):
+def test_pocket_takes_the_glass_in_and_holds_it_as_the_full_arm(pieces, design):
+    """The coupon's pocket is the full mount: the glass slides in touching only the springs and
+    the latch (bent as on the arm), and at its seat a 1 mm move is blocked every way."""
     built, got = pieces
     d = built.arms["arm_back"].dims
     mesh = got["pocket"][1]
-    mirror = design.mirrors["back"]
-    c = design.fits.mirror_pocket_clearance_mm
-
-    def glass(grow: float) -> trimesh.Trimesh:
-        side = mirror.side_mm + 2 * grow
-        g = trimesh.creation.box(
-            bounds=[
-                (-side / 2, -side / 2, d.seat_n_mm + 1e-3),
-                (side / 2, side / 2, d.seat_n_mm + mirror.thickness_mm),
-            ]
-        )
-        g.apply_transform(d.mirror_in_k)
-        return g
-
-    assert intersection_volume(glass(0.9 * c), mesh) <= 1e-3
-    assert intersection_volume(glass(c + 0.05), mesh) > 1e-3
-    # the glass rests on the seat ledge, under the lips
-    seat = d.mirror_in_k @ np.array([0.0, d.lip_inner_half_mm - 1.0, d.seat_n_mm - 0.5, 1])
-    lip = d.mirror_in_k @ np.array(
-        [
-            d.lip_inner_half_mm + 0.2,
-            0.0,  # tabs on the u edges
-            (d.lip_under_n_mm + d.lip_top_n_mm) / 2,
-            1,
-        ]
-    )
-    assert _inside(mesh, seat[:3])
-    assert _inside(mesh, lip[:3])
+    on_coupon = insertion(d, mesh)
+    on_arm = insertion(d, tessellate(built.arms["arm_back"].part))
+    assert on_coupon.passed, on_coupon
+    for name, strain in on_arm.strains.items():
+        assert on_coupon.strains[name] == pytest.approx(strain, rel=1e-3), name
+    blocked = capture(d, mesh)
+    assert all(v > 1e-3 for v in blocked.values()), blocked
 
 
 def test_rail_and_slider_have_the_slider_fit(pieces, design):
@@ -172,8 +154,14 @@ def test_rail_and_slider_have_the_slider_fit(pieces, design):
     def phone(x, y, zz):
         return (k @ np.array([x, y, zz, 1.0]))[:3]
 
-    assert _inside(rail, phone(out * (d.rail_half_x_mm - PROBE_MM), yc, z))
-    assert _outside(rail, phone(out * (d.rail_half_x_mm + PROBE_MM), yc, z))
+    y_strip = d.rail_y_mm[1] - 0.5  # beside the stop groove, off the minor scale lines
+    assert _inside(rail, phone(out * (d.rail_half_x_mm - PROBE_MM), y_strip, z))
+    assert _outside(rail, phone(out * (d.rail_half_x_mm + PROBE_MM), y_strip, z))
+    # the end-stop groove runs in the middle of that face, closed at both ends in the piece
+    groove = d.stop
+    assert _outside(rail, phone(out * (d.rail_half_x_mm - PROBE_MM), yc, z))
+    for zz in (groove.z_mm[0] - 0.2, groove.z_mm[1] + 0.2):
+        assert _inside(rail, phone(out * (d.rail_half_x_mm - PROBE_MM), yc, zz))
     assert _inside(rail, phone(0.0, d.rail_y_mm[1] - PROBE_MM, z))
     assert _outside(rail, phone(0.0, d.rail_y_mm[1] + PROBE_MM, z))
     # the carriage's cavity is the rail + the slider clearance (build frame K)

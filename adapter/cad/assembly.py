@@ -39,13 +39,15 @@ def supports(name: str, design: ResolvedDesign) -> tuple[bool, str]:
             "the far wall, windows and nut slot are bridges under 25 mm"
         )
     beta = design.mirror_angle_deg
-    wall, lips = beta, 90.0 - beta  # the pocket's near wall, the lip tabs' undersides
-    steepest = max(wall, lips)
+    # the pocket's near wall; the pads' and the floor flexures' undersides (seat-parallel)
+    wall, under = beta, 90.0 - beta
+    steepest = max(wall, under)
     need = steepest > FDM_OVERHANG_LIMIT_DEG
     return need, (
         f"prints on its flat back, pocket up; steepest overhangs: the pocket's near "
-        f"wall at {wall:.0f} deg and the lip tabs ({design.mirror_lip_mm:g} mm) at "
-        f"{lips:.0f} deg from vertical (limit {FDM_OVERHANG_LIMIT_DEG:g})"
+        f"wall at {wall:.0f} deg and the datum pads' ({design.mirror_lip_mm:g} mm) and the "
+        f"springs' and latch's undersides at {under:.0f} deg from vertical "
+        f"(limit {FDM_OVERHANG_LIMIT_DEG:g})"
     )
 
 

@@ -7,10 +7,12 @@ Every piece is the intersection of a full part (built by the same builders from 
   the rounded corners (inner size, corner radius, wall, end wall, that window, whatever else
   is there), printed open end down (a short print: the end wall is a bridge across the phone's
   thickness, the cavity's outline lies in the bed plane, where a print is most accurate);
-- `pocket`: one mirror pocket with its lips and a seat ledge round it (the middle of the seat is
-  left out to save plastic), printed flat, seat down;
-- `rail`: a length of one rail (head, tick marks, a stub of web on a foot), as long as the
-  short carriage plus the slider travel both ways, printed like the cradle (web to the bed);
+- `pocket`: one mirror mount (the pocket open at its +v end, the three datum pads, the two
+  springs and the latch; a window between the springs saves plastic), printed flat, seat down,
+  the flexures on the bed;
+- `rail`: a length of one rail (head, scale, the closed end-stop groove, a stub of web on a
+  foot), as long as the short carriage plus the slider travel both ways, printed like the
+  cradle (web to the bed);
 - `slider`: that arm's carriage, cut short at its clamp end (clamp included), printed like the
   arm (bed face down).
 
@@ -42,9 +44,6 @@ from adapter.sizing.parts import CUTTER_OVERLAP_MM, MIN_CARRIAGE_LENGTH_FACTOR, 
 COUPON_CAMERA: CameraName = "back"
 """The pocket, rail and slider come from the back camera's arm: the same shape as the front's
 (one builder makes both), and the back rail is the one a bump makes hardest to reach."""
-SEAT_LEDGE_BEYOND_LIP_MM = 3.0
-"""The pocket coupon keeps this much seat inside the lips' inner edge: the glass rests on a
-ledge wider than the lips, so it seats and snaps in as in the full arm."""
 WINDOW_BELOW_MM_FACTOR = 0.5
 """The cradle slice ends this many wall thicknesses below its window: the window is whole and
 its lower edge has plastic under it, without reaching the next feature (a rail sits at least a
@@ -106,13 +105,22 @@ def cradle_end_y_mm(dims: PartDims) -> float:
     )
 
 
-def pocket_box_mm(d: ArmDims) -> tuple[tuple, tuple, float]:
-    """(lo, hi) of the pocket slab in the mirror frame, and the half-size of the middle left
-    out of the seat."""
-    ov = CUTTER_OVERLAP_MM
-    lo = (-d.rim_half_mm - ov, -d.rim_half_mm - ov, d.rear_n_mm)
+def pocket_box_mm(d: ArmDims) -> tuple[tuple, tuple, tuple[tuple, tuple] | None]:
+    """(lo, hi) of the pocket slab in the mirror frame, and the (lo, hi) of the window left out
+    of its seat between the two springs (None if there is no room). The slab's rear is the
+    flexures' underside: they print on the bed, free on three sides, and spring once the coupon
+    is off the bed."""
+    ov, m, w = CUTTER_OVERLAP_MM, d.mount, d.rim_half_mm - d.pocket_half_mm
+    rear = min(f.top_n_mm - f.thickness_mm for f in m.flexures)
+    lo = (-d.rim_half_mm - ov, -d.rim_half_mm - ov, rear)
     hi = (d.rim_half_mm + ov, d.rim_half_mm + ov, d.lip_top_n_mm + ov)
-    return lo, hi, d.lip_inner_half_mm - SEAT_LEDGE_BEYOND_LIP_MM
+    springs = [f for f in m.flexures if f.role == "spring"]
+    u = min(abs(x) for f in springs for x in f.u_mm) - max(f.slot_mm for f in springs) - w
+    v0 = max(f.v_root_mm for f in springs) + w
+    v1 = min(f.v_root_mm for f in m.flexures if f.role == "latch") - w
+    if u <= w or v1 - v0 <= w:
+        return lo, hi, None
+    return lo, hi, ((-u, v0, rear - ov), (u, v1, hi[2] + ov))
 
 
 def _cradle_end(built: BuiltAdapter) -> list[tuple[str, Solid]]:
@@ -154,12 +162,11 @@ def coupon_pieces(built: BuiltAdapter) -> list[Piece]:
 
     arm = built.arms[f"arm_{COUPON_CAMERA}"]
     d = arm.dims
-    lo, hi, hole = pocket_box_mm(d)
+    lo, hi, window = pocket_box_mm(d)
     slab = _cut(arm.part, lo, hi, "pocket slab", d.mirror_in_k)
-    if hole > 0:
-        middle = loc(d.mirror_in_k) * box((-hole, -hole, lo[2] - ov), (hole, hole, hi[2] + ov))
-        slab = _one(slab.cut(middle), "pocket")
-    # flat, seat down: mirror frame (u, v, n) -> print (x, y, z), rear face n = rear on z = 0
+    if window is not None:
+        slab = _one(slab.cut(loc(d.mirror_in_k) * box(*window)), "pocket")
+    # flat, seat down: mirror frame (u, v, n) -> print (x, y, z), its rear on z = 0
     pocket_print = np.linalg.inv(d.mirror_in_k)
 
     # a short carriage: its clamp end, as long as the arm's own least carriage length

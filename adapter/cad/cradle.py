@@ -7,7 +7,9 @@ wall presses the phone's edge against the opposite wall so it cannot slide out. 
 a window sized from its camera's ray bundle toward its mirror (both slider ends) plus
 `camera_window_margin_mm`, a recess lets a camera bump slide in, keep-out zones are cut free.
 Each rail stands on its plate behind its mirror, with a web down to the bed side so the cradle
-prints on that side wall without supports; tick marks on the rail's -y face read the slider.
+prints on that side wall without supports; a scale cut in the rail's top face (as printed)
+reads the slider against the carriage's lower end, and the clamp screw's tip runs in a closed
+groove in that face (the end stops).
 """
 
 from __future__ import annotations
@@ -37,6 +39,7 @@ from adapter.cad.geom import (
 from adapter.design import CAMERA_NAMES
 from adapter.sizing.cradle import TRACE_LINE_PITCH
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims, PartDims, TraceLabel
+from adapter.sizing.slider import SCALE_MAJOR_MM
 
 VIEW_CUT_SIZE_MM = 1000.0
 """Half-size of the boxes that stand for half-spaces in the view cuts: larger than any phone."""
@@ -69,19 +72,28 @@ def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid]]:
     yc = (y0 + y1) / 2
     xs = sorted((wd * (hx - ch - ov), d.web_x_end_mm))
     web = box((xs[0], yc - d.web_half_y_mm, z0), (xs[1], yc + d.web_half_y_mm, z1))
-    ticks = []
-    for i, z in enumerate(d.tick_z_mm):
-        # the zero tick runs across the face, the others half way: readable by eye
-        xs = (-hx - ov, hx + ov) if i == d.tick_zero_index else sorted((-wd * (hx + ov), 0.0))
-        ticks.append(
-            box(
-                (xs[0], y0 - ov, z - d.tick_width_mm / 2),
-                (xs[1], y0 + d.tick_depth_mm, z + d.tick_width_mm / 2),
-            )
-        )
-    ticks.append(stop_groove_cutter(d))
+    ticks = [*scale_cutters(d), stop_groove_cutter(d)]
     place = loc(d.k2phone)
     return [place * rail, place * web], [place * t for t in ticks]
+
+
+def scale_cutters(d: ArmDims) -> list[Solid]:
+    """The scale's lines, cut `tick_depth_mm` into the rail's screw-side face (the top face
+    when the cradle prints): each across the strip between the face's -Y edge and the stop
+    groove; the zero line (double width) and every `SCALE_MAJOR_MM` from it across both strips."""
+    ov, g, hx = CUTTER_OVERLAP_MM, d.stop, d.rail_half_x_mm
+    y0, y1 = d.rail_y_mm
+    yc = (y0 + y1) / 2
+    xs = sorted((-d.web_dir_x * (hx + ov), -d.web_dir_x * (hx - d.tick_depth_mm)))
+    low, high = (y0 - ov, yc - g.half_y_mm + ov), (yc + g.half_y_mm - ov, y1 + ov)
+    z0 = d.tick_z_mm[d.tick_zero_index]
+    out = []
+    for i, z in enumerate(d.tick_z_mm):
+        major = abs(round((z - z0) / SCALE_MAJOR_MM) * SCALE_MAJOR_MM - (z - z0)) < 1e-6
+        half = d.tick_width_mm * (1.0 if i == d.tick_zero_index else 0.5)
+        for ya, yb in (low, high) if major else (low,):
+            out.append(box((xs[0], ya, z - half), (xs[1], yb, z + half)))
+    return out
 
 
 def stop_groove_cutter(d: ArmDims) -> Solid:

@@ -45,8 +45,8 @@ class Slider(Strict):
         reason="+/-5 mm covers printing error and the paper's baseline tuning.",
     )
     tick_pitch_mm: float = quantity(
-        "Spacing of the tick marks on the rail.",
-        ge=0.5,
+        "Spacing of the scale's lines on the rail.",
+        ge=1,
         le=5,
         default=1.0,
         reason="1 mm steps make a setting repeatable by eye.",
@@ -166,13 +166,6 @@ class MirrorMount(Strict):
         default=0.6,
         reason="wider than one 0.4 mm extrusion, so the slicer leaves it open and the flexure "
         "prints free.",
-    )
-    hood: bool = choice(
-        "A hood on each arm past the mirror's far edge that blocks the camera's direct view "
-        "past the mirror (stray light).",
-        default=False,
-        reason="the hood is extra plastic beside the views; most scenes need only exposure "
-        "locked, so it is opt-in.",
     )
 
 

@@ -13,7 +13,7 @@ from adapter.optics import mirror_openings
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.base import fail as _fail
 from adapter.sizing.mount import MountDims, mount_dims
-from adapter.sizing.slider import StopGroove, stop_groove
+from adapter.sizing.slider import SCALE_DEPTH_MM, SCALE_LINE_NOZZLES, StopGroove, stop_groove
 
 NUT_SLOT_CLEARANCE_MM = 0.2
 """Extra width and depth of a nut slot so an ISO nut drops in by hand."""
@@ -171,17 +171,7 @@ def rail_low_y_mm(d: ResolvedDesign, name: CameraName) -> float:
 
 
 def _mount(d: ResolvedDesign, name: CameraName) -> MountDims:
-    m = d.mirrors[name]
-    return mount_dims(
-        m.side_mm,
-        m.thickness_mm,
-        m.kind,
-        d.fits.mirror_pocket_clearance_mm,
-        d.mirror_lip_mm,
-        d.mirror_lip_thickness_mm,
-        d.wall_thickness_mm,
-        d.mount,
-    )
+    return mount_dims(d, name)
 
 
 def _rear_n_mm(d: ResolvedDesign, name: CameraName) -> float:
@@ -291,6 +281,15 @@ def arm_dims(
             "increase distance_mm or angle_deg",
         )
 
+    tick_width = SCALE_LINE_NOZZLES * d.printer.nozzle_mm
+    if d.slider_tick_pitch_mm - tick_width < d.printer.nozzle_mm:
+        raise _fail(
+            d,
+            "design.slider.tick_pitch_mm",
+            f"scale lines {tick_width:.2f} mm wide at a {d.slider_tick_pitch_mm:g} mm pitch leave "
+            f"less than a {d.printer.nozzle_mm:g} mm nozzle's line between them; use a pitch of "
+            f"at least {tick_width + d.printer.nozzle_mm:.2f} mm",
+        )
     n_ticks = int(math.floor(travel / d.slider_tick_pitch_mm + 1e-9))
     ticks = tuple(z_lo + k * d.slider_tick_pitch_mm for k in range(-n_ticks, n_ticks + 1))
 
@@ -345,8 +344,8 @@ def arm_dims(
         web_x_end_mm=web_end,
         tick_z_mm=ticks,
         tick_zero_index=n_ticks,
-        tick_depth_mm=d.printer.nozzle_mm,
-        tick_width_mm=d.printer.nozzle_mm,
+        tick_depth_mm=SCALE_DEPTH_MM,
+        tick_width_mm=tick_width,
         clamp=clamp,
         clamp_z_mm=z_lo + clamp.boss_half_y_mm,
         stop=stop_groove(

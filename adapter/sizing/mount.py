@@ -16,7 +16,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from adapter.sizing.base import CUTTER_OVERLAP_MM
+from adapter.design import CameraName, ResolvedDesign
+from adapter.sizing.base import CUTTER_OVERLAP_MM, fail
 
 PAD_LENGTH_FRACTION = 0.15
 """Each datum pad spans this fraction of the mirror's side along v: short pads make a three-point
@@ -29,6 +30,8 @@ SPRING_WIDTH_RANGE_MM = (2.0, 5.0)
 """Narrowest and widest spring: printable, and not wider than its preload needs."""
 NUB_LENGTH_MM = 1.5
 """Length along v of a spring's or the latch's raised nub (its flat top and catch)."""
+MIN_LEVER_MM = 1.0
+"""Least length of a spring's beam before its nub: shorter is not a spring."""
 RAMP_SLOPE = 2.0
 """A nub's lead-in ramp is this many times longer than the nub is high (about 27 deg): the
 glass's edge pushes the flexure down instead of butting against it."""
@@ -131,20 +134,15 @@ class MountDims:
         return self.side_mm**2 * self.thickness_mm * GLASS_DENSITY_G_MM3 * 9.81e-3
 
 
-def mount_dims(
-    side_mm: float,
-    thickness_mm: float,
-    kind: str,
-    pocket_clearance_mm: float,
-    lip_mm: float,
-    lip_thickness_mm: float,
-    wall_mm: float,
-    mount,
-) -> MountDims:
-    """The mount of one glass. `mount` is the profile's `design.mount` (`MirrorMount`)."""
-    s, t, c, w = side_mm, thickness_mm, pocket_clearance_mm, wall_mm
+def mount_dims(design: ResolvedDesign, name: CameraName) -> MountDims:
+    """The mount of `name`'s glass. Raises ProfileError if the mirror leaves no room for its
+    springs."""
+    m = design.mirrors[name]
+    mount = design.mount
+    s, t, c = m.side_mm, m.thickness_mm, design.fits.mirror_pocket_clearance_mm
+    w, lip_mm = design.wall_thickness_mm, design.mirror_lip_mm
     tol = mount.glass_thickness_tolerance_mm
-    datum = t if kind == "back_surface" else 0.0  # the glass's front face
+    datum = t if m.kind == "back_surface" else 0.0  # the glass's front face
     rear = datum - t
     floor = rear - tol - c
     a = s / 2 + c
@@ -182,19 +180,29 @@ def mount_dims(
             relief,
         )
 
-    spring_tip = -w / 2 - g
+    # small mirrors: the end and middle gaps shrink with the mirror, down to a tenth of it
+    inset, middle = min(w, s / 10), min(w / 2, s / 20)
+    spring_tip, spring_root = -middle - g, -s / 2 + inset
+    if spring_tip - spring_root < NUB_LENGTH_MM + MIN_LEVER_MM:
+        raise fail(
+            design,
+            "design.mirror.side_mm",
+            f"a {s:g} mm mirror leaves {spring_tip - spring_root:.2f} mm for each preload "
+            f"spring (at least {NUB_LENGTH_MM + MIN_LEVER_MM:g} mm); use a larger mirror or a "
+            "narrower design.mount.flexure_slot_mm",
+        )
     springs = tuple(
         flexure(
             f"spring_{'+' if su > 0 else '-'}u",
             "spring",
             su * s / 4,
-            -s / 2 + w,
+            spring_root,
             spring_tip - NUB_LENGTH_MM,
             spring_top,
         )
         for su in (1.0, -1.0)
     )
-    latch = flexure("latch", "latch", 0.0, w / 2, s / 2 + c, latch_top)
+    latch = flexure("latch", "latch", 0.0, middle, s / 2 + c, latch_top)
     return MountDims(
         side_mm=s,
         thickness_mm=t,
@@ -205,7 +213,7 @@ def mount_dims(
         pocket_v0_mm=-s / 2,
         pocket_v1_mm=POCKET_OPEN_REACH_MM,
         pads=pads,
-        pad_top_n_mm=datum + lip_thickness_mm,
+        pad_top_n_mm=datum + design.mirror_lip_thickness_mm,
         flexures=(*springs, latch),
         preload_mm=mount.preload_mm,
     )

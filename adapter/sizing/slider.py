@@ -19,6 +19,13 @@ STOP_GROOVE_DEPTH_MM = 1.0
 """Depth of the stop groove: two turns of an M3 (0.5 mm pitch) loosened leave the tip in it."""
 LOOSENED_ENGAGEMENT_FRACTION = 0.5
 """The end-stop check takes the screw loosened until its tip is this far into the groove."""
+SCALE_DEPTH_MM = 0.6
+"""Depth of the scale's lines: three 0.2 mm layers (two at 0.3), so the slicer leaves them open
+in the rail's top face (fabrication notes: at least 0.6 mm deep)."""
+SCALE_LINE_NOZZLES = 1.25
+"""A scale line is this many nozzle widths wide (0.5 mm at 0.4: wider than one 0.45 mm line)."""
+SCALE_MAJOR_MM = 5.0
+"""Every line a multiple of this from zero runs across both sides of the stop groove."""
 SLIDER_PLAY_LIMIT_DEG = 0.1
 """Largest tilt the clamped carriage may have on its rail."""
 
