@@ -70,6 +70,17 @@ def test_insertion_bends_each_flexure_by_its_designed_travel(built, camera):
     assert m.preload_force_n() > 10 * m.glass_weight_n()
 
 
+def test_a_spring_too_soft_for_its_glass_fails_capture(built):
+    d = built.arms["arm_front"].dims
+    soft = tuple(
+        dataclasses.replace(f, thickness_mm=0.3) if f.role == "spring" else f
+        for f in d.mount.flexures
+    )
+    d2 = dataclasses.replace(d, mount=dataclasses.replace(d.mount, flexures=soft))
+    check = capture_check("front", d2, capture(d, built.meshes["arm_front"]))
+    assert not check.passed and "preload only" in check.value
+
+
 def test_a_pocket_closed_at_its_open_end_fails_insertion(built):
     """The old layout's fault: rigid material across the glass's way in."""
     d, mesh = _arm_with(built, "back", pocket_v1_mm=built.dims.arms["back"].mount.side_mm / 2)
@@ -116,7 +127,7 @@ def test_capture_blocks_all_six_directions_and_fails_without_the_latch(built):
     d2, mesh = _arm_with(built, "front", flexures=springs)
     loose = capture(d2, mesh)
     assert loose["+v"] <= 1e-3  # nothing stops it sliding out
-    check = capture_check("front", loose)
+    check = capture_check("front", d2, loose)
     assert not check.passed and "+v" in check.value
 
 

@@ -9,7 +9,8 @@ of the glass, as a box, against the arm, in the arm's build frame K).
   the path's end it is clear of the arm.
 - `assembly.mirror_capture.<camera>`: the glass (nominal) on its seat, moved 1 mm along each of
   +/-u, +/-v, +/-n, overlaps rigid arm (the latch counts: it is loaded along its length) in
-  every direction.
+  every direction, and the springs press the thinnest glass onto its pads with at least
+  `PRELOAD_MIN_WEIGHTS` times its weight (3 E I d / L^3 per spring).
 
 Frames: the mirror frame (u, v, n) of `adapter.sizing.parts`, placed in K by `mirror_in_k`.
 """
@@ -38,6 +39,9 @@ CAPTURE_MOVE_MM = 1.0
 """The move in each direction that must be blocked at the seat."""
 PATH_MARGIN_MM = 2.0
 """The insertion path runs until the glass is this far past the arm's farthest point along v."""
+PRELOAD_MIN_WEIGHTS = 5.0
+"""The springs must press the glass onto its pads with this many times its weight: it stays
+on its datum whichever way up the rig is held, and through a knock."""
 FREE_LIMIT_FRACTION = 1e-3
 """A flexure counts as cut free when the arm fills at most this fraction of its slot."""
 
@@ -161,24 +165,30 @@ def insertion_check(camera: str, d: ArmDims, result: Insertion) -> Check:
         value,
         f"slides in along the mirror's slope touching only flexures, each <= "
         f"{100 * PLA_YIELD_STRAIN:g} % strain (PLA)",
-        f"glass {d.mount.thickness_mm + d.mount.thickness_tolerance_mm:g} mm (thickest); "
-        f"{strains}; preload {d.mount.preload_force_n():.2f} N on the thinnest glass, its weight "
-        f"{d.mount.glass_weight_n():.3f} N",
+        f"glass {d.mount.thickness_mm + d.mount.thickness_tolerance_mm:g} mm (thickest); {strains}",
         100 * result.strains[worst],
         100 * PLA_YIELD_STRAIN,
     )
 
 
-def capture_check(camera: str, blocked_mm3: dict[str, float]) -> Check:
+def capture_check(camera: str, d: ArmDims, blocked_mm3: dict[str, float]) -> Check:
     free = [k for k, v in blocked_mm3.items() if v <= COLLISION_LIMIT_MM3]
     n_blocked = len(blocked_mm3) - len(free)
+    ratio = d.mount.preload_force_n() / d.mount.glass_weight_n()
+    value = f"{n_blocked} of {len(blocked_mm3)} directions blocked" + (
+        f" (free: {', '.join(free)})" if free else ""
+    )
+    if ratio < PRELOAD_MIN_WEIGHTS:
+        value += f"; preload only {ratio:.1f} x the glass's weight"
     return Check(
         f"assembly.mirror_capture.{camera}",
-        not free,
-        f"{n_blocked} of {len(blocked_mm3)} directions blocked"
-        + (f" (free: {', '.join(free)})" if free else ""),
-        f"a {CAPTURE_MOVE_MM:g} mm move of the seated glass blocked along +/-u, +/-v, +/-n",
-        "overlap with rigid arm: " + ", ".join(f"{k} {v:.2f} mm^3" for k, v in blocked_mm3.items()),
+        not free and ratio >= PRELOAD_MIN_WEIGHTS,
+        value,
+        f"a {CAPTURE_MOVE_MM:g} mm move of the seated glass blocked along +/-u, +/-v, +/-n; "
+        f"springs press it onto its pads with >= {PRELOAD_MIN_WEIGHTS:g} x its weight",
+        f"preload {d.mount.preload_force_n():.2f} N = {ratio:.1f} x the glass's weight "
+        "(thinnest glass); overlap with rigid arm: "
+        + ", ".join(f"{k} {v:.2f} mm^3" for k, v in blocked_mm3.items()),
         float(n_blocked),
         float(len(blocked_mm3)),
     )
@@ -191,5 +201,5 @@ def mount_checks(built: BuiltAdapter) -> list[Check]:
         name = f"arm_{cam}"
         d, mesh = built.arms[name].dims, built.meshes[name]
         out.append(insertion_check(cam, d, insertion(d, mesh)))
-        out.append(capture_check(cam, capture(d, mesh)))
+        out.append(capture_check(cam, d, capture(d, mesh)))
     return out

@@ -30,6 +30,9 @@ SPRING_WIDTH_RANGE_MM = (2.0, 5.0)
 """Narrowest and widest spring: printable, and not wider than its preload needs."""
 NUB_LENGTH_MM = 1.5
 """Length along v of a spring's or the latch's raised nub (its flat top and catch)."""
+SPRING_MAX_LEVER_MM = 12.0
+"""Longest spring before its nub: a longer one is softer (force ~ 1 / L^3) and presses a large
+glass with too little of its weight; at 12 mm its strain stays under 1 %."""
 MIN_LEVER_MM = 1.0
 """Least length of a spring's beam before its nub: shorter is not a spring."""
 RAMP_SLOPE = 2.0
@@ -182,7 +185,8 @@ def mount_dims(design: ResolvedDesign, name: CameraName) -> MountDims:
 
     # small mirrors: the end and middle gaps shrink with the mirror, down to a tenth of it
     inset, middle = min(w, s / 10), min(w / 2, s / 20)
-    spring_tip, spring_root = -middle - g, -s / 2 + inset
+    spring_tip = -middle - g
+    spring_root = max(-s / 2 + inset, spring_tip - NUB_LENGTH_MM - SPRING_MAX_LEVER_MM)
     if spring_tip - spring_root < NUB_LENGTH_MM + MIN_LEVER_MM:
         raise fail(
             design,
