@@ -13,6 +13,8 @@ from adapter.cad.arm import build_arm
 from adapter.cad.assembly import build_parts, tessellate_all
 from adapter.cad.cradle import build_cradle
 from adapter.cad.export import tessellate
+from adapter.cad.geom import loc
+from adapter.cad.rail import scale_labels, scale_number_cutters
 from adapter.cad.validity import to_manifold
 from adapter.design import CAMERA_NAMES, resolve
 from adapter.gate.mirror_mount import (
@@ -25,6 +27,7 @@ from adapter.gate.mirror_mount import (
 from adapter.gate.slider import end_stop, end_stop_check, play_check, slider_checks
 from adapter.profile import load_profile
 from adapter.sizing.mount import PLA_YIELD_STRAIN
+from adapter.sizing.slider import SCALE_FONT_MM
 
 pytestmark = pytest.mark.cad
 
@@ -156,3 +159,24 @@ def test_a_slot_wider_than_the_rail_head_fails_the_play_check(built):
         d.z_carriage_mm[1] - d.z_carriage_mm[0],
     )
     assert check.number == pytest.approx(math.degrees(math.atan(across / length)))
+
+
+def test_scale_numbers_are_cut_into_the_rail_every_5_mm(built):
+    """One number per 5 mm line ("-5", "0", "5" for +/-5 mm of travel), each debossed into the
+    rail head's -Y face across its line: the cradle holds no material where its glyphs are."""
+    d = built.dims.arms["front"]
+    labels = scale_labels(d)
+    assert [t for _, t in labels] == ["-5", "0", "5"]
+    cutters = scale_number_cutters(d)
+    assert len(cutters) == len(labels)
+    cradle = built.solid("cradle")
+    place = loc(d.k2phone)
+    for (z, _), cut in zip(labels, cutters, strict=True):
+        bb = cut.bounding_box()
+        assert bb.min.Z < z < bb.max.Z  # centred on its line, along the rail
+        assert bb.max.Y - d.rail_y_mm[0] <= d.tick_depth_mm + 1e-6  # into the -Y face only
+        assert bb.size.X >= 0.9 * SCALE_FONT_MM  # the glyphs' height, across the head
+        assert (place * cut).intersect(cradle) is None or (
+            (place * cut).intersect(cradle).volume < 1e-3
+        )
+        assert cut.volume > 1.0  # real strokes, 0.6 mm deep

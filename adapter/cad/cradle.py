@@ -18,7 +18,6 @@ import numpy as np
 from build123d import (
     Compound,
     Plane,
-    Polygon,
     Pos,
     Shape,
     Solid,
@@ -32,14 +31,13 @@ from adapter.cad.geom import (
     cut_all,
     frame,
     fuse_all,
-    loc,
     native_stderr_silenced,
     rounded_rectangle,
 )
+from adapter.cad.rail import rail_solids
 from adapter.design import CAMERA_NAMES
 from adapter.sizing.cradle import TRACE_LINE_PITCH
-from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims, PartDims, TraceLabel
-from adapter.sizing.slider import SCALE_MAJOR_MM
+from adapter.sizing.parts import CUTTER_OVERLAP_MM, PartDims, TraceLabel
 
 VIEW_CUT_SIZE_MM = 1000.0
 """Half-size of the boxes that stand for half-spaces in the view cuts: larger than any phone."""
@@ -50,61 +48,6 @@ def _rounded_slab(width: float, y0: float, y1: float, radius: float, z0: float, 
     h = y1 - y0
     shape = rounded_rectangle(width, h, radius)
     return Pos(0, (y0 + y1) / 2, z0) * extrude(shape, amount=z1 - z0)
-
-
-def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid]]:
-    """(rail head + web, tick cutters) of one rail, in the phone frame."""
-    ov = CUTTER_OVERLAP_MM
-    hx, (y0, y1), ch = d.rail_half_x_mm, d.rail_y_mm, d.rail_chamfer_mm
-    wd = d.web_dir_x
-    # head outline in (X, Y), chamfered at 45 deg toward the web so it prints unsupported
-    head = [
-        (-wd * hx, y0),
-        (-wd * hx, y1),
-        (wd * (hx - ch), y1),
-        (wd * hx, y1 - ch),
-        (wd * hx, y0 + ch),
-        (wd * (hx - ch), y0),
-    ]
-    z0, z1 = d.rail_z_mm
-    # an explicit direction: the outline's winding flips with the web side
-    rail = extrude(Plane.XY.offset(z0) * Polygon(*head, align=None), amount=z1 - z0, dir=(0, 0, 1))
-    yc = (y0 + y1) / 2
-    xs = sorted((wd * (hx - ch - ov), d.web_x_end_mm))
-    web = box((xs[0], yc - d.web_half_y_mm, z0), (xs[1], yc + d.web_half_y_mm, z1))
-    ticks = [*scale_cutters(d), stop_groove_cutter(d)]
-    place = loc(d.k2phone)
-    return [place * rail, place * web], [place * t for t in ticks]
-
-
-def scale_cutters(d: ArmDims) -> list[Solid]:
-    """The scale's lines, cut `tick_depth_mm` into the rail's screw-side face (the top face
-    when the cradle prints): each across the strip between the face's -Y edge and the stop
-    groove; the zero line (double width) and every `SCALE_MAJOR_MM` from it across both strips."""
-    ov, g, hx = CUTTER_OVERLAP_MM, d.stop, d.rail_half_x_mm
-    y0, y1 = d.rail_y_mm
-    yc = (y0 + y1) / 2
-    xs = sorted((-d.web_dir_x * (hx + ov), -d.web_dir_x * (hx - d.tick_depth_mm)))
-    low, high = (y0 - ov, yc - g.half_y_mm + ov), (yc + g.half_y_mm - ov, y1 + ov)
-    z0 = d.tick_z_mm[d.tick_zero_index]
-    out = []
-    for i, z in enumerate(d.tick_z_mm):
-        major = abs(round((z - z0) / SCALE_MAJOR_MM) * SCALE_MAJOR_MM - (z - z0)) < 1e-6
-        half = d.tick_width_mm * (1.0 if i == d.tick_zero_index else 0.5)
-        for ya, yb in (low, high) if major else (low,):
-            out.append(box((xs[0], ya, z - half), (xs[1], yb, z + half)))
-    return out
-
-
-def stop_groove_cutter(d: ArmDims) -> Solid:
-    """The end-stop groove in the rail's screw-side face (K): the clamp screw's tip runs in it
-    and its closed ends stop the arm (`adapter.sizing.slider`)."""
-    ov, g = CUTTER_OVERLAP_MM, d.stop
-    yc = (d.rail_y_mm[0] + d.rail_y_mm[1]) / 2
-    xs = sorted(
-        (-d.web_dir_x * (d.rail_half_x_mm + ov), -d.web_dir_x * (d.rail_half_x_mm - g.depth_mm))
-    )
-    return box((xs[0], yc - g.half_y_mm, g.z_mm[0]), (xs[1], yc + g.half_y_mm, g.z_mm[1]))
 
 
 def label_cutter(lab: TraceLabel) -> Shape:

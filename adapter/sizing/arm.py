@@ -239,12 +239,25 @@ def arm_dims(
     rail_y = (cav_y[0] + c_s, cav_y[1] - c_s)
     car_half_x = rail / 2 + c_s + w
     z_lo = p1[1]
-    z_top = max(
-        p2[1],
-        z_lo + 2 * clamp.boss_half_y_mm,
-        z_lo + MIN_CARRIAGE_LENGTH_FACTOR * rail,
-        cut_z + w,
-    )
+    z_top = max(p2[1], z_lo + 2 * clamp.boss_half_y_mm, z_lo + MIN_CARRIAGE_LENGTH_FACTOR * rail)
+
+    # the hollow: behind the seat plate's rear face, a wall's width inside the carriage face,
+    # out through the bed face; each flexure's cut that reaches it is a through hole
+    def hollow_at(z_top_mm: float):
+        if d.mirror_angle_deg < HOLLOW_MIN_BETA_DEG:
+            return None
+        ya = y_w + w
+        za = b_m + (ya * sb - rear) / cb  # on the rear face n = rear
+        zb = z_top_mm + CUTTER_OVERLAP_MM
+        yb = ((zb - b_m) * cb + rear) / sb
+        if zb - za > 2 * w and yb - ya > 2 * w and yb < f2[0] - w:
+            return ((ya, za), (yb, zb), (ya, zb))
+        return None
+
+    hollow = hollow_at(z_top)
+    if hollow is None:  # the flexures' room is cut into solid wedge: a wall under the bed face
+        z_top = max(z_top, cut_z + w)
+        hollow = hollow_at(z_top)
     profile = (p1, f1, f2, (f2[0], z_top), (y_w, z_top))
     rail_top = z_top + d.slider_travel_mm
     web_dir = bed_side * s  # the bed side (phone x), in X_K
@@ -293,16 +306,6 @@ def arm_dims(
     n_ticks = int(math.floor(travel / d.slider_tick_pitch_mm + 1e-9))
     ticks = tuple(z_lo + k * d.slider_tick_pitch_mm for k in range(-n_ticks, n_ticks + 1))
 
-    # the hollow: behind the seat plate's rear face, a wall's width inside the carriage face,
-    # out through the bed face; each flexure's cut that reaches it is a through hole
-    hollow = None
-    if d.mirror_angle_deg >= HOLLOW_MIN_BETA_DEG:
-        ya = y_w + w
-        za = b_m + (ya * sb - rear) / cb  # on the rear face n = rear
-        zb = z_top + CUTTER_OVERLAP_MM
-        yb = ((zb - b_m) * cb + rear) / sb
-        if zb - za > 2 * w and yb - ya > 2 * w and yb < f2[0] - w:
-            hollow = ((ya, za), (yb, zb), (ya, zb))
     genus = clamp.genus + sum(
         1 for f in mount.flexures if hollow is not None and _cut_reaches(f, hollow, yz)
     )

@@ -26,6 +26,9 @@ SCALE_LINE_NOZZLES = 1.25
 """A scale line is this many nozzle widths wide (0.5 mm at 0.4: wider than one 0.45 mm line)."""
 SCALE_MAJOR_MM = 5.0
 """Every line a multiple of this from zero runs across both sides of the stop groove."""
+SCALE_FONT_MM = 4.0
+"""Height of the scale's digits: about the smallest text a 0.4 mm nozzle prints legibly
+(fabrication notes); the rail head (a clearance hole and two walls, 7.4 mm for M3) holds it."""
 SLIDER_PLAY_LIMIT_DEG = 0.1
 """Largest tilt the clamped carriage may have on its rail."""
 
