@@ -255,7 +255,9 @@ def arm_dims(
         return None
 
     hollow = hollow_at(z_top)
-    if hollow is None:  # the flexures' room is cut into solid wedge: a wall under the bed face
+    # the flexures' room is cut into solid wedge, or would open through the bed face by more
+    # than a wall (past the hollow's mouth): a wall under the bed face instead
+    if hollow is None or cut_z > z_top + w:
         z_top = max(z_top, cut_z + w)
         hollow = hollow_at(z_top)
     profile = (p1, f1, f2, (f2[0], z_top), (y_w, z_top))

@@ -75,3 +75,23 @@ def clamped_play_deg(
     seated = web_half_y_mm < slot_half_y_mm < rail_half_y_mm
     clamped = 0.0 if seated else unclamped
     return clamped, unclamped
+
+
+SCALE_NUMBER_MARGIN_MM = 0.4
+"""Plastic kept between the numbers and the head's edges (one 0.4 mm line)."""
+SCALE_MIN_FONT_MM = 3.0
+"""Numbers shorter than this are left off (unreadable at a 0.4 mm nozzle)."""
+
+
+def scale_number_band(
+    rail_half_mm: float, chamfer_mm: float, strip_mm: float, line_depth_mm: float, groove_mm: float
+) -> tuple[float, float] | None:
+    """(lo, hi) across the rail head's -Y face (measured toward its screw-side face from the
+    head's centre) where the numbers fit: the flat part of the face (the chamfer toward the
+    web taken off), a margin from each edge, and clear of the stop groove where the strip
+    beside it is too narrow to keep the numbers out of it. None if under `SCALE_MIN_FONT_MM`."""
+    lo = -(rail_half_mm - chamfer_mm) + SCALE_NUMBER_MARGIN_MM
+    hi = rail_half_mm - SCALE_NUMBER_MARGIN_MM
+    if strip_mm < line_depth_mm + SCALE_NUMBER_MARGIN_MM:
+        hi -= groove_mm
+    return (lo, hi) if hi - lo >= SCALE_MIN_FONT_MM else None
