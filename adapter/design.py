@@ -19,7 +19,7 @@ import numpy as np
 
 from adapter.profile.loader import LoadedProfile, origin_in
 from adapter.profile.schema import Profile
-from adapter.profile.schema_design import Fasteners, Fits, Printer, Targets
+from adapter.profile.schema_design import Fasteners, Fits, MirrorMount, Printer, Targets
 from adapter.profile.schema_phone import Camera
 from analysis.metrics import focal_px
 from analysis.vectors import unit
@@ -159,6 +159,7 @@ class ResolvedDesign:
     mirror_lip_mm: float
     mirror_lip_thickness_mm: float
     camera_window_margin_mm: float
+    mount: MirrorMount
     targets: Targets
     printer: Printer
     profile_file: str = ""
@@ -326,6 +327,7 @@ def resolve(loaded: LoadedProfile) -> ResolvedDesign:
         mirror_lip_mm=d.mirror_lip_mm,
         mirror_lip_thickness_mm=d.mirror_lip_thickness_mm,
         camera_window_margin_mm=d.camera_window_margin_mm,
+        mount=d.mount,
         targets=p.targets,
         printer=p.printer,
         profile_file=loaded.shown,

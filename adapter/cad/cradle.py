@@ -11,7 +11,9 @@ where keep-out notches would leave it on a sliver of side wall. Each plate has
 a window sized from its camera's ray bundle toward its mirror (both slider ends) plus
 `camera_window_margin_mm`, a recess lets a camera bump slide in, keep-out zones are cut free.
 Each rail stands on its plate behind its mirror, with a web down to the bed side so the cradle
-prints on that side wall without supports; tick marks on the rail's -y face read the slider.
+prints on that side wall without supports; a scale cut in the rail's top face (as printed)
+reads the slider against the carriage's lower end, and the clamp screw's tip runs in a closed
+groove in that face (the end stops).
 """
 
 from __future__ import annotations
@@ -20,7 +22,6 @@ import numpy as np
 from build123d import (
     Compound,
     Plane,
-    Polygon,
     Pos,
     Shape,
     Solid,
@@ -34,14 +35,14 @@ from adapter.cad.geom import (
     cut_all,
     frame,
     fuse_all,
-    loc,
     native_stderr_silenced,
     rounded_rectangle,
 )
 from adapter.cad.phone_seat import lead_in_cutter, relief_box, seat_domes, strip_box, tongue_cutters
+from adapter.cad.rail import rail_solids
 from adapter.design import CAMERA_NAMES
 from adapter.sizing.cradle import TRACE_LINE_PITCH
-from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims, PartDims, TraceLabel
+from adapter.sizing.parts import CUTTER_OVERLAP_MM, PartDims, TraceLabel
 from adapter.sizing.seat import PhoneSeat
 
 VIEW_CUT_SIZE_MM = 1000.0
@@ -53,40 +54,6 @@ def _rounded_slab(width: float, y0: float, y1: float, radius: float, z0: float, 
     h = y1 - y0
     shape = rounded_rectangle(width, h, radius)
     return Pos(0, (y0 + y1) / 2, z0) * extrude(shape, amount=z1 - z0)
-
-
-def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid]]:
-    """(rail head + web, tick cutters) of one rail, in the phone frame."""
-    ov = CUTTER_OVERLAP_MM
-    hx, (y0, y1), ch = d.rail_half_x_mm, d.rail_y_mm, d.rail_chamfer_mm
-    wd = d.web_dir_x
-    # head outline in (X, Y), chamfered at 45 deg toward the web so it prints unsupported
-    head = [
-        (-wd * hx, y0),
-        (-wd * hx, y1),
-        (wd * (hx - ch), y1),
-        (wd * hx, y1 - ch),
-        (wd * hx, y0 + ch),
-        (wd * (hx - ch), y0),
-    ]
-    z0, z1 = d.rail_z_mm
-    # an explicit direction: the outline's winding flips with the web side
-    rail = extrude(Plane.XY.offset(z0) * Polygon(*head, align=None), amount=z1 - z0, dir=(0, 0, 1))
-    yc = (y0 + y1) / 2
-    xs = sorted((wd * (hx - ch - ov), d.web_x_end_mm))
-    web = box((xs[0], yc - d.web_half_y_mm, z0), (xs[1], yc + d.web_half_y_mm, z1))
-    ticks = []
-    for i, z in enumerate(d.tick_z_mm):
-        # the zero tick runs across the face, the others half way: readable by eye
-        xs = (-hx - ov, hx + ov) if i == d.tick_zero_index else sorted((-wd * (hx + ov), 0.0))
-        ticks.append(
-            box(
-                (xs[0], y0 - ov, z - d.tick_width_mm / 2),
-                (xs[1], y0 + d.tick_depth_mm, z + d.tick_width_mm / 2),
-            )
-        )
-    place = loc(d.k2phone)
-    return [place * rail, place * web], [place * t for t in ticks]
 
 
 def label_cutter(lab: TraceLabel) -> Shape:
