@@ -17,9 +17,10 @@ from tests.test_stereo_pair import _read_opencv_yaml
 
 pytestmark = pytest.mark.cad
 
-FIGURES = 14
-"""ray diagram, d_min plot, what each camera sees (2), three parts, the assembly, its 3D
-view's fallback, the exploded view and the step pictures (screws twice: steps 2 and 4)."""
+FIGURES = 16
+"""ray diagram, d_min plot, what each camera sees (2 ray-traced, 2 drawn), three parts, the
+assembly, its 3D view's fallback, the exploded view and the step pictures (screws twice: steps
+2 and 4)."""
 
 
 @pytest.fixture(scope="module")

@@ -116,9 +116,17 @@ def _build_one(
     if not quiet:
         m = outcome.gate.model
         d_min = "never" if m.d_min_m is None else f"{m.d_min_m:.2f} m"
+        checks = outcome.gate.checks
+        warned = [c.name for c in checks if not c.passed]  # advisory: reported, not blocking
+        verdict = (
+            f"all {len(checks)} checks pass"
+            if not warned
+            else f"{len(checks) - len(warned)} of {len(checks)} checks pass, "
+            f"{len(warned)} advisory not yet met ({', '.join(warned)})"
+        )
         lines.append(
-            f"{path} ({loaded.profile.phone.name}): all {len(outcome.gate.checks)} checks "
-            f"pass; d_min {d_min}, baseline {m.baseline_mm:.1f} mm"
+            f"{path} ({loaded.profile.phone.name}): {verdict}; d_min {d_min}, "
+            f"baseline {m.baseline_mm:.1f} mm"
         )
         for name, part in outcome.facts["parts"].items():
             supports = "needs supports" if part["supports_needed"] else "no supports"

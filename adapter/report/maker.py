@@ -11,10 +11,16 @@ from __future__ import annotations
 from adapter.report.document import Figure, Interactive, Items, Paragraph, Section, Step, Table
 from adapter.report.maker_facts import PRINT_SETTINGS
 
-CAMERA_VIEW_FIGURES = ("camera_view_front", "camera_view_back")
-"""Figure names the "What each camera will see" section shows: today drawn from the optics
-model (`adapter.report.camera_views`); the simulate command's rendered images can take their
-place under the same names."""
+CAMERA_VIEW_FIGURES = (
+    "camera_sim_front",
+    "camera_sim_back",
+    "camera_view_front",
+    "camera_view_back",
+)
+"""Figure names the "What each camera will see" section shows: each camera's raw image
+ray-traced through the built adapter (`adapter.report.simulated_views`, as `simulate` renders
+it), then the optics model's drawing of the mirror in that picture
+(`adapter.report.camera_views`)."""
 
 
 def _f(x, digits=2, unit="") -> str:

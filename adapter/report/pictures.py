@@ -86,6 +86,7 @@ class Scenes:
     phone_in: dict
     slider_ends: dict
     screws: list
+    placed: dict  # the parts and the phone as assembled at slider 0 (the ray-traced views)
 
 
 def prepare_scenes(built: BuiltAdapter) -> Scenes:
@@ -110,6 +111,7 @@ def prepare_scenes(built: BuiltAdapter) -> Scenes:
     for h in holes:
         counts[h.part] = counts.get(h.part, 0) + 1
     return Scenes(
+        placed=built.placed_meshes(0.0),
         print_meshes=stages.print_meshes(built),
         assembly=scene,
         exploded=exploded_scene(built, holes),
@@ -184,6 +186,7 @@ def live_view(sc: Scenes, gate, fallback: bytes) -> Interactive:
 def render_all(design, gate, sc: Scenes, scratch: Path) -> tuple[dict[str, Figure], Interactive]:
     """Draw every picture and the 3D view (numpy, Pillow, matplotlib: no CAD kernel)."""
     from adapter.report.camera_views import camera_view_png
+    from adapter.report.simulated_views import simulated_view_figures
 
     figures = optics_figures(design, gate, scratch)
     fill = {v["name"]: v["image_fill_pct"] for v in gate.model.as_dict()["views"]}
@@ -194,6 +197,7 @@ def render_all(design, gate, sc: Scenes, scratch: Path) -> tuple[dict[str, Figur
             "(dashed) and the part of the mirror it sees, where the scene appears",
             png=camera_view_png(v, fill.get(v.name)),
         )
+    figures.update(simulated_view_figures(design, gate.rig, sc.placed))
     figures.update(part_figures(sc))
     figures.update(assembly_figures(sc))
     return figures, live_view(sc, gate, figures["assembly"].png)

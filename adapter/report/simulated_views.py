@@ -2,7 +2,7 @@
 built adapter (mirror-reversed, sensor orientation, as the phone saves them), a standing figure
 at d_min in the room, by `adapter.simulation` at a small size. Self-contained:
 `simulated_view_figures` gives one figure per camera under the names the report's "What each
-camera will see" section shows (`CAMERA_VIEW_NAMES`), to replace the optics-model drawings."""
+camera will see" section shows (`CAMERA_VIEW_NAMES`), beside the optics-model drawings."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ CAMERA_VIEW_SCALE = 0.06
 """Image size of the report's camera views, as a fraction of each camera's (240 x 180 px for a
 4000 x 3000 camera): enough to see the mirror, the adapter and the figure, under a second."""
 
-CAMERA_VIEW_NAMES = {"front": "camera_view_front", "back": "camera_view_back"}
+CAMERA_VIEW_NAMES = {"front": "camera_sim_front", "back": "camera_sim_back"}
 """Figure name of each camera's picture (the report's hook for what each camera sees)."""
 
 
