@@ -235,7 +235,8 @@ def test_build_shows_its_stages_on_stderr_and_results_on_stdout(tmp_path):
         "report",
     ]
     assert all(s.endswith(" s") for s in stages)
-    assert done.stdout.startswith("phones/mi_a2.yaml (Xiaomi Mi A2): all ")
+    first = done.stdout.splitlines()[0]
+    assert first.startswith("phones/mi_a2.yaml (Xiaomi Mi A2): ") and "checks pass" in first
 
 
 def test_design_rule_refusal_names_the_file_the_value_and_the_camera(tmp_path):
