@@ -156,6 +156,8 @@ def cradle_end_genus(dims: PartDims, y0_mm: float) -> int:
         for s_key, v in steps.items():
             if v.y_start_mm < w.hi[1] and v.sign * w.hi[2] > 0:  # the step takes it in
                 union(key, s_key)
+    # a link strip of plate parts a side notch from that plate's cut-back (`plate_cuts`)
+    strips = {(dims.arms[st.camera].sign, st.side) for st in c.seat.strips}
     for i, cut in enumerate(c.keep_out_cuts):
         if cut.hi[1] <= y0_mm:
             continue
@@ -163,12 +165,26 @@ def cradle_end_genus(dims: PartDims, y0_mm: float) -> int:
         parent[key] = key
         if cut.lo[1] <= y0_mm:
             union(key, "cut")
+        side = max(abs(cut.lo[0]), abs(cut.hi[0])) > c.inner_half_x_mm  # in a side wall
+        sx = 1.0 if cut.lo[0] + cut.hi[0] > 0 else -1.0
         for s_key, v in steps.items():
+            if side and (v.sign, sx) in strips:
+                continue
             if cut.hi[1] > v.y_start_mm:  # nothing above it there: one opening with the step
                 union(key, s_key)
     openings = {find(k) for k in parent}
     clamp = c.clamp.genus if c.clamp_y_mm > y0_mm else 0
-    return len(openings) - 1 + clamp
+    return len(openings) - 1 + clamp + _tongue_genus(c.seat.tongue, y0_mm)
+
+
+def _tongue_genus(tongue, y0_mm: float) -> int:
+    """The spring tongue's U-slot is a hole through the back plate when the slice holds all of
+    it (above `y0_mm`); a slot the slice's cut face crosses is a notch."""
+    if tongue is None:
+        return 0
+    tip_y = tongue.root_mm[1] + tongue.length_mm * tongue.direction[1]
+    low = min(tongue.root_mm[1], tip_y) - tongue.width_mm / 2 - tongue.slot_mm
+    return int(low > y0_mm)
 
 
 def _cradle_end(built: BuiltAdapter) -> list[tuple[str, Solid]]:
@@ -255,14 +271,31 @@ MAX_COUPON_MASS_G = 15.0
 COUPON_PLATE_FILE = "coupon.3mf"
 
 
+def pocket_genus(d: ArmDims) -> int:
+    """The pocket piece's designed genus, from the mount's dims: one for the window left out of
+    the seat's middle, and one per flexure slot that runs through the slab's floor without
+    reaching the slab's edge or the window (a slot open to an edge, as the latch's at the
+    pocket's open end, is a notch, not a hole)."""
+    (lo, hi, window) = pocket_box_mm(d)
+    holes = 1 if window is not None else 0
+    for f in d.mount.flexures:
+        s_lo, s_hi = f.slot_box()
+        inside = all(lo[i] < s_lo[i] and s_hi[i] < hi[i] for i in (0, 1))
+        through = s_lo[2] < lo[2] < s_hi[2]
+        apart = window is None or any(
+            s_hi[i] <= window[0][i] or window[1][i] <= s_lo[i] for i in (0, 1)
+        )
+        holes += inside and through and apart
+    return holes
+
+
 def piece_genus(built: BuiltAdapter, name: str) -> int:
     """The designed genus of a coupon piece, from the dims its part is built from (never the
-    mesh's own): the pocket's seat is open through its middle (or, with no middle left out, by
-    the push-out hole); the slider is the carriage, its clamp's genus; the rail has none; the
-    cradle end is counted by `cradle_end_genus`."""
+    mesh's own): the pocket's by `pocket_genus`; the slider is the carriage, its clamp's
+    genus; the rail has none; the cradle end is counted by `cradle_end_genus`."""
     d = built.arms[f"arm_{COUPON_CAMERA}"].dims
     if name == "pocket":
-        return 1
+        return pocket_genus(d)
     if name == "slider":
         return d.clamp.genus
     if name == "rail":
