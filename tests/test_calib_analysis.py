@@ -111,7 +111,7 @@ def test_analyze_gives_the_predicted_error(tmp_path):
     r = run_cli("analyze", str(MI_A2), "--no-plots", "--out", str(tmp_path))
     assert r.returncode == 0, r.stderr
     assert "predicted body-length error (3 px keypoint noise" in r.stdout
-    data = json.loads((tmp_path / "mi_a2" / "analysis.json").read_text())
+    data = json.loads((tmp_path / "mi_a2.analysis" / "analysis.json").read_text())
     pred = data["predicted_measurement_error"]
     assert set(pred["at"]) == {"d_min", "working_distance"}
     assert pred["at"]["working_distance"]["distance_m"] == 5.0

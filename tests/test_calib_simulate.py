@@ -52,11 +52,12 @@ def test_simulated_camera_views_for_the_report(built_mi_a2_for_views):
     design, rig, meshes = built_mi_a2_for_views
     figs = simulated_view_figures(design, rig, meshes)
     assert set(figs) == set(CAMERA_VIEW_NAMES.values())
-    back = np.asarray(Image.open(io.BytesIO(figs["camera_view_back"].png)))
+    back = np.asarray(Image.open(io.BytesIO(figs["camera_sim_back"].png)))
     assert back.shape[:2] == (180, 240)
     grey = (back[..., 0] == back[..., 1]) & (back[..., 1] == back[..., 2])
     figure = back[..., 0] > back[..., 2] + 60  # the orange figure in the mirror
-    assert grey.mean() > 0.02 and figure.sum() > 20
+    # the arm in grey beside the mirror (the slide-in pocket has no lips standing proud)
+    assert grey.mean() > 0.01 and figure.sum() > 20
 
 
 @pytest.fixture(scope="module")

@@ -49,18 +49,21 @@ def test_correct_parts_read_back_as_designed(built, gate):
 
 
 def _wrong_arm(built, camera: str, rotate_deg: float = 0.0, shift_mm: float = 0.0):
-    """A copy of `built` whose `camera` arm has its mirror seat turned about u, or the whole arm
-    placed `shift_mm` along the camera's axis: the kind of mistake a builder bug or a bad
-    transform makes."""
+    """A copy of `built` whose `camera` arm is turned `rotate_deg` about its mirror's u axis
+    (through the mirror's centre), or placed `shift_mm` along the camera's axis: the kind of
+    mistake a bad transform makes. (Turning only the seat inside the arm would leave the mount's
+    pads and springs apart from the pocket: no arm to build.)"""
     dims = built.dims.arms[camera]
     a = math.radians(rotate_deg)
+    u, c = dims.mirror_in_k[:3, 0], dims.mirror_in_k[:3, 3]
+    k = np.array([[0, -u[2], u[1]], [u[2], 0, -u[0]], [-u[1], u[0], 0]])
+    rot = np.eye(3) + math.sin(a) * k + (1 - math.cos(a)) * (k @ k)  # Rodrigues, about u
     turn = np.eye(4)
-    turn[1:3, 1:3] = [[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]]
+    turn[:3, :3] = rot
+    turn[:3, 3] = c - rot @ c
     move = np.eye(4)
     move[2, 3] = shift_mm
-    bad = dataclasses.replace(
-        dims, mirror_in_k=dims.mirror_in_k @ turn, k2phone=dims.k2phone @ move
-    )
+    bad = dataclasses.replace(dims, k2phone=dims.k2phone @ turn @ move)
     arms = {**built.dims.arms, camera: bad}
     wrong = dataclasses.replace(
         built,
@@ -125,6 +128,7 @@ def test_gate_times_each_of_its_parts(gate):
         "poses-and-optics",
         "interference",
         "phone-seat",
+        "mirror-mount",
         "occlusion",
         "structure",
     }
@@ -147,4 +151,4 @@ def test_a_mirror_its_lips_hide_is_refused_in_words(tmp_path):
         design_rig(resolve(load_profile(MI_A2, overrides)))
     problem = info.value.problems[0]
     assert problem.path == "design.mirror_lip_mm"
-    assert "front mirror: its camera sits below the top of its lips" in problem.rule
+    assert "mirror: its camera sits below the top of its lips" in problem.rule

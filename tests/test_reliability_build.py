@@ -30,7 +30,8 @@ KILL_SEED = 14
 
 
 def _listing(folder: Path) -> list[str]:
-    return sorted(p.name for p in folder.iterdir())
+    """The folder's entries but the tool's check-verdict cache (`.status/`, for `phones`)."""
+    return sorted(p.name for p in folder.iterdir() if p.name != ".status")
 
 
 def test_the_smallest_radii_build_valid_parts():

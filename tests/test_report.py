@@ -107,7 +107,8 @@ def test_evidence_lists_every_check_of_the_gate(build):
     outcome, _ = build
     text = (outcome.folder / "report.md").read_text()
     for c in outcome.gate.checks:
-        assert f"| {c.name} | {'pass' if c.passed else 'FAIL'} |" in text
+        verdict = "pass" if c.passed else "warn" if c.advisory else "FAIL"  # advisory: reported
+        assert f"| {c.name} | {verdict} |" in text
 
 
 def test_numbered_steps_each_with_a_picture(build):

@@ -75,8 +75,12 @@ def run(args) -> int:
         "min_confidence": args.min_confidence,
         **result,
     }
-    target = output_dir(args.out, f"{loaded.name}.measure") / "measure.json"
-    write_json(target, result)
+    from adapter.outputs import staged_dir
+
+    folder = output_dir(args.out, f"{loaded.name}.measure")
+    with staged_dir(folder) as stage:  # all or nothing, as every command's outputs
+        write_json(stage / "measure.json", result)
+    target = folder / "measure.json"
     print(f"{lf}: {result['keypoints_used']} of {len(nf)} keypoints triangulated")
     for seg, s in result["segments_cm"].items():
         if s["length_cm"] is None:

@@ -101,6 +101,13 @@ def _face_points(built: BuiltAdapter) -> list[tuple[np.ndarray, np.ndarray, str]
                 if not on_bump:
                     face = "front" if s > 0 else "back"
                     out.append((np.array([x, y, s * ht]), np.array([0, 0, s]), face))
+    # and at each dome's apex (datum pads, the tongue's dome): on a grid alone, how close a
+    # probe falls to an apex depends on where the pad sits, and a pad sampled 0.8 mm off its
+    # apex reads a gap above the contact tolerance
+    for dome in (*c.seat.pads, *((c.seat.tongue.dome,) if c.seat.tongue else ())):
+        x, y, _ = dome.apex_mm
+        s = 1.0 if dome.apex_mm[2] > 0 else -1.0
+        out.append((np.array([x, y, s * ht]), np.array([0, 0, s]), "front" if s > 0 else "back"))
     zs = (-0.8 * ht, 0.0, 0.8 * ht)
     for y in np.arange(y_lo, -r, SEAT_SAMPLE_MM):
         for s in (1.0, -1.0):
