@@ -9,7 +9,7 @@ pictures; `CAMERA_VIEW_FIGURES` is the hook for pictures of what each camera see
 from __future__ import annotations
 
 from adapter.report.document import Figure, Interactive, Items, Paragraph, Section, Step, Table
-from adapter.report.maker_facts import PRINT_SETTINGS
+from adapter.report.maker_facts import print_settings_rows
 
 CAMERA_VIEW_FIGURES = (
     "camera_sim_front",
@@ -110,7 +110,11 @@ def how_to_print(facts: dict, figures: dict[str, Figure]) -> Section:
             ("part", "size on the bed (mm)", "PLA (g)", "time (min)", "supports", "how it lies"),
             rows,
         ),
-        Table(("setting", "value"), PRINT_SETTINGS, caption="Print settings the fits assume"),
+        Table(
+            ("setting", "value"),
+            print_settings_rows(facts["profile"]["resolved"]["printer"]["nozzle_mm"]),
+            caption="Print settings the fits assume (plate.3mf carries them)",
+        ),
     ]
     blocks += [figures[k] for k in sorted(figures) if k.startswith("part_")]
     return Section("Print the parts", tuple(blocks), part="maker")
@@ -146,9 +150,12 @@ def assembly_steps(facts: dict, figures: dict[str, Figure]) -> Section:
             3,
             "Put the glass in",
             f"Each arm's pocket takes one {b['mirrors']['size']} mirror, reflecting side out "
-            "(toward the camera, away from the pocket's floor). Slide it under the lip tabs "
-            "at one edge and press it flat onto the seat; the push-out hole in the floor "
-            "lets you press it out again. Peel the film last. To tell the reflecting side: "
+            "(toward the camera, away from the pocket's floor). Slide it into the pocket from "
+            "its open end, along the seat and down the mirror's slope, over the latch, until "
+            "it clicks past the latch's catch against the far wall: the two floor springs "
+            "press it onto the three datum pads. No glue. To take it out, press the latch "
+            "down with a fingernail and slide the glass back out. Peel the film last. To "
+            "tell the reflecting side: "
             "touch it with a pen tip; on the coated side the tip meets its reflection with "
             "no gap.",
             figures.get("step_glass"),
@@ -164,10 +171,12 @@ def assembly_steps(facts: dict, figures: dict[str, Figure]) -> Section:
         Step(
             5,
             "Put the phone in",
-            "Slide the phone (without its case unless the profile allows for it) into the "
-            "cradle until its end touches the end wall, cameras toward the mirrors, and turn "
-            "the phone clamp's screw until the phone no longer moves. Do not over-tighten: "
-            "PLA creeps.",
+            "Stick a 1 mm felt or TPU pad on the phone clamp's screw tip first (nothing hard "
+            "on the phone's edge). Slide the phone (without its case unless the profile "
+            "allows for it) into the cradle until its end touches the end wall, cameras "
+            "toward the mirrors: the spring tongue in the back plate presses the screen onto "
+            "the three pads inside the front plate. Then turn the clamp's screw until the "
+            "phone no longer moves sideways. Do not over-tighten: PLA creeps.",
             figures.get("step_phone"),
         ),
         Step(

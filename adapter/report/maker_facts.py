@@ -20,18 +20,27 @@ printer, 0.2 mm layers, 3 perimeters, 20 % infill) on the Mi A2's parts: an arm 
 estimate is within about 30 %. Slice plate.3mf for the real figure."""
 MINIMUM_PRINT_MIN = 10.0
 """Heating, homing and the first layer: the least a print takes."""
-PRINT_SETTINGS = (
-    ("nozzle", "0.4 mm"),
-    ("material", "PLA, 200-215 C nozzle, 55-60 C bed"),
-    ("layer height", "0.2 mm (0.15 mm for a finer rail)"),
-    ("perimeters (walls)", "3"),
-    ("top / bottom layers", "5 / 4"),
-    ("infill", "20 % gyroid or grid"),
-    ("supports", "as each part's row below says"),
-    ("brim", "3 mm on the cradle if its first layer lifts at the corners"),
-    ("elephant's foot compensation", "0.2 mm (the fits are sized for it)"),
-)
-"""Print settings the fits and walls are sized for (FDM, 0.4 mm nozzle, PLA)."""
+
+
+def print_settings_rows(nozzle_mm: float) -> tuple[tuple[str, str], ...]:
+    """The print settings the fits, walls and the stiffness model assume (FDM, PLA): the ones
+    plate.3mf carries (`adapter.cad.print_settings`, one source), for a `nozzle_mm` nozzle."""
+    from adapter.cad import print_settings as ps
+
+    brim = ", ".join(f"{mm:g} mm on the {n}" for n, mm in ps.BRIM_MM.items())
+    return (
+        ("nozzle", f"{nozzle_mm:g} mm"),
+        ("material", "PLA, 200-215 C nozzle, 55-60 C bed"),
+        ("layer height", f"{ps.LAYER_OF_NOZZLE * nozzle_mm:g} mm"),
+        ("perimeters (walls)", str(ps.PERIMETERS)),
+        ("top / bottom layers", f"{ps.SOLID_LAYERS} / {ps.SOLID_LAYERS}"),
+        ("infill", f"{ps.INFILL_PCT} % rectilinear (the stiffness check assumes solid parts)"),
+        ("supports", "as each part's row below says (plate.3mf turns them off)"),
+        ("brim", brim or "none"),
+        ("elephant's foot compensation", "0.2 mm (the fits are sized for it)"),
+    )
+
+
 MIRROR_SEARCH_TERMS = (
     "first surface mirror {side} x {side} mm",
     "front surface mirror glass {thickness} mm",

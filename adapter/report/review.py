@@ -85,7 +85,7 @@ def _optics(facts: dict, figures: dict[str, Figure]) -> Section:
     blocks = [
         Paragraph(
             "The 3D model runs on the mirror poses read back off the built arms, with each "
-            f"mirror cut to the part its lips and rim leave clear ({clear}). "
+            f"mirror cut to the part its datum pads and rim leave clear ({clear}). "
             "The paper's closed form assumes the whole mirror inside the real field of "
             "view, the inner rays binding and a 2D rig; it is shown for comparison, with "
             "the same baseline."

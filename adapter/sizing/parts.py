@@ -117,7 +117,7 @@ def phone_seat(
     recesses: list[Box3],
     arms: dict[CameraName, ArmDims],
 ) -> PhoneSeat:
-    """The phone seat: datum pads on the back plate, the spring tongue in the front plate, link
+    """The phone seat: datum pads on the front plate, the spring tongue in the back plate, link
     strips for plates that hang on too little wall (`adapter.sizing.seat`)."""
     avoid = {}
     for n in CAMERA_NAMES:
