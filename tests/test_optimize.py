@@ -219,7 +219,17 @@ def test_phones_says_passes_fails_or_not_checked(tmp_path, capsys):
     assert lines["c"].rstrip().endswith("not checked")
 
 
-@pytest.mark.parametrize("seed", [1, 2, 3])
+@pytest.mark.parametrize(
+    "seed",
+    [
+        # seed 1's search takes about 170 s (most of its layouts are refused by the sizing
+        # stage, each through `resolve_dims`): a known slowness of the optimizer, run in the
+        # slow lane (`pytest -m slow`) until the search screens cheaper
+        pytest.param(1, marks=pytest.mark.slow),
+        2,
+        3,
+    ],
+)
 def test_random_phones_get_candidates_the_sizing_accepts(tmp_path, seed):
     data = random_profile(np.random.default_rng(seed)).data
     path = tmp_path / f"r{seed}.yaml"
