@@ -58,6 +58,16 @@ def raw_pixels(cam: dict, points_mm: np.ndarray) -> tuple[np.ndarray, np.ndarray
     return flip_x(uv, cam["size"][0]), cam["virtual"].in_image(uv)
 
 
+def _shot(cam: dict, scene: Scene, points_mm: np.ndarray, supersample: int, overlay):
+    """One camera's raw image of `scene` and where `points_mm` land in it (pixels, visible)."""
+    img, _ = render(
+        cam["k"], cam["real"].camera2phone, cam["size"], cam["mirror"], scene,
+        supersample=supersample, overlay=overlay,
+    )  # fmt: skip
+    px, vis = raw_pixels(cam, points_mm)
+    return img, px, vis
+
+
 def simulate(
     design: ResolvedDesign,
     rig,
@@ -113,13 +123,8 @@ def simulate(
         corners = obj @ pose[:3, :3].T + pose[:3, 3]
         entry = {"board2phone": _round(pose), "board2back": _round(phone2back @ pose)}
         for n in CAMERA_NAMES:
-            c = cams[n]
-            img, _ = render(
-                c["k"], c["real"].camera2phone, c["size"], c["mirror"], scene,
-                supersample=supersample, overlay=overlays[n],
-            )  # fmt: skip
+            img, px, vis = _shot(cams[n], scene, corners, supersample, overlays[n])
             images[f"pairs/{name}_{n}.png"] = img
-            px, vis = raw_pixels(c, corners)
             entry[f"corners_{n}_px"] = _round(px, 4)
             entry[f"corners_{n}_visible"] = bool(vis.all())
         truth["pairs"][name] = entry
@@ -143,13 +148,8 @@ def simulate(
             },
         }
         for n in CAMERA_NAMES:
-            c = cams[n]
-            img, _ = render(
-                c["k"], c["real"].camera2phone, c["size"], c["mirror"], scene,
-                supersample=supersample, overlay=overlays[n],
-            )  # fmt: skip
+            img, px, vis = _shot(cams[n], scene, pts, supersample, overlays[n])
             images[f"figure/figure_{n}.png"] = img
-            px, vis = raw_pixels(c, pts)
             fig[f"keypoints_{n}_px"] = _round(px, 4)
             fig[f"keypoints_{n}_visible"] = [bool(v) for v in vis]
         truth["figure"] = fig
