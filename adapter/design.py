@@ -19,7 +19,7 @@ import numpy as np
 
 from adapter.profile.loader import LoadedProfile, origin_in
 from adapter.profile.schema import Profile
-from adapter.profile.schema_design import Fasteners, Fits, MirrorMount, Printer, Targets
+from adapter.profile.schema_design import Fasteners, Fits, Hood, MirrorMount, Printer, Targets
 from adapter.profile.schema_phone import Camera
 from analysis.metrics import focal_px
 from analysis.vectors import unit
@@ -160,6 +160,7 @@ class ResolvedDesign:
     mirror_lip_thickness_mm: float
     camera_window_margin_mm: float
     mount: MirrorMount
+    hood: Hood
     targets: Targets
     printer: Printer
     profile_file: str = ""
@@ -328,6 +329,7 @@ def resolve(loaded: LoadedProfile) -> ResolvedDesign:
         mirror_lip_thickness_mm=d.mirror_lip_thickness_mm,
         camera_window_margin_mm=d.camera_window_margin_mm,
         mount=d.mount,
+        hood=d.hood,
         targets=p.targets,
         printer=p.printer,
         profile_file=loaded.shown,

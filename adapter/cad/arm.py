@@ -35,6 +35,7 @@ from build123d import (
 )
 
 from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc
+from adapter.cad.hood import hood_adds, hood_cuts
 from adapter.cad.mount import find_datum_faces, mount_adds, mount_cuts
 from adapter.design import CameraName
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims, PartDims
@@ -97,7 +98,7 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     wd = d.web_dir_x
     clamp2k = frame((-wd * d.cavity_half_x_mm, rail_yc, d.clamp_z_mm), (-wd, 0, 0), (0, 0, 1))
     boss, clamp_cut = clamp_solids(d.clamp, clamp2k, (z0 - d.clamp_z_mm, z1 - d.clamp_z_mm))
-    solid = fuse_all(body, [carriage, boss], f"{camera} arm body")
+    solid = fuse_all(body, [carriage, boss, *hood_adds(d)], f"{camera} arm body")
 
     cavity = box(
         (-d.cavity_half_x_mm, d.cavity_y_mm[0], z0 - ov),
@@ -107,7 +108,7 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     slot = box(
         (sx[0], rail_yc - d.slot_half_y_mm, z0 - ov), (sx[1], rail_yc + d.slot_half_y_mm, z1 + ov)
     )
-    cuts = [*mount_cuts(d), cavity, slot, *clamp_cut]
+    cuts = [*mount_cuts(d), cavity, slot, *clamp_cut, *hood_cuts(d)]
     if d.hollow_yz_mm is not None:
         cuts.append(
             extrude(

@@ -32,6 +32,7 @@ from adapter.gate.occlusion import Bundle, BundleResult, trace
 from adapter.gate.phone_seat import relieved_meshes, seat_checks
 from adapter.gate.poses import PoseReading, built_rig
 from adapter.gate.slider import slider_checks
+from adapter.gate.stray import StrayView, stray_checks, stray_readings
 from adapter.gate.structure import structure_checks
 from adapter.optics import subject_direction
 from adapter.structure.model import StructureResult
@@ -62,6 +63,7 @@ class GateResult:
     seconds: dict[str, float] = field(default_factory=dict)
 
     structure: StructureResult | None = None
+    stray: dict[float, dict[str, StrayView]] = field(default_factory=dict)
 
     @property
     def passed(self) -> bool:
@@ -276,6 +278,11 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
     seconds["occlusion"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
+    stray = stray_readings(built, rigs)
+    checks += stray_checks(stray, design.hood.enabled, CAMERA_NAMES)
+    seconds["stray-view"] = time.perf_counter() - t0
+
+    t0 = time.perf_counter()
     structure_found, structure = structure_checks(built, poses[0.0])
     checks += structure_found
     seconds["structure"] = time.perf_counter() - t0
@@ -291,4 +298,5 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
         views_at[0.0],
         seconds,
         structure,
+        stray,
     )

@@ -169,6 +169,30 @@ class MirrorMount(Strict):
     )
 
 
+class Hood(Strict):
+    """The optional stray-light hood on each arm: a printed visor past the mirror's far edge
+    that stops the camera looking straight past the mirror (at the ceiling or the floor), kept
+    out of every ray bundle of the stereo views; the glass slides in through a slot in it."""
+
+    enabled: bool = choice(
+        "Print a hood on each arm.",
+        default=False,
+        reason="off: it adds about 10-20 g per arm, makes the arm's bed face and the rails "
+        "longer and puts the glass's way in through a slot; turn it on for pictures with "
+        "lamps or windows in the room (it cuts the view past the mirror from about 30 % of the "
+        "picture toward 0).",
+    )
+    max_length_mm: float = quantity(
+        "Longest visor past the mirror's far edge, along the edge of the reflected view "
+        "(the hood is cut shorter where it already covers the camera's field of view).",
+        ge=5,
+        le=60,
+        default=40.0,
+        reason="covers the whole field of view of every library phone's cameras; a shorter "
+        "hood is lighter and lets the edge of the picture see past it.",
+    )
+
+
 class Design(Strict):
     """The adapter's design: the optics-defining mirror pose and the print parameters."""
 
@@ -181,6 +205,11 @@ class Design(Strict):
     mount: MirrorMount = choice(
         "How the glass is held in its pocket.",
         default=MirrorMount(),
+        reason="see each field's reason.",
+    )
+    hood: Hood = choice(
+        "The optional stray-light hood on each arm.",
+        default=Hood(),
         reason="see each field's reason.",
     )
     wall_thickness_mm: float = quantity(

@@ -12,6 +12,7 @@ from adapter.design import CameraName, ResolvedDesign
 from adapter.optics import mirror_openings
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.base import fail as _fail
+from adapter.sizing.hood import HoodDims, hood_dims, hood_line, hood_top_z_mm
 from adapter.sizing.mount import MountDims, mount_dims
 from adapter.sizing.slider import SCALE_DEPTH_MM, SCALE_LINE_NOZZLES, StopGroove, stop_groove
 
@@ -94,6 +95,7 @@ class ArmDims:
     stop: StopGroove  # the end-stop groove the clamp screw's tip runs in
     min_z_mm: float
     genus: int
+    hood: HoodDims | None = None  # the stray-light hood (design.hood.enabled), fused to the body
 
     def arm2phone(self, slider_offset_mm: float = 0.0) -> np.ndarray:
         """4x4: the arm's build frame (K at offset 0) to the phone frame, slid
@@ -240,6 +242,9 @@ def arm_dims(
     car_half_x = rail / 2 + c_s + w
     z_lo = p1[1]
     z_top = max(p2[1], z_lo + 2 * clamp.boss_half_y_mm, z_lo + MIN_CARRIAGE_LENGTH_FACTOR * rail)
+    line = hood_line(d, name, k2p, beta, b_m) if d.hood.enabled else None
+    if line is not None:  # the hood prints on the arm's bed face: the bed reaches its far end
+        z_top = max(z_top, hood_top_z_mm(line, d.hood.max_length_mm))
 
     # the hollow: behind the seat plate's rear face, a wall's width inside the carriage face,
     # out through the bed face; each flexure's cut that reaches it is a through hole
@@ -252,6 +257,10 @@ def arm_dims(
         yb = ((zb - b_m) * cb + rear) / sb
         if zb - za > 2 * w and yb - ya > 2 * w and yb < f2[0] - w:
             return ((ya, za), (yb, zb), (ya, zb))
+        yc = f2[0] - w  # a hood's taller bed: the hollow keeps a wall inside the far face
+        zc = b_m + (yc * sb - rear) / cb
+        if line is not None and zb - zc > CUTTER_OVERLAP_MM and yc - ya > 2 * w:
+            return ((ya, za), (yc, zc), (yc, zb), (ya, zb))
         return None
 
     hollow = hollow_at(z_top)
@@ -306,9 +315,11 @@ def arm_dims(
     n_ticks = int(math.floor(travel / d.slider_tick_pitch_mm + 1e-9))
     ticks = tuple(z_lo + k * d.slider_tick_pitch_mm for k in range(-n_ticks, n_ticks + 1))
 
+    hood = None if line is None else hood_dims(d, line, f2[0], z_top, a_p, datum, side / 2)
     genus = clamp.genus + sum(
         1 for f in mount.flexures if hollow is not None and _cut_reaches(f, hollow, yz)
     )
+    genus += 0 if hood is None else 1  # the glass's slot through the hood
     return ArmDims(
         camera=name,
         sign=s,
@@ -356,6 +367,7 @@ def arm_dims(
         ),
         min_z_mm=min_z,
         genus=genus,
+        hood=hood,
     )
 
 
