@@ -20,8 +20,13 @@ def hood_adds(d: ArmDims) -> list[Solid]:
 
 
 def hood_cuts(d: ArmDims) -> list[Solid]:
-    """The slot's room above the glass through the hood (nothing when the arm has no hood)."""
+    """The slot's room above the glass through the hood and the hood's void, open at the bed face
+    (nothing when the arm has no hood)."""
     if d.hood is None:
         return []
     lo, hi = d.hood.slot_mirror_mm
-    return [loc(d.mirror_in_k) * box(lo, hi)]
+    out = [loc(d.mirror_in_k) * box(lo, hi)]
+    if d.hood.void_yz_mm is not None:
+        outline = Polygon(*d.hood.void_yz_mm, align=None)
+        out.append(extrude(Plane.YZ * outline, amount=d.hood.void_half_x_mm, both=True))
+    return out

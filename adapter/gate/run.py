@@ -27,6 +27,7 @@ from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
 from adapter.cad.validity import INTERFERENCE_LIMIT_MM3, interference_failures, to_manifold
 from adapter.checks import Check, target_checks
 from adapter.design import CAMERA_NAMES, MirrorStock
+from adapter.gate.hood import hood_checks
 from adapter.gate.mirror_mount import mount_checks
 from adapter.gate.occlusion import Bundle, BundleResult, trace
 from adapter.gate.phone_seat import relieved_meshes, seat_checks
@@ -128,6 +129,12 @@ def glass_solid(pose: np.ndarray, stock: MirrorStock) -> manifold3d.Manifold:
     return box.transform(pose[:3, :4])
 
 
+def view_bundle(built: BuiltAdapter, view: View) -> Bundle:
+    """The ray bundle of a usable view (its camera's centre, the usable aperture)."""
+    centre = built.design.cameras[view.name].centre_mm
+    return Bundle(view.name, centre, usable_aperture(view), view.centre_mm, SCENE_REACH_MM)
+
+
 def _occlusion(
     built: BuiltAdapter,
     offset: float,
@@ -150,13 +157,7 @@ def _occlusion(
         # proves only flexures reach into it): the own arm as assembled is the arm less it
         own = f"arm_{cam}"
         obstacles[own] = placed[own] - glass[f"mirror_{cam}"]
-        bundle = Bundle(
-            cam,
-            design.cameras[cam].centre_mm,
-            usable_aperture(view),
-            view.centre_mm,
-            SCENE_REACH_MM,
-        )
+        bundle = view_bundle(built, view)
         reach = 1000.0 * d_min_m if d_min_m is not None else None
 
         def in_common(points, dirs, _c=view.centre_mm, _o=other, _r=reach):
@@ -280,6 +281,11 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
     t0 = time.perf_counter()
     stray = stray_readings(built, rigs)
     checks += stray_checks(stray, design.hood.enabled, CAMERA_NAMES)
+    usable = {
+        off: [view_bundle(built, v) for v in views_at[off] if v.empty_reason is None]
+        for off in offsets(built)
+    }
+    checks += hood_checks(built, usable, CAMERA_NAMES)
     seconds["stray-view"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()

@@ -45,6 +45,10 @@ HOOD_REACH_MARGIN_MM = 1.0
 """The blocking face runs this far past the point where it meets the camera's steepest ray."""
 HOOD_SIDE_MARGIN_MM = 1.0
 """The hood is this much wider, each side, than the field of view at its bed face."""
+HOOD_VOID_OVERHANG_DEG = 45.0
+"""The hood is hollow, open at the bed face; the void's ceiling leans this far from the
+vertical as the arm prints (the FDM rule for overhangs without support), so the shell keeps a
+wall's thickness under the blocking face where it is thinnest and more further out."""
 
 
 @dataclass(frozen=True)
@@ -58,6 +62,8 @@ class HoodDims:
     length_mm: float  # along the blocking face, from the body's far face to the bed face
     needed_length_mm: float  # to meet the camera's steepest ray (inf if it never does)
     z_top_mm: float  # the bed face it reaches (the arm's z_top)
+    void_yz_mm: tuple[tuple[float, float], ...] | None  # the hollow inside it, open at the bed
+    void_half_x_mm: float
 
     @property
     def covers_view(self) -> bool:
@@ -149,6 +155,15 @@ def hood_dims(
     profile = ((y0, float(apex[1])), (float(end[0]), z_top_mm), (y0, z_top_mm))
     travel = d.slider_travel_mm
     half_x = (z_top_mm + travel) * line.tan_half_x + HOOD_SIDE_MARGIN_MM
+    # the void: from the body's far face (less the cutters' overlap) under a ceiling at the
+    # overhang limit, starting a wall's thickness inside the blocking face, out through the bed
+    w = d.wall_thickness_mm
+    lean = math.radians(HOOD_VOID_OVERHANG_DEG)
+    z1 = float(apex[1]) + w / math.sin(line.angle_rad)
+    z2 = z_top_mm + ov
+    void = None
+    if line.angle_rad > lean and z2 - z1 > 2 * w:
+        void = ((y0 - ov, z1), (y0 - ov + (z2 - z1) * math.tan(lean), z2), (y0 - ov, z2))
     half = pocket_u_half_mm
     clearance = d.fits.mirror_pocket_clearance_mm
     slot = (
@@ -163,4 +178,6 @@ def hood_dims(
         length_mm=float(s_top - s_apex),
         needed_length_mm=float(line.needed_s_mm - s_apex),
         z_top_mm=z_top_mm,
+        void_yz_mm=void,
+        void_half_x_mm=float(half_x - w),
     )
