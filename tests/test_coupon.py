@@ -1,5 +1,5 @@
 """The test-fit coupon: pieces cut from the real parts, each a valid single solid whose written
-STL is watertight and on the bed, the 3MF sliceable, the whole under 15 g of PLA, and its fits
+STL is watertight and on the bed, the 3MF sliceable, the whole under MAX_COUPON_MASS_G of PLA, and its fits
 the full parts' (probed on the pieces against the dims the full parts are built from)."""
 
 from __future__ import annotations
@@ -92,12 +92,29 @@ def test_pieces_are_valid_solids_cut_from_the_parts(pieces):
         assert 0 < piece.solid.volume < full[n].volume, n
 
 
-def test_mass_is_under_15_g(written, design):
+def test_cradle_end_holds_the_whole_phone_seat_without_its_rails(pieces):
+    """The phone's end seats in the coupon as in the cradle: the three datum domes, the spring
+    tongue's dome and the phone clamp's boss are in the piece; the rails are cut off at the
+    plates (the rail piece has the slider's fit), so nothing overhangs as it prints."""
+    built, got = pieces
+    c = built.dims.cradle
+    mesh = got["cradle_end"][1]
+    domes = [*c.seat.pads, c.seat.tongue.dome]
+    for dome in domes:  # just inside each dome's apex
+        x, y, z = dome.apex_mm
+        assert _inside(mesh, (x, y, z - dome.sign * 2 * PROBE_MM)), dome
+    assert coupon.cradle_end_y_mm(built.dims) < coupon.seat_low_y_mm(built.dims)
+    z0, z1 = coupon.cradle_end_z_mm(built.dims)
+    assert z0 <= mesh.bounds[0][2] and mesh.bounds[1][2] <= z1
+    assert built.cradle.bounding_box().max.Z > z1 + 5  # the full cradle's rails stand out
+
+
+def test_mass_is_under_the_coupons_limit(written, design):
     folder, report = written
     volume = sum(trimesh.load_mesh(folder / f"coupon_{n}.stl").volume for n in PIECES)
     mass = volume / 1000 * design.printer.filament_density_g_cm3
     assert mass == pytest.approx(report["mass_g"], rel=5e-3)
-    assert mass < 15.0
+    assert mass < coupon.MAX_COUPON_MASS_G
 
 
 def test_cradle_end_has_the_cradles_inner_size_and_wall(pieces):
@@ -244,16 +261,22 @@ def test_the_cradle_end_genus_of_the_whole_cradle_is_the_cradles(path):
 
     dims = resolve_dims(resolve(load_profile(path)))
     assert coupon.cradle_end_genus(dims, -dims.cradle.length_mm) == dims.cradle.genus
-    # the end slice holds fewer openings than the whole (the far window or a keep-out cut)
-    assert coupon.cradle_end_genus(dims, coupon.cradle_end_y_mm(dims)) < dims.cradle.genus
+    # a slice short of the far window or a keep-out cut holds fewer openings than the whole
+    c = dims.cradle
+    top_window = max(c.windows.values(), key=lambda b: b.lo[1])
+    short = min(
+        top_window.lo[1] - coupon.WINDOW_BELOW_MM_FACTOR * c.wall_mm,
+        c.inner_y_max_mm - c.inner_radius_mm - coupon.STRAIGHT_SIDE_MM,
+    )
+    assert coupon.cradle_end_genus(dims, short) < dims.cradle.genus
 
 
 @pytest.mark.parametrize("path", PHONES, ids=lambda p: p.stem)
 def test_every_phone_has_a_coupon(path, builds, tmp_path):
-    """Every profile in phones/ gives a coupon of single watertight bodies under 15 g."""
+    """Every profile in phones/ gives a coupon of single watertight bodies under the mass limit."""
     folder = tmp_path / path.stem / "coupon"
     report = coupon.write_coupon(builds.get(path).built, folder)
-    assert report["mass_g"] < 15.0
+    assert report["mass_g"] < coupon.MAX_COUPON_MASS_G
     names = sorted(report["pieces"])
     assert "pocket" in names and "rail" in names and "slider" in names
     assert any(n.startswith("cradle_end") for n in names)

@@ -3,9 +3,10 @@ fits before the full print.
 
 Every piece is the intersection of a full part (built by the same builders from the same
 `PartDims`) with a box, so its fits are the full part's by construction:
-- `cradle_end`: the clamped end of the cradle down to just past the window nearest the end and
-  the rounded corners (inner size, corner radius, wall, end wall, that window, whatever else
-  is there), printed open end down (a short print: the end wall is a bridge across the phone's
+- `cradle_end`: the clamped end of the cradle down to a wall past the phone's seat (the three
+  datum domes, the spring tongue, the phone clamp), the window nearest the end and the rounded
+  corners (inner size, corner radius, wall, end wall, whatever else is there), its rails cut
+  off at the plates, printed open end down (the end wall is a bridge across the phone's
   thickness, the cavity's outline lies in the bed plane, where a print is most accurate);
 - `pocket`: one mirror mount (the pocket open at its +v end, the three datum pads, the two
   springs and the latch; a window between the springs saves plastic), printed flat, seat down,
@@ -95,15 +96,44 @@ def short_carriage_mm(d: ArmDims) -> float:
     return max(2 * d.clamp.boss_half_y_mm, MIN_CARRIAGE_LENGTH_FACTOR * rail)
 
 
+def seat_low_y_mm(dims: PartDims) -> float:
+    """y (phone frame) of the lowest feature of the phone's seat: the datum domes' bases, the
+    tongue's U-slot and the phone clamp's boss."""
+    c = dims.cradle
+    lows = [p.apex_mm[1] - p.base_radius_mm for p in c.seat.pads]
+    t = c.seat.tongue
+    if t is not None:
+        tip_y = t.root_mm[1] + t.length_mm * t.direction[1]
+        lows.append(min(t.root_mm[1], tip_y) - t.width_mm / 2 - t.slot_mm)
+    lows.append(c.clamp_y_mm - c.clamp.boss_half_y_mm)
+    return min(lows)
+
+
 def cradle_end_y_mm(dims: PartDims) -> float:
-    """y (phone frame) where the cradle slice starts: below the window nearest the end, and
-    past the rounded corners by `STRAIGHT_SIDE_MM`."""
+    """y (phone frame) where the cradle slice starts: below the window nearest the end, past
+    the rounded corners by `STRAIGHT_SIDE_MM`, and a wall below the phone's whole seat (the
+    three datum domes, the spring tongue and the clamp: the phone's end seats in the coupon as
+    in the cradle); never below the cradle's open end."""
     c = dims.cradle
     top_window = max(c.windows.values(), key=lambda b: b.lo[1])
-    return min(
-        top_window.lo[1] - WINDOW_BELOW_MM_FACTOR * c.wall_mm,
-        c.inner_y_max_mm - c.inner_radius_mm - STRAIGHT_SIDE_MM,
+    return max(
+        -c.length_mm - CUTTER_OVERLAP_MM,
+        min(
+            top_window.lo[1] - WINDOW_BELOW_MM_FACTOR * c.wall_mm,
+            c.inner_y_max_mm - c.inner_radius_mm - STRAIGHT_SIDE_MM,
+            seat_low_y_mm(dims) - c.wall_mm,
+        ),
     )
+
+
+def cradle_end_z_mm(dims: PartDims) -> tuple[float, float]:
+    """z (phone frame) the cradle slice keeps: the plates' outer faces (and the phone clamp's
+    boss where it stands proud of them), so the rails are cut off at the plates (the rail
+    piece has the slider's fit) and the slice prints without overhangs."""
+    c = dims.cradle
+    ov = CUTTER_OVERLAP_MM
+    boss = (c.clamp_z_mm - c.clamp.boss_half_z_mm, c.clamp_z_mm + c.clamp.boss_half_z_mm)
+    return min(c.plate_z_mm[0], boss[0]) - ov, max(c.plate_z_mm[1], boss[1]) + ov
 
 
 def pocket_box_mm(d: ArmDims) -> tuple[tuple, tuple, tuple[tuple, tuple] | None]:
@@ -204,8 +234,9 @@ def _cradle_end(built: BuiltAdapter) -> list[tuple[str, Solid]]:
         reverse=True,
     )
     solids: list[Solid] = []
+    z0, z1 = cradle_end_z_mm(dims)
     for y in [y0, *deeper]:
-        result = built.cradle.intersect(box((-BIG_MM, y, -BIG_MM), (BIG_MM, BIG_MM, BIG_MM)))
+        result = built.cradle.intersect(box((-BIG_MM, y, z0), (BIG_MM, BIG_MM, z1)))
         shapes = result if isinstance(result, list) else [result]
         solids = [one_solid(s.clean(), "coupon cradle end") for sh in shapes for s in sh.solids()]
         if len(solids) == 1:
@@ -266,8 +297,10 @@ def coupon_pieces(built: BuiltAdapter) -> list[Piece]:
     ]
 
 
-MAX_COUPON_MASS_G = 15.0
-"""The coupon must stay a few-minute, few-gram print."""
+MAX_COUPON_MASS_G = 35.0
+"""The coupon must stay a short print: well under the full adapter's mass. The phone's seat
+(three datum domes, the spring tongue, the clamp) spans the whole cradle on every library phone,
+so the cradle piece is the cradle less its rails (13-19 g); the rest is about 7-10 g."""
 COUPON_PLATE_FILE = "coupon.3mf"
 
 

@@ -38,13 +38,20 @@ def built_hood(built, camera: str) -> manifold3d.Manifold | None:
     return to_manifold(built.meshes[f"arm_{camera}"]) ^ hood_region(arm.dims.hood)
 
 
-def hood_checks(built, bundles: dict[float, list[Bundle]], cameras: tuple[str, ...]) -> list[Check]:
+def hood_checks(
+    built,
+    bundles: dict[float, list[Bundle]],
+    cameras: tuple[str, ...],
+    hoods: dict[str, manifold3d.Manifold] | None = None,
+) -> list[Check]:
     """`occlusion.hood.<camera>` for each arm with a hood: its intrusion into every bundle of
-    both views at every slider offset in `bundles` ({offset: bundles}), and its nearest gap."""
+    both views at every slider offset in `bundles` ({offset: bundles}), and its nearest gap.
+    `hoods` ({camera: solid in the arm's build frame}) replaces the built hoods (a seam for
+    tests: a hood moved into a view)."""
     out = []
     density = built.design.printer.filament_density_g_cm3
     for cam in cameras:
-        hood = built_hood(built, cam)
+        hood = built_hood(built, cam) if hoods is None else hoods.get(cam)
         if hood is None:
             continue
         worst_gap, where, intrusion = float("inf"), "", 0.0

@@ -59,7 +59,7 @@ class HoodDims:
     half_x_mm: float  # the prism spans X in [-half_x, half_x]
     slot_mirror_mm: tuple[tuple[float, float, float], tuple[float, float, float]]  # (lo, hi)
     edge_angle_deg: float  # the blocking face's angle from Z_K toward +Y_K
-    length_mm: float  # along the blocking face, from the body's far face to the bed face
+    length_mm: float  # along the blocking face, from the glass's far edge to the bed face
     needed_length_mm: float  # to meet the camera's steepest ray (inf if it never does)
     z_top_mm: float  # the bed face it reaches (the arm's z_top)
     void_yz_mm: tuple[tuple[float, float], ...] | None  # the hollow inside it, open at the bed
@@ -68,7 +68,7 @@ class HoodDims:
     @property
     def covers_view(self) -> bool:
         """Whether the blocking face reaches the camera's steepest ray past the mirror."""
-        return self.length_mm >= self.needed_length_mm
+        return self.length_mm >= self.needed_length_mm - 1e-9
 
 
 @dataclass(frozen=True)
@@ -175,8 +175,8 @@ def hood_dims(
         half_x_mm=float(half_x),
         slot_mirror_mm=slot,
         edge_angle_deg=math.degrees(line.angle_rad),
-        length_mm=float(s_top - s_apex),
-        needed_length_mm=float(line.needed_s_mm - s_apex),
+        length_mm=float(s_top),
+        needed_length_mm=float(line.needed_s_mm),
         z_top_mm=z_top_mm,
         void_yz_mm=void,
         void_half_x_mm=float(half_x - w),
