@@ -37,8 +37,10 @@ def grams(built) -> float:
 
 def main(argv: list[str]) -> int:
     paths = [Path(a) for a in argv] or sorted((ROOT / "phones").glob("*.yaml"))
-    print("| phone | camera | stray without | stray with | hood nearest ray | hood g | "
-          "adapter g added | gate with hood |")
+    print(
+        "| phone | camera | stray without | stray with | hood nearest ray | hood g | "
+        "adapter g added | gate with hood |"
+    )
     print("|---|---|---|---|---|---|---|---|")
     for path in paths:
         off_built, off_gate = gate_of(path, False)

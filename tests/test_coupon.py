@@ -1,5 +1,5 @@
 """The test-fit coupon: pieces cut from the real parts, each a valid single solid whose written
-STL is watertight and on the bed, the 3MF sliceable, the whole under MAX_COUPON_MASS_G of PLA, and its fits
+STL is watertight and on the bed, the 3MF sliceable, the whole under its mass limit, and its fits
 the full parts' (probed on the pieces against the dims the full parts are built from)."""
 
 from __future__ import annotations
@@ -106,7 +106,7 @@ def test_cradle_end_holds_the_whole_phone_seat_without_its_rails(pieces):
     assert coupon.cradle_end_y_mm(built.dims) < coupon.seat_low_y_mm(built.dims)
     z0, z1 = coupon.cradle_end_z_mm(built.dims)
     assert z0 <= mesh.bounds[0][2] and mesh.bounds[1][2] <= z1
-    assert built.cradle.bounding_box().max.Z > z1 + 5  # the full cradle's rails stand out
+    assert z1 + 5 < built.cradle.bounding_box().max.Z  # the full cradle's rails stand out
 
 
 def test_mass_is_under_the_coupons_limit(written, design):
