@@ -87,6 +87,40 @@ def what_to_buy(facts: dict) -> Section:
     )
 
 
+def _stray_pct(facts: dict) -> dict[str, float]:
+    """Each camera's stray view (% of its picture that looks past the mirror) from the gate."""
+    out = {}
+    for c in facts["checks"]:
+        if c["name"].startswith("optics.stray_view.") and c["number"] is not None:
+            out[c["name"].rsplit(".", 1)[1]] = c["number"]
+    return out
+
+
+def matte_black(facts: dict) -> Paragraph:
+    """Why the parts are best printed in matte black, and what the hood does."""
+    stray = _stray_pct(facts)
+    worst = max(stray.values()) if stray else None
+    hood = facts["profile"]["resolved"]["design"]["hood"]["enabled"]
+    text = (
+        "Print the arms (the cradle too, if you can) in matte black PLA: light-coloured or "
+        "glossy plastic beside the mirror scatters room light into the lens, a veil of flare "
+        "over the picture, and the arm's faces show at the picture's edge."
+    )
+    if worst is not None and hood:
+        text += (
+            f" Each arm carries a hood past its mirror's far edge: at most {worst:.1f} % of a "
+            "camera's picture still looks past the mirror into the room."
+        )
+    elif worst is not None:
+        text += (
+            f" Without a hood up to {worst:.0f} % of each camera's picture looks straight "
+            "past the mirror at the ceiling or the floor; design.hood.enabled: true adds a "
+            "hood to each arm that stops it (a heavier arm, the glass slides in through a "
+            "slot in the hood)."
+        )
+    return Paragraph(text)
+
+
 def how_to_print(facts: dict, figures: dict[str, Figure]) -> Section:
     times, fil = facts["maker"]["print_time"], facts["bom"]["filament_g"]
     rows = tuple(
@@ -115,6 +149,7 @@ def how_to_print(facts: dict, figures: dict[str, Figure]) -> Section:
             print_settings_rows(facts["profile"]["resolved"]["printer"]["nozzle_mm"]),
             caption="Print settings the fits assume (plate.3mf carries them)",
         ),
+        matte_black(facts),
     ]
     blocks += [figures[k] for k in sorted(figures) if k.startswith("part_")]
     return Section("Print the parts", tuple(blocks), part="maker")
@@ -269,5 +304,18 @@ def what_cameras_see(facts: dict, figures: dict[str, Figure]) -> Section:
             "from head to foot."
         )
     ]
+    stray = _stray_pct(facts)
+    share = f" (up to {max(stray.values()):.0f} % of each picture here)" if stray else ""
+    blocks.append(
+        Paragraph(
+            "Before you record, lock exposure and focus on the subject seen in the mirror, in "
+            "both cameras (in most camera apps: press and hold on the subject until AE/AF lock "
+            "shows). Left automatic, the exposure meters the whole picture, the arm and the "
+            f"part that looks past the mirror at a bright ceiling, floor or window{share} "
+            "included, and darkens or washes out the subject; the focus hunts between the "
+            "mirror's edge a few centimetres away and the subject metres away; and the two "
+            "cameras drift apart in brightness, which stereo matching does not forgive."
+        )
+    )
     blocks += [figures[k] for k in (*CAMERA_VIEW_FIGURES, "ray_diagram") if k in figures]
     return Section("What each camera will see", tuple(blocks), part="maker")
