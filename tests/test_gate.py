@@ -130,6 +130,7 @@ def test_gate_times_each_of_its_parts(gate):
         "phone-seat",
         "mirror-mount",
         "occlusion",
+        "stray-view",
         "structure",
     }
     assert all(v > 0 for v in gate.seconds.values())
