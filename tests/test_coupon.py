@@ -121,8 +121,9 @@ def test_cradle_end_has_the_cradles_inner_size_and_wall(pieces):
     built, got = pieces
     c = built.dims.cradle
     mesh = got["cradle_end"][1]
-    y = coupon.cradle_end_y_mm(built.dims) + 1.0  # on the straight stretch past the corners
-    assert y < c.inner_y_max_mm - c.inner_radius_mm
+    # on the straight stretch just past the corners (clear of the side keep-outs further down)
+    y = c.inner_y_max_mm - c.inner_radius_mm - 1.0
+    assert coupon.cradle_end_y_mm(built.dims) < y
     for s in (-1, 1):
         assert _outside(mesh, (s * (c.inner_half_x_mm - PROBE_MM), y, 0.0))
         assert _inside(mesh, (s * (c.inner_half_x_mm + PROBE_MM), y, 0.0))
