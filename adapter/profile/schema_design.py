@@ -177,11 +177,11 @@ class Hood(Strict):
     enabled: bool = choice(
         "Print a hood on each arm.",
         default=False,
-        reason="off: on the library phones it passes the whole gate but nearly doubles the "
-        "printed plastic (12-22 g per hood, 48-60 g more in all with the longer arms and rails) "
-        "and the mirrors' tilt under load (structure.mirror_tilt, already over its target); "
+        reason="off: every library phone passes the whole gate with it, but it adds 3-22 g per "
+        "hood (17-60 g in all with the longer arms and rails, up to twice the plastic) and "
+        "raises the mirrors' tilt under load (structure.mirror_tilt, already over its target); "
         "turn it on for rooms with lamps or windows in view: it cuts the view past the mirror "
-        "from about 30 % of each picture to 1-13 %.",
+        "from 20-35 % of each picture to 1-13 %.",
     )
     max_length_mm: float = quantity(
         "Longest visor past the mirror's far edge, along the edge of the reflected view "
