@@ -93,3 +93,14 @@ def test_a_hood_moved_into_the_view_fails_its_check(hooded):
 def _views(built, off):
     rig, _ = built_rig(built, off)
     return [v for v in rig_views(rig) if v.empty_reason is None]
+
+
+def test_the_coupon_of_a_hooded_arm_is_the_mount_alone(hooded, tmp_path):
+    """The hood's tip over the rim would bridge the glass's slot in the pocket piece (one more
+    hole than the mount's designed genus): the coupon leaves the hood out."""
+    from adapter.cad import coupon
+
+    built, _ = hooded
+    report = coupon.write_coupon(built, tmp_path / "coupon")
+    d = built.arms[f"arm_{coupon.COUPON_CAMERA}"].dims
+    assert report["pieces"]["pocket"]["genus"] == coupon.pocket_genus(d)

@@ -36,6 +36,7 @@ from adapter.cad.assembly import BuiltAdapter, bed_layout, build_parts
 from adapter.cad.cradle import print2part_cradle
 from adapter.cad.export import tessellate, transformed
 from adapter.cad.geom import box, loc, one_solid
+from adapter.cad.hood import hood_adds
 from adapter.cad.printables import FileWriters, Printable, write_printables, written_failures
 from adapter.cad.validity import mesh_failures
 from adapter.design import CameraName, ResolvedDesign
@@ -259,6 +260,8 @@ def coupon_pieces(built: BuiltAdapter) -> list[Piece]:
     d = arm.dims
     lo, hi, window = pocket_box_mm(d)
     slab = _cut(arm.part, lo, hi, "pocket slab", d.mirror_in_k)
+    for hood in hood_adds(d):  # the hood's tip over the rim is not the mount's (nor a fit)
+        slab = _one(slab.cut(hood), "pocket less the hood")
     if window is not None:
         slab = _one(slab.cut(loc(d.mirror_in_k) * box(*window)), "pocket")
     # flat, seat down: mirror frame (u, v, n) -> print (x, y, z), its rear on z = 0
