@@ -5,6 +5,7 @@ the view fails its check."""
 
 from __future__ import annotations
 
+import json
 import math
 
 import manifold3d
@@ -104,3 +105,14 @@ def test_the_coupon_of_a_hooded_arm_is_the_mount_alone(hooded, tmp_path):
     report = coupon.write_coupon(built, tmp_path / "coupon")
     d = built.arms[f"arm_{coupon.COUPON_CAMERA}"].dims
     assert report["pieces"]["pocket"]["genus"] == coupon.pocket_genus(d)
+
+
+def test_the_report_says_matte_black_and_locked_exposure_and_why(mi_a2_outputs):
+    text = (mi_a2_outputs.folder / "report.md").read_text()
+    assert "matte black PLA" in text and "scatters room light into the lens" in text
+    assert "lock exposure and focus" in text and "meters the whole picture" in text
+    facts = json.loads((mi_a2_outputs.folder / "report.json").read_text())
+    stray = {c["name"]: c for c in facts["checks"] if c["name"].startswith("optics.stray_view.")}
+    assert set(stray) == {"optics.stray_view.front", "optics.stray_view.back"}
+    worst = max(c["number"] for c in stray.values())
+    assert f"up to {worst:.0f} % of each camera's picture looks straight past the mirror" in text

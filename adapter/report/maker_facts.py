@@ -120,8 +120,9 @@ def shopping(design: ResolvedDesign, bom: dict) -> list[dict]:
             "count": 1,
             "size": f"{bom['filament_total_g']:.0f} g (solid; less with infill)",
             "for": "the three printed parts",
-            "tolerance": "1.75 mm, any colour",
-            "search": ["PLA filament 1.75 mm"],
+            "tolerance": "1.75 mm; matte black for the arms (a light or glossy arm beside the "
+            "mirror scatters room light into the lens)",
+            "search": ["matte black PLA filament 1.75 mm", "PLA filament 1.75 mm"],
         },
     ]
     return items
