@@ -1,6 +1,6 @@
-"""`coupon`: a small test-fit print cut from the real parts (cradle end with a window, one
-mirror pocket, one rail and its slider), written to DIR/<profile name>.coupon/ (beside the
-build's folder, which a build replaces whole)."""
+"""`coupon`: a small test-fit print cut from the real parts (the cradle's end with the phone's
+seat and a window, one mirror pocket, one rail and its slider), written to
+DIR/<profile name>.coupon/ (beside the build's folder, which a build replaces whole)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import argparse
 
 from adapter.commands.common import add_profile_args, output_dir, sentence
 
-HELP = "export a small test-fit coupon (cradle end, mirror pocket, rail and slider)"
+HELP = "export a small test-fit coupon (cradle end and phone seat, mirror pocket, rail, slider)"
 EXAMPLES = """examples:
   python -m adapter coupon phones/mi_a2.yaml
   python -m adapter coupon phones/mi_a2.yaml --out /tmp/out
