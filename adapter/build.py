@@ -22,7 +22,7 @@ from adapter.cad import stages
 from adapter.cad.assembly import BuiltAdapter, build_parts, tessellate_all
 from adapter.design import resolve
 from adapter.errors import CheckFailed, printable
-from adapter.gate.run import GateResult, run_gate
+from adapter.gate.run import GateResult, PendingGate, start_gate
 from adapter.outputs import remove_output, staged_dir
 from adapter.profile.loader import LoadedProfile
 
@@ -95,18 +95,34 @@ def _untimed(name: str, fn, *args):
     return fn(*args)
 
 
-def build_and_gate(design, step=_untimed):
+def _gated(built, print_failures, aside: bool) -> GateResult:
+    return start_gate(built, print_failures, aside).result()
+
+
+def build_and_gate(design, step=_untimed, aside: bool = False):
     """Parts, their print meshes and validity, then the design gate; `step(name, fn, *args)`
-    runs (and may time) each stage. Returns (built, print meshes, gate). Raises CheckFailed
+    runs (and may time) each stage; `aside` runs the stiffness model in a forked child
+    alongside the other checks. Returns (built, print meshes, gate). Raises CheckFailed
     when a boolean does not give one valid solid, ProfileError for a size that cannot be met."""
+    built, meshes, print_failures = _parts(design, step)
+    return built, meshes, step("gate", _gated, built, print_failures, aside)
+
+
+def start_build(design, step=_untimed, aside: bool = False):
+    """`build_and_gate` up to the gate's stiffness model, which with `aside` may still be
+    running in a forked child: returns (built, print meshes, `PendingGate`)."""
+    built, meshes, print_failures = _parts(design, step)
+    return built, meshes, step("gate", start_gate, built, print_failures, aside)
+
+
+def _parts(design, step):
     try:
         built = step("parts", build_parts, design)
     except ValueError as exc:  # a boolean that did not give one valid solid
         raise CheckFailed([f"print.solid: {exc} (target one valid solid per part)"]) from exc
     step("tessellate", tessellate_all, built)
     meshes = stages.print_meshes(built)
-    print_failures = step("print-checks", stages.part_failures, built, meshes)
-    return built, meshes, step("gate", run_gate, built, print_failures)
+    return built, meshes, step("print-checks", stages.part_failures, built, meshes)
 
 
 def build_adapter(
@@ -121,10 +137,11 @@ def build_adapter(
     after_exports: Callable[[Path], None] | None = None,
 ) -> BuildOutcome:
     """Build, gate, export and report one profile into `out_dir` (see the module docstring).
-    `draw_aside` draws the report's pictures in a forked process while the files are
-    exported (a single build on a machine with a core to spare; a batch already keeps
-    every core busy). `started(stage)` is called as each stage starts and
-    `progress(stage, seconds)` as it ends (seconds None if it raised). `writers` are the file
+    `draw_aside` runs the gate's stiffness model and draws the report's pictures in forked
+    processes while the other checks run and the files are exported (a single build on a
+    machine with a core to spare; a batch already keeps every core busy). `started(stage)`
+    is called as each stage starts and `progress(stage, seconds)` as it ends (seconds None if
+    it raised). `writers` are the file
     writers and the written files' check; `after_exports(stage)` runs once the printable files
     are in the staging folder (seams for tests: their own writers, a full disk, a kill).
     Raises CheckFailed (exit 1) for a failed check, ProfileError (exit 2) for bad input,
@@ -147,7 +164,7 @@ def build_adapter(
         return out
 
     design = resolve(loaded)
-    built, meshes, gate = build_and_gate(design, step)
+    built, meshes, gate = start_build(design, step, draw_aside)
     outcome = write_outputs(
         loaded,
         built,
@@ -162,8 +179,8 @@ def build_adapter(
     )
     seconds.update(outcome.seconds)
     outcome = dataclasses.replace(outcome, seconds=seconds)
-    if not gate.passed:
-        raise CheckFailed(gate.failures())
+    if not outcome.gate.passed:
+        raise CheckFailed(outcome.gate.failures())
     return outcome
 
 
@@ -171,7 +188,7 @@ def write_outputs(
     loaded: LoadedProfile,
     built: BuiltAdapter,
     meshes: dict[str, trimesh.Trimesh],
-    gate: GateResult,
+    gate: GateResult | PendingGate,
     out_dir: Path,
     *,
     force: bool = False,
@@ -182,11 +199,16 @@ def write_outputs(
 ) -> BuildOutcome:
     """Export a built and gated adapter and write its report (the second half of
     `build_adapter`): the printable files into `out_dir` when the gate passed (or `force`),
-    else only the report into `out_dir`.rejected/. Does not raise for a failed gate (the
-    caller does); raises CheckFailed when a written file fails its check."""
+    else only the report into `out_dir`.rejected/. A `PendingGate` whose verdict is known
+    without its stiffness model (advisory) is finished while the files are exported.
+    Does not raise for a failed gate (the caller does); raises CheckFailed when a written
+    file fails its check."""
     design = built.design
     writers = writers or stages.FileWriters()
-    printed = gate.passed or force
+    if isinstance(gate, PendingGate) and gate.verdict is None:
+        gate = step("stiffness", gate.result)  # the model decides: wait for it first
+    passed = gate.passed if isinstance(gate, GateResult) else gate.verdict
+    printed = passed or force
     folder = out_dir if printed else out_dir.with_name(out_dir.name + ".rejected")
     timer = stages.Timer()
     with staged_dir(folder) as stage:
@@ -197,6 +219,10 @@ def write_outputs(
             files = {n: _sha256(stage / n) for n in names}
         if after_exports is not None:
             after_exports(stage)
+        if isinstance(gate, PendingGate):
+            gate = step("stiffness", gate.result)
+            if gate.passed != passed:  # an advisory check cannot change the verdict
+                raise RuntimeError("the stiffness model changed the gate's verdict")
         facts = step(
             "report", _write_report, stage, loaded, design, built, gate, meshes, files, pending
         )

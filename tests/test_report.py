@@ -5,6 +5,7 @@ and a failing build's report written beside the untouched output folder."""
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -225,6 +226,9 @@ def test_build_shows_its_stages_on_stderr_and_results_on_stdout(tmp_path):
     assert done.returncode == 0, done.stderr
     stages = [line.strip() for line in done.stderr.splitlines()[1:]]
     names = [s.split("...")[0] for s in stages]
+    # with a core to spare the stiffness model runs alongside the checks and the exports:
+    # its line is the wait for it, once the files are written
+    alongside = ["stiffness"] if (os.cpu_count() or 1) > 1 else []
     assert names == [
         "loading the CAD kernel",
         "parts",
@@ -233,6 +237,7 @@ def test_build_shows_its_stages_on_stderr_and_results_on_stdout(tmp_path):
         "gate",
         "scenes",
         "exports",
+        *alongside,
         "report",
     ]
     assert all(s.endswith(" s") for s in stages)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from adapter.commands.common import add_profile_args, located
@@ -59,7 +60,8 @@ def run(args) -> int:
     from adapter.errors import ProfileError
 
     try:
-        _, _, gate = build_and_gate(design, shown.step)
+        # a second core runs the stiffness model alongside the other checks
+        _, _, gate = build_and_gate(design, shown.step, aside=(os.cpu_count() or 1) > 1)
     except ProfileError as exc:
         raise located(exc, loaded) from exc
     from adapter import check_status

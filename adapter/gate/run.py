@@ -27,6 +27,8 @@ from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
 from adapter.cad.validity import INTERFERENCE_LIMIT_MM3, interference_failures, to_manifold
 from adapter.checks import Check, target_checks
 from adapter.design import CAMERA_NAMES, MirrorStock
+from adapter.forked import Forked
+from adapter.gate import structure as structure_gate
 from adapter.gate.mirror_mount import mount_checks
 from adapter.gate.occlusion import Bundle, BundleResult, trace
 from adapter.gate.phone_seat import relieved_meshes, seat_checks
@@ -227,6 +229,55 @@ def print_check(print_failures: list[str]) -> Check:
 def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
     """Run every check on a built (and tessellated) adapter. `print_failures` are the mesh
     validity failures already found for the printed parts (empty when valid)."""
+    return start_gate(built, print_failures).result()
+
+
+class PendingGate:
+    """A gate whose every check but the stiffness model's has run; the model may still be
+    running in a forked child (`adapter.forked`). `verdict` is the gate's pass or fail as soon
+    as it is known without the model (the model's checks are advisory,
+    `STRUCTURE_BLOCKING`), else None; `result()` waits for the model and gives the whole
+    `GateResult`, its checks in the order of the module docstring."""
+
+    def __init__(self, parts: dict, checks: list[Check], structure: Forked, print_ok: Check):
+        self._parts, self._checks, self._structure, self._print = parts, checks, structure, print_ok
+        self._result: GateResult | None = None
+
+    @property
+    def verdict(self) -> bool | None:
+        if self._result is not None:
+            return self._result.passed
+        if structure_gate.STRUCTURE_BLOCKING:
+            return None
+        return not any(c.blocks for c in (*self._checks, self._print))
+
+    @property
+    def rig(self) -> Rig:
+        return self._parts["rig"]
+
+    @property
+    def model(self) -> ModelResult:
+        return self._parts["model"]
+
+    @property
+    def views(self) -> tuple[View, View]:
+        """The views at the design b_m (what the report's pictures draw)."""
+        return self._parts["views"]
+
+    def result(self) -> GateResult:
+        if self._result is None:
+            found, structure = self._structure.result()
+            parts = dict(self._parts)
+            seconds = {**parts.pop("seconds"), "structure": self._structure.seconds}
+            checks = (*self._checks, *found, self._print)
+            self._result = GateResult(checks, seconds=seconds, structure=structure, **parts)
+        return self._result
+
+
+def start_gate(built: BuiltAdapter, print_failures: list[str], aside: bool = False) -> PendingGate:
+    """Run the gate on a built (and tessellated) adapter (see `run_gate`); with `aside` the
+    stiffness model runs in a forked child while the other checks run here, and may still be
+    running when this returns (a single build with a core to spare)."""
     seconds: dict[str, float] = {}
     t0 = time.perf_counter()
     design = built.design
@@ -240,7 +291,9 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
     result = by_offset[0.0]
     checks += target_checks(result, design.targets)
     seconds["poses-and-optics"] = time.perf_counter() - t0
-
+    # the slowest check and independent of the others: started first, so a child runs it
+    # alongside them (numpy and scipy only: no CAD kernel call in the child)
+    structure = Forked(structure_checks, built, poses[0.0], in_child=aside)
     t0 = time.perf_counter()
     interference = []
     for off in offsets(built):
@@ -275,20 +328,13 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
     checks += _occlusion_checks(occ)
     seconds["occlusion"] = time.perf_counter() - t0
 
-    t0 = time.perf_counter()
-    structure_found, structure = structure_checks(built, poses[0.0])
-    checks += structure_found
-    seconds["structure"] = time.perf_counter() - t0
-
-    checks.append(print_check(print_failures))
-    return GateResult(
-        tuple(checks),
-        result,
-        by_offset,
-        poses,
-        occ,
-        rigs[0.0],
-        views_at[0.0],
-        seconds,
-        structure,
-    )
+    parts = {
+        "model": result,
+        "model_by_offset": by_offset,
+        "poses": poses,
+        "occlusion": occ,
+        "rig": rigs[0.0],
+        "views": views_at[0.0],
+        "seconds": seconds,
+    }
+    return PendingGate(parts, checks, structure, print_check(print_failures))

@@ -4,12 +4,7 @@ exploded view and one picture per assembly step. Imports build123d (through the 
 
 from __future__ import annotations
 
-import ctypes
-import multiprocessing
-import os
 import shutil
-import signal
-import traceback
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,6 +12,7 @@ from adapter.cad import stages
 from adapter.cad.arm import reflecting_plane_pose
 from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
 from adapter.design import CAMERA_NAMES
+from adapter.forked import Forked
 from adapter.report.document import Figure, Interactive
 from adapter.report.part_pictures import View, render_png
 from adapter.report.scene import (
@@ -205,67 +201,13 @@ def render_all(design, gate, sc: Scenes, scratch: Path) -> tuple[dict[str, Figur
 
 class PendingFigures:
     """The pictures of a build being drawn, in a forked child process where the platform
-    forks (they take about as long as the exports they overlap), else at once, here."""
+    forks (they take about as long as the exports they overlap), else at once, here
+    (`adapter.forked`)."""
 
     def __init__(self, design, gate, sc: Scenes, scratch: Path, in_child: bool):
-        self._result = None
-        self._child = None
         self.screws = sc.screws  # where the screws go: [{part, count}]
-        if in_child and "fork" in multiprocessing.get_all_start_methods():
-            ctx = multiprocessing.get_context("fork")
-            self._recv, send = ctx.Pipe(duplex=False)
-            self._child = ctx.Process(
-                target=_draw_in_child,
-                args=(send, design, gate, sc, scratch, os.getpid()),
-                daemon=True,
-            )
-            self._child.start()
-            send.close()
-        else:
-            self._result = render_all(design, gate, sc, scratch)
+        self._job = Forked(render_all, design, gate, sc, scratch, in_child=in_child)
 
     def result(self) -> tuple[dict[str, Figure], Interactive]:
-        """The figures and the 3D view; raises RuntimeError with the child's traceback if
-        drawing failed there."""
-        if self._result is None:
-            try:
-                kind, payload = self._recv.recv()
-            except EOFError:
-                kind, payload = "error", "the picture process ended without a result"
-            self._child.join()
-            if kind == "error":
-                raise RuntimeError(f"drawing the report's pictures failed:\n{payload}")
-            self._result = payload
-        return self._result
-
-
-PR_SET_PDEATHSIG = 1
-"""prctl(2) option: the signal a Linux child gets when its parent dies."""
-
-
-def _die_with_parent(parent_pid: int) -> None:
-    """Tie the drawing child to the build: on Linux it gets SIGKILL when the build dies, even
-    by SIGKILL (a daemon child only ends at a normal exit), so a killed build leaves no process
-    drawing into its staging folder; its standard streams go to /dev/null so it holds no
-    caller's pipe open. Elsewhere only the streams are released."""
-    try:
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
-    except (OSError, AttributeError):  # not Linux: no prctl
-        pass
-    if os.getppid() != parent_pid:  # the parent died before prctl took hold
-        os._exit(1)
-    devnull = os.open(os.devnull, os.O_RDWR)
-    for fd in (0, 1, 2):
-        os.dup2(devnull, fd)
-    os.close(devnull)
-
-
-def _draw_in_child(send, design, gate, sc: Scenes, scratch: Path, parent_pid: int) -> None:
-    _die_with_parent(parent_pid)
-    try:
-        send.send(("ok", render_all(design, gate, sc, scratch)))
-    except BaseException:
-        send.send(("error", traceback.format_exc()))
-    finally:
-        send.close()
+        """The figures and the 3D view; raises what drawing raised (`Forked.result`)."""
+        return self._job.result()

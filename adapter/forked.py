@@ -1,0 +1,129 @@
+"""Work done in a forked child process while the build goes on: the report's pictures and the
+stiffness model each take seconds of one core, and a single build leaves the second core idle
+while it tessellates, checks and exports. `Forked(fn, *args, in_child=True)` starts `fn(*args)`
+in a child (the arguments are inherited through the fork, not copied); `result()` waits for it
+and returns its value or raises its exception, as a call in this process would have.
+
+The child is tied to the build: on Linux it gets SIGKILL when the build dies, even by SIGKILL,
+so a killed build leaves no process behind (nor one writing into its staging folder); it
+ignores Ctrl-C (the build handles it and the child dies with it) and holds none of the
+caller's standard streams. Where the platform does not fork, or `in_child` is False, `fn`
+runs at once, here. No CAD kernel is needed in the child: what it runs must not call OCCT
+(the parent may hold its locks from its own threads when it forks).
+"""
+
+from __future__ import annotations
+
+import ctypes
+import multiprocessing
+import os
+import pickle
+import signal
+import time
+import traceback
+from collections.abc import Callable
+from typing import Any
+
+PR_SET_PDEATHSIG = 1
+"""prctl(2) option: the signal a Linux child gets when its parent dies."""
+
+
+def can_fork() -> bool:
+    """Whether this platform starts children by fork (Linux, the BSDs, macOS)."""
+    return "fork" in multiprocessing.get_all_start_methods()
+
+
+def die_with_parent(parent_pid: int) -> None:
+    """In a forked child: get SIGKILL when the parent dies (Linux prctl; a daemon child only
+    ends at the parent's normal exit), ignore SIGINT (the terminal sends it to the whole group;
+    the parent handles it) and send the standard streams to /dev/null so the child holds no
+    caller's pipe open. Exits at once if the parent died before prctl took hold."""
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
+    except (OSError, AttributeError):  # not Linux: no prctl
+        pass
+    if os.getppid() != parent_pid:
+        os._exit(1)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    devnull = os.open(os.devnull, os.O_RDWR)
+    for fd in (0, 1, 2):
+        os.dup2(devnull, fd)
+    os.close(devnull)
+
+
+def _sendable(exc: BaseException, text: str) -> BaseException:
+    """`exc` if it survives pickling both ways (so the parent raises the very same error),
+    else a RuntimeError carrying the child's traceback."""
+    try:
+        back = pickle.loads(pickle.dumps(exc))
+        if type(back) is type(exc) and str(back) == str(exc):
+            return exc
+    except Exception:  # an exception that cannot be pickled: its text goes instead
+        pass
+    return RuntimeError(f"{type(exc).__name__} in a child process:\n{text}")
+
+
+def _run_in_child(send, fn: Callable, args: tuple, parent_pid: int) -> None:
+    die_with_parent(parent_pid)
+    try:
+        t0 = time.perf_counter()
+        value = fn(*args)
+        send.send(("ok", value, time.perf_counter() - t0))
+    except BaseException as exc:
+        send.send(("error", _sendable(exc, traceback.format_exc()), 0.0))
+    finally:
+        send.close()
+
+
+class Forked:
+    """`fn(*args)` running in a forked child (see the module docstring); `seconds` is its
+    run time (in the child, or here) once `result()` has returned."""
+
+    def __init__(self, fn: Callable, *args: Any, in_child: bool = True):
+        self._child = None
+        self._value: Any = None
+        self._error: BaseException | None = None
+        self._done = False
+        self.seconds = 0.0
+        self.in_child = in_child and can_fork()
+        if self.in_child:
+            ctx = multiprocessing.get_context("fork")
+            self._recv, send = ctx.Pipe(duplex=False)
+            self._child = ctx.Process(
+                target=_run_in_child, args=(send, fn, args, os.getpid()), daemon=True
+            )
+            self._child.start()
+            send.close()
+            return
+        t0 = time.perf_counter()
+        try:
+            self._value = fn(*args)
+        except Exception as exc:  # raised by result(), where the caller asks for it
+            self._error = exc
+        self.seconds = time.perf_counter() - t0
+        self._done = True
+
+    @property
+    def pid(self) -> int | None:
+        """The child's process id (None when `fn` ran here)."""
+        return self._child.pid if self._child is not None else None
+
+    def result(self) -> Any:
+        """The value of `fn(*args)`; raises what it raised (RuntimeError with the child's
+        traceback for an exception that cannot cross, or for a child that died)."""
+        if not self._done:
+            try:
+                kind, payload, self.seconds = self._recv.recv()
+            except EOFError:
+                kind, payload = "error", RuntimeError("the child process ended without a result")
+            self._recv.close()
+            self._child.join()
+            self._done = True
+            if kind == "error":
+                self._error = payload
+            else:
+                self._value = payload
+        if self._error is not None:
+            raise self._error
+        return self._value

@@ -1,0 +1,97 @@
+"""`adapter.forked`: work in a forked child gives what the same call here gives (its value,
+its exception), and a child dies with its build."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from adapter.forked import Forked, can_fork
+from tests.conftest import ROOT
+
+pytestmark = pytest.mark.skipif(not can_fork(), reason="this platform does not fork")
+
+
+def _spectrum(seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    a = rng.normal(size=(60, 60))
+    return np.linalg.eigvalsh(a + a.T)
+
+
+def _fails(text: str) -> None:
+    raise ValueError(text)
+
+
+class _Unpicklable(Exception):
+    def __init__(self, a, b):  # pickle rebuilds it with one argument: it cannot cross
+        super().__init__(f"{a}/{b}")
+
+
+def _fails_oddly() -> None:
+    raise _Unpicklable("x", "y")
+
+
+def test_a_child_gives_the_value_the_call_gives_here():
+    here = Forked(_spectrum, 7, in_child=False)
+    there = Forked(_spectrum, 7, in_child=True)
+    assert there.in_child and not here.in_child
+    assert np.array_equal(there.result(), here.result())
+    assert there.seconds > 0 and there.result() is there.result()  # asked twice: one answer
+
+
+def test_a_child_raises_the_error_the_call_raises_here():
+    for in_child in (False, True):
+        job = Forked(_fails, "no model", in_child=in_child)
+        with pytest.raises(ValueError, match="^no model$"):
+            job.result()
+
+
+def test_an_error_that_cannot_cross_comes_back_with_its_traceback():
+    job = Forked(_fails_oddly, in_child=True)
+    with pytest.raises(RuntimeError, match="_Unpicklable in a child process") as caught:
+        job.result()
+    assert "_fails_oddly" in str(caught.value)  # the child's traceback names where it failed
+
+
+def test_a_child_dies_with_its_parent_even_by_sigkill():
+    script = (
+        "import os, sys, time\n"
+        "from adapter.forked import Forked\n"
+        "job = Forked(time.sleep, 60, in_child=True)\n"
+        "print(job.pid, flush=True)\n"
+        "time.sleep(60)\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    parent = subprocess.Popen(
+        [sys.executable, "-c", script], cwd=ROOT, env=env, stdout=subprocess.PIPE, text=True
+    )
+    child = int(parent.stdout.readline())
+    parent.kill()
+    parent.wait(10)
+    deadline = time.monotonic() + 10
+    while time.monotonic() < deadline and _alive(child):
+        time.sleep(0.05)
+    if _alive(child):
+        os.kill(child, signal.SIGKILL)
+        pytest.fail("the child outlived its killed parent")
+
+
+def _alive(pid: int) -> bool:
+    """Running (a zombie waiting for a reaper that may never come, in a container, is dead)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+    except OSError:  # no /proc: ask the kernel
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return False
+        return True
