@@ -4,6 +4,8 @@ the full parts' (probed on the pieces against the dims the full parts are built 
 
 from __future__ import annotations
 
+import dataclasses
+import re
 import shutil
 import subprocess
 
@@ -17,8 +19,9 @@ from adapter.cad.export import read_3mf_objects, tessellate, write_3mf
 from adapter.cad.printables import Printable, written_failures
 from adapter.cad.validity import genus, intersection_volume
 from adapter.cli import main
+from adapter.commands.common import located
 from adapter.design import resolve
-from adapter.errors import CheckFailed
+from adapter.errors import ProfileError
 from adapter.gate.mirror_mount import capture, insertion
 from adapter.profile import load_profile
 
@@ -203,13 +206,42 @@ def test_coupon_slices(written, tmp_path):
     assert "G1" in gcode.read_text(errors="replace")
 
 
-def test_a_failed_check_leaves_nothing(mi_a2, tmp_path):
+def test_a_coupon_too_heavy_is_refused_in_words_and_leaves_nothing(mi_a2, tmp_path):
     target = tmp_path / "mi_a2" / "coupon"
-    with pytest.raises(CheckFailed) as info:
+    with pytest.raises(ProfileError) as info:
         coupon.write_coupon(mi_a2.built, target, max_mass_g=0.1)
-    assert [f for f in info.value.failures if f.startswith("coupon-mass: ")]
+    # one line in the form of every refusal, naming the value the heaviest piece grows with
+    # (filled in as the command does) and what to do instead
+    (line,) = located(info.value, mi_a2.loaded).lines()
+    assert re.fullmatch(
+        r".*mi_a2\.yaml: (design\.mirror\.side_mm|design\.slider\.travel_mm|phone\.body\."
+        r"width_mm) = [\d.]+: the coupon would weigh [\d.]+ g of PLA, [\d.]+ g of it the "
+        r"[^:]+: more than the 0\.1 g of a few-minute test print; test the fits on the full "
+        r"parts instead \(`build` writes them\)",
+        line,
+    ), line
     assert not target.exists()
     assert not (tmp_path / "mi_a2").exists() or not any((tmp_path / "mi_a2").iterdir())
+
+
+def test_a_bed_too_small_for_the_coupon_names_the_bed(mi_a2, pieces, tmp_path):
+    # the largest piece alone, with no room for the gaps round it
+    sizes = [m.extents for _, m in pieces[1].values()]
+    small = {
+        "bed_x_mm": max(float(e[0]) for e in sizes) + 1.0,
+        "bed_y_mm": max(float(e[1]) for e in sizes) + 1.0,
+    }
+    d = mi_a2.built.design
+    cramped = dataclasses.replace(
+        mi_a2.built, design=dataclasses.replace(d, printer=d.printer.model_copy(update=small))
+    )
+    target = tmp_path / "coupon"
+    with pytest.raises(ProfileError) as info:
+        coupon.write_coupon(cramped, target)
+    (line,) = located(info.value, mi_a2.loaded).lines()
+    assert "printer.bed_x_mm" in line and "do not fit side by side" in line, line
+    assert "set printer.bed_x_mm and printer.bed_y_mm to your printer's bed" in line
+    assert not target.exists()
 
 
 def test_command_writes_the_coupon(tmp_path, capsys):

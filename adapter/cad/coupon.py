@@ -31,12 +31,13 @@ import trimesh
 from build123d import Solid
 
 from adapter.cad.arm import print2part_arm
-from adapter.cad.assembly import BuiltAdapter, bed_layout, build_parts
+from adapter.cad.assembly import BED_GAP_MM, BuiltAdapter, bed_layout, build_parts
 from adapter.cad.cradle import print2part_cradle
 from adapter.cad.export import tessellate, transformed
 from adapter.cad.geom import box, loc, one_solid
 from adapter.cad.printables import FileWriters, Printable, write_printables, written_failures
 from adapter.cad.validity import mesh_failures
+from adapter.coupon_refusals import bed_refusal, mass_refusal, solid_failure
 from adapter.design import CameraName, ResolvedDesign
 from adapter.errors import CheckFailed
 from adapter.outputs import staged_dir
@@ -324,7 +325,7 @@ def run_coupon(design: ResolvedDesign, out_dir: Path) -> dict:
     try:
         built = build_parts(design)
     except ValueError as exc:
-        raise CheckFailed([f"coupon-solid: {exc} vs one valid solid"]) from exc
+        raise CheckFailed([solid_failure(exc)]) from exc
     return write_coupon(built, out_dir)
 
 
@@ -338,7 +339,9 @@ def write_coupon(
     """Cut the coupon from built (not necessarily tessellated) parts, check it and write one
     STL per piece, a 3MF plate and coupon.json into `out_dir` (swapped in whole, or left
     untouched on failure): each piece a valid solid, its mesh and its written file of the
-    designed genus, the whole under `max_mass_g`. Returns the report. Raises CheckFailed."""
+    designed genus, the whole under `max_mass_g`. Returns the report. Raises ProfileError
+    for a coupon the profile makes too heavy or too large for its bed (naming the value to
+    change), CheckFailed for a piece or file that fails its check."""
     design = built.design
     writers = writers or FileWriters()
     try:
@@ -348,9 +351,20 @@ def write_coupon(
             for n, (piece, m) in pieces.items()
         ]
     except ValueError as exc:
-        raise CheckFailed([f"coupon-solid: {exc} vs one valid solid"]) from exc
+        raise CheckFailed([solid_failure(exc)]) from exc
     p = design.printer
     bed = (p.bed_x_mm, p.bed_y_mm)
+    # what the profile makes impossible first (in its words), then the checks of the pieces
+    volume = sum(item.volume_mm3 for item in items)
+    density = design.printer.filament_density_g_cm3
+    mass = volume / 1000 * density
+    if mass > max_mass_g:
+        grams = {n: item.volume_mm3 / 1000 * density for n, item in zip(pieces, items, strict=True)}
+        raise mass_refusal(design, grams, max_mass_g)
+    sizes = {item.name: tuple(item.mesh.extents[:2]) for item in items}
+    centres = bed_layout(sizes, bed)
+    if centres is None:
+        raise bed_refusal(design, sizes, BED_GAP_MM)
     failures = []
     for (name, (piece, _)), item in zip(pieces.items(), items, strict=True):
         if not piece.solid.is_valid:
@@ -358,15 +372,6 @@ def write_coupon(
         failures += mesh_failures(
             item.name, item.mesh, item.volume_mm3, item.genus, bed, p.max_height_mm
         )
-    volume = sum(item.volume_mm3 for item in items)
-    density = design.printer.filament_density_g_cm3
-    mass = volume / 1000 * density
-    if mass > max_mass_g:
-        failures.append(f"coupon-mass: {mass:.1f} g vs <= {max_mass_g:g} g")
-    sizes = {item.name: tuple(item.mesh.extents[:2]) for item in items}
-    centres = bed_layout(sizes, bed)
-    if centres is None:
-        failures.append(f"coupon-bed-layout: {sizes} vs bed {p.bed_x_mm:g} x {p.bed_y_mm:g} mm")
     if failures:
         raise CheckFailed(failures)
     laid = []

@@ -17,10 +17,15 @@ def sentence(text: str) -> str:
 
 
 def add_profile_args(
-    parser: argparse.ArgumentParser, *, many: bool = False, with_out: bool = True
+    parser: argparse.ArgumentParser,
+    *,
+    many: bool = False,
+    with_out: bool = True,
+    folder: str = "<profile name>",
 ) -> None:
     """The profile path(s), `--set key=value` overrides and (unless `with_out` is off, for a
-    command that writes nothing) `--out DIR`."""
+    command that writes nothing) `--out DIR`; `folder` names the folder in DIR the help says
+    the files go to."""
     if many:
         parser.add_argument("profiles", nargs="+", metavar="PROFILE", help="phone profile(s)")
     else:
@@ -42,7 +47,7 @@ def add_profile_args(
         "--out",
         default="out",
         metavar="DIR",
-        help="output root; files go to DIR/<profile name>/ (default: out)",
+        help=f"output root; files go to DIR/{folder}/ (default: out)",
     )
 
 

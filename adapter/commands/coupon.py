@@ -25,7 +25,7 @@ def register(sub) -> None:
         epilog=EXAMPLES,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    add_profile_args(p)
+    add_profile_args(p, folder="<profile name>.coupon")
     p.set_defaults(run=run)
 
 
@@ -39,8 +39,13 @@ def run(args) -> int:
     target = output_dir(args.out, f"{loaded.name}.coupon")
 
     from adapter.cad.coupon import run_coupon  # imports build123d
+    from adapter.commands.common import located
+    from adapter.errors import ProfileError
 
-    report = run_coupon(design, target)
+    try:
+        report = run_coupon(design, target)
+    except ProfileError as exc:  # a coupon this profile makes too heavy or too large
+        raise located(exc, loaded) from exc
     for name, piece in report["pieces"].items():
         size = " x ".join(f"{x:g}" for x in piece["print_size_mm"])
         print(

@@ -38,11 +38,12 @@ COLOURS = {
     "phone_dummy": (0.62, 0.62, 0.64),
     "mirror": (0.70, 0.90, 0.98),
     "screw": (0.25, 0.25, 0.28),
+    "nut": (0.55, 0.55, 0.6),
 }
 """One colour per part family, so the assembly reads at a glance."""
 
 
-LEGEND = {"mirror": "mirrors", "screw": "M3 screws", "phone_dummy": "phone"}
+LEGEND = {"mirror": "mirrors", "screw": "M3 screws", "nut": "M3 nuts", "phone_dummy": "phone"}
 """Legend text of a part family where it differs from the family's name."""
 
 

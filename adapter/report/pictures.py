@@ -111,7 +111,7 @@ def prepare_scenes(built: BuiltAdapter) -> Scenes:
         print_meshes=stages.print_meshes(built),
         assembly=scene,
         exploded=exploded_scene(built, holes),
-        screws_out={**parts, **screws},
+        screws_out={**parts, **{k: m for k, m in scene.items() if k.startswith("nut_")}, **screws},
         glass={arm: scene[arm], "mirror_front": glass},
         glass_view=View(toward=tuple(normal + [0.6, 0.4, 0.0]), up=(0.0, 1.0, 0.0)),
         phone_in={
@@ -141,19 +141,19 @@ def assembly_figures(sc: Scenes) -> dict[str, Figure]:
         "assembly": Figure(
             "assembly",
             "The assembled adapter at the design b_m (slider at its zero tick), with the "
-            "mirrors and screws",
+            "mirrors, screws and nuts",
             png=render_png(sc.assembly, "assembly", view=v, legend=True),
         ),
         "exploded": Figure(
             "exploded",
             "Exploded view: the phone out of the cradle, each arm off its rail, each mirror "
-            "out of its pocket, each screw out of its hole",
+            "out of its pocket, each screw out of its hole, each nut out of its slot",
             png=render_png(sc.exploded, "exploded view", view=v, legend=True),
         ),
         "step_screws": Figure(
             "step_screws",
             "Where each screw goes: one phone clamp in the cradle's side wall, one slider "
-            "clamp in each arm (screws drawn half out)",
+            "clamp in each arm (screws drawn half out, each nut in its slot)",
             png=render_png(sc.screws_out, "clamp screws", STEP_SIZE_PX, v, legend=True),
         ),
         "step_glass": Figure(

@@ -1,7 +1,7 @@
 """The assembly as the maker sees it, for the report's pictures and its 3D view: the printed
 parts and the phone dummy placed at a slider offset, the two mirrors on the reflecting planes
 read off the built arms, and a screw in every clamp hole found on the built parts; and the
-same pulled apart (the exploded view).
+same pulled apart (the exploded view). A nut sits in every nut slot that crosses a screw hole.
 
 Everything is in the phone frame (mm, see `adapter.design`). The screws are found on the
 geometry, not from the sizing: every cylindrical face of the clamp screw's clearance diameter
@@ -18,6 +18,7 @@ import trimesh
 from adapter.cad.arm import reflecting_plane_pose
 from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
 from adapter.design import CAMERA_NAMES
+from adapter.sizing.arm import NUT_SLOT_CLEARANCE_MM
 
 M3_DIAMETER_MM = 3.0
 """Nominal M3 thread diameter: the screw's shank in the pictures."""
@@ -34,12 +35,26 @@ EXPLODE_MM = 28.0
 @dataclass(frozen=True)
 class ScrewHole:
     """A clamp screw hole in the phone frame: `tip_mm` the end the screw tip presses from,
-    `outward` the unit direction toward the head; `part` the printed part it is in."""
+    `outward` the unit direction toward the head; `part` the printed part it is in;
+    `nut_mm` the middle of the gap a nut slot leaves in the hole's wall (None: no slot
+    crosses it, e.g. a heat-set insert's hole)."""
 
     part: str
     tip_mm: np.ndarray
     outward: np.ndarray
     length_mm: float
+    nut_mm: np.ndarray | None = None
+
+
+@dataclass(frozen=True)
+class NutSlot:
+    """Where a clamp's nut sits (phone frame): its centre on the screw's axis, the normal of
+    the slot wall its flats face and the way the slot opens (the nut goes in along it)."""
+
+    centre_mm: np.ndarray
+    axis: np.ndarray
+    flat_normal: np.ndarray
+    opening: np.ndarray
 
 
 def mirror_mesh(built: BuiltAdapter, camera: str, slider_offset_mm: float) -> trimesh.Trimesh:
@@ -64,22 +79,23 @@ def screw_holes(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> list[Scre
     holes = []
     for name in PRINTED_PARTS:
         part2phone = built.part2phone(name, slider_offset_mm)
-        lines: list[tuple[np.ndarray, np.ndarray, list[float]]] = []
+        # per hole: a point on its axis, the axis, each wall face's extent along it
+        lines: list[tuple[np.ndarray, np.ndarray, list[tuple[float, float]]]] = []
         for face in built.solid(name).faces():
             if face.geom_type != GeomType.CYLINDER or abs(face.radius - radius) > HOLE_MATCH_MM:
                 continue
             axis = face.axis_of_rotation
             p = np.array(tuple(axis.position))
             d = np.array(tuple(axis.direction))
-            ts = [float(np.dot(np.array(tuple(v)) - p, d)) for v in face.vertices()]
-            for q, e, t in lines:  # the faces of one hole share its axis
+            for q, e, spans in lines:  # the faces of one hole share its axis
                 if abs(abs(np.dot(e, d)) - 1) < 1e-6 and np.linalg.norm(np.cross(p - q, e)) < 1e-3:
-                    t += [float(np.dot(np.array(tuple(v)) - q, e)) for v in face.vertices()]
+                    spans.append(_span(face, q, e))
                     break
             else:
-                lines.append((p, d, ts))
-        for p, d, ts in lines:
-            a, b = p + min(ts) * d, p + max(ts) * d
+                lines.append((p, d, [_span(face, p, d)]))
+        for p, d, spans in lines:
+            a, b = p + min(s[0] for s in spans) * d, p + max(s[1] for s in spans) * d
+            gap = _widest_gap(spans)
             ends = []
             for end, out in ((a, -d), (b, d)):
                 probe = end + PROBE_MM * out
@@ -104,9 +120,84 @@ def screw_holes(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> list[Scre
                     _apply(part2phone, tip),
                     r @ ((head - tip) / np.linalg.norm(head - tip)),
                     float(np.linalg.norm(head - tip)),
+                    None if gap is None else _apply(part2phone, p + gap * d),
                 )
             )
     return holes
+
+
+def _span(face, p: np.ndarray, d: np.ndarray) -> tuple[float, float]:
+    ts = [float(np.dot(np.array(tuple(v)) - p, d)) for v in face.vertices()]
+    return min(ts), max(ts)
+
+
+def _widest_gap(spans: list[tuple[float, float]]) -> float | None:
+    """The middle of the widest break between a hole's wall faces along its axis (where a
+    slot crosses the hole), or None when the wall runs unbroken."""
+    spans = sorted(spans)
+    best, at, reach = HOLE_MATCH_MM, None, spans[0][1]
+    for lo, hi in spans[1:]:
+        if lo - reach > best:
+            best, at = lo - reach, (lo + reach) / 2
+        reach = max(reach, hi)
+    return at
+
+
+def nut_slot(built: BuiltAdapter, hole: ScrewHole, slider_offset_mm: float = 0.0) -> NutSlot:
+    """The nut slot across `hole` (one with `nut_mm`), read off its part: the slot's side
+    walls are the planar faces parallel to the axis half the slot's width from the nut's
+    centre; it opens on the side of the other two walls where a probe past the nut's corner
+    finds no plastic."""
+    from build123d import GeomType, Vector
+
+    assert hole.nut_mm is not None
+    f = built.design.fasteners
+    part2phone = built.part2phone(hole.part, slider_offset_mm)
+    phone2part = np.linalg.inv(part2phone)
+    centre, axis = _apply(phone2part, hole.nut_mm), phone2part[:3, :3] @ hole.outward
+    half_width = (f.nut_across_flats_mm + NUT_SLOT_CLEARANCE_MM) / 2
+    solid = built.solid(hole.part)
+    normal = None
+    for face in solid.faces():
+        if face.geom_type != GeomType.PLANE:
+            continue
+        n = np.array(tuple(face.normal_at()))
+        dist = abs(float(np.dot(centre - np.array(tuple(face.center())), n)))
+        if abs(np.dot(n, axis)) < 1e-6 and abs(dist - half_width) < HOLE_MATCH_MM:
+            normal = n
+            break
+    if normal is None:  # no slot wall found: the flats face any way across the axis
+        normal = np.cross(axis, [1.0, 0, 0] if abs(axis[0]) < 0.9 else [0, 1.0, 0])
+    normal /= np.linalg.norm(normal)
+    across = np.cross(axis, normal)
+    reach = f.nut_across_flats_mm / np.sqrt(3) + PROBE_MM
+    opening = next(
+        (
+            s * across
+            for s in (1.0, -1.0)
+            if not solid.is_inside(Vector(*(centre + s * reach * across)))
+        ),
+        across,
+    )
+    r = part2phone[:3, :3]
+    return NutSlot(hole.nut_mm, hole.outward, r @ normal, r @ opening)
+
+
+def nut_mesh(built: BuiltAdapter, slot: NutSlot, pulled_mm: float = 0.0) -> trimesh.Trimesh:
+    """An ISO 4032 hex nut in its slot (flats toward the slot's walls), pulled out along the
+    slot's opening by `pulled_mm`."""
+    f = built.design.fasteners
+    frame = np.eye(4)
+    # a 6-sided cylinder has its corners on its local x: x across the corners, z the axis
+    frame[:3, :3] = np.column_stack(
+        [np.cross(slot.flat_normal, slot.axis), slot.flat_normal, slot.axis]
+    )
+    frame[:3, 3] = slot.centre_mm + pulled_mm * slot.opening
+    nut = trimesh.creation.cylinder(
+        f.nut_across_flats_mm / np.sqrt(3), f.nut_thickness_mm, sections=6
+    )
+    nut.apply_transform(frame)
+    return nut
 
 
 def _apply(m: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -145,6 +236,10 @@ def assembly_scene(
     holes = screw_holes(built, slider_offset_mm) if holes is None else holes
     for i, hole in enumerate(holes):
         out[f"screw_{i + 1}_{hole.part}"] = screw_mesh(built, hole)
+        if hole.nut_mm is not None:
+            out[f"nut_{i + 1}_{hole.part}"] = nut_mesh(
+                built, nut_slot(built, hole, slider_offset_mm)
+            )
     return out
 
 
@@ -173,4 +268,8 @@ def exploded_scene(
         m = screw_mesh(built, hole, pulled_mm=0.6 * e)
         m.apply_translation(shift[hole.part])
         out[f"screw_{i + 1}_{hole.part}"] = m
+        if hole.nut_mm is not None:
+            m = nut_mesh(built, nut_slot(built, hole), pulled_mm=0.4 * e)
+            m.apply_translation(shift[hole.part])
+            out[f"nut_{i + 1}_{hole.part}"] = m
     return out

@@ -1,4 +1,4 @@
-"""The report's interactive 3D view: the assembly (parts, mirrors, screws, phone), both
+"""The report's interactive 3D view: the assembly (parts, mirrors, screws, nuts, phone), both
 cameras' ray bundles and the arms at the two ends of the slider's travel, drawn by three.js
 (vendored, inlined) in one `<div>` of report.html that works offline.
 
@@ -74,7 +74,7 @@ def viewer_items(scene: dict[str, trimesh.Trimesh], slider_ends: dict, views) ->
             "mirrors"
             if name.startswith("mirror")
             else "screws"
-            if name.startswith("screw")
+            if name.startswith(("screw", "nut"))
             else "phone"
             if name == "phone_dummy"
             else name
