@@ -11,6 +11,8 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import shutil
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -164,24 +166,57 @@ def build_adapter(
         return out
 
     design = resolve(loaded)
-    built, meshes, gate = start_build(design, step, draw_aside)
-    outcome = write_outputs(
-        loaded,
-        built,
-        meshes,
-        gate,
-        out_dir,
-        force=force,
-        step=step,
-        draw_aside=draw_aside,
-        writers=writers,
-        after_exports=after_exports,
-    )
+    built, meshes, print_failures = _parts(design, step)
+    jobs: list = []  # what runs in forked children, stopped if the build fails
+    pictures = None
+    scratch = Path(tempfile.mkdtemp(prefix="adapter-figures-"))
+    try:
+        if draw_aside:
+            # the pictures start as soon as the optics as built are read, alongside the
+            # other checks and the exports (their scenes need the CAD kernel: taken here)
+            scenes = step("scenes", _scenes, built)
+
+            def draw(optics) -> None:
+                from adapter.report.pictures import PendingFigures
+
+                nonlocal pictures
+                pictures = PendingFigures(design, optics, scenes, scratch / "figures", True)
+                jobs.append(pictures)
+
+        gate = step(
+            "gate", start_gate, built, print_failures, draw_aside, draw if draw_aside else None
+        )
+        jobs.append(gate)
+        outcome = write_outputs(
+            loaded,
+            built,
+            meshes,
+            gate,
+            out_dir,
+            force=force,
+            step=step,
+            draw_aside=draw_aside,
+            writers=writers,
+            after_exports=after_exports,
+            pictures=pictures,
+        )
+    except BaseException:
+        for job in jobs:
+            job.cancel()
+        raise
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
     seconds.update(outcome.seconds)
     outcome = dataclasses.replace(outcome, seconds=seconds)
     if not outcome.gate.passed:
         raise CheckFailed(outcome.gate.failures())
     return outcome
+
+
+def _scenes(built):
+    from adapter.report.pictures import prepare_scenes
+
+    return prepare_scenes(built)
 
 
 def write_outputs(
@@ -196,13 +231,15 @@ def write_outputs(
     draw_aside: bool = False,
     writers: stages.FileWriters | None = None,
     after_exports: Callable[[Path], None] | None = None,
+    pictures=None,
 ) -> BuildOutcome:
     """Export a built and gated adapter and write its report (the second half of
     `build_adapter`): the printable files into `out_dir` when the gate passed (or `force`),
     else only the report into `out_dir`.rejected/. A `PendingGate` whose verdict is known
     without its stiffness model (advisory) is finished while the files are exported.
     Does not raise for a failed gate (the caller does); raises CheckFailed when a written
-    file fails its check."""
+    file fails its check. `pictures`: the report's pictures already being drawn
+    (`PendingFigures`), else they are started here."""
     design = built.design
     writers = writers or stages.FileWriters()
     if isinstance(gate, PendingGate) and gate.verdict is None:
@@ -212,7 +249,9 @@ def write_outputs(
     folder = out_dir if printed else out_dir.with_name(out_dir.name + ".rejected")
     timer = stages.Timer()
     with staged_dir(folder) as stage:
-        pending = step("scenes", _start_pictures, design, built, gate, stage, draw_aside)
+        pending = pictures or step(
+            "scenes", _start_pictures, design, built, gate, stage, draw_aside
+        )
         files = {}
         if printed:
             names = step("exports", stages.export_printables, built, meshes, stage, timer, writers)

@@ -104,6 +104,15 @@ class Forked:
         self.seconds = time.perf_counter() - t0
         self._done = True
 
+    def cancel(self) -> None:
+        """Stop the child if it still runs (the build failed before it needed the result)."""
+        if self._child is not None and not self._done:
+            self._child.kill()
+            self._child.join()
+            self._recv.close()
+            self._done = True
+            self._error = RuntimeError("cancelled")
+
     @property
     def pid(self) -> int | None:
         """The child's process id (None when `fn` ran here)."""

@@ -95,3 +95,12 @@ def _alive(pid: int) -> bool:
         except ProcessLookupError:
             return False
         return True
+
+
+def test_a_cancelled_child_is_stopped_at_once():
+    job = Forked(time.sleep, 60, in_child=True)
+    t0 = time.monotonic()
+    job.cancel()
+    assert time.monotonic() - t0 < 10 and not _alive(job.pid)
+    with pytest.raises(RuntimeError, match="cancelled"):
+        job.result()

@@ -226,18 +226,18 @@ def test_build_shows_its_stages_on_stderr_and_results_on_stdout(tmp_path):
     assert done.returncode == 0, done.stderr
     stages = [line.strip() for line in done.stderr.splitlines()[1:]]
     names = [s.split("...")[0] for s in stages]
-    # with a core to spare the stiffness model runs alongside the checks and the exports:
-    # its line is the wait for it, once the files are written
-    alongside = ["stiffness"] if (os.cpu_count() or 1) > 1 else []
+    # with a core to spare the pictures are drawn and the stiffness model runs alongside the
+    # checks and the exports: their scenes are taken first, the model waited for at the end
+    if (os.cpu_count() or 1) > 1:
+        middle = ["scenes", "gate", "exports", "stiffness"]
+    else:
+        middle = ["gate", "scenes", "exports"]
     assert names == [
         "loading the CAD kernel",
         "parts",
         "tessellate",
         "print-checks",
-        "gate",
-        "scenes",
-        "exports",
-        *alongside,
+        *middle,
         "report",
     ]
     assert all(s.endswith(" s") for s in stages)

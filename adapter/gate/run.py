@@ -18,6 +18,7 @@ Every check becomes a `Check`; a failed one is one line naming it, the number an
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import manifold3d
@@ -264,6 +265,10 @@ class PendingGate:
         """The views at the design b_m (what the report's pictures draw)."""
         return self._parts["views"]
 
+    def cancel(self) -> None:
+        """Stop the stiffness model's child, if any (the build stopped before the report)."""
+        self._structure.cancel()
+
     def result(self) -> GateResult:
         if self._result is None:
             found, structure = self._structure.result()
@@ -274,10 +279,27 @@ class PendingGate:
         return self._result
 
 
-def start_gate(built: BuiltAdapter, print_failures: list[str], aside: bool = False) -> PendingGate:
+@dataclass(frozen=True)
+class OpticsAsBuilt:
+    """The optics read off the built parts at the design b_m: what the report's pictures draw
+    (`GateResult` and `PendingGate` carry the same three)."""
+
+    rig: Rig
+    model: ModelResult
+    views: tuple[View, View]
+
+
+def start_gate(
+    built: BuiltAdapter,
+    print_failures: list[str],
+    aside: bool = False,
+    on_optics: Callable[[OpticsAsBuilt], None] | None = None,
+) -> PendingGate:
     """Run the gate on a built (and tessellated) adapter (see `run_gate`); with `aside` the
     stiffness model runs in a forked child while the other checks run here, and may still be
-    running when this returns (a single build with a core to spare)."""
+    running when this returns (a single build with a core to spare). `on_optics` is called
+    with the optics as built as soon as they are read, before the other checks (the build
+    starts drawing the report's pictures then)."""
     seconds: dict[str, float] = {}
     t0 = time.perf_counter()
     design = built.design
@@ -291,6 +313,8 @@ def start_gate(built: BuiltAdapter, print_failures: list[str], aside: bool = Fal
     result = by_offset[0.0]
     checks += target_checks(result, design.targets)
     seconds["poses-and-optics"] = time.perf_counter() - t0
+    if on_optics is not None:
+        on_optics(OpticsAsBuilt(rigs[0.0], result, views_at[0.0]))
     # the slowest check and independent of the others: started first, so a child runs it
     # alongside them (numpy and scipy only: no CAD kernel call in the child)
     structure = Forked(structure_checks, built, poses[0.0], in_child=aside)

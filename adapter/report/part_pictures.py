@@ -38,7 +38,7 @@ COLOURS = {
     "phone_dummy": (0.62, 0.62, 0.64),
     "mirror": (0.70, 0.90, 0.98),
     "screw": (0.25, 0.25, 0.28),
-    "nut": (0.55, 0.55, 0.6),
+    "nut": (0.85, 0.7, 0.2),  # steel, drawn brass-yellow to stand out from the screws
 }
 """One colour per part family, so the assembly reads at a glance."""
 

@@ -208,6 +208,10 @@ class PendingFigures:
         self.screws = sc.screws  # where the screws go: [{part, count}]
         self._job = Forked(render_all, design, gate, sc, scratch, in_child=in_child)
 
+    def cancel(self) -> None:
+        """Stop drawing (the build stopped before its report)."""
+        self._job.cancel()
+
     def result(self) -> tuple[dict[str, Figure], Interactive]:
         """The figures and the 3D view; raises what drawing raised (`Forked.result`)."""
         return self._job.result()
