@@ -138,11 +138,38 @@ class BundleResult:
         ]
 
 
-def _blocked(solid: manifold3d.Manifold, starts: np.ndarray, ends: np.ndarray) -> np.ndarray:
-    return np.array(
-        [bool(solid.ray_cast(s.tolist(), e.tolist())) for s, e in zip(starts, ends, strict=True)],
-        bool,
-    )
+BOX_MARGIN_MM = 1e-6
+"""The obstacle's bounding box is grown by this before rays are sorted out against it, so a
+ray that grazes the box is still cast."""
+
+
+def segments_blocked(
+    solid: manifold3d.Manifold, starts: np.ndarray, ends: np.ndarray
+) -> np.ndarray:
+    """Which segments starts[i] -> ends[i] meet the solid: each one that meets the solid's
+    bounding box is cast (a segment missing the box cannot meet the solid; most miss it)."""
+    out = np.zeros(len(starts), bool)
+    for i in np.flatnonzero(segments_meet_box(starts, ends, solid.bounding_box())):
+        out[i] = bool(solid.ray_cast(starts[i].tolist(), ends[i].tolist()))
+    return out
+
+
+def segments_meet_box(starts: np.ndarray, ends: np.ndarray, box: tuple) -> np.ndarray:
+    """Which segments meet the axis-aligned box (xmin, ymin, zmin, xmax, ymax, zmax), grown by
+    `BOX_MARGIN_MM` (the slab test, exact up to rounding)."""
+    lo = np.asarray(box[:3], float) - BOX_MARGIN_MM
+    hi = np.asarray(box[3:], float) + BOX_MARGIN_MM
+    d = ends - starts
+    t0, t1 = np.zeros(len(starts)), np.ones(len(starts))
+    for k in range(3):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            a, b = (lo[k] - starts[:, k]) / d[:, k], (hi[k] - starts[:, k]) / d[:, k]
+        flat = d[:, k] == 0  # parallel to the slab: inside it or never
+        inside = (starts[:, k] >= lo[k]) & (starts[:, k] <= hi[k])
+        near = np.where(flat, np.where(inside, -np.inf, np.inf), np.minimum(a, b))
+        far = np.where(flat, np.where(inside, np.inf, -np.inf), np.maximum(a, b))
+        t0, t1 = np.maximum(t0, near), np.minimum(t1, far)
+    return t0 <= t1
 
 
 def trace(
@@ -176,7 +203,7 @@ def trace(
         gap = min(solid.min_gap(part, gap_search_mm) for part in (approach, departure))
         hit = np.zeros(len(points), bool)
         for starts, ends in segments:
-            hit |= _blocked(solid, starts, ends)
+            hit |= segments_blocked(solid, starts, ends)
         any_blocked |= hit
         results.append(Obstruction(name, float(intrusion), float(gap), int(hit.sum())))
     common = (
