@@ -139,7 +139,16 @@ def environment_error_line(exc: OSError) -> str:
 def main(argv: list[str] | None = None) -> int:
     if argv is None:  # the real command line (tests call main with a list)
         install_signal_handlers()
-    parser = build_parser()
+    try:
+        # importing the commands takes a second or more on a busy machine: a stop signal
+        # may land here, before the command's own handling below
+        parser = build_parser()
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 128 + signal.SIGINT
+    except Stopped as exc:
+        print(f"stopped by {signal.Signals(exc.signum).name}", file=sys.stderr)
+        return 128 + exc.signum
     args = parser.parse_args(argv)
     if not args.command:
         parser.print_help()
