@@ -11,7 +11,7 @@ import trimesh
 
 from adapter.cad.validity import to_manifold
 from adapter.report.facts import bom
-from adapter.report.scene import assembly_scene, exploded_scene, nut_mesh, nut_slot, screw_holes
+from adapter.report.scene import assembly_scene, exploded_scene, nut_mesh, screw_holes
 
 pytestmark = pytest.mark.cad
 
@@ -59,7 +59,7 @@ def test_the_exploded_view_pulls_each_nut_out_of_its_slot(mi_a2):
     built = mi_a2.built
     exploded = exploded_scene(built)
     for i, hole in enumerate(screw_holes(built, 0.0)):
-        slot = nut_slot(built, hole)
+        slot = hole.nut
         pulled = exploded[f"nut_{i + 1}_{hole.part}"]
         part = exploded[hole.part]
         moved = pulled.centroid - nut_mesh(built, slot).centroid

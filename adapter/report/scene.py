@@ -28,22 +28,11 @@ HOLE_MATCH_MM = 0.01
 """A cylindrical face within this of the clearance hole's radius is a screw hole."""
 PROBE_MM = 1.0
 """How far past a hole's end a point is tested for another part (the screw tip's side)."""
+NUT_SEARCH_MM = 8.0
+"""A nut slot's walls are looked for within this of the nut's centre (an M3 nut's corner is
+3.2 mm out): the part's other faces are further."""
 EXPLODE_MM = 28.0
 """How far the exploded view pulls each part from its place."""
-
-
-@dataclass(frozen=True)
-class ScrewHole:
-    """A clamp screw hole in the phone frame: `tip_mm` the end the screw tip presses from,
-    `outward` the unit direction toward the head; `part` the printed part it is in;
-    `nut_mm` the middle of the gap a nut slot leaves in the hole's wall (None: no slot
-    crosses it, e.g. a heat-set insert's hole)."""
-
-    part: str
-    tip_mm: np.ndarray
-    outward: np.ndarray
-    length_mm: float
-    nut_mm: np.ndarray | None = None
 
 
 @dataclass(frozen=True)
@@ -55,6 +44,19 @@ class NutSlot:
     axis: np.ndarray
     flat_normal: np.ndarray
     opening: np.ndarray
+
+
+@dataclass(frozen=True)
+class ScrewHole:
+    """A clamp screw hole in the phone frame: `tip_mm` the end the screw tip presses from,
+    `outward` the unit direction toward the head; `part` the printed part it is in;
+    `nut` the nut slot that crosses it (None: none does, e.g. a heat-set insert's hole)."""
+
+    part: str
+    tip_mm: np.ndarray
+    outward: np.ndarray
+    length_mm: float
+    nut: NutSlot | None = None
 
 
 def mirror_mesh(built: BuiltAdapter, camera: str, slider_offset_mm: float) -> trimesh.Trimesh:
@@ -113,6 +115,10 @@ def screw_holes(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> list[Scre
                 )
                 ends.append(hit)
             tip, head = (b, a) if ends[1] and not ends[0] else (a, b)
+            nut = None
+            if gap is not None:
+                centre = p + gap * d
+                nut = _nut_slot(built, _planes(built, name, centre), centre, d, part2phone)
             r = part2phone[:3, :3]
             holes.append(
                 ScrewHole(
@@ -120,10 +126,19 @@ def screw_holes(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> list[Scre
                     _apply(part2phone, tip),
                     r @ ((head - tip) / np.linalg.norm(head - tip)),
                     float(np.linalg.norm(head - tip)),
-                    None if gap is None else _apply(part2phone, p + gap * d),
+                    nut,
                 )
             )
     return holes
+
+
+def _planes(built: BuiltAdapter, name: str, near_mm: np.ndarray) -> list:
+    """(point, unit normal) of the part's flat facets within `NUT_SEARCH_MM` of `near_mm`
+    (part frame), off its tessellation (a flat face's triangles carry its exact plane)."""
+    mesh = built.meshes[name]
+    centres = mesh.triangles_center
+    keep = np.linalg.norm(centres - near_mm, axis=1) < NUT_SEARCH_MM
+    return list(zip(centres[keep], mesh.face_normals[keep], strict=True))
 
 
 def _span(face, p: np.ndarray, d: np.ndarray) -> tuple[float, float]:
@@ -143,44 +158,37 @@ def _widest_gap(spans: list[tuple[float, float]]) -> float | None:
     return at
 
 
-def nut_slot(built: BuiltAdapter, hole: ScrewHole, slider_offset_mm: float = 0.0) -> NutSlot:
-    """The nut slot across `hole` (one with `nut_mm`), read off its part: the slot's side
-    walls are the planar faces parallel to the axis half the slot's width from the nut's
-    centre; it opens on the side of the other two walls where a probe past the nut's corner
-    finds no plastic."""
-    from build123d import GeomType, Vector
-
-    assert hole.nut_mm is not None
+def _nut_slot(
+    built: BuiltAdapter,
+    planes: list[tuple[np.ndarray, np.ndarray]],
+    centre: np.ndarray,
+    axis: np.ndarray,
+    part2phone: np.ndarray,
+) -> NutSlot:
+    """The nut slot whose gap in a screw hole's wall is centred on `centre` (part frame),
+    read off the part's flat facets near it (`_planes`): its side walls are parallel to the
+    axis half the slot's width from the centre (the nut's flats face them), its closed end is
+    across the axis a nut's corner (and half the clearance) from it, and it opens the other
+    way."""
     f = built.design.fasteners
-    part2phone = built.part2phone(hole.part, slider_offset_mm)
-    phone2part = np.linalg.inv(part2phone)
-    centre, axis = _apply(phone2part, hole.nut_mm), phone2part[:3, :3] @ hole.outward
     half_width = (f.nut_across_flats_mm + NUT_SLOT_CLEARANCE_MM) / 2
-    solid = built.solid(hole.part)
-    normal = None
-    for face in solid.faces():
-        if face.geom_type != GeomType.PLANE:
+    reach = f.nut_across_flats_mm / np.sqrt(3) + NUT_SLOT_CLEARANCE_MM / 2
+    normal, end = None, None
+    for point, n in planes:
+        dist = float(np.dot(point - centre, n))
+        if abs(np.dot(n, axis)) > 1e-6:
             continue
-        n = np.array(tuple(face.normal_at()))
-        dist = abs(float(np.dot(centre - np.array(tuple(face.center())), n)))
-        if abs(np.dot(n, axis)) < 1e-6 and abs(dist - half_width) < HOLE_MATCH_MM:
+        if normal is None and abs(abs(dist) - half_width) < HOLE_MATCH_MM:
             normal = n
-            break
+        elif end is None and abs(abs(dist) - reach) < HOLE_MATCH_MM:
+            end = np.sign(dist) * n  # from the centre toward the closed end
     if normal is None:  # no slot wall found: the flats face any way across the axis
         normal = np.cross(axis, [1.0, 0, 0] if abs(axis[0]) < 0.9 else [0, 1.0, 0])
-    normal /= np.linalg.norm(normal)
+    normal = normal / np.linalg.norm(normal)
     across = np.cross(axis, normal)
-    reach = f.nut_across_flats_mm / np.sqrt(3) + PROBE_MM
-    opening = next(
-        (
-            s * across
-            for s in (1.0, -1.0)
-            if not solid.is_inside(Vector(*(centre + s * reach * across)))
-        ),
-        across,
-    )
+    opening = -across if end is not None and np.dot(end, across) > 0 else across
     r = part2phone[:3, :3]
-    return NutSlot(hole.nut_mm, hole.outward, r @ normal, r @ opening)
+    return NutSlot(_apply(part2phone, centre), r @ axis, r @ normal, r @ opening)
 
 
 def nut_mesh(built: BuiltAdapter, slot: NutSlot, pulled_mm: float = 0.0) -> trimesh.Trimesh:
@@ -236,10 +244,8 @@ def assembly_scene(
     holes = screw_holes(built, slider_offset_mm) if holes is None else holes
     for i, hole in enumerate(holes):
         out[f"screw_{i + 1}_{hole.part}"] = screw_mesh(built, hole)
-        if hole.nut_mm is not None:
-            out[f"nut_{i + 1}_{hole.part}"] = nut_mesh(
-                built, nut_slot(built, hole, slider_offset_mm)
-            )
+        if hole.nut is not None:
+            out[f"nut_{i + 1}_{hole.part}"] = nut_mesh(built, hole.nut)
     return out
 
 
@@ -268,8 +274,8 @@ def exploded_scene(
         m = screw_mesh(built, hole, pulled_mm=0.6 * e)
         m.apply_translation(shift[hole.part])
         out[f"screw_{i + 1}_{hole.part}"] = m
-        if hole.nut_mm is not None:
-            m = nut_mesh(built, nut_slot(built, hole), pulled_mm=0.4 * e)
+        if hole.nut is not None:
+            m = nut_mesh(built, hole.nut, pulled_mm=0.4 * e)
             m.apply_translation(shift[hole.part])
             out[f"nut_{i + 1}_{hole.part}"] = m
     return out
