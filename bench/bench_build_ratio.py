@@ -3,8 +3,10 @@ exports, report) against a bare `python -c "import build123d"`, as ratios measur
 the commands alternate, so a busy machine slows them alike. Target: at most 2x (wall time).
 
 Run: python bench/bench_build_ratio.py [--runs 5] [--also OTHER_CHECKOUT]. Prints medians of
-wall time and of CPU time (user + system of the process and its children: the CPU time is
-what a shared machine disturbs least; the wall time is what a user waits), and the median of
+wall time and of CPU time (user + system of the build's own process: the kernel does not pass
+on to us the time of the children it forks (measured), so this is the build's critical path
+when a core is free for them; the CPU time is what a shared machine disturbs least; the wall
+time is what a user waits), and the median of
 each stage's time as the build prints it on stderr. `--also` times the same build from another
 checkout of the project (e.g. before a change) in the same run.
 """
@@ -39,29 +41,22 @@ def stage_seconds(stderr: str) -> dict[str, float]:
     return out
 
 
-def timed(cmd: list[str], root: Path, stages: dict | None = None) -> tuple[float, float, float]:
-    """(wall seconds, CPU seconds of the whole process tree, CPU seconds of the command's own
-    process) of `cmd` run in `root` with `root` first on the path; `stages` collects the stage
-    times the command prints (name -> list of seconds). The own process's CPU is the build's
-    critical path on an idle machine with a core free for the forked children."""
+def timed(cmd: list[str], root: Path, stages: dict | None = None) -> tuple[float, float]:
+    """(wall seconds, CPU seconds) of `cmd` run in `root` with `root` first on the path;
+    `stages` collects the stage times the command prints (name -> list of seconds)."""
     env = {**os.environ, "PYTHONPATH": str(root)}
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
-    proc = subprocess.Popen(
-        cmd, cwd=root, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
-    )
-    err = proc.stderr.read()
-    _, status, own = os.wait4(proc.pid, 0)  # its own usage, without its children's
-    proc.returncode = os.waitstatus_to_exitcode(status)
+    done = subprocess.run(cmd, cwd=root, env=env, capture_output=True, text=True)
     wall = time.perf_counter() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if proc.returncode != 0:
-        raise SystemExit(f"{' '.join(cmd)} failed:\n{err}")
+    if done.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed:\n{done.stderr}")
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
     if stages is not None:
-        for name, sec in stage_seconds(err).items():
+        for name, sec in stage_seconds(done.stderr).items():
             stages.setdefault(name, []).append(sec)
-    return wall, cpu, own.ru_utime + own.ru_stime
+    return wall, cpu
 
 
 def main() -> int:
@@ -74,7 +69,7 @@ def main() -> int:
     roots = {"this checkout": ROOT}
     if args.also:
         roots[f"{args.also}"] = args.also.resolve()
-    results: dict[str, list[tuple[float, float, float]]] = {"import": []}
+    results: dict[str, list[tuple[float, float]]] = {"import": []}
     stages: dict[str, dict[str, list[float]]] = {label: {} for label in roots}
     for _ in range(args.runs):
         results["import"].append(timed(bare, ROOT))
@@ -85,24 +80,16 @@ def main() -> int:
                 results.setdefault(label, []).append(
                     timed([*cmd, "--out", tmp], root, stages[label])
                 )
-    wall0 = statistics.median(x[0] for x in results["import"])
-    cpu0 = statistics.median(x[1] for x in results["import"])
+    wall0 = statistics.median(w for w, _ in results["import"])
+    cpu0 = statistics.median(c for _, c in results["import"])
     print(f"load average at the end: {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
-    print(
-        f"{'':34s} {'wall':>8s} {'CPU':>8s} {'own CPU':>8s} {'wall ratio':>11s} "
-        f"{'CPU ratio':>10s} {'own ratio':>10s}"
-    )
+    print(f"{'':34s} {'wall':>8s} {'CPU':>8s} {'wall ratio':>11s} {'CPU ratio':>10s}")
     for label, xs in results.items():
-        wall, cpu, own = (statistics.median(x[i] for x in xs) for i in range(3))
+        wall = statistics.median(w for w, _ in xs)
+        cpu = statistics.median(c for _, c in xs)
         name = "python -c 'import build123d'" if label == "import" else f"build ({label})"
-        print(
-            f"{name:34s} {wall:7.2f}s {cpu:7.2f}s {own:7.2f}s {wall / wall0:10.2f}x "
-            f"{cpu / cpu0:9.2f}x {own / cpu0:9.2f}x"
-        )
-    print(
-        "target: build <= 2x the import (wall); on a loaded machine the own-process CPU ratio "
-        "stands for the wall ratio of an idle one (the forked children run on the other core)"
-    )
+        print(f"{name:34s} {wall:7.2f}s {cpu:7.2f}s {wall / wall0:10.2f}x {cpu / cpu0:9.2f}x")
+    print("target: build <= 2x the import (wall)")
     for label, by_stage in stages.items():
         print(f"stages, median seconds ({label}):")
         for name, xs in by_stage.items():
