@@ -58,6 +58,7 @@ def _sendable(exc: BaseException, text: str) -> BaseException:
     try:
         back = pickle.loads(pickle.dumps(exc))
         if type(back) is type(exc) and str(back) == str(exc):
+            exc.add_note(f"raised in a child process:\n{text}")  # for --debug's traceback
             return exc
     except Exception:  # an exception that cannot be pickled: its text goes instead
         pass

@@ -48,8 +48,12 @@ def test_a_child_gives_the_value_the_call_gives_here():
 def test_a_child_raises_the_error_the_call_raises_here():
     for in_child in (False, True):
         job = Forked(_fails, "no model", in_child=in_child)
-        with pytest.raises(ValueError, match="^no model$"):
+        with pytest.raises(ValueError) as caught:
             job.result()
+        assert str(caught.value) == "no model"
+        # from a child, the child's traceback comes along as a note (shown by --debug)
+        notes = getattr(caught.value, "__notes__", [])
+        assert any("_fails" in n for n in notes) == in_child
 
 
 def test_an_error_that_cannot_cross_comes_back_with_its_traceback():
