@@ -11,6 +11,8 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import shutil
+import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -22,7 +24,7 @@ from adapter.cad import stages
 from adapter.cad.assembly import BuiltAdapter, build_parts, tessellate_all
 from adapter.design import resolve
 from adapter.errors import CheckFailed, printable
-from adapter.gate.run import GateResult, run_gate
+from adapter.gate.run import GateResult, PendingGate, start_gate
 from adapter.outputs import remove_output, staged_dir
 from adapter.profile.loader import LoadedProfile
 
@@ -95,18 +97,34 @@ def _untimed(name: str, fn, *args):
     return fn(*args)
 
 
-def build_and_gate(design, step=_untimed):
+def _gated(built, print_failures, aside: bool) -> GateResult:
+    return start_gate(built, print_failures, aside).result()
+
+
+def build_and_gate(design, step=_untimed, aside: bool = False):
     """Parts, their print meshes and validity, then the design gate; `step(name, fn, *args)`
-    runs (and may time) each stage. Returns (built, print meshes, gate). Raises CheckFailed
+    runs (and may time) each stage; `aside` runs the stiffness model in a forked child
+    alongside the other checks. Returns (built, print meshes, gate). Raises CheckFailed
     when a boolean does not give one valid solid, ProfileError for a size that cannot be met."""
+    built, meshes, print_failures = _parts(design, step)
+    return built, meshes, step("gate", _gated, built, print_failures, aside)
+
+
+def start_build(design, step=_untimed, aside: bool = False):
+    """`build_and_gate` up to the gate's stiffness model, which with `aside` may still be
+    running in a forked child: returns (built, print meshes, `PendingGate`)."""
+    built, meshes, print_failures = _parts(design, step)
+    return built, meshes, step("gate", start_gate, built, print_failures, aside)
+
+
+def _parts(design, step):
     try:
         built = step("parts", build_parts, design)
     except ValueError as exc:  # a boolean that did not give one valid solid
         raise CheckFailed([f"print.solid: {exc} (target one valid solid per part)"]) from exc
     step("tessellate", tessellate_all, built)
     meshes = stages.print_meshes(built)
-    print_failures = step("print-checks", stages.part_failures, built, meshes)
-    return built, meshes, step("gate", run_gate, built, print_failures)
+    return built, meshes, step("print-checks", stages.part_failures, built, meshes)
 
 
 def build_adapter(
@@ -121,10 +139,11 @@ def build_adapter(
     after_exports: Callable[[Path], None] | None = None,
 ) -> BuildOutcome:
     """Build, gate, export and report one profile into `out_dir` (see the module docstring).
-    `draw_aside` draws the report's pictures in a forked process while the files are
-    exported (a single build on a machine with a core to spare; a batch already keeps
-    every core busy). `started(stage)` is called as each stage starts and
-    `progress(stage, seconds)` as it ends (seconds None if it raised). `writers` are the file
+    `draw_aside` runs the gate's stiffness model and draws the report's pictures in forked
+    processes while the other checks run and the files are exported (a single build on a
+    machine with a core to spare; a batch already keeps every core busy). `started(stage)`
+    is called as each stage starts and `progress(stage, seconds)` as it ends (seconds None if
+    it raised). `writers` are the file
     writers and the written files' check; `after_exports(stage)` runs once the printable files
     are in the staging folder (seams for tests: their own writers, a full disk, a kill).
     Raises CheckFailed (exit 1) for a failed check, ProfileError (exit 2) for bad input,
@@ -147,31 +166,64 @@ def build_adapter(
         return out
 
     design = resolve(loaded)
-    built, meshes, gate = build_and_gate(design, step)
-    outcome = write_outputs(
-        loaded,
-        built,
-        meshes,
-        gate,
-        out_dir,
-        force=force,
-        step=step,
-        draw_aside=draw_aside,
-        writers=writers,
-        after_exports=after_exports,
-    )
+    built, meshes, print_failures = _parts(design, step)
+    jobs: list = []  # what runs in forked children, stopped if the build fails
+    pictures = None
+    scratch = Path(tempfile.mkdtemp(prefix="adapter-figures-"))
+    try:
+        if draw_aside:
+            # the pictures start as soon as the optics as built are read, alongside the
+            # other checks and the exports (their scenes need the CAD kernel: taken here)
+            scenes = step("scenes", _scenes, built)
+
+            def draw(optics) -> None:
+                from adapter.report.pictures import PendingFigures
+
+                nonlocal pictures
+                pictures = PendingFigures(design, optics, scenes, scratch / "figures", True)
+                jobs.append(pictures)
+
+        gate = step(
+            "gate", start_gate, built, print_failures, draw_aside, draw if draw_aside else None
+        )
+        jobs.append(gate)
+        outcome = write_outputs(
+            loaded,
+            built,
+            meshes,
+            gate,
+            out_dir,
+            force=force,
+            step=step,
+            draw_aside=draw_aside,
+            writers=writers,
+            after_exports=after_exports,
+            pictures=pictures,
+        )
+    except BaseException:
+        for job in jobs:
+            job.cancel()
+        raise
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
     seconds.update(outcome.seconds)
     outcome = dataclasses.replace(outcome, seconds=seconds)
-    if not gate.passed:
-        raise CheckFailed(gate.failures())
+    if not outcome.gate.passed:
+        raise CheckFailed(outcome.gate.failures())
     return outcome
+
+
+def _scenes(built):
+    from adapter.report.pictures import prepare_scenes
+
+    return prepare_scenes(built)
 
 
 def write_outputs(
     loaded: LoadedProfile,
     built: BuiltAdapter,
     meshes: dict[str, trimesh.Trimesh],
-    gate: GateResult,
+    gate: GateResult | PendingGate,
     out_dir: Path,
     *,
     force: bool = False,
@@ -179,24 +231,37 @@ def write_outputs(
     draw_aside: bool = False,
     writers: stages.FileWriters | None = None,
     after_exports: Callable[[Path], None] | None = None,
+    pictures=None,
 ) -> BuildOutcome:
     """Export a built and gated adapter and write its report (the second half of
     `build_adapter`): the printable files into `out_dir` when the gate passed (or `force`),
-    else only the report into `out_dir`.rejected/. Does not raise for a failed gate (the
-    caller does); raises CheckFailed when a written file fails its check."""
+    else only the report into `out_dir`.rejected/. A `PendingGate` whose verdict is known
+    without its stiffness model (advisory) is finished while the files are exported.
+    Does not raise for a failed gate (the caller does); raises CheckFailed when a written
+    file fails its check. `pictures`: the report's pictures already being drawn
+    (`PendingFigures`), else they are started here."""
     design = built.design
     writers = writers or stages.FileWriters()
-    printed = gate.passed or force
+    if isinstance(gate, PendingGate) and gate.verdict is None:
+        gate = step("stiffness", gate.result)  # the model decides: wait for it first
+    passed = gate.passed if isinstance(gate, GateResult) else gate.verdict
+    printed = passed or force
     folder = out_dir if printed else out_dir.with_name(out_dir.name + ".rejected")
     timer = stages.Timer()
     with staged_dir(folder) as stage:
-        pending = step("scenes", _start_pictures, design, built, gate, stage, draw_aside)
+        pending = pictures or step(
+            "scenes", _start_pictures, design, built, gate, stage, draw_aside
+        )
         files = {}
         if printed:
             names = step("exports", stages.export_printables, built, meshes, stage, timer, writers)
             files = {n: _sha256(stage / n) for n in names}
         if after_exports is not None:
             after_exports(stage)
+        if isinstance(gate, PendingGate):
+            gate = step("stiffness", gate.result)
+            if gate.passed != passed:  # an advisory check cannot change the verdict
+                raise RuntimeError("the stiffness model changed the gate's verdict")
         facts = step(
             "report", _write_report, stage, loaded, design, built, gate, meshes, files, pending
         )

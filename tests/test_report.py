@@ -5,6 +5,7 @@ and a failing build's report written beside the untouched output folder."""
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -225,14 +226,18 @@ def test_build_shows_its_stages_on_stderr_and_results_on_stdout(tmp_path):
     assert done.returncode == 0, done.stderr
     stages = [line.strip() for line in done.stderr.splitlines()[1:]]
     names = [s.split("...")[0] for s in stages]
+    # with a core to spare the pictures are drawn and the stiffness model runs alongside the
+    # checks and the exports: their scenes are taken first, the model waited for at the end
+    if (os.cpu_count() or 1) > 1:
+        middle = ["scenes", "gate", "exports", "stiffness"]
+    else:
+        middle = ["gate", "scenes", "exports"]
     assert names == [
         "loading the CAD kernel",
         "parts",
         "tessellate",
         "print-checks",
-        "gate",
-        "scenes",
-        "exports",
+        *middle,
         "report",
     ]
     assert all(s.endswith(" s") for s in stages)

@@ -1,7 +1,7 @@
 """The assembly as the maker sees it, for the report's pictures and its 3D view: the printed
 parts and the phone dummy placed at a slider offset, the two mirrors on the reflecting planes
 read off the built arms, and a screw in every clamp hole found on the built parts; and the
-same pulled apart (the exploded view).
+same pulled apart (the exploded view). A nut sits in every nut slot that crosses a screw hole.
 
 Everything is in the phone frame (mm, see `adapter.design`). The screws are found on the
 geometry, not from the sizing: every cylindrical face of the clamp screw's clearance diameter
@@ -18,6 +18,7 @@ import trimesh
 from adapter.cad.arm import reflecting_plane_pose
 from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
 from adapter.design import CAMERA_NAMES
+from adapter.sizing.arm import NUT_SLOT_CLEARANCE_MM
 
 M3_DIAMETER_MM = 3.0
 """Nominal M3 thread diameter: the screw's shank in the pictures."""
@@ -27,19 +28,35 @@ HOLE_MATCH_MM = 0.01
 """A cylindrical face within this of the clearance hole's radius is a screw hole."""
 PROBE_MM = 1.0
 """How far past a hole's end a point is tested for another part (the screw tip's side)."""
+NUT_SEARCH_MM = 8.0
+"""A nut slot's walls are looked for within this of the nut's centre (an M3 nut's corner is
+3.2 mm out): the part's other faces are further."""
 EXPLODE_MM = 28.0
 """How far the exploded view pulls each part from its place."""
 
 
 @dataclass(frozen=True)
+class NutSlot:
+    """Where a clamp's nut sits (phone frame): its centre on the screw's axis, the normal of
+    the slot wall its flats face and the way the slot opens (the nut goes in along it)."""
+
+    centre_mm: np.ndarray
+    axis: np.ndarray
+    flat_normal: np.ndarray
+    opening: np.ndarray
+
+
+@dataclass(frozen=True)
 class ScrewHole:
     """A clamp screw hole in the phone frame: `tip_mm` the end the screw tip presses from,
-    `outward` the unit direction toward the head; `part` the printed part it is in."""
+    `outward` the unit direction toward the head; `part` the printed part it is in;
+    `nut` the nut slot that crosses it (None: none does, e.g. a heat-set insert's hole)."""
 
     part: str
     tip_mm: np.ndarray
     outward: np.ndarray
     length_mm: float
+    nut: NutSlot | None = None
 
 
 def mirror_mesh(built: BuiltAdapter, camera: str, slider_offset_mm: float) -> trimesh.Trimesh:
@@ -64,22 +81,23 @@ def screw_holes(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> list[Scre
     holes = []
     for name in PRINTED_PARTS:
         part2phone = built.part2phone(name, slider_offset_mm)
-        lines: list[tuple[np.ndarray, np.ndarray, list[float]]] = []
+        # per hole: a point on its axis, the axis, each wall face's extent along it
+        lines: list[tuple[np.ndarray, np.ndarray, list[tuple[float, float]]]] = []
         for face in built.solid(name).faces():
             if face.geom_type != GeomType.CYLINDER or abs(face.radius - radius) > HOLE_MATCH_MM:
                 continue
             axis = face.axis_of_rotation
             p = np.array(tuple(axis.position))
             d = np.array(tuple(axis.direction))
-            ts = [float(np.dot(np.array(tuple(v)) - p, d)) for v in face.vertices()]
-            for q, e, t in lines:  # the faces of one hole share its axis
+            for q, e, spans in lines:  # the faces of one hole share its axis
                 if abs(abs(np.dot(e, d)) - 1) < 1e-6 and np.linalg.norm(np.cross(p - q, e)) < 1e-3:
-                    t += [float(np.dot(np.array(tuple(v)) - q, e)) for v in face.vertices()]
+                    spans.append(_span(face, q, e))
                     break
             else:
-                lines.append((p, d, ts))
-        for p, d, ts in lines:
-            a, b = p + min(ts) * d, p + max(ts) * d
+                lines.append((p, d, [_span(face, p, d)]))
+        for p, d, spans in lines:
+            a, b = p + min(s[0] for s in spans) * d, p + max(s[1] for s in spans) * d
+            gap = _widest_gap(spans)
             ends = []
             for end, out in ((a, -d), (b, d)):
                 probe = end + PROBE_MM * out
@@ -97,6 +115,10 @@ def screw_holes(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> list[Scre
                 )
                 ends.append(hit)
             tip, head = (b, a) if ends[1] and not ends[0] else (a, b)
+            nut = None
+            if gap is not None:
+                centre = p + gap * d
+                nut = _nut_slot(built, _planes(built, name, centre), centre, d, part2phone)
             r = part2phone[:3, :3]
             holes.append(
                 ScrewHole(
@@ -104,9 +126,86 @@ def screw_holes(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> list[Scre
                     _apply(part2phone, tip),
                     r @ ((head - tip) / np.linalg.norm(head - tip)),
                     float(np.linalg.norm(head - tip)),
+                    nut,
                 )
             )
     return holes
+
+
+def _planes(built: BuiltAdapter, name: str, near_mm: np.ndarray) -> list:
+    """(point, unit normal) of the part's flat facets within `NUT_SEARCH_MM` of `near_mm`
+    (part frame), off its tessellation (a flat face's triangles carry its exact plane)."""
+    mesh = built.meshes[name]
+    centres = mesh.triangles_center
+    keep = np.linalg.norm(centres - near_mm, axis=1) < NUT_SEARCH_MM
+    return list(zip(centres[keep], mesh.face_normals[keep], strict=True))
+
+
+def _span(face, p: np.ndarray, d: np.ndarray) -> tuple[float, float]:
+    ts = [float(np.dot(np.array(tuple(v)) - p, d)) for v in face.vertices()]
+    return min(ts), max(ts)
+
+
+def _widest_gap(spans: list[tuple[float, float]]) -> float | None:
+    """The middle of the widest break between a hole's wall faces along its axis (where a
+    slot crosses the hole), or None when the wall runs unbroken."""
+    spans = sorted(spans)
+    best, at, reach = HOLE_MATCH_MM, None, spans[0][1]
+    for lo, hi in spans[1:]:
+        if lo - reach > best:
+            best, at = lo - reach, (lo + reach) / 2
+        reach = max(reach, hi)
+    return at
+
+
+def _nut_slot(
+    built: BuiltAdapter,
+    planes: list[tuple[np.ndarray, np.ndarray]],
+    centre: np.ndarray,
+    axis: np.ndarray,
+    part2phone: np.ndarray,
+) -> NutSlot:
+    """The nut slot whose gap in a screw hole's wall is centred on `centre` (part frame),
+    read off the part's flat facets near it (`_planes`): its side walls are parallel to the
+    axis half the slot's width from the centre (the nut's flats face them), its closed end is
+    across the axis a nut's corner (and half the clearance) from it, and it opens the other
+    way."""
+    f = built.design.fasteners
+    half_width = (f.nut_across_flats_mm + NUT_SLOT_CLEARANCE_MM) / 2
+    reach = f.nut_across_flats_mm / np.sqrt(3) + NUT_SLOT_CLEARANCE_MM / 2
+    normal, end = None, None
+    for point, n in planes:
+        dist = float(np.dot(point - centre, n))
+        if abs(np.dot(n, axis)) > 1e-6:
+            continue
+        if normal is None and abs(abs(dist) - half_width) < HOLE_MATCH_MM:
+            normal = n
+        elif end is None and abs(abs(dist) - reach) < HOLE_MATCH_MM:
+            end = np.sign(dist) * n  # from the centre toward the closed end
+    if normal is None:  # no slot wall found: the flats face any way across the axis
+        normal = np.cross(axis, [1.0, 0, 0] if abs(axis[0]) < 0.9 else [0, 1.0, 0])
+    normal = normal / np.linalg.norm(normal)
+    across = np.cross(axis, normal)
+    opening = -across if end is not None and np.dot(end, across) > 0 else across
+    r = part2phone[:3, :3]
+    return NutSlot(_apply(part2phone, centre), r @ axis, r @ normal, r @ opening)
+
+
+def nut_mesh(built: BuiltAdapter, slot: NutSlot, pulled_mm: float = 0.0) -> trimesh.Trimesh:
+    """An ISO 4032 hex nut in its slot (flats toward the slot's walls), pulled out along the
+    slot's opening by `pulled_mm`."""
+    f = built.design.fasteners
+    frame = np.eye(4)
+    # a 6-sided cylinder has its corners on its local x: x across the corners, z the axis
+    frame[:3, :3] = np.column_stack(
+        [np.cross(slot.flat_normal, slot.axis), slot.flat_normal, slot.axis]
+    )
+    frame[:3, 3] = slot.centre_mm + pulled_mm * slot.opening
+    nut = trimesh.creation.cylinder(
+        f.nut_across_flats_mm / np.sqrt(3), f.nut_thickness_mm, sections=6
+    )
+    nut.apply_transform(frame)
+    return nut
 
 
 def _apply(m: np.ndarray, p: np.ndarray) -> np.ndarray:
@@ -145,6 +244,8 @@ def assembly_scene(
     holes = screw_holes(built, slider_offset_mm) if holes is None else holes
     for i, hole in enumerate(holes):
         out[f"screw_{i + 1}_{hole.part}"] = screw_mesh(built, hole)
+        if hole.nut is not None:
+            out[f"nut_{i + 1}_{hole.part}"] = nut_mesh(built, hole.nut)
     return out
 
 
@@ -173,4 +274,8 @@ def exploded_scene(
         m = screw_mesh(built, hole, pulled_mm=0.6 * e)
         m.apply_translation(shift[hole.part])
         out[f"screw_{i + 1}_{hole.part}"] = m
+        if hole.nut is not None:
+            m = nut_mesh(built, hole.nut, pulled_mm=0.4 * e)
+            m.apply_translation(shift[hole.part])
+            out[f"nut_{i + 1}_{hole.part}"] = m
     return out
