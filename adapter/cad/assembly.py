@@ -15,12 +15,14 @@ import trimesh
 from build123d import Solid
 
 from adapter.cad.arm import BuiltArm, build_arm, print2part_arm
+from adapter.cad.assembled_seat import with_tongue_deflected
 from adapter.cad.cradle import build_cradle, print2part_cradle
 from adapter.cad.export import tessellate, transformed
 from adapter.cad.geom import loc
 from adapter.cad.phone_dummy import build_phone_dummy
 from adapter.design import CAMERA_NAMES, ResolvedDesign
 from adapter.sizing.parts import PartDims, resolve_dims
+from adapter.sizing.seat import PRELOAD_INTERFERENCE_MM
 
 PRINTED_PARTS = ("cradle", "arm_front", "arm_back")
 BED_GAP_MM = 10.0
@@ -61,6 +63,7 @@ class BuiltAdapter:
     arms: dict[str, BuiltArm]
     phone: Solid
     meshes: dict[str, trimesh.Trimesh] = field(default_factory=dict)
+    _assembled_cradle: Solid | None = field(default=None, init=False, repr=False)
 
     def solid(self, name: str) -> Solid:
         if name == "cradle":
@@ -98,8 +101,9 @@ class BuiltAdapter:
         return {n: transformed(self.meshes[n], self.part2phone(n, slider_offset_mm)) for n in names}
 
     def assembly_solids(self, slider_offset_mm: float = 0.0) -> list[Solid]:
-        """Labelled solids in the phone frame (the phone dummy included)."""
-        out = [self.cradle.moved(loc(np.eye(4)))]
+        """Labelled solids in the phone frame as assembled, the phone dummy included: the
+        cradle's spring tongue bent back by the phone (`assembled_cradle`)."""
+        out = [self.assembled_cradle().moved(loc(np.eye(4)))]
         out[0].label = "cradle"
         for n in CAMERA_NAMES:
             out.append(self.arms[f"arm_{n}"].placed(slider_offset_mm))
@@ -107,6 +111,19 @@ class BuiltAdapter:
         phone.label = "phone_dummy"
         out.append(phone)
         return out
+
+    def assembled_cradle(self) -> Solid:
+        """The cradle with a nominal phone in: its spring tongue deflected by the designed
+        preload (`adapter.cad.assembled_seat`), so it touches the phone dummy instead of
+        reaching into it; the printed cradle (`cradle`) has the free tongue."""
+        seat = self.dims.cradle.seat
+        if seat is None or seat.tongue is None:
+            return self.cradle
+        if self._assembled_cradle is None:  # 0.5-0.8 s of booleans: made once per build
+            self._assembled_cradle = with_tongue_deflected(
+                self.cradle, seat.tongue, PRELOAD_INTERFERENCE_MM
+            )
+        return self._assembled_cradle
 
 
 def build_parts(design: ResolvedDesign) -> BuiltAdapter:

@@ -30,6 +30,10 @@ SOLID_LAYERS = 5
 """Top and bottom solid layers: 1 mm at 0.2 mm layers."""
 INFILL_PCT = 100
 """Solid parts, as the stiffness check (adapter/structure) models them."""
+ELEPHANT_FOOT_MM = 0.2
+"""PrusaSlicer's first-layer shrink (`elefant_foot_compensation`, its spelling): the first
+layer, squashed onto the bed, spreads about this much; the fits' clearances assume it is taken
+back (Prusa's own PLA profiles use 0.2 mm; PrusaSlicer's bare default is 0)."""
 BRIM_MM = {"cradle": 5.0}
 """Brim width per part: the cradle prints standing on one side wall, tall and narrow; the arms
 lie on their flat backs and need none. Fits in the plate's `BED_GAP_MM`."""
@@ -56,6 +60,7 @@ def plate_settings(design: ResolvedDesign) -> PlateSettings:
         ("bed_shape", f"0x0,{bx}x0,{bx}x{by},0x{by}"),
         ("bottom_solid_layers", str(SOLID_LAYERS)),
         ("brim_width", "0"),
+        ("elefant_foot_compensation", _num(ELEPHANT_FOOT_MM)),
         ("fill_density", f"{INFILL_PCT}%"),
         ("fill_pattern", "rectilinear"),  # PrusaSlicer refuses the others at 100 %
         ("filament_density", _num(p.filament_density_g_cm3)),
@@ -82,6 +87,15 @@ def plate_settings(design: ResolvedDesign) -> PlateSettings:
         ]
         per_object[name] = tuple(keys)
     return PlateSettings(global_config, per_object)
+
+
+def settings_facts(s: PlateSettings) -> dict:
+    """The settings as report.json lists them: {"global": {key: value}, "per_object": {part:
+    {key: value}}}, PrusaSlicer's keys and text values, as plate.3mf carries them."""
+    return {
+        "global": dict(s.global_config),
+        "per_object": {n: dict(keys) for n, keys in s.per_object.items()},
+    }
 
 
 def print_config_text(s: PlateSettings) -> str:

@@ -148,6 +148,8 @@ def collect(
 ) -> tuple[dict, object]:
     """All facts of one build. `cad` is the CAD's own report (parts, supports); `files` maps
     each written file to its SHA-256. Returns (facts, predicted stereo pair)."""
+    from adapter.cad.print_settings import plate_settings, settings_facts
+
     stereo, pair = stereo_facts(design, views)
     volumes = {n: p["volume_mm3"] for n, p in cad["parts"].items()}
     poses = {
@@ -204,6 +206,7 @@ def collect(
         },
         "occlusion": occlusion,
         "parts": cad["parts"],
+        "print_settings": settings_facts(plate_settings(design)),
         "bom": bom(design, volumes),
         "stereo_pair": stereo,
         "predicted_measurement_error": predicted_errors(design),

@@ -35,9 +35,9 @@ def print_settings_rows(nozzle_mm: float) -> tuple[tuple[str, str], ...]:
         ("perimeters (walls)", str(ps.PERIMETERS)),
         ("top / bottom layers", f"{ps.SOLID_LAYERS} / {ps.SOLID_LAYERS}"),
         ("infill", f"{ps.INFILL_PCT} % rectilinear (the stiffness check assumes solid parts)"),
-        ("supports", "as each part's row below says (plate.3mf turns them off)"),
+        ("supports", "as each part's row above says (plate.3mf turns them off)"),
         ("brim", brim or "none"),
-        ("elephant's foot compensation", "0.2 mm (the fits are sized for it)"),
+        ("elephant's foot compensation", f"{ps.ELEPHANT_FOOT_MM:g} mm (the fits are sized for it)"),
     )
 
 
