@@ -106,7 +106,10 @@ def test_step_reimports_with_named_parts_in_the_assembled_pose(out, built):
     names = {c.label: c for c in step.children}
     assert sorted(names) == sorted([*PRINTED_PARTS, "phone_dummy"])
     for n in PRINTED_PARTS:
-        assert names[n].volume == pytest.approx(built.solid(n).volume, rel=1e-6)
+        # the cradle as assembled: its tongue, bent back by the phone, sinks its root's edge
+        # a few tenths of a mm^3 into the plate (adapter/cad/assembled_seat.py)
+        rel = 1e-4 if n == "cradle" else 1e-6
+        assert names[n].volume == pytest.approx(built.solid(n).volume, rel=rel)
         want = built.placed_meshes(0.0)[n].bounds
         bb = names[n].bounding_box()
         assert tuple(bb.min) == pytest.approx(tuple(want[0]), abs=0.05)
