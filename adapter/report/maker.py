@@ -23,6 +23,14 @@ it), then the optics model's drawing of the mirror in that picture
 (`adapter.report.camera_views`)."""
 
 
+ZERO_MARK = (
+    "The scale is cut into each rail's top face: a line every slider tick, the 0 line twice "
+    "as wide, and numbers (mm, + away from the phone) beside every 5 mm line"
+)
+"""How the slider's scale looks on the print (`adapter.cad.rail`: scale_cutters,
+scale_labels)."""
+
+
 def _f(x, digits=2, unit="") -> str:
     if x is None:
         return "n/a"
@@ -163,9 +171,12 @@ def assembly_steps(facts: dict, figures: dict[str, Figure]) -> Section:
         Step(
             4,
             "Put the arms on the rails",
-            "Slide each arm onto its rail from the rail's free end (the front arm on the "
-            "screen side, the back arm on the back), clamp screw outward, and turn its screw "
-            "until it just touches the rail.",
+            "Thread each arm's clamp screw into its nut or insert a few turns, its tip still "
+            "clear of the channel (the screw's tip is the slider's end stop: with it in, the "
+            "arm cannot go on or come off). Slide each arm onto its rail from the rail's free "
+            "end (the front arm on the screen side, the back arm on the back), clamp screw "
+            "outward, then turn the screw in until its tip sits in the groove along the "
+            "rail's face and just touches its floor.",
             figures.get("step_screws"),
         ),
         Step(
@@ -182,10 +193,10 @@ def assembly_steps(facts: dict, figures: dict[str, Figure]) -> Section:
         Step(
             6,
             "Set the sliders to their mark",
-            f"Move each arm until its edge lines up with the long zero tick on its rail (the "
-            f"design b_m {s['design_b_m_mm']:g} mm), then tighten its clamp screw. The other "
-            f"ticks are {s['tick_pitch_mm']:g} mm apart; see the next section for what moving "
-            "off the mark changes.",
+            f"{ZERO_MARK}. Move each arm until its carriage's end nearest the phone lines up "
+            f"with the 0 line (the design b_m {s['design_b_m_mm']:g} mm), then tighten its "
+            f"clamp screw. The other lines are {s['tick_pitch_mm']:g} mm apart; see the next "
+            "section for what moving off the mark changes.",
             figures.get("assembly"),
         ),
     ]
@@ -237,12 +248,13 @@ def set_the_slider(facts: dict) -> Section:
         (
             Paragraph(
                 f"Each arm slides {s['travel_mm']:g} mm either way along its camera's axis; "
-                f"+ moves the mirror away from the camera (b_m grows). The ticks are "
-                f"{s['tick_pitch_mm']:g} mm apart ({s['ticks_each_way']} each way of the long "
-                "zero tick). Set both arms to the same tick: the model assumes them equal. To "
-                "check, look at the phone's camera preview: the mirror should fill the same "
-                "part of the picture at every build; if one arm has moved, loosen, reset and "
-                "tighten."
+                f"+ moves the mirror away from the camera (b_m grows). The lines are "
+                f"{s['tick_pitch_mm']:g} mm apart ({s['ticks_each_way']} each way of the 0 "
+                "line); read each against the end of the arm's carriage nearest the phone. Set "
+                "both arms to the same line: the model assumes them equal. To check, look at "
+                "the phone's camera preview: the mirror should fill the same part of the "
+                "picture each time you set the adapter up; if one arm has moved, loosen, reset "
+                "and tighten."
             ),
             Table(
                 ("slider (mm)", "b_m (mm)", "d_min (m)", "baseline (mm)", "common view (%)"),
@@ -271,3 +283,39 @@ def what_cameras_see(facts: dict, figures: dict[str, Figure]) -> Section:
     ]
     blocks += [figures[k] for k in (*CAMERA_VIEW_FIGURES, "ray_diagram") if k in figures]
     return Section("What each camera will see", tuple(blocks), part="maker")
+
+
+def calibrate_it(facts: dict) -> Section:
+    """After assembly: take calibration pairs, calibrate, measure (docs/calibration.md)."""
+    profile = facts["profile"]["file"]
+    stem = profile.rsplit("/", 1)[-1].removesuffix(".yaml")
+    return Section(
+        "Calibrate it",
+        (
+            Paragraph(
+                "The numbers above are the design's; a calibration gives your adapter's own. "
+                "docs/calibration.md has the details; in short:"
+            ),
+            Items(
+                (
+                    "Print a chessboard (9 x 6 inner corners of 40 mm squares is the default) "
+                    "or a ChArUco board flat and rigid, and measure its squares.",
+                    "Set the sliders to their mark and tighten them, turn the camera's "
+                    "autofocus and auto-zoom off, and take 10 to 20 pairs (the same moment "
+                    "from the front and the back camera) with the board filling as much of "
+                    "the mirror's view as it can, tilted in different directions. Name them "
+                    "NAME_front.jpg and NAME_back.jpg in one folder.",
+                    f"Run `python -m adapter calibrate {profile} PHOTOS_FOLDER --board "
+                    f"chessboard:9x6:SQUARE_MM`: it writes out/{stem}.calibration/ with the "
+                    "calibrated pair and compares it with the predicted one below "
+                    "(stereo_pair.yml; baseline "
+                    f"{facts['stereo_pair']['baseline_mm']:.1f} mm).",
+                    f"Then `python -m adapter measure {profile} --calibration "
+                    f"out/{stem}.calibration/stereo_calibration.yml --front F.json --back "
+                    "B.json` gives body lengths from OpenPose keypoints of one pair.",
+                    "Recalibrate whenever a slider, a mirror or the phone has been moved.",
+                )
+            ),
+        ),
+        part="maker",
+    )

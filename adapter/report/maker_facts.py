@@ -51,6 +51,18 @@ back-coated and give a ghost image."""
 BACK_SURFACE_SEARCH_TERMS = ("glass mirror {side} x {side} mm, {thickness} mm thick",)
 
 
+PHONE_CLAMP_PAD = {
+    "item": "self-adhesive felt or TPU pad",
+    "count": 1,
+    "size": "about 5 mm across, 1 mm thick",
+    "for": "the phone clamp's screw tip (nothing hard on the phone's edge)",
+    "tolerance": "0.5-1.5 mm thick, at most 8 mm across",
+    "search": ["self-adhesive felt pads 1 mm", "TPU bumper pads 1 mm"],
+}
+"""The pad assembly step 5 sticks on the phone clamp's screw tip (`adapter.sizing.seat`:
+nothing hard touches the phone's finish)."""
+
+
 def depth_error_mm_per_px(distance_m: float, focal_px: float, baseline_mm: float) -> float:
     """Depth change per pixel of disparity at `distance_m`: dZ = Z^2 / (f B), in mm."""
     z_mm = distance_m * 1000.0
@@ -115,6 +127,7 @@ def shopping(design: ResolvedDesign, bom: dict) -> list[dict]:
             else "the insert's data sheet must give the hole size in the profile",
             "search": ["M3 hex nut ISO 4032"] if f.clamp == "nut" else ["M3 heat set insert brass"],
         },
+        PHONE_CLAMP_PAD,
         {
             "item": "PLA filament",
             "count": 1,

@@ -322,6 +322,7 @@ def review_document(
         maker.live_view(view),
         maker.set_the_slider(facts),
         maker.what_cameras_see(facts, figures),
+        maker.calibrate_it(facts),
         _targets(facts),
         _optics(facts, figures),
         _occlusion(facts),
