@@ -143,6 +143,26 @@ def test_writes_the_template_and_copies_the_base(lib, capsys):
     assert str(target) in capsys.readouterr().out
 
 
+def test_the_next_commands_it_prints_name_the_folder_once_and_the_new_file(lib, capsys):
+    import shlex
+
+    from adapter.cli import build_parser
+    from adapter.commands.new_phone import next_commands
+
+    # the library's own folder: `phones` alone (it was `phones phones --verbose`)
+    assert next_commands(Path("phones/x.yaml"), "phones") == [
+        "python -m adapter phones --verbose",
+        "python -m adapter analyze phones/x.yaml",
+    ]
+    assert main(["new-phone", "pixel_next", "--out", str(lib)]) == 0
+    printed = [line.strip() for line in capsys.readouterr().out.splitlines()[-2:]]
+    assert printed == next_commands(lib / "pixel_next.yaml", str(lib))
+    for command in printed:
+        args = build_parser().parse_args(shlex.split(command)[3:])
+        assert args.command in ("phones", "analyze")
+    assert shlex.split(printed[1])[-1] == str(lib / "pixel_next.yaml")
+
+
 def test_an_existing_base_is_kept(lib):
     (lib / "base").mkdir(parents=True)
     own = "targets: {subject_height_m: 1.2}\n"

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import re
+import shlex
 from pathlib import Path
 
 from adapter.commands.common import sentence
@@ -137,8 +138,16 @@ def run(args) -> int:
     target, copied = write_new_phone(args.name, args.out)
     if copied is not None:
         print(f"copied the shared base to {copied} (extends must stay inside {args.out})")
-    print(
-        f"wrote {target}: fill in every null (see docs/adding-a-phone.md), then run\n"
-        f"  python -m adapter phones {args.out} --verbose"
-    )
+    print(f"wrote {target}: fill in every null (see docs/adding-a-phone.md), then run")
+    for command in next_commands(target, args.out):
+        print(f"  {command}")
     return 0
+
+
+def next_commands(target: Path, folder: str) -> list[str]:
+    """What to run once the profile at `target` (written into `folder`) is filled in: list the
+    folder's profiles (the default folder needs no argument), then analyze this one."""
+    listing = "python -m adapter phones --verbose"
+    if Path(folder) != Path("phones"):
+        listing = f"python -m adapter phones {shlex.quote(folder)} --verbose"
+    return [listing, f"python -m adapter analyze {shlex.quote(str(target))}"]
