@@ -104,10 +104,13 @@ def _face_points(built: BuiltAdapter) -> list[tuple[np.ndarray, np.ndarray, str]
     # and at each dome's apex (datum pads, the tongue's dome): on a grid alone, how close a
     # probe falls to an apex depends on where the pad sits, and a pad sampled 0.8 mm off its
     # apex reads a gap above the contact tolerance
+    # a dome over a camera bump (the tongue may press a camera bar's flat top) is probed from
+    # the bump's top: from the body's face it read a 2-3 mm gap, so no preload
     for dome in (*c.seat.pads, *((c.seat.tongue.dome,) if c.seat.tongue else ())):
         x, y, _ = dome.apex_mm
         s = 1.0 if dome.apex_mm[2] > 0 else -1.0
-        out.append((np.array([x, y, s * ht]), np.array([0, 0, s]), "front" if s > 0 else "back"))
+        top = ht + _bump_height_at(bumps, x, y, s)
+        out.append((np.array([x, y, s * top]), np.array([0, 0, s]), "front" if s > 0 else "back"))
     zs = (-0.8 * ht, 0.0, 0.8 * ht)
     for y in np.arange(y_lo, -r, SEAT_SAMPLE_MM):
         for s in (1.0, -1.0):
@@ -117,6 +120,19 @@ def _face_points(built: BuiltAdapter) -> list[tuple[np.ndarray, np.ndarray, str]
         for z in zs:
             out.append((np.array([x, k, z]), np.array([0, 1.0, 0]), "end"))
     return out
+
+
+def _bump_height_at(bumps, x: float, y: float, side: float) -> float:
+    """Height (mm) of the camera bump on the `side` (+1 screen, -1 back) face at (x, y) of the
+    phone frame, its rounded corners followed; 0 off every bump."""
+    for b in bumps:
+        if b.centre_mm[2] * side <= 0:
+            continue
+        dx = abs(x - b.centre_mm[0]) - (b.size_x_mm / 2 - b.corner_radius_mm)
+        dy = abs(y - b.centre_mm[1]) - (b.size_y_mm / 2 - b.corner_radius_mm)
+        if math.hypot(max(dx, 0.0), max(dy, 0.0)) <= b.corner_radius_mm:
+            return b.height_mm
+    return 0.0
 
 
 def _gaps(cradle: manifold3d.Manifold, probes) -> np.ndarray:
