@@ -61,6 +61,9 @@ def test_the_listed_print_settings_are_the_ones_plate_3mf_carries(folder, md):
         f"{config['elefant_foot_compensation']} mm"
     )
     assert "row above" in table["supports"]  # the part rows come before this table
+    # what plate.3mf does not carry, the report does not say it carries
+    assert not any("temperature" in k for k in config)
+    assert "but the material's temperatures" in _section(md, "Print the parts")
 
 
 def test_the_reports_commands_are_ones_the_tool_takes(folder, md):
@@ -81,3 +84,14 @@ def test_the_slider_steps_say_how_past_the_end_stop_and_what_to_read(md):
     mark = steps[steps.index("### Step 6") :]
     assert "0 line" in mark and "carriage's end nearest the phone" in mark
     assert "long zero tick" not in md  # the zero line is double width, not long
+
+
+def test_the_mirrors_thickness_tolerance_is_the_one_the_gate_checked(folder):
+    facts = json.loads((folder / "report.json").read_text())
+    mirror = facts["maker"]["shopping"][0]
+    tol = facts["profile"]["resolved"]["design"]["mount"]["glass_thickness_tolerance_mm"]
+    thickness = facts["profile"]["resolved"]["design"]["mirror"]["thickness_mm"]
+    assert f"thickness {thickness:g} mm +/- {tol:g} mm" in mirror["tolerance"]
+    # the insertion check swept the thickest glass that tolerance allows
+    insertion = next(c for c in facts["checks"] if c["name"] == "assembly.mirror_insertion.front")
+    assert f"glass {thickness + tol:g} mm (thickest)" in insertion["detail"]

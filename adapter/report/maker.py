@@ -121,7 +121,8 @@ def how_to_print(facts: dict, figures: dict[str, Figure]) -> Section:
         Table(
             ("setting", "value"),
             print_settings_rows(facts["profile"]["resolved"]["printer"]["nozzle_mm"]),
-            caption="Print settings the fits assume (plate.3mf carries them)",
+            caption="Print settings the fits assume (plate.3mf carries all of them but the "
+            "material's temperatures: use your filament's)",
         ),
     ]
     blocks += [figures[k] for k in sorted(figures) if k.startswith("part_")]

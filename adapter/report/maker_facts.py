@@ -30,7 +30,7 @@ def print_settings_rows(nozzle_mm: float) -> tuple[tuple[str, str], ...]:
     brim = ", ".join(f"{mm:g} mm on the {n}" for n, mm in ps.BRIM_MM.items())
     return (
         ("nozzle", f"{nozzle_mm:g} mm"),
-        ("material", "PLA, 200-215 C nozzle, 55-60 C bed"),
+        ("material", "PLA at your filament's temperatures (about 200-215 C nozzle, 55-60 C bed)"),
         ("layer height", f"{ps.LAYER_OF_NOZZLE * nozzle_mm:g} mm"),
         ("perimeters (walls)", str(ps.PERIMETERS)),
         ("top / bottom layers", f"{ps.SOLID_LAYERS} / {ps.SOLID_LAYERS}"),
@@ -107,7 +107,8 @@ def shopping(design: ResolvedDesign, bom: dict) -> list[dict]:
             "tolerance": (
                 f"side {m.side_mm - clear:.1f}-{m.side_mm + clear:.1f} mm (the pocket is "
                 f"{m.side_mm + 2 * clear:.1f} mm), thickness {m.thickness_mm:g} mm "
-                f"+/- {clear:g} mm"
+                f"+/- {design.mount.glass_thickness_tolerance_mm:g} mm (what the pocket's "
+                "springs are checked for)"
             ),
             "search": [
                 t.format(side=f"{m.side_mm:g}", thickness=f"{m.thickness_mm:g}") for t in terms
