@@ -11,10 +11,10 @@ tolerances) and checks the claims on the files:
   the same triangles (up to its place on the bed), every object inside the bed and on it, and
   the PrusaSlicer settings the report lists (global and per object);
 - `assembly.step` (OCCT through build123d): millimetres, one valid solid per part and the phone
-  dummy, each printed part of the report's volume, the phone dummy the profile's size, no two
-  bodies intersecting by more than the gate's interference limit, and each mirror's reflecting
-  plane (the datum pads' faces on the arm) at the designed beta and b_m within the gate's
-  tolerance.
+  dummy, each printed part of the report's volume and genus, the phone dummy the profile's
+  size, no two bodies intersecting by more than the gate's interference limit, and each
+  mirror's reflecting plane (the datum pads' faces on the arm) at the designed beta and b_m
+  within the gate's tolerance.
 
 Run: python bench/verify_exports.py out/mi_a2 [out/other ...]. Prints one line per check and
 exits 1 if any fails. All lengths in mm, angles in degrees.
@@ -373,7 +373,17 @@ def step_results(folder: Path, report: dict) -> list[Result]:
         )
     (limit,) = _limit(report, "assembly.interference", r"<= ([0-9.eE+-]+) mm\^3")
     meshes = _step_meshes(solids)
-    worst = []
+    for name, part in report["parts"].items():
+        if name in meshes:  # the solid as the STEP holds it, triangulated here
+            m = meshes[name]
+            out.append(
+                Result(
+                    f"step.{name}.genus",
+                    bool(m.is_watertight) and _genus(m) == part["genus"],
+                    f"{_genus(m)} (watertight {m.is_watertight})",
+                    str(part["genus"]),
+                )
+            )
     for (na, a), (nb, b) in itertools.combinations(sorted(meshes.items()), 2):
         vol = float((_manifold(a) ^ _manifold(b)).volume())
         out.append(
@@ -384,7 +394,6 @@ def step_results(folder: Path, report: dict) -> list[Result]:
                 f"<= {limit:g} mm^3",
             )
         )
-        worst.append(vol)
     tol_mm, tol_deg = _limit(report, "geometry.mirror_pose", r"<= ([0-9.]+) mm, <= ([0-9.]+) deg")
     for cam, (centre, axis, normal) in designed_planes(report).items():
         arm = solids.get(f"arm_{cam}")
