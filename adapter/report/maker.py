@@ -302,10 +302,12 @@ def calibrate_it(facts: dict) -> Section:
                     "Print a chessboard (9 x 6 inner corners of 40 mm squares is the default) "
                     "or a ChArUco board flat and rigid, and measure its squares.",
                     "Set the sliders to their mark and tighten them, turn the camera's "
-                    "autofocus and auto-zoom off, and take 10 to 20 pairs (the same moment "
-                    "from the front and the back camera) with the board filling as much of "
-                    "the mirror's view as it can, tilted in different directions. Name them "
-                    "NAME_front.jpg and NAME_back.jpg in one folder.",
+                    "autofocus and auto-zoom off, and take 10 to 20 pairs, each one photo from "
+                    "the front and one from the back camera with the phone and the board held "
+                    "still between them (most phones take them one after the other), the "
+                    "board filling as much of the mirror's view as it can, tilted in "
+                    "different directions. Name them NAME_front.jpg and NAME_back.jpg in one "
+                    "folder.",
                     f"Run `python -m adapter calibrate {profile} PHOTOS_FOLDER --board "
                     f"chessboard:9x6:SQUARE_MM`: it writes out/{stem}.calibration/ with the "
                     "calibrated pair and compares it with the predicted one below "
@@ -314,7 +316,8 @@ def calibrate_it(facts: dict) -> Section:
                     f"Then `python -m adapter measure {profile} --calibration "
                     f"out/{stem}.calibration/stereo_calibration.yml --front F.json --back "
                     "B.json` gives body lengths from OpenPose keypoints of one pair.",
-                    "Recalibrate whenever a slider, a mirror or the phone has been moved.",
+                    "Recalibrate whenever a slider or a mirror has been moved, and check the "
+                    "calibration after the phone has been taken out and put back.",
                 )
             ),
         ),
