@@ -16,7 +16,7 @@ from cad_profiles import BASE
 from adapter.build import build_adapter
 from adapter.cad.assembly import PRINTED_PARTS
 from adapter.cad.export import read_3mf_objects
-from adapter.cad.print_settings import BRIM_MM, PERIMETERS
+from adapter.cad.print_settings import BRIM_MM, ELEPHANT_FOOT_MM, PERIMETERS
 from adapter.profile import load_profile
 
 SLICER = shutil.which("prusa-slicer")
@@ -107,6 +107,8 @@ def test_prusaslicer_honours_the_plate_settings(out, tmp_path):
     assert np.allclose(np.diff(z), 0.2, atol=1e-3)
     assert f"; perimeters = {PERIMETERS}\n" in text
     assert "; fill_density = 100%\n" in text
+    # the first-layer compensation the fits assume (and the report lists)
+    assert f"; elefant_foot_compensation = {ELEPHANT_FOOT_MM:g}\n" in text
     # the brim hugs the cradle's footprint and no other part's
     brim = _first_layer_brim(text)
     assert len(brim) > 10
