@@ -21,6 +21,7 @@ from adapter.cad.export import tessellate, transformed
 from adapter.cad.geom import loc
 from adapter.cad.phone_dummy import build_phone_dummy
 from adapter.design import CAMERA_NAMES, ResolvedDesign
+from adapter.errors import CheckFailed
 from adapter.sizing.parts import PartDims, resolve_dims
 from adapter.sizing.seat import PRELOAD_INTERFERENCE_MM
 
@@ -115,14 +116,20 @@ class BuiltAdapter:
     def assembled_cradle(self) -> Solid:
         """The cradle with a nominal phone in: its spring tongue deflected by the designed
         preload (`adapter.cad.assembled_seat`), so it touches the phone dummy instead of
-        reaching into it; the printed cradle (`cradle`) has the free tongue."""
+        reaching into it; the printed cradle (`cradle`) has the free tongue. Raises
+        CheckFailed (print.solid) if the booleans do not give one solid."""
         seat = self.dims.cradle.seat
         if seat is None or seat.tongue is None:
             return self.cradle
         if self._assembled_cradle is None:  # 0.5-0.8 s of booleans: made once per build
-            self._assembled_cradle = with_tongue_deflected(
-                self.cradle, seat.tongue, PRELOAD_INTERFERENCE_MM
-            )
+            try:
+                self._assembled_cradle = with_tongue_deflected(
+                    self.cradle, seat.tongue, PRELOAD_INTERFERENCE_MM
+                )
+            except ValueError as exc:  # a boolean that did not give one solid
+                raise CheckFailed(
+                    [f"print.solid: {exc} (target one valid solid per part, as assembled)"]
+                ) from exc
         return self._assembled_cradle
 
 
