@@ -30,14 +30,14 @@ def print_settings_rows(nozzle_mm: float) -> tuple[tuple[str, str], ...]:
     brim = ", ".join(f"{mm:g} mm on the {n}" for n, mm in ps.BRIM_MM.items())
     return (
         ("nozzle", f"{nozzle_mm:g} mm"),
-        ("material", "PLA, 200-215 C nozzle, 55-60 C bed"),
+        ("material", "PLA at your filament's temperatures (about 200-215 C nozzle, 55-60 C bed)"),
         ("layer height", f"{ps.LAYER_OF_NOZZLE * nozzle_mm:g} mm"),
         ("perimeters (walls)", str(ps.PERIMETERS)),
         ("top / bottom layers", f"{ps.SOLID_LAYERS} / {ps.SOLID_LAYERS}"),
         ("infill", f"{ps.INFILL_PCT} % rectilinear (the stiffness check assumes solid parts)"),
-        ("supports", "as each part's row below says (plate.3mf turns them off)"),
+        ("supports", "as each part's row above says (plate.3mf turns them off)"),
         ("brim", brim or "none"),
-        ("elephant's foot compensation", "0.2 mm (the fits are sized for it)"),
+        ("elephant's foot compensation", f"{ps.ELEPHANT_FOOT_MM:g} mm (the fits are sized for it)"),
     )
 
 
@@ -49,6 +49,18 @@ MIRROR_SEARCH_TERMS = (
 """Words that find first-surface (front-coated) mirror glass in shops: ordinary mirrors are
 back-coated and give a ghost image."""
 BACK_SURFACE_SEARCH_TERMS = ("glass mirror {side} x {side} mm, {thickness} mm thick",)
+
+
+PHONE_CLAMP_PAD = {
+    "item": "self-adhesive felt or TPU pad",
+    "count": 1,
+    "size": "about 5 mm across, 1 mm thick",
+    "for": "the phone clamp's screw tip (nothing hard on the phone's edge)",
+    "tolerance": "0.5-1.5 mm thick, at most 8 mm across",
+    "search": ["self-adhesive felt pads 1 mm", "TPU bumper pads 1 mm"],
+}
+"""The pad assembly step 5 sticks on the phone clamp's screw tip (`adapter.sizing.seat`:
+nothing hard touches the phone's finish)."""
 
 
 def depth_error_mm_per_px(distance_m: float, focal_px: float, baseline_mm: float) -> float:
@@ -95,7 +107,8 @@ def shopping(design: ResolvedDesign, bom: dict) -> list[dict]:
             "tolerance": (
                 f"side {m.side_mm - clear:.1f}-{m.side_mm + clear:.1f} mm (the pocket is "
                 f"{m.side_mm + 2 * clear:.1f} mm), thickness {m.thickness_mm:g} mm "
-                f"+/- {clear:g} mm"
+                f"+/- {design.mount.glass_thickness_tolerance_mm:g} mm (what the pocket's "
+                "springs are checked for)"
             ),
             "search": [
                 t.format(side=f"{m.side_mm:g}", thickness=f"{m.thickness_mm:g}") for t in terms
@@ -115,6 +128,7 @@ def shopping(design: ResolvedDesign, bom: dict) -> list[dict]:
             else "the insert's data sheet must give the hole size in the profile",
             "search": ["M3 hex nut ISO 4032"] if f.clamp == "nut" else ["M3 heat set insert brass"],
         },
+        PHONE_CLAMP_PAD,
         {
             "item": "PLA filament",
             "count": 1,
