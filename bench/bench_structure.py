@@ -6,7 +6,9 @@
 
 Target: under about 3 s per phone at the gate's pitch (on a 2-core machine). Wall and CPU
 time are both printed: on a shared machine the wall time is mostly waiting for a core. The
-phones are built first (not timed). No assertions: this is a report, not a test.
+phones are built first (not timed); the print mass is the printed parts' volume at the
+profile's filament density (report.json's `filament_total_g`). No assertions: this is a
+report, not a test.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from adapter.cad.assembly import build_parts, tessellate_all  # noqa: E402
+from adapter.cad.assembly import PRINTED_PARTS, build_parts, tessellate_all  # noqa: E402
 from adapter.design import CAMERA_NAMES, resolve  # noqa: E402
 from adapter.gate.poses import read_pose  # noqa: E402
 from adapter.profile import load_profile  # noqa: E402
@@ -32,11 +34,13 @@ def _inputs(name: str):
     built = build_parts(resolve(load_profile(ROOT / "phones" / f"{name}.yaml")))
     tessellate_all(built)
     poses = {n: read_pose(built, n, 0.0).mirror2phone for n in CAMERA_NAMES}
-    return built.placed_meshes(0.0, with_phone=False), built.dims, built.design, poses
+    density = built.design.printer.filament_density_g_cm3
+    print_g = sum(built.solid(n).volume for n in PRINTED_PARTS) / 1000 * density
+    return built.placed_meshes(0.0, with_phone=False), built.dims, built.design, poses, print_g
 
 
 def _row(name: str, pitch: float, repeats: int, max_elements: int = MAX_ELEMENTS) -> str:
-    meshes, dims, design, poses = _inputs(name)
+    meshes, dims, design, poses, print_g = _inputs(name)
     times, cpu, result = [], [], None
     for _ in range(repeats):
         t, c = time.perf_counter(), time.process_time()
@@ -44,12 +48,13 @@ def _row(name: str, pitch: float, repeats: int, max_elements: int = MAX_ELEMENTS
         times.append(time.perf_counter() - t)
         cpu.append(time.process_time() - c)
     m = result.mirrors
+    energy = ", ".join(f"{k} {100 * v:.0f} %" for k, v in list(result.energy_share.items())[:3])
     return (
         f"| {name} | {result.pitch_mm:g} | {result.elements} | {result.dofs} | "
         f"{m['front'].tilt_deg:.3f} / {m['back'].tilt_deg:.3f} | "
         f"{m['front'].gravity_tilt_deg:.4f} / {m['back'].gravity_tilt_deg:.4f} | "
-        f"{result.peak_stress_mpa:.2f} | {statistics.median(times):.2f} s | "
-        f"{statistics.median(cpu):.2f} s |"
+        f"{result.peak_stress_mpa:.2f} | {print_g:.1f} | {statistics.median(times):.2f} s | "
+        f"{statistics.median(cpu):.2f} s | {energy} |"
     )
 
 
@@ -63,9 +68,10 @@ def main() -> None:
     print(f"load average before: {os.getloadavg()[0]:.1f}")
     print(
         "| phone | pitch mm | elements | unknowns | tilt front / back deg (weight + 2 N) "
-        "| weight alone deg | peak stress MPa | FEA wall time | FEA CPU time |"
+        "| weight alone deg | peak stress MPa | print mass g | FEA wall time | FEA CPU time "
+        "| strain energy (largest three) |"
     )
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     if args.convergence:
         for p in (float(x) for x in args.pitches.split(",")):
             # no size cap: the study is about the pitch

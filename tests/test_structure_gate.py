@@ -1,78 +1,70 @@
-"""The stiffness checks on built parts: the model's figures come from the generated geometry,
-the Mi A2 holds its mirrors under its own weight, and the iPhone 13, whose back plate, rail and
-arm hang on a 2.0 x 3.7 mm strip of side wall, fails the tilt check on that weight alone."""
+"""The stiffness checks on built parts: the model holds the phone where the seat does (the datum
+wall and screw, the three pads, the tongue, the end wall), its figures come from the generated
+geometry, the detail says where the compliance is, the rail feet and webs are what stiffen the
+rails (the old rails tilt the mirrors much further), and an overload fails the stress check."""
 
 from __future__ import annotations
 
+import dataclasses
+
+import numpy as np
 import pytest
 
-from adapter.cad.assembly import build_parts, tessellate_all
-from adapter.design import CAMERA_NAMES, resolve
+from adapter.cad.arm import build_arm
+from adapter.cad.assembly import BuiltAdapter, tessellate_all
+from adapter.cad.cradle import build_cradle
+from adapter.design import CAMERA_NAMES
 from adapter.gate.poses import built_rig
 from adapter.gate.structure import (
     MAX_MIRROR_TILT_DEG,
+    MAX_STRESS_MPA,
+    STRESS_BLOCKING,
     STRUCTURE_BLOCKING,
     structure_checks,
     tilt_and_stress_checks,
 )
-from adapter.profile import load_profile
-from adapter.structure.model import Region, analyse, phone_contacts
-from tests.conftest import MI_A2, ROOT
+from adapter.structure.model import analyse, phone_contacts
 
 pytestmark = pytest.mark.cad
 
 
-def _built(path):
-    b = build_parts(resolve(load_profile(path)))
-    tessellate_all(b)
-    return b
-
-
-def _weight_only(built, contacts=None):
+def _analyse(built, contacts=None, handling_load_n=None, **kw):
     _, poses = built_rig(built, 0.0)
+    extra = {} if handling_load_n is None else {"handling_load_n": handling_load_n}
     return analyse(
         built.placed_meshes(0.0, with_phone=False),
         built.dims,
         built.design,
         {n: poses[n].mirror2phone for n in CAMERA_NAMES},
         contacts=contacts,
-        handling_load_n=0.0,
+        **extra,
+        **kw,
     )
 
 
-def _faces_held(built):
-    """Today's contacts plus both plates held on the phone's faces (a preloaded seat)."""
-    d, c = built.design, built.dims.cradle
-    w, t = d.body_width_mm / 2, d.body_thickness_mm / 2
-    faces = [
-        Region("front face", (-w, -c.length_mm, t), (w, 0.0, c.inner_half_z_mm)),
-        Region("back face", (-w, -c.length_mm, -c.inner_half_z_mm), (w, 0.0, -t)),
-    ]
-    return phone_contacts(built.dims, d) + faces
+@pytest.fixture(scope="module")
+def built(mi_a2):
+    return mi_a2.built
 
 
 @pytest.fixture(scope="module")
-def mi_a2():
-    return _built(MI_A2)
+def as_built(built):
+    return _analyse(built)
 
 
-@pytest.fixture(scope="module")
-def iphone_13():
-    return _built(ROOT / "phones" / "apple_iphone_13.yaml")
-
-
-def test_the_gate_reports_tilt_and_stress_with_their_targets(mi_a2):
-    _, poses = built_rig(mi_a2, 0.0)
-    checks, result = structure_checks(mi_a2, poses)
+def test_the_gate_reports_tilt_and_stress_with_their_targets(built):
+    _, poses = built_rig(built, 0.0)
+    checks, result = structure_checks(built, poses)
     assert [c.name for c in checks] == ["structure.mirror_tilt", "structure.stress"]
     tilt, stress = checks
-    assert tilt.limit == MAX_MIRROR_TILT_DEG and stress.limit == 10.0
+    assert tilt.limit == MAX_MIRROR_TILT_DEG and stress.limit == MAX_STRESS_MPA
     assert tilt.number == pytest.approx(max(m.tilt_deg for m in result.mirrors.values()))
     assert all(n in tilt.value for n in CAMERA_NAMES)
     assert tilt.advisory == (not STRUCTURE_BLOCKING)
+    assert stress.advisory == (not STRESS_BLOCKING) and stress.passed
     # the whole rig hangs on the model: cradle + two arms (PLA) + two glasses
-    d = mi_a2.design
-    pla = sum(mi_a2.solid(n).volume for n in ("cradle", "arm_front", "arm_back"))
+    d = built.design
+    pla = sum(built.solid(n).volume for n in ("cradle", "arm_front", "arm_back"))
     glass = sum(m.side_mm**2 * m.thickness_mm for m in d.mirrors.values())
     want_g = (pla * d.printer.filament_density_g_cm3 + glass * 2.5) / 1000
     # the voxel fill samples slanted walls on lines 1 mm apart at the 3 mm pitch: within 3 %
@@ -81,53 +73,106 @@ def test_the_gate_reports_tilt_and_stress_with_their_targets(mi_a2):
     # the handling load dominates: its tilt is far above the weight's
     for m in result.mirrors.values():
         assert m.tilt_deg > 3 * m.gravity_tilt_deg > 0
+    # where the compliance is: every region's share of the strain energy, adding up to all
+    shares = result.energy_share
+    assert sum(shares.values()) == pytest.approx(1.0)
+    assert {"front rail", "back rail", "front arm", "back arm", "front rail foot"} <= set(shares)
+    top = max(shares, key=lambda k: shares[k])
+    assert f"strain energy by region: {top} {100 * shares[top]:.0f} %" in tilt.detail
 
 
-def test_a_seat_that_holds_the_plates_passes_under_its_own_weight(mi_a2):
-    held = _weight_only(mi_a2, _faces_held(mi_a2))
-    tilt, stress = tilt_and_stress_checks(held, advisory=False)
-    assert tilt.passed and stress.passed, tilt.line()
-    # and holding the plates is what stiffens it: with today's play they bend
-    free = _weight_only(mi_a2)
+def test_the_model_holds_the_phone_where_the_seat_does(built):
+    """Wall and screw hold all three components, each pad and the tongue the face's normal, the
+    end wall y; each pad's region is round its dome's apex on the front plate's inner face."""
+    regions = {r.name: r for r in phone_contacts(built.dims, built.design)}
+    seat = built.dims.cradle.seat
+    pads = [regions[f"datum pad {i + 1}"] for i in range(len(seat.pads))]
+    assert len(pads) == 3
+    assert regions["datum wall"].axes == regions["clamp screw"].axes == (0, 1, 2)
+    assert regions["spring tongue"].axes == (2,) and regions["end wall"].axes == (1,)
+    for region, dome in zip(pads, seat.pads, strict=True):
+        assert region.axes == (2,)
+        assert region.contains(np.array([dome.apex_mm]))[0]
+        assert region.lo_mm[2] >= built.design.body_thickness_mm / 2 - 1e-9  # on the front
+    tongue = seat.tongue.dome
+    assert regions["spring tongue"].contains(np.array([tongue.apex_mm]))[0]
+    assert regions["spring tongue"].hi_mm[2] < 0  # on the back plate
+
+
+@pytest.fixture(scope="module")
+def old_rails(built):
+    """The same adapter with the rails of before the stiffening: a web one wall thick (2 mm,
+    the carriage's slot with it) and no foot under either rail."""
+    w = built.design.wall_thickness_mm
+    c_s = built.design.fits.slider_clearance_mm
+    arms = {
+        n: dataclasses.replace(
+            a,
+            web_half_y_mm=w / 2,
+            slot_half_y_mm=w / 2 + c_s,
+            rail_chamfer_mm=a.rail_half_x_mm - w / 2,
+        )
+        for n, a in built.dims.arms.items()
+    }
+    cradle = dataclasses.replace(built.dims.cradle, rail_feet=())
+    dims = dataclasses.replace(built.dims, arms=arms, cradle=cradle)
+    parts = {f"arm_{n}": build_arm(dims, n) for n in CAMERA_NAMES}
+    old = BuiltAdapter(built.design, dims, build_cradle(dims), parts, built.phone)
+    tessellate_all(old)
+    return old
+
+
+def test_the_rail_feet_and_webs_stiffen_the_rails(built, as_built, old_rails):
+    """The old rails tilt both mirrors at least twice as far; the feet are on the cradle (their
+    volume is in it) and the check fails on the old layout."""
+    c = built.dims.cradle
+    assert len(c.rail_feet) >= 2  # one per rail at least (a second box in front of the numbers)
+    feet = sum(float(np.prod(np.subtract(b.hi, b.lo))) for b in c.rail_feet)
+    w = built.design.wall_thickness_mm
+    webs = sum(
+        (2 * a.web_half_y_mm - w) * abs(a.web_x_end_mm) * (a.rail_z_mm[1] - a.rail_z_mm[0])
+        for a in built.dims.arms.values()
+    )
+    # the feet sit on the plates outside the cavity and the webs grew: most of their volume
+    added = built.solid("cradle").volume - old_rails.cradle.volume
+    assert 0.5 * (feet + webs) < added <= feet + webs
+    weak = _analyse(old_rails)
     for n in CAMERA_NAMES:
-        assert free.mirrors[n].tilt_deg > 2 * held.mirrors[n].tilt_deg
-
-
-def test_the_iphone_13s_thin_link_fails_the_tilt_check(iphone_13, mi_a2):
-    """The back plate, rail and arm hang on a 2.0 x 3.7 mm strip of side wall: under its own
-    weight alone the back mirror tilts past the limit, several times the Mi A2's."""
-    result = _weight_only(iphone_13)
-    tilt, _ = tilt_and_stress_checks(result, advisory=False)
+        assert weak.mirrors[n].tilt_deg > 2 * as_built.mirrors[n].tilt_deg
+    tilt, _ = tilt_and_stress_checks(weak, advisory=False)
     assert not tilt.passed and tilt.blocks
-    back = result.mirrors["back"].tilt_deg
-    assert back > MAX_MIRROR_TILT_DEG
-    assert back > 3 * _weight_only(mi_a2).mirrors["back"].tilt_deg
 
 
-def test_an_arm_held_by_nothing_is_refused(mi_a2):
+def test_the_rig_holds_its_mirrors_under_its_own_weight(built):
+    """Without the handling load (the rig turned any way, nobody touching it) both mirrors stay
+    well inside the limit, and the peak stress is a fraction of the limit."""
+    result = _analyse(built, handling_load_n=0.0)
+    tilt, stress = tilt_and_stress_checks(result, advisory=False)
+    assert tilt.passed and stress.passed, tilt.line()
+    assert tilt.number < MAX_MIRROR_TILT_DEG / 2
+    assert "strain energy by region" in tilt.detail
+
+
+def test_a_load_past_what_the_parts_take_fails_the_stress_check_and_blocks(built, as_built):
+    """Linear elasticity: ten times the handling load is the same rig with parts a tenth as
+    strong. Its peak stress grows with the load, past the limit, and the check blocks."""
+    heavy = _analyse(built, handling_load_n=20.0)
+    assert heavy.peak_stress_mpa > 5 * as_built.peak_stress_mpa
+    _, stress = tilt_and_stress_checks(heavy, not STRUCTURE_BLOCKING, not STRESS_BLOCKING)
+    assert heavy.peak_stress_mpa > MAX_STRESS_MPA
+    assert not stress.passed and stress.blocks == STRESS_BLOCKING
+
+
+def test_an_arm_held_by_nothing_is_refused(built):
     """No phone contact: nothing holds the rig, the model says so in words."""
-    _, poses = built_rig(mi_a2, 0.0)
-    far = phone_contacts(mi_a2.dims, mi_a2.design)[0]
+    far = phone_contacts(built.dims, built.design)[0]
     away = type(far)("nowhere", (1e4, 1e4, 1e4), (1e4 + 1, 1e4 + 1, 1e4 + 1))
     with pytest.raises(ValueError, match="not joined to the phone"):
-        analyse(
-            mi_a2.placed_meshes(0.0, with_phone=False),
-            mi_a2.dims,
-            mi_a2.design,
-            {n: poses[n].mirror2phone for n in CAMERA_NAMES},
-            contacts=[away],
-        )
+        _analyse(built, [away])
 
 
-def test_a_rig_too_large_for_the_budget_is_modelled_coarser(mi_a2):
-    _, poses = built_rig(mi_a2, 0.0)
-    result = analyse(
-        mi_a2.placed_meshes(0.0, with_phone=False),
-        mi_a2.dims,
-        mi_a2.design,
-        {n: poses[n].mirror2phone for n in CAMERA_NAMES},
-        max_elements=3000,
-    )
+def test_a_rig_too_large_for_the_budget_is_modelled_coarser(built):
+    result = _analyse(built, max_elements=3000)
     assert result.elements <= 3000 and result.pitch_mm > 3.0
     tilt, _ = tilt_and_stress_checks(result, advisory=False)
     assert f"at {result.pitch_mm:g} mm" in tilt.detail

@@ -104,6 +104,7 @@ def build_cradle(dims: PartDims) -> Solid:
     )
     boss, clamp_cut = clamp_solids(c.clamp, clamp2phone)
     adds.append(boss)
+    adds += [box(b.lo, b.hi) for b in c.rail_feet]
     solid = fuse_all(outer, adds, "cradle body")
     cavity = _rounded_slab(
         2 * c.inner_half_x_mm,

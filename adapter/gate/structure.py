@@ -3,7 +3,7 @@
 stress against their limits.
 
 Both checks are reported (report.json, the report) on every build; whether they block the
-build is `STRUCTURE_BLOCKING`.
+build is `STRUCTURE_BLOCKING` (the tilt) and `STRESS_BLOCKING` (the stress).
 """
 
 from __future__ import annotations
@@ -25,12 +25,22 @@ turns a virtual camera by 0.1 deg, a few pixels at f = 3256 px (issue 11)."""
 MAX_STRESS_MPA = 10.0
 """Largest von Mises stress: PLA yields at about 50 MPa printed and creeps under lasting load
 well below that; 10 MPa leaves a factor of 5 (issue 11)."""
+STRESS_BLOCKING = True
+"""Whether a failed `structure.stress` rejects the build: on, every library phone's peak stress
+is under 6 MPa (bench/RESULTS.md), with the limit at 10."""
 STRUCTURE_BLOCKING = False
-"""Whether a failed stiffness check rejects the build. Off for now: with the phone seat of
-today (plates with play on the phone's faces, one screw) and the rails and arms of today, every
-library phone's mirrors tilt 0.4-0.9 deg under the 2 N handling load (bench/RESULTS.md), and
-the seat, rail and arm redesigns of issue 11 (A, B) are not merged yet. The figures are
-reported on every build; turn this on once those land."""
+"""Whether a failed `structure.mirror_tilt` rejects the build. Off, for the reason in
+`ADVISORY_REASON`: with the seat modelled where it bears (pads, tongue, side datum, end wall),
+the rail feet and the thicker rail webs, the library phones' mirrors tilt 0.12-0.30 deg under
+the 2 N handling load (bench/RESULTS.md), 2.5-6 times the target, with the strain energy spread
+over the rails, the arms and the plates; under their own weight they stay under 0.03 deg and
+every phone passes the stress limit. Turn this on once a stiffer rail and arm section lands."""
+ADVISORY_REASON = (
+    "advisory until the rail and arm sections are stiffer: every library phone tilts "
+    "0.12-0.30 deg under the 2 N tip load (under 0.03 deg under its own weight), the energy "
+    "spread over rails, arms and plates (docs/structure.md)"
+)
+"""Why the tilt check does not block, shown in its detail while `STRUCTURE_BLOCKING` is off."""
 
 
 def structure_checks(
@@ -41,6 +51,7 @@ def structure_checks(
     meshes = built.placed_meshes(0.0, with_phone=False)
     mirror2phone = {n: poses[n].mirror2phone for n in CAMERA_NAMES}
     advisory = not STRUCTURE_BLOCKING
+    stress_advisory = not STRESS_BLOCKING
     try:
         result = analyse(meshes, built.dims, built.design, mirror2phone)
     except ValueError as exc:
@@ -53,18 +64,43 @@ def structure_checks(
                 str(exc),
                 None,
                 limit,
-                advisory,
+                adv,
             )
-            for name, target, limit in (
-                ("structure.mirror_tilt", f"< {MAX_MIRROR_TILT_DEG:g} deg", MAX_MIRROR_TILT_DEG),
-                ("structure.stress", f"< {MAX_STRESS_MPA:g} MPa", MAX_STRESS_MPA),
+            for name, target, limit, adv in (
+                (
+                    "structure.mirror_tilt",
+                    f"< {MAX_MIRROR_TILT_DEG:g} deg",
+                    MAX_MIRROR_TILT_DEG,
+                    advisory,
+                ),
+                ("structure.stress", f"< {MAX_STRESS_MPA:g} MPa", MAX_STRESS_MPA, stress_advisory),
             )
         ], None
-    return tilt_and_stress_checks(result, advisory), result
+    return tilt_and_stress_checks(result, advisory, stress_advisory), result
 
 
-def tilt_and_stress_checks(result: StructureResult, advisory: bool) -> list[Check]:
-    """The two checks of a model result."""
+ENERGY_SHOWN = 5
+"""Regions named in the strain-energy breakdown of the tilt check's detail (the largest)."""
+
+
+def energy_text(result: StructureResult) -> str:
+    """Where the compliance is: each region's share of the strain energy under the handling
+    loads (all six tip cases; the weight's without them), largest first."""
+    shares = list(result.energy_share.items())[:ENERGY_SHOWN]
+    if not shares:
+        return "no strain energy"
+    return "strain energy by region: " + ", ".join(
+        f"{name} {100 * share:.0f} %" for name, share in shares
+    )
+
+
+def tilt_and_stress_checks(
+    result: StructureResult, advisory: bool, stress_advisory: bool | None = None
+) -> list[Check]:
+    """The two checks of a model result; `advisory` for the tilt, `stress_advisory` for the
+    stress (default: the same)."""
+    if stress_advisory is None:
+        stress_advisory = advisory
     m = result.mirrors
     worst = max(m.values(), key=lambda x: x.tilt_deg)
     model = (
@@ -79,7 +115,8 @@ def tilt_and_stress_checks(result: StructureResult, advisory: bool) -> list[Chec
         f"own weight (any direction) plus {HANDLING_LOAD_N:g} N at each arm tip (any "
         f"direction); own weight alone: "
         + ", ".join(f"{n} {m[n].gravity_tilt_deg:.3f} deg" for n in CAMERA_NAMES)
-        + f"; {model}",
+        + f"; {model}; {energy_text(result)}"
+        + (f"; {ADVISORY_REASON}" if advisory else ""),
         worst.tilt_deg,
         MAX_MIRROR_TILT_DEG,
         advisory,
@@ -93,6 +130,6 @@ def tilt_and_stress_checks(result: StructureResult, advisory: bool) -> list[Chec
         f"peak von Mises, same loads, at ({at}) mm in the phone frame; {model}",
         result.peak_stress_mpa,
         MAX_STRESS_MPA,
-        advisory,
+        stress_advisory,
     )
     return [tilt, stress]

@@ -22,6 +22,11 @@ INSERT_WALL_MM = 1.6
 HOLLOW_MIN_BETA_DEG = 45.0
 """The wedge behind the seat is hollowed from the bed face only when beta >= this: the hollow's
 ceiling (the seat plate's rear) then overhangs at most 45 deg and prints without support."""
+RAIL_SHOULDER_MM = 1.2
+"""Width of the rail head's 45 deg chamfer each side of its web: the head prints over the web
+without support, and the carriage's web slot (the web's width and the slider clearance each
+side) lands its edges on the chamfers (the V seat `slider.play` checks) with nearly a 0.4 mm
+nozzle's line of chamfer to spare past the clearance."""
 MIN_CARRIAGE_LENGTH_FACTOR = 2.0
 """A carriage at least this many rail widths long does not rock on its rail."""
 
@@ -160,6 +165,14 @@ def rail_width_mm(d: ResolvedDesign) -> float:
     return d.fasteners.screw_clearance_hole_mm + 2 * d.wall_thickness_mm
 
 
+def rail_web_mm(d: ResolvedDesign) -> float:
+    """Thickness (along Y_K) of the web that ties a rail's head to the cradle's bed-side wall:
+    the head less its chamfered shoulders (`RAIL_SHOULDER_MM` each side), and never thinner
+    than a wall. The web carries the rail's bending across it and its twist (the gate's
+    stiffness model found the rail's share of the strain energy there with a wall-thin web)."""
+    return max(d.wall_thickness_mm, rail_width_mm(d) - 2 * RAIL_SHOULDER_MM)
+
+
 def rail_low_y_mm(d: ResolvedDesign, name: CameraName) -> float:
     """Y_K of the rail's face nearest the cradle's open end (the same sum `arm_dims` makes):
     the cradle must reach past it, whichever side it prints on."""
@@ -231,6 +244,7 @@ def arm_dims(
 
     c_s = fits.slider_clearance_mm
     rail = rail_width_mm(d)
+    web = rail_web_mm(d)
     y_w = p1[0]
     cav_y = (y_w - w - 2 * c_s - rail, y_w - w)
     if abs(cav_y[0] + c_s - rail_low_y_mm(d, name)) > 1e-9:
@@ -338,11 +352,11 @@ def arm_dims(
         cavity_half_x_mm=rail / 2 + c_s,
         cavity_y_mm=cav_y,
         web_dir_x=web_dir,
-        web_half_y_mm=w / 2,
-        slot_half_y_mm=w / 2 + c_s,
+        web_half_y_mm=web / 2,
+        slot_half_y_mm=web / 2 + c_s,
         rail_half_x_mm=rail / 2,
         rail_y_mm=rail_y,
-        rail_chamfer_mm=(rail - w) / 2,
+        rail_chamfer_mm=(rail - web) / 2,
         rail_z_mm=(plate_outer_k - CUTTER_OVERLAP_MM, rail_top),
         web_x_end_mm=web_end,
         tick_z_mm=ticks,

@@ -136,6 +136,7 @@ class CradleDims:
     genus: int
     label: TraceLabel | None = None
     seat: PhoneSeat | None = None
+    rail_feet: tuple[Box3, ...] = ()  # `adapter.sizing.stiffening`: one per rail that has one
 
 
 def view_cut_start(d: ResolvedDesign, name: CameraName, z_out: float) -> float:

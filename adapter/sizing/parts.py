@@ -63,6 +63,7 @@ from adapter.sizing.seat import (
     place_tongue,
     seat_avoid,
 )
+from adapter.sizing.stiffening import rail_foot, seat_keep_out
 
 
 @dataclass(frozen=True)
@@ -295,6 +296,13 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         "front": (half_z, half_z + plate_t["front"]),
     }
     seat = phone_seat(d, gaps, steps, length, half_x, plate_z, outer_y, windows, recesses, arms)
+    feet = [
+        box
+        for n in CAMERA_NAMES
+        for box in rail_foot(
+            arms[n], -length, tuple(d.cameras[n].centre_mm), seat_keep_out(seat, n)
+        )
+    ]
     strip_sides = {(s.camera, s.side) for s in seat.strips}
     for key, n, sx in side_links:  # a link strip parts a side notch from its plate's cut-back
         if (n, sx) not in strip_sides:
@@ -326,5 +334,6 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         genus=genus,
         label=trace_label(d, half_x, half_z, outer_y, outer_r, end_cuts),
         seat=seat,
+        rail_feet=tuple(feet),
     )
     return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)

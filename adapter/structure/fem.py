@@ -179,14 +179,24 @@ def rigid_body_modes(nodes_mm: np.ndarray) -> np.ndarray:
     return b.reshape(3 * n, 6)
 
 
-def solve(k: sp.csr_matrix, loads: np.ndarray, fixed_nodes: np.ndarray) -> np.ndarray:
-    """Displacements (3 n, cases) for loads (3 n, cases) with every dof of `fixed_nodes` held
-    at zero: one sparse LU (SuperLU in its symmetric mode: the matrix is symmetric positive
-    definite, so no pivoting is needed) and a solve per case. Raises ValueError if the free
+def solve(
+    k: sp.csr_matrix,
+    loads: np.ndarray,
+    fixed_nodes: np.ndarray | None = None,
+    fixed_dofs: np.ndarray | None = None,
+) -> np.ndarray:
+    """Displacements (3 n, cases) for loads (3 n, cases) with every dof of `fixed_nodes` and
+    each of `fixed_dofs` (3 * node + component) held at zero: one sparse LU (SuperLU in its
+    symmetric mode: the matrix is symmetric positive definite, so no pivoting is needed) and a
+    solve per case. Raises ValueError if the free
     part is singular (a piece held by nothing)."""
     n = k.shape[0]
     fixed = np.zeros(n, bool)
-    fixed[(3 * np.asarray(fixed_nodes, dtype=np.int64)[:, None] + np.arange(3)).ravel()] = True
+    if fixed_nodes is not None:
+        nodes = np.asarray(fixed_nodes, dtype=np.int64)
+        fixed[(3 * nodes[:, None] + np.arange(3)).ravel()] = True
+    if fixed_dofs is not None:
+        fixed[np.asarray(fixed_dofs, dtype=np.int64)] = True
     free = np.flatnonzero(~fixed)
     kff = k[free][:, free].tocsc()
     try:
@@ -224,6 +234,21 @@ def von_mises_mpa(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np
         xx, yy, zz, yz, xz, xy = np.moveaxis(s.reshape(len(sel), -1, 8, 6), 3, 0)
         vm = 0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2) + 3 * (xy**2 + yz**2 + xz**2)
         out[sel] = np.sqrt(vm.max(axis=2))
+    return out
+
+
+def strain_energy(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np.ndarray:
+    """Strain energy (N mm) per element and load case, (m, cases): u_e' K_e u_e / 2, scaled by
+    the fill as the stiffness is. Summed over the elements it is half the work of the loads."""
+    ke, _ = element_matrices(mesh.sizes_mm, e_mpa, nu)
+    ue = u[_dofs(mesh)]  # (m, 24, cases)
+    out = np.empty((len(mesh.elements), u.shape[1]))
+    for t in range(len(mesh.sizes_mm)):
+        sel = np.flatnonzero(mesh.kind == t)
+        if len(sel) == 0:
+            continue
+        ku = np.einsum("ij,mjc->mic", ke[t], ue[sel])
+        out[sel] = 0.5 * np.einsum("mic,mic->mc", ue[sel], ku) * mesh.scale[sel, None]
     return out
 
 

@@ -23,7 +23,7 @@ Model (phone frame, mm, N, MPa):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import trimesh
@@ -57,8 +57,8 @@ MIN_FILL = 0.02
 SEAT_DEPTH_VOXELS = 1.5
 """The seat region: arm nodes up to this many voxels behind the seat plane, under the glass."""
 TIP_DEPTH_VOXELS = 1.0
-"""The tip region: arm nodes within this many voxels of the arm's farthest point from its
-carriage."""
+"""The tip region: arm nodes within this many voxels of the arm body's farthest point from its
+carriage (the datum pads in front of the reflecting plane left out)."""
 CONTACT_DEPTH_VOXELS = 1.0
 """Cradle nodes within this many voxels of a phone contact face are held."""
 
@@ -70,6 +70,7 @@ class Region:
     name: str
     lo_mm: tuple[float, float, float]
     hi_mm: tuple[float, float, float]
+    axes: tuple[int, ...] = (0, 1, 2)  # the displacement components held there (phone frame)
 
     def contains(self, p: np.ndarray, margin_mm: float = 0.0) -> np.ndarray:
         lo, hi = np.array(self.lo_mm) - margin_mm, np.array(self.hi_mm) + margin_mm
@@ -77,8 +78,16 @@ class Region:
 
 
 def phone_contacts(dims: PartDims, design: ResolvedDesign) -> list[Region]:
-    """Where the cradle bears on the phone (phone frame): the datum side wall's inner face over
-    the phone's edge, and the clamp screw's boss around its axis."""
+    """Where the cradle bears on the phone (phone frame) and what each contact holds:
+
+    - the datum side wall's inner face and the clamp screw's boss: all three components (the
+      screw clamps the phone's edge onto the wall; the clamp force, far above the loads, makes
+      friction hold the wall in y and z too);
+    - each datum pad's dome on the front plate and the spring tongue's dome on the back plate:
+      z only (the tongue's preload keeps both in contact; a dome slides freely on the glass);
+    - the end wall's inner face: y only (the phone's end stops the cradle there).
+
+    Raises nothing; a seat without pads or tongue gives the wall and the screw alone."""
     c = dims.cradle
     s = c.bed_side
     w, hz = design.body_width_mm / 2, design.body_thickness_mm / 2
@@ -96,7 +105,27 @@ def phone_contacts(dims: PartDims, design: ResolvedDesign) -> list[Region]:
         (xs[0], c.clamp_y_mm - r, c.clamp_z_mm - r),
         (xs[1], c.clamp_y_mm + r, c.clamp_z_mm + r),
     )
-    return [datum, screw]
+    out = [datum, screw]
+    seat = c.seat
+    if seat is None:
+        return out
+    domes = [(f"datum pad {i + 1}", p) for i, p in enumerate(seat.pads)]
+    if seat.tongue is not None:
+        domes.append(("spring tongue", seat.tongue.dome))
+    for name, dome in domes:
+        x, y, z = dome.apex_mm
+        a = dome.base_radius_mm
+        zs = sorted((z, z - dome.sign * dome.height_mm))
+        out.append(Region(name, (x - a, y - a, zs[0]), (x + a, y + a, zs[1]), (2,)))
+    out.append(
+        Region(
+            "end wall",
+            (-w, 0.0, -hz),
+            (w, c.inner_y_max_mm, hz),
+            (1,),
+        )
+    )
+    return out
 
 
 def carriage_region(d: ArmDims, slider_offset_mm: float = 0.0) -> Region:
@@ -130,6 +159,7 @@ class StructureResult:
     dropped_mm3: float  # volume in voxels not joined to the phone
     mass_g: float
     seconds: float
+    energy_share: dict[str, float] = field(default_factory=dict)  # region -> share of the work
 
 
 def _node_keys(ijk: np.ndarray, shape: tuple[int, int, int]) -> np.ndarray:
@@ -189,9 +219,11 @@ def analyse(
     node_part = uk // n_grid  # 0 for the cradle's nodes (and bonded arm nodes)
     sizes, kind = np.unique(np.round(grid.sizes_mm(ijk), 9), axis=0, return_inverse=True)
 
-    held = np.zeros(len(nodes), bool)
+    held_axes = np.zeros((len(nodes), 3), bool)
     for region in contacts if contacts is not None else phone_contacts(dims, design):
-        held |= (node_part == 0) & region.contains(nodes, CONTACT_DEPTH_VOXELS * pitch_mm)
+        on = (node_part == 0) & region.contains(nodes, CONTACT_DEPTH_VOXELS * pitch_mm)
+        held_axes[np.ix_(on, list(region.axes))] = True
+    held = held_axes.any(axis=1)
     mesh = fem.VoxelMesh(nodes, elements, fill, kind.ravel(), sizes)
     joined = fem.connected_to(mesh, np.flatnonzero(held))
     dropped = float(mesh.volumes_mm3()[~joined].sum())
@@ -233,8 +265,11 @@ def analyse(
         mass_g += glass_n / GRAVITY_M_S2 * 1e3
         np.add.at(node_weight, seat, glass_n / len(seat))
         centre = np.array(carriage_region(d).lo_mm) + np.array(carriage_region(d).hi_mm)
+        # the hand holds the arm's body: not the datum pads, the thin tabs over the glass's
+        # face (in front of the reflecting plane), which a point load there would tear off
+        body = rel[:, 2] <= 0.0
         dist = np.linalg.norm(nodes[arm_nodes] - centre / 2, axis=1)
-        tip = arm_nodes[dist >= dist.max() - TIP_DEPTH_VOXELS * pitch_mm]
+        tip = arm_nodes[body & (dist >= dist[body].max() - TIP_DEPTH_VOXELS * pitch_mm)]
         for axis in range(3):
             loads[3 * tip + axis, 3 + 3 * i + axis] = handling_load_n / len(tip)
     for axis in range(3):
@@ -244,7 +279,9 @@ def analyse(
     keep = np.zeros(len(nodes), bool)
     keep[used] = True
     # nodes of dropped pieces carry no stiffness: hold them so the system stays regular
-    u = fem.solve(k, loads, np.flatnonzero(held | ~keep))
+    fixed = held_axes.copy()
+    fixed[~keep] = True
+    u = fem.solve(k, loads, fixed_dofs=np.flatnonzero(fixed.ravel()))
 
     mirrors = {}
     for cam in CAMERA_NAMES:
@@ -262,6 +299,14 @@ def analyse(
         mirrors[cam] = MirrorStructure(
             cam, math.degrees(grav + tips), math.degrees(grav), int(len(seat))
         )
+    per_case = fem.strain_energy(mesh, u, E_PLA_MPA, NU_PLA)
+    energy = per_case[:, 3:].sum(axis=1)
+    if not energy.any():  # no handling load: the weight's
+        energy = per_case[:, :3].sum(axis=1)
+    share = {}
+    names = _energy_regions(mesh.element_centres_mm(), part_of, dims)
+    for name in dict.fromkeys(names):
+        share[name] = float(energy[names == name].sum() / max(energy.sum(), 1e-300))
     vm = fem.von_mises_mpa(mesh, u, E_PLA_MPA, NU_PLA)
     groups = [vm[:, 3 * g : 3 * g + 3] for g in range(1 + len(CAMERA_NAMES))]
     bound = sum(np.sqrt((v**2).sum(axis=1)) for v in groups)
@@ -276,7 +321,28 @@ def analyse(
         dropped,
         mass_g,
         time.perf_counter() - t0,
+        dict(sorted(share.items(), key=lambda kv: -kv[1])),
     )
+
+
+def _energy_regions(centres: np.ndarray, part_of: np.ndarray, dims: PartDims) -> np.ndarray:
+    """Each element's region for the strain-energy breakdown: each arm; on the cradle, each
+    rail's foot, each rail (the rest beyond its plate's outer face), each plate (between the
+    cavity and its outer face) and the walls (the rest)."""
+    c = dims.cradle
+    z = centres[:, 2]
+    out = np.full(len(centres), "walls", dtype=object)
+    out[z > c.inner_half_z_mm] = "front plate"
+    out[z < -c.inner_half_z_mm] = "back plate"
+    out[z > c.plate_z_mm[1]] = "front rail"
+    out[z < c.plate_z_mm[0]] = "back rail"
+    for foot in c.rail_feet:
+        inside = Region("foot", foot.lo, foot.hi).contains(centres)
+        side = "front" if foot.lo[2] + foot.hi[2] > 0 else "back"
+        out[inside] = f"{side} rail foot"
+    for p, cam in enumerate(CAMERA_NAMES, start=1):
+        out[part_of == p] = f"{cam} arm"
+    return out
 
 
 def _voxelise(

@@ -1,0 +1,145 @@
+"""Sizes of the cradle's stiffening (phone frame, mm): the foot under each rail. Pure
+arithmetic.
+
+A rail is a post standing out of its plate along its camera's axis; the arm's carriage is
+clamped to it some way up. Under a load at the arm's tip the post bends and twists at its root
+and the plate under it bends (the strain energy of the gate's model sat there: rail 35 %, plate
+32 % on the Mi A2). The foot is a block round the rail's root and its web, from the plate's
+outer face up to just under the carriage at its lowest slider position, and from the rail's
+wedge side down to the cradle's open end: it shortens the free post to the slider's travel and
+spreads the rail's moment over the plate and into the datum side wall (the web's wall).
+
+It is a prism along the phone's x (the cradle's print direction: it stands on the bed-side
+wall), so every layer rests on the one below: it prints without supports. It lies behind the
+rail (away from the camera), below the carriage and beside the mirror's ray bundle, which
+starts at the camera, past the rail's wedge face.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from adapter.design import CameraName
+from adapter.sizing.arm import ArmDims
+from adapter.sizing.base import CUTTER_OVERLAP_MM
+from adapter.sizing.cradle import Box3
+from adapter.sizing.plate_cuts import RELIEF_MARGIN_MM
+from adapter.sizing.seat import TONGUE_EDGE_MARGIN_MM, PhoneSeat
+from adapter.sizing.slider import SCALE_FONT_MM, SCALE_MAJOR_MM, scale_number_band
+
+SCALE_GLYPH_ADVANCE_PER_HEIGHT = 1.0
+"""Length along the rail of one character of the scale's numbers per unit of digit height: a
+bold digit of the CAD kernel's default font advances about 0.75 of its height; 1.0 bounds it
+(the foot must stay clear of the numbers' deboss, or it would close it into a void)."""
+
+Rect = tuple[float, float, float, float]  # x0, y0, x1, y1 (phone frame)
+
+RAIL_FOOT_CLEARANCE_MM = 1.0
+"""Gap between the foot and the arm at the slider's end nearest the plate (the carriage's lower
+face and its wedge face): the scale's lowest line, read against the carriage's lower end, stays
+in sight, and a clearance-sized gap would fuse when printed (fabrication notes)."""
+RAIL_FOOT_MIN_HEIGHT_MM = 1.0
+"""A foot lower than this above the plate adds nothing worth a feature: none is made."""
+
+
+def seat_keep_out(seat: PhoneSeat, name: CameraName) -> list[Rect]:
+    """What the foot on `name`'s plate must keep off (phone frame, margins included): on the
+    back plate the spring tongue and its slot (the foot would stiffen the spring away), on the
+    front plate the screen relief (the foot stands on plate the relief takes away)."""
+    out = []
+    t = seat.tongue
+    if name == "back" and t is not None:
+        (rx, ry), (ux, uy) = t.root_mm, t.direction
+        reach, half = t.length_mm + t.slot_mm, t.width_mm / 2 + t.slot_mm
+        ends = [(rx, ry), (rx + ux * reach, ry + uy * reach)]
+        xs = sorted(p[0] for p in ends)
+        ys = sorted(p[1] for p in ends)
+        m = TONGUE_EDGE_MARGIN_MM
+        out.append(
+            (
+                xs[0] - half * abs(uy) - m,
+                ys[0] - half * abs(ux) - m,
+                xs[1] + half * abs(uy) + m,
+                ys[1] + half * abs(ux) + m,
+            )
+        )
+    r = seat.relief
+    if name == "front" and r is not None:
+        m = RELIEF_MARGIN_MM
+        out.append((r.x_mm[0] - m, -1e9, r.x_mm[1] + m, r.y_top_mm + m))
+    return out
+
+
+def _lowest_number_mm(arm: ArmDims) -> tuple[float, float] | None:
+    """(Z_K of the lowest scale number's lower end, the web-side edge of the numbers' band
+    across the head in X_K) or None when the rail carries no numbers (`adapter.cad.rail`
+    cuts them: one per `SCALE_MAJOR_MM` line, `SCALE_FONT_MM` digits along the rail)."""
+    band = scale_number_band(
+        arm.rail_half_x_mm,
+        arm.rail_chamfer_mm,
+        (arm.rail_y_mm[1] - arm.rail_y_mm[0]) / 2 - arm.stop.half_y_mm,
+        arm.tick_depth_mm,
+        arm.stop.depth_mm,
+    )
+    if band is None:
+        return None
+    height = min(SCALE_FONT_MM, band[1] - band[0])
+    z0 = arm.tick_z_mm[arm.tick_zero_index]
+    ends = []
+    for z in arm.tick_z_mm:
+        k = round((z - z0) / SCALE_MAJOR_MM)
+        if abs(k * SCALE_MAJOR_MM - (z - z0)) < 1e-6:
+            text = f"{k * SCALE_MAJOR_MM:g}"
+            ends.append(z - len(text) * height * SCALE_GLYPH_ADVANCE_PER_HEIGHT / 2)
+    return min(ends), -arm.web_dir_x * band[0]
+
+
+def rail_foot(
+    arm: ArmDims,
+    open_end_y_mm: float,
+    centre_mm: tuple[float, float, float],
+    keep_out: list[Rect],
+) -> list[Box3]:
+    """The foot under `arm`'s rail as boxes in the phone frame (none when the carriage comes
+    down too close to the plate for one). `open_end_y_mm` is the cradle's open end (phone y),
+    `centre_mm` the camera's centre (the origin of K). Where a `keep_out` rectangle overlaps
+    it, the foot keeps to the side of it (along y) that leaves more of the rail's root in it.
+    In front of the scale's numbers (on the head's -Y face) the foot stays below the lowest
+    number: a second, lower box."""
+    hx, wd = arm.rail_half_x_mm, arm.web_dir_x
+    z0 = arm.rail_z_mm[0]
+    z1 = arm.z_carriage_mm[0] - arm.travel_mm - RAIL_FOOT_CLEARANCE_MM
+    if z1 - (z0 + CUTTER_OVERLAP_MM) < RAIL_FOOT_MIN_HEIGHT_MM:
+        return []
+    y_k = [open_end_y_mm - centre_mm[1], arm.y_wedge_mm - RAIL_FOOT_CLEARANCE_MM]
+    root = (arm.rail_y_mm[0], arm.rail_y_mm[1])
+    for x0, y0, x1, y1 in keep_out:
+        xs = sorted(centre_mm[0] + arm.sign * x for x in (arm.web_x_end_mm, -wd * hx))
+        ys = (centre_mm[1] + y_k[0], centre_mm[1] + y_k[1])
+        if x1 <= xs[0] or x0 >= xs[1] or y1 <= ys[0] or y0 >= ys[1]:
+            continue
+        below = (y_k[0], min(y_k[1], y0 - centre_mm[1]))
+        above = (max(y_k[0], y1 - centre_mm[1]), y_k[1])
+
+        def kept(span: tuple[float, float]) -> tuple[float, float]:
+            return (min(span[1], root[1]) - max(span[0], root[0]), span[1] - span[0])
+
+        y_k = list(max((below, above), key=kept))
+    if y_k[1] - y_k[0] < RAIL_FOOT_MIN_HEIGHT_MM:
+        return []
+    numbers = _lowest_number_mm(arm)
+    if numbers is None or numbers[0] - RAIL_FOOT_CLEARANCE_MM >= z1:
+        spans = [((arm.web_x_end_mm, -wd * hx), z1)]
+    else:
+        edge = numbers[1] + wd * RAIL_FOOT_CLEARANCE_MM  # toward the web from the band
+        spans = [((arm.web_x_end_mm, edge), z1)]
+        low = numbers[0] - RAIL_FOOT_CLEARANCE_MM
+        if low - (z0 + CUTTER_OVERLAP_MM) >= RAIL_FOOT_MIN_HEIGHT_MM:
+            spans.append(((edge, -wd * hx), low))
+    out = []
+    for x_k, top in spans:
+        corners = np.array([(x, y, z, 1.0) for x in x_k for y in y_k for z in (z0, top)])
+        p = (arm.k2phone @ corners.T).T[:, :3]
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        out.append(Box3(tuple(float(v) for v in lo), tuple(float(v) for v in hi)))  # type: ignore[arg-type]
+    return out

@@ -1,0 +1,118 @@
+"""The rail feet and webs as sized (no CAD): on every library phone each foot stands on its
+plate's outer face under its rail, stays under the carriage at the slider's lowest end, off
+the camera windows, the spring tongue and the screen relief; the web is the head less its
+shoulders and the carriage's slot still seats on the chamfers."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from adapter.design import CAMERA_NAMES, resolve
+from adapter.profile import load_profile
+from adapter.sizing.arm import RAIL_SHOULDER_MM, rail_web_mm
+from adapter.sizing.base import CUTTER_OVERLAP_MM
+from adapter.sizing.parts import resolve_dims
+from adapter.sizing.slider import clamped_play_deg
+from adapter.sizing.stiffening import RAIL_FOOT_CLEARANCE_MM, rail_foot, seat_keep_out
+from tests.conftest import ROOT
+
+PHONES = sorted((ROOT / "phones").glob("*.yaml"))
+
+
+@pytest.fixture(scope="module", params=PHONES, ids=lambda p: p.stem)
+def sized(request):
+    d = resolve(load_profile(request.param))
+    return d, resolve_dims(d)
+
+
+def _k(arm, p):
+    """Phone-frame points (n, 3) in the arm's camera frame K."""
+    q = np.c_[np.asarray(p, float), np.ones(len(p))]
+    return (np.linalg.inv(arm.k2phone) @ q.T).T[:, :3]
+
+
+def _overlap(a, b) -> bool:
+    """Do two (x0, y0, x1, y1) rectangles overlap (more than touch)?"""
+    return a[0] < b[2] - 1e-9 and b[0] < a[2] - 1e-9 and a[1] < b[3] - 1e-9 and b[1] < a[3] - 1e-9
+
+
+def test_every_rail_has_a_foot_on_its_plate_under_the_carriage(sized):
+    d, dims = sized
+    c = dims.cradle
+    for n in CAMERA_NAMES:
+        arm = dims.arms[n]
+        s = arm.sign
+        mine = [b for b in c.rail_feet if (b.lo[2] + b.hi[2]) * s > 0]
+        assert mine, f"{n}: no foot"
+        for b in mine:
+            k = _k(arm, [b.lo, b.hi])
+            z0, z1 = sorted(k[:, 2])
+            y0, y1 = sorted(k[:, 1])
+            # from the plate's outer face (sunk the overlap into it) ...
+            assert z0 == pytest.approx(arm.rail_z_mm[0])
+            far, plate = (b.hi[2], c.plate_z_mm[1]) if s > 0 else (b.lo[2], c.plate_z_mm[0])
+            assert s * far > s * plate + CUTTER_OVERLAP_MM
+            # ... up to a clearance under the carriage at -travel, and short of its wedge face
+            assert z1 <= arm.z_carriage_mm[0] - arm.travel_mm - RAIL_FOOT_CLEARANCE_MM + 1e-9
+            assert y1 <= arm.y_wedge_mm - RAIL_FOOT_CLEARANCE_MM + 1e-9
+            # within the cradle: not past its open end nor its outer side walls
+            assert b.lo[1] >= -c.length_mm - 1e-9
+            assert max(abs(b.lo[0]), abs(b.hi[0])) <= c.inner_half_x_mm + c.wall_mm + 1e-9
+            assert z1 - z0 > CUTTER_OVERLAP_MM
+
+
+def test_the_feet_keep_off_the_windows_the_tongue_and_the_relief(sized):
+    d, dims = sized
+    c = dims.cradle
+    seat = c.seat
+    for n in CAMERA_NAMES:
+        s = dims.arms[n].sign
+        win = c.windows[n]
+        keep = seat_keep_out(seat, n)
+        for b in (b for b in c.rail_feet if (b.lo[2] + b.hi[2]) * s > 0):
+            rect = (b.lo[0], b.lo[1], b.hi[0], b.hi[1])
+            assert not _overlap(rect, (win.lo[0], win.lo[1], win.hi[0], win.hi[1]))
+            for r in keep:
+                assert not _overlap(rect, r), (n, rect, r)
+    assert seat.tongue is not None and len(seat_keep_out(seat, "back")) == 1
+    assert len(seat_keep_out(seat, "front")) == (seat.relief is not None)
+
+
+def test_a_keep_out_moves_the_foot_to_the_side_that_keeps_the_rail_root(sized):
+    """A keep-out across the foot's upper part leaves the part under the rail's root."""
+    d, dims = sized
+    arm = dims.arms["back"]
+    centre = tuple(d.cameras["back"].centre_mm)
+    free = rail_foot(arm, -dims.cradle.length_mm, centre, [])
+    lo, hi = free[0].lo, free[0].hi
+    root_y1 = centre[1] + arm.rail_y_mm[1]
+    band = (lo[0] - 1, root_y1 + 0.5, hi[0] + 1, hi[1] + 1)
+    clipped = rail_foot(arm, -dims.cradle.length_mm, centre, [band])
+    assert clipped and all(b.hi[1] <= band[1] + 1e-9 for b in clipped)
+    assert all(b.lo[1] == pytest.approx(lo[1]) for b in clipped)
+
+
+def test_the_web_is_the_head_less_its_shoulders_and_the_slot_still_seats(sized):
+    d, dims = sized
+    for arm in dims.arms.values():
+        head = 2 * arm.rail_half_x_mm
+        assert 2 * arm.web_half_y_mm == pytest.approx(rail_web_mm(d))
+        assert 2 * arm.web_half_y_mm == pytest.approx(
+            max(d.wall_thickness_mm, head - 2 * RAIL_SHOULDER_MM)
+        )
+        assert arm.rail_chamfer_mm == pytest.approx(arm.rail_half_x_mm - arm.web_half_y_mm)
+        half_y = (arm.rail_y_mm[1] - arm.rail_y_mm[0]) / 2
+        clamped, _ = clamped_play_deg(
+            arm.z_carriage_mm[1] - arm.z_carriage_mm[0],
+            arm.cavity_half_x_mm - arm.rail_half_x_mm,
+            half_y,
+            arm.slot_half_y_mm,
+            arm.web_half_y_mm,
+        )
+        assert clamped == 0.0
+        # a slot as wide as the head would not seat: the check is not vacuous
+        wide = dataclasses.replace(arm, slot_half_y_mm=half_y + 0.1)
+        assert clamped_play_deg(1.0, 0.25, half_y, wide.slot_half_y_mm, arm.web_half_y_mm)[0] > 0
