@@ -12,11 +12,16 @@ import pytest
 
 from adapter.design import CAMERA_NAMES, resolve
 from adapter.profile import load_profile
-from adapter.sizing.arm import RAIL_SHOULDER_MM, rail_web_mm
+from adapter.sizing.arm import RAIL_SHOULDER_MM, RAIL_WEB_COLLAR_MM, rail_web_mm
 from adapter.sizing.base import CUTTER_OVERLAP_MM
-from adapter.sizing.parts import resolve_dims
+from adapter.sizing.parts import rail_rects, resolve_dims
 from adapter.sizing.slider import clamped_play_deg
-from adapter.sizing.stiffening import RAIL_FOOT_CLEARANCE_MM, rail_foot, seat_keep_out
+from adapter.sizing.stiffening import (
+    RAIL_FOOT_CLEARANCE_MM,
+    rail_foot,
+    seat_keep_out,
+    thick_web,
+)
 from tests.conftest import ROOT
 
 PHONES = sorted((ROOT / "phones").glob("*.yaml"))
@@ -116,3 +121,36 @@ def test_the_web_is_the_head_less_its_shoulders_and_the_slot_still_seats(sized):
         # a slot as wide as the head would not seat: the check is not vacuous
         wide = dataclasses.replace(arm, slot_half_y_mm=half_y + 0.1)
         assert clamped_play_deg(1.0, 0.25, half_y, wide.slot_half_y_mm, arm.web_half_y_mm)[0] > 0
+
+
+def test_the_thick_web_stops_short_of_what_the_seat_needs(sized):
+    """The web is thick all the way to the bed face unless the tongue or the relief lies on its
+    strip; a keep-out laid across the strip makes it narrow at 45 deg before it, never nearer
+    the head than the part the seat was placed around."""
+    d, dims = sized
+    for n in CAMERA_NAMES:
+        arm = dims.arms[n]
+        centre = tuple(d.cameras[n].centre_mm)
+        if arm.web_thin_half_y_mm > 0:  # clipped: its thin part is a wall, then a third rect
+            assert arm.web_thin_half_y_mm == pytest.approx(d.wall_thickness_mm / 2)
+            assert len(rail_rects(arm)) == 3
+            continue
+        assert len(rail_rects(arm)) == 2
+        yc = centre[1] + (arm.rail_y_mm[0] + arm.rail_y_mm[1]) / 2
+        before = dataclasses.replace(
+            arm, web_thick_x_mm=arm.carriage_half_x_mm + RAIL_WEB_COLLAR_MM, web_thin_half_y_mm=1.0
+        )
+        end = abs(arm.web_x_end_mm)
+        along = (before.web_thick_x_mm + end) / 2  # between the seat's part and the bed face
+        taper = before.web_half_y_mm - 1.0
+        if along - 1 - taper <= before.web_thick_x_mm:
+            continue  # a web too short to narrow on its way
+        x_mid = centre[0] + arm.sign * arm.web_dir_x * along
+        clipped = thick_web(before, centre, [(x_mid - 1, yc - 1, x_mid + 1, yc + 1)])
+        assert clipped.web_thin_half_y_mm == 1.0
+        assert clipped.web_taper_x_mm() == pytest.approx(along - 1)
+        assert clipped.web_thick_x_mm == pytest.approx(along - 1 - taper)
+        assert thick_web(before, centre, []).web_thin_half_y_mm == 0.0  # nothing in the way
+        # a keep-out off the web's strip changes nothing
+        off = thick_web(before, centre, [(x_mid - 1, yc + 5, x_mid + 1, yc + 7)])
+        assert off.web_thin_half_y_mm == 0.0

@@ -111,6 +111,8 @@ def old_rails(built):
             web_half_y_mm=w / 2,
             slot_half_y_mm=w / 2 + c_s,
             rail_chamfer_mm=a.rail_half_x_mm - w / 2,
+            web_thick_x_mm=0.0,
+            web_thin_half_y_mm=0.0,
         )
         for n, a in built.dims.arms.items()
     }
@@ -129,9 +131,11 @@ def test_the_rail_feet_and_webs_stiffen_the_rails(built, as_built, old_rails):
     assert len(c.rail_feet) >= 2  # one per rail at least (a second box in front of the numbers)
     feet = sum(float(np.prod(np.subtract(b.hi, b.lo))) for b in c.rail_feet)
     w = built.design.wall_thickness_mm
+    arms = built.dims.arms.values()
+    assert all(a.web_thin_half_y_mm == 0 for a in arms)  # the Mi A2's webs are thick throughout
     webs = sum(
         (2 * a.web_half_y_mm - w) * abs(a.web_x_end_mm) * (a.rail_z_mm[1] - a.rail_z_mm[0])
-        for a in built.dims.arms.values()
+        for a in arms
     )
     # the feet sit on the plates outside the cavity and the webs grew: most of their volume
     added = built.solid("cradle").volume - old_rails.cradle.volume

@@ -17,7 +17,6 @@ SCALE_NUMBER_GAP_MM = 0.8
 
 def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid]]:
     """(rail head + web, tick cutters) of one rail, in the phone frame."""
-    ov = CUTTER_OVERLAP_MM
     hx, (y0, y1), ch = d.rail_half_x_mm, d.rail_y_mm, d.rail_chamfer_mm
     wd = d.web_dir_x
     # head outline in (X, Y), chamfered at 45 deg toward the web so it prints unsupported
@@ -33,11 +32,32 @@ def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid]]:
     # an explicit direction: the outline's winding flips with the web side
     rail = extrude(Plane.XY.offset(z0) * Polygon(*head, align=None), amount=z1 - z0, dir=(0, 0, 1))
     yc = (y0 + y1) / 2
-    xs = sorted((wd * (hx - ch - ov), d.web_x_end_mm))
-    web = box((xs[0], yc - d.web_half_y_mm, z0), (xs[1], yc + d.web_half_y_mm, z1))
+    web = _web(d, z0, z1, yc)
     ticks = [*scale_cutters(d), *scale_number_cutters(d), stop_groove_cutter(d)]
     place = loc(d.k2phone)
     return [place * rail, place * web], [place * t for t in ticks]
+
+
+def _web(d: ArmDims, z0: float, z1: float, yc: float) -> Solid:
+    """The web from inside the head to the bed face (K): `web_half_y_mm` thick out to
+    `web_thick_x_mm`, narrowing at 45 deg to `web_thin_half_y_mm` (so it prints: the cradle
+    lies on its bed face, X up), or thick all the way."""
+    wd, ov = d.web_dir_x, CUTTER_OVERLAP_MM
+    x_in, x_end, wh = (
+        wd * (d.rail_half_x_mm - d.rail_chamfer_mm - ov),
+        d.web_x_end_mm,
+        d.web_half_y_mm,
+    )
+    if d.web_thin_half_y_mm <= 0:
+        xs = sorted((x_in, x_end))
+        return box((xs[0], yc - wh, z0), (xs[1], yc + wh, z1))
+    th, xa, xb = d.web_thin_half_y_mm, wd * d.web_thick_x_mm, wd * d.web_taper_x_mm()
+    half = [(x_in, wh), (xa, wh), (xb, th), (x_end, th)]
+    outline = [(x, yc - h) for x, h in half] + [(x, yc + h) for x, h in reversed(half)]
+    # an explicit direction: the outline's winding flips with the web side
+    return extrude(
+        Plane.XY.offset(z0) * Polygon(*outline, align=None), amount=z1 - z0, dir=(0, 0, 1)
+    )
 
 
 def scale_cutters(d: ArmDims) -> list[Solid]:

@@ -27,6 +27,10 @@ RAIL_SHOULDER_MM = 1.2
 without support, and the carriage's web slot (the web's width and the slider clearance each
 side) lands its edges on the chamfers (the V seat `slider.play` checks) with nearly a 0.4 mm
 nozzle's line of chamfer to spare past the clearance."""
+RAIL_WEB_COLLAR_MM = 3.0
+"""How far past the carriage's side the web stays `rail_web_mm` thick before it narrows at 45 deg
+to a wall's thickness on its way to the bed face: the rail's root is stiff across the web where
+the rail bends and twists, and the rest of the web takes no more of the plate than a wall."""
 MIN_CARRIAGE_LENGTH_FACTOR = 2.0
 """A carriage at least this many rail widths long does not rock on its rail."""
 
@@ -99,6 +103,14 @@ class ArmDims:
     stop: StopGroove  # the end-stop groove the clamp screw's tip runs in
     min_z_mm: float
     genus: int
+    # the web is `web_half_y_mm` thick out to |X_K| = `web_thick_x_mm`, then narrows at 45 deg
+    # to `web_thin_half_y_mm` (0: thick all the way to the bed face)
+    web_thick_x_mm: float = 0.0
+    web_thin_half_y_mm: float = 0.0
+
+    def web_taper_x_mm(self) -> float:
+        """|X_K| where the web's 45 deg narrowing ends (its thin part starts)."""
+        return self.web_thick_x_mm + self.web_half_y_mm - self.web_thin_half_y_mm
 
     def arm2phone(self, slider_offset_mm: float = 0.0) -> np.ndarray:
         """4x4: the arm's build frame (K at offset 0) to the phone frame, slid
@@ -166,10 +178,10 @@ def rail_width_mm(d: ResolvedDesign) -> float:
 
 
 def rail_web_mm(d: ResolvedDesign) -> float:
-    """Thickness (along Y_K) of the web that ties a rail's head to the cradle's bed-side wall:
-    the head less its chamfered shoulders (`RAIL_SHOULDER_MM` each side), and never thinner
-    than a wall. The web carries the rail's bending across it and its twist (the gate's
-    stiffness model found the rail's share of the strain energy there with a wall-thin web)."""
+    """Thickness (along Y_K) of the web next to a rail's head, through the carriage's slot: the
+    head less its chamfered shoulders (`RAIL_SHOULDER_MM` each side), and never thinner than a
+    wall. The web carries the rail's bending across it and its twist (the gate's stiffness
+    model found the rail's share of the strain energy there with a wall-thin web)."""
     return max(d.wall_thickness_mm, rail_width_mm(d) - 2 * RAIL_SHOULDER_MM)
 
 
@@ -286,6 +298,12 @@ def arm_dims(
             "to the side of the phone for this adapter",
         )
 
+    # the web is thick through the carriage's slot and a collar past it, a wall thick beyond
+    # (it then takes no more of the plate than before, where the tongue and relief go)
+    thick_x = car_half_x + RAIL_WEB_COLLAR_MM
+    thin_half = w / 2
+    if thick_x + web / 2 - thin_half >= abs(web_end) or web / 2 <= thin_half:
+        thick_x, thin_half = 0.0, 0.0
     min_z = min(f1[1], z_lo)
     travel = d.slider_travel_mm
     if min_z - travel < plate_outer_k + c_s:
@@ -370,6 +388,8 @@ def arm_dims(
         ),
         min_z_mm=min_z,
         genus=genus,
+        web_thick_x_mm=thick_x,
+        web_thin_half_y_mm=thin_half,
     )
 
 

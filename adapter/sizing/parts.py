@@ -63,7 +63,7 @@ from adapter.sizing.seat import (
     place_tongue,
     seat_avoid,
 )
-from adapter.sizing.stiffening import rail_foot, seat_keep_out
+from adapter.sizing.stiffening import rail_foot, seat_keep_out, thick_web
 
 
 @dataclass(frozen=True)
@@ -92,14 +92,18 @@ def _too_long(by_camera: dict[str, float], length: float) -> tuple[str, str]:
 
 
 def rail_rects(arm: ArmDims) -> list[tuple[float, float, float, float]]:
-    """(x0, y0, x1, y1), phone frame, of the rail's head and of its web on their plate."""
+    """(x0, y0, x1, y1), phone frame, of the rail's head and of its web (its thick part by the
+    head and its thin part on to the bed face) on their plate."""
     hx, (y0, y1) = arm.rail_half_x_mm, arm.rail_y_mm
     yc, hw = (y0 + y1) / 2, arm.web_half_y_mm
+    rects = [[(-hx, y0), (hx, y1)]]
+    if arm.web_thin_half_y_mm > 0:  # thick by the head, a wall thick on to the bed face
+        xb, th = arm.web_dir_x * arm.web_taper_x_mm(), arm.web_thin_half_y_mm
+        rects += [[(0.0, yc - hw), (xb, yc + hw)], [(xb, yc - th), (arm.web_x_end_mm, yc + th)]]
+    else:
+        rects.append([(0.0, yc - hw), (arm.web_x_end_mm, yc + hw)])
     out = []
-    for pts in (
-        [(-hx, y0), (hx, y1)],
-        [(0.0, yc - hw), (arm.web_x_end_mm, yc + hw)],
-    ):
+    for pts in rects:
         xy = np.array([(arm.k2phone @ np.array([x, y, 0.0, 1.0]))[:2] for x, y in pts])
         lo, hi = xy.min(axis=0), xy.max(axis=0)
         out.append((float(lo[0]), float(lo[1]), float(hi[0]), float(hi[1])))
@@ -296,6 +300,10 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         "front": (half_z, half_z + plate_t["front"]),
     }
     seat = phone_seat(d, gaps, steps, length, half_x, plate_z, outer_y, windows, recesses, arms)
+    arms = {
+        n: thick_web(arms[n], tuple(d.cameras[n].centre_mm), seat_keep_out(seat, n))
+        for n in CAMERA_NAMES
+    }
     feet = [
         box
         for n in CAMERA_NAMES

@@ -17,6 +17,8 @@ starts at the camera, past the rail's wedge face.
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 
 from adapter.design import CameraName
@@ -92,6 +94,30 @@ def _lowest_number_mm(arm: ArmDims) -> tuple[float, float] | None:
             text = f"{k * SCALE_MAJOR_MM:g}"
             ends.append(z - len(text) * height * SCALE_GLYPH_ADVANCE_PER_HEIGHT / 2)
     return min(ends), -arm.web_dir_x * band[0]
+
+
+def thick_web(arm: ArmDims, centre_mm: tuple[float, float, float], keep_out: list[Rect]) -> ArmDims:
+    """`arm` with its web thick (`web_half_y_mm`) as far toward the bed face as `keep_out`
+    (phone frame) allows: all the way when nothing is in its way (then one thickness), else up
+    to a 45 deg narrowing that ends short of the nearest rectangle on the web's strip. Never
+    less than the part by the head the seat was placed around (`web_thick_x_mm`)."""
+    if arm.web_thin_half_y_mm <= 0:
+        return arm
+    wd, s = arm.web_dir_x, arm.sign
+    yc = centre_mm[1] + (arm.rail_y_mm[0] + arm.rail_y_mm[1]) / 2
+    end = abs(arm.web_x_end_mm)
+    taper = arm.web_half_y_mm - arm.web_thin_half_y_mm
+    reach = end
+    for x0, y0, x1, y1 in keep_out:
+        if y1 <= yc - arm.web_half_y_mm or y0 >= yc + arm.web_half_y_mm:
+            continue
+        along = sorted(wd * s * (x - centre_mm[0]) for x in (x0, x1))  # |X_K| toward the bed
+        if along[1] <= arm.web_thick_x_mm or along[0] >= end:
+            continue
+        reach = min(reach, along[0] - taper)
+    if reach >= end - 1e-9:
+        return dataclasses.replace(arm, web_thick_x_mm=0.0, web_thin_half_y_mm=0.0)
+    return dataclasses.replace(arm, web_thick_x_mm=max(arm.web_thick_x_mm, reach))
 
 
 def rail_foot(
