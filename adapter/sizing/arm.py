@@ -23,6 +23,15 @@ INSERT_WALL_MM = 1.6
 HOLLOW_MIN_BETA_DEG = 45.0
 """The wedge behind the seat is hollowed from the bed face only when beta >= this: the hollow's
 ceiling (the seat plate's rear) then overhangs at most 45 deg and prints without support."""
+RAIL_SHOULDER_MM = 1.2
+"""Width of the rail head's 45 deg chamfer each side of its web: the head prints over the web
+without support, and the carriage's web slot (the web's width and the slider clearance each
+side) lands its edges on the chamfers (the V seat `slider.play` checks) with nearly a 0.4 mm
+nozzle's line of chamfer to spare past the clearance."""
+RAIL_WEB_COLLAR_MM = 3.0
+"""How far past the carriage's side the web stays `rail_web_mm` thick before it narrows at 45 deg
+to a wall's thickness on its way to the bed face: the rail's root is stiff across the web where
+the rail bends and twists, and the rest of the web takes no more of the plate than a wall."""
 MIN_CARRIAGE_LENGTH_FACTOR = 2.0
 """A carriage at least this many rail widths long does not rock on its rail."""
 
@@ -96,6 +105,14 @@ class ArmDims:
     min_z_mm: float
     genus: int
     hood: HoodDims | None = None  # the stray-light hood (design.hood.enabled), fused to the body
+    # the web is `web_half_y_mm` thick out to |X_K| = `web_thick_x_mm`, then narrows at 45 deg
+    # to `web_thin_half_y_mm` (0: thick all the way to the bed face)
+    web_thick_x_mm: float = 0.0
+    web_thin_half_y_mm: float = 0.0
+
+    def web_taper_x_mm(self) -> float:
+        """|X_K| where the web's 45 deg narrowing ends (its thin part starts)."""
+        return self.web_thick_x_mm + self.web_half_y_mm - self.web_thin_half_y_mm
 
     def arm2phone(self, slider_offset_mm: float = 0.0) -> np.ndarray:
         """4x4: the arm's build frame (K at offset 0) to the phone frame, slid
@@ -160,6 +177,14 @@ def clamp_dims(d: ResolvedDesign) -> ClampDims:
 def rail_width_mm(d: ResolvedDesign) -> float:
     """Width of a slider rail: the arm's clamp screw bears on a full face of it."""
     return d.fasteners.screw_clearance_hole_mm + 2 * d.wall_thickness_mm
+
+
+def rail_web_mm(d: ResolvedDesign) -> float:
+    """Thickness (along Y_K) of the web next to a rail's head, through the carriage's slot: the
+    head less its chamfered shoulders (`RAIL_SHOULDER_MM` each side), and never thinner than a
+    wall. The web carries the rail's bending across it and its twist (the gate's stiffness
+    model found the rail's share of the strain energy there with a wall-thin web)."""
+    return max(d.wall_thickness_mm, rail_width_mm(d) - 2 * RAIL_SHOULDER_MM)
 
 
 def rail_low_y_mm(d: ResolvedDesign, name: CameraName) -> float:
@@ -233,6 +258,7 @@ def arm_dims(
 
     c_s = fits.slider_clearance_mm
     rail = rail_width_mm(d)
+    web = rail_web_mm(d)
     y_w = p1[0]
     cav_y = (y_w - w - 2 * c_s - rail, y_w - w)
     if abs(cav_y[0] + c_s - rail_low_y_mm(d, name)) > 1e-9:
@@ -281,6 +307,12 @@ def arm_dims(
             "to the side of the phone for this adapter",
         )
 
+    # the web is thick through the carriage's slot and a collar past it, a wall thick beyond
+    # (it then takes no more of the plate than before, where the tongue and relief go)
+    thick_x = car_half_x + RAIL_WEB_COLLAR_MM
+    thin_half = w / 2
+    if thick_x + web / 2 - thin_half >= abs(web_end) or web / 2 <= thin_half:
+        thick_x, thin_half = 0.0, 0.0
     min_z = min(f1[1], z_lo)
     travel = d.slider_travel_mm
     if min_z - travel < plate_outer_k + c_s:
@@ -349,11 +381,11 @@ def arm_dims(
         cavity_half_x_mm=rail / 2 + c_s,
         cavity_y_mm=cav_y,
         web_dir_x=web_dir,
-        web_half_y_mm=w / 2,
-        slot_half_y_mm=w / 2 + c_s,
+        web_half_y_mm=web / 2,
+        slot_half_y_mm=web / 2 + c_s,
         rail_half_x_mm=rail / 2,
         rail_y_mm=rail_y,
-        rail_chamfer_mm=(rail - w) / 2,
+        rail_chamfer_mm=(rail - web) / 2,
         rail_z_mm=(plate_outer_k - CUTTER_OVERLAP_MM, rail_top),
         web_x_end_mm=web_end,
         tick_z_mm=ticks,
@@ -368,6 +400,8 @@ def arm_dims(
         min_z_mm=min_z,
         genus=genus,
         hood=hood,
+        web_thick_x_mm=thick_x,
+        web_thin_half_y_mm=thin_half,
     )
 
 
