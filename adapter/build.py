@@ -219,6 +219,14 @@ def _scenes(built):
     return prepare_scenes(built)
 
 
+class _ModelRejected(Exception):
+    """The stiffness model rejected a build whose files were exported while it ran."""
+
+    def __init__(self, gate: GateResult):
+        super().__init__("rejected by the stiffness model")
+        self.gate = gate
+
+
 def write_outputs(
     loaded: LoadedProfile,
     built: BuiltAdapter,
@@ -242,28 +250,47 @@ def write_outputs(
     (`PendingFigures`), else they are started here."""
     design = built.design
     writers = writers or stages.FileWriters()
-    if isinstance(gate, PendingGate) and gate.verdict is None:
-        gate = step("stiffness", gate.result)  # the model decides: wait for it first
-    passed = gate.passed if isinstance(gate, GateResult) else gate.verdict
+    # a model that can still reject a build the other checks pass: the files are exported
+    # into the staging folder meanwhile, and thrown away with it if the model rejects them
+    speculative = isinstance(gate, PendingGate) and gate.verdict is None
+    passed = gate.passed if isinstance(gate, GateResult) else bool(gate.verdict or speculative)
     printed = passed or force
     folder = out_dir if printed else out_dir.with_name(out_dir.name + ".rejected")
     timer = stages.Timer()
-    with staged_dir(folder) as stage:
-        pending = pictures or step(
-            "scenes", _start_pictures, design, built, gate, stage, draw_aside
-        )
-        files = {}
-        if printed:
-            names = step("exports", stages.export_printables, built, meshes, stage, timer, writers)
-            files = {n: _sha256(stage / n) for n in names}
-        if after_exports is not None:
-            after_exports(stage)
-        if isinstance(gate, PendingGate):
-            gate = step("stiffness", gate.result)
-            if gate.passed != passed:  # an advisory check cannot change the verdict
-                raise RuntimeError("the stiffness model changed the gate's verdict")
-        facts = step(
-            "report", _write_report, stage, loaded, design, built, gate, meshes, files, pending
+    try:
+        with staged_dir(folder) as stage:
+            pending = pictures or step(
+                "scenes", _start_pictures, design, built, gate, stage, draw_aside
+            )
+            files = {}
+            if printed:
+                names = step(
+                    "exports", stages.export_printables, built, meshes, stage, timer, writers
+                )
+                files = {n: _sha256(stage / n) for n in names}
+            if after_exports is not None:
+                after_exports(stage)
+            if isinstance(gate, PendingGate):
+                gate = step("stiffness", gate.result)
+                if gate.passed != passed and not speculative:
+                    raise RuntimeError("the stiffness model changed the gate's verdict")
+                if gate.passed != passed and not force:
+                    pending.cancel()
+                    raise _ModelRejected(gate)
+            facts = step(
+                "report", _write_report, stage, loaded, design, built, gate, meshes, files, pending
+            )
+    except _ModelRejected as rejected:  # start over as a rejected build: the report only
+        return write_outputs(
+            loaded,
+            built,
+            meshes,
+            rejected.gate,
+            out_dir,
+            step=step,
+            draw_aside=draw_aside,
+            writers=writers,
+            after_exports=after_exports,
         )
     if gate.passed:
         remove_output(out_dir.with_name(out_dir.name + ".rejected"))

@@ -1,6 +1,7 @@
 """The gate with its stiffness model in a forked child (a single build with a core to spare)
 finds what the gate finds in one process: the same checks in the same order, the same
-numbers, and its verdict is known before the model ends only while the model is advisory."""
+numbers, and its verdict is known before the model ends only while the model's checks are
+advisory."""
 
 from __future__ import annotations
 
@@ -21,9 +22,12 @@ pytestmark = [
 
 def test_the_model_alongside_finds_what_it_finds_in_line(mi_a2, monkeypatch):
     pending = start_gate(mi_a2.built, part_failures(mi_a2.built, mi_a2.meshes), aside=True)
-    assert pending.verdict is mi_a2.gate.passed  # advisory: known without the model
-    monkeypatch.setattr(structure, "STRUCTURE_BLOCKING", True)
-    assert pending.verdict is None  # blocking: the model must be waited for
+    assert pending.provisional is mi_a2.gate.passed
+    # the stress check blocks: the model must be waited for (the files are exported meanwhile)
+    assert structure.STRESS_BLOCKING and pending.verdict is None
+    monkeypatch.setattr(structure, "STRESS_BLOCKING", False)
+    monkeypatch.setattr(structure, "STRUCTURE_BLOCKING", False)
+    assert pending.verdict is mi_a2.gate.passed  # all advisory: known without the model
     monkeypatch.undo()
     gate = pending.result()
     assert [dataclasses.astuple(c) for c in gate.checks] == [

@@ -239,8 +239,9 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
 class PendingGate:
     """A gate whose every check but the stiffness model's has run; the model may still be
     running in a forked child (`adapter.forked`). `verdict` is the gate's pass or fail as soon
-    as it is known without the model (the model's checks are advisory,
-    `STRUCTURE_BLOCKING`), else None; `result()` waits for the model and gives the whole
+    as it is known without the model (the other checks failed, or the model's checks are
+    advisory: `STRUCTURE_BLOCKING`, `STRESS_BLOCKING`), else None; `provisional` the verdict
+    of the other checks; `result()` waits for the model and gives the whole
     `GateResult`, its checks in the order of the module docstring."""
 
     def __init__(self, parts: dict, checks: list[Check], structure: Forked, print_ok: Check):
@@ -248,12 +249,19 @@ class PendingGate:
         self._result: GateResult | None = None
 
     @property
+    def provisional(self) -> bool:
+        """Whether every check but the model's passed (the model can only add failures)."""
+        return not any(c.blocks for c in (*self._checks, self._print))
+
+    @property
     def verdict(self) -> bool | None:
         if self._result is not None:
             return self._result.passed
-        if structure_gate.STRUCTURE_BLOCKING:
+        if not self.provisional:
+            return False
+        if structure_gate.STRUCTURE_BLOCKING or structure_gate.STRESS_BLOCKING:
             return None
-        return not any(c.blocks for c in (*self._checks, self._print))
+        return True
 
     @property
     def rig(self) -> Rig:
@@ -297,12 +305,14 @@ def start_gate(
     print_failures: list[str],
     aside: bool = False,
     on_optics: Callable[[OpticsAsBuilt], None] | None = None,
+    structure_model: Callable[..., tuple[list[Check], StructureResult | None]] = structure_checks,
 ) -> PendingGate:
     """Run the gate on a built (and tessellated) adapter (see `run_gate`); with `aside` the
     stiffness model runs in a forked child while the other checks run here, and may still be
     running when this returns (a single build with a core to spare). `on_optics` is called
     with the optics as built as soon as they are read, before the other checks (the build
-    starts drawing the report's pictures then)."""
+    starts drawing the report's pictures then). `structure_model(built, poses)` gives the
+    stiffness checks (a seam: a test gives a model that rejects)."""
     seconds: dict[str, float] = {}
     t0 = time.perf_counter()
     design = built.design
@@ -320,7 +330,7 @@ def start_gate(
         on_optics(OpticsAsBuilt(rigs[0.0], result, views_at[0.0]))
     # the slowest check and independent of the others: started first, so a child runs it
     # alongside them (numpy and scipy only: no CAD kernel call in the child)
-    structure = Forked(structure_checks, built, poses[0.0], in_child=aside)
+    structure = Forked(structure_model, built, poses[0.0], in_child=aside)
     t0 = time.perf_counter()
     interference = []
     for off in offsets(built):
