@@ -21,13 +21,20 @@ from analysis.body import BODY_25, figure_capsules, segment_lengths_mm, standing
 from analysis.measurement_error import placed_keypoints
 from analysis.model import evaluate
 from analysis.pinhole import Camera, flip_x
-from analysis.render import Board, OverlayMaker, Scene, render
+from analysis.render import Board, OverlayMaker, Scene, render, render_over
 from analysis.scenes import board_poses
 from analysis.stereo import Intrinsics
 from analysis.views import rig_views
 
 PATTERN_PX_PER_MM = 8.0
 """Resolution of the board's pattern image (0.125 mm: far below a pixel's footprint)."""
+
+WINDOW_NEAR_MM = 1.0
+"""Camera-frame depth at which an object's hull is cut before it is projected for its window."""
+
+WINDOW_PAD_PX = 3
+"""Pixels added round the projected bounding box of an object before it is traced (the
+anti-aliasing reaches one pixel past an object; the rest is rounding to spare)."""
 
 
 def _round(a: np.ndarray, nd: int = 6) -> list:
@@ -58,10 +65,54 @@ def raw_pixels(cam: dict, points_mm: np.ndarray) -> tuple[np.ndarray, np.ndarray
     return flip_x(uv, cam["size"][0]), cam["virtual"].in_image(uv)
 
 
-def _shot(cam: dict, scene: Scene, points_mm: np.ndarray, supersample: int, overlay):
-    """One camera's raw image of `scene` and where `points_mm` land in it (pixels, visible)."""
-    img, _ = render(
-        cam["k"], cam["real"].camera2phone, cam["size"], cam["mirror"], scene,
+def _clipped(points: np.ndarray, near: float) -> np.ndarray:
+    """Camera-frame points (N, 3) of a convex hull cut by the plane z = near: the points in
+    front and where every segment between one in front and one behind crosses the plane (a
+    superset of the cut hull's corners)."""
+    z = points[:, 2]
+    front, back = points[z > near], points[z <= near]
+    if len(back) == 0 or len(front) == 0:
+        return front
+    a, b = front[:, None], back[None, :]
+    t = (near - a[..., 2:]) / (b[..., 2:] - a[..., 2:])
+    return np.vstack([front, (a + t * (b - a)).reshape(-1, 3)])
+
+
+def object_window(cam: dict, points_mm: np.ndarray, radius_mm: float = 0.0):
+    """(x0, y0, x1, y1), half-open pixels of the raw image, holding every place where an object
+    can be seen whose shape is the convex hull of `points_mm` (world; each point grown by
+    `radius_mm`): through the mirror (the virtual camera's projection, flipped) and directly
+    (the real camera's). A hull crossing a camera's image plane is cut there (`WINDOW_NEAR_MM`)
+    and its cut edge projects far outside, so the window reaches the image's border that way."""
+    w, h = cam["size"]
+    real = Camera(cam["k"], cam["real"].camera2phone, w, h)
+    lo, hi = np.array([np.inf, np.inf]), np.array([-np.inf, -np.inf])
+    for camera, flipped in ((cam["virtual"], True), (real, False)):
+        pts = _clipped(camera.to_camera(points_mm), WINDOW_NEAR_MM)
+        if len(pts) == 0:
+            continue  # wholly behind this camera
+        f, c = camera.k[0, 0], camera.k[:2, 2]
+        uv = pts[:, :2] / pts[:, 2:] * f + c
+        if flipped:
+            uv = flip_x(uv, w)
+        # twice the sphere's on-axis image radius: off the axis its image is longer
+        pad = WINDOW_PAD_PX + 2 * f * radius_mm / pts[:, 2:]
+        lo_c, hi_c = (uv - pad).min(axis=0), (uv + pad).max(axis=0)
+        if np.any(hi_c < 0) or lo_c[0] > w - 1 or lo_c[1] > h - 1:
+            continue  # seen, but not in this image
+        lo, hi = np.minimum(lo, lo_c), np.maximum(hi, hi_c)
+    if not np.all(np.isfinite(lo)):
+        return (0, 0, 0, 0)
+    x0, y0 = (int(np.clip(np.floor(v), 0, m)) for v, m in zip(lo, (w, h), strict=True))
+    x1, y1 = (int(np.clip(np.ceil(v) + 1, 0, m)) for v, m in zip(hi, (w, h), strict=True))
+    return (x0, y0, x1, y1)
+
+
+def _shot(cam: dict, scene: Scene, background, window, points_mm, supersample: int, overlay):
+    """One camera's raw image of `scene` (traced in `window` over `background`, the empty
+    room) and where `points_mm` land in it (pixels, visible)."""
+    img = render_over(
+        background, cam["k"], cam["real"].camera2phone, window, cam["mirror"], scene,
         supersample=supersample, overlay=overlay,
     )  # fmt: skip
     px, vis = raw_pixels(cam, points_mm)
@@ -89,6 +140,14 @@ def simulate(
     }
     views = rig_views(rig)
     up = design.cameras["front"].axis  # the phone lies flat, its normal up (the paper's rig)
+    # the empty room once per camera: each scene then traces only where its objects are seen
+    rooms = {
+        n: render(
+            c["k"], c["real"].camera2phone, c["size"], c["mirror"], Scene(up),
+            supersample=supersample, overlay=overlays[n],
+        )[0]
+        for n, c in cams.items()
+    }  # fmt: skip
     margin = BOARD_MARGIN_SQUARES * board.square_mm
     pattern = pattern_image(board, PATTERN_PX_PER_MM)
     poses = board_poses(views, board.outline_mm(), pairs, seed) if pairs > 0 else []
@@ -121,9 +180,13 @@ def simulate(
         name = f"pair{i + 1:02d}"
         scene = Scene(up, boards=(Board(pattern, board.extent_mm(), (-margin, -margin), pose),))
         corners = obj @ pose[:3, :3].T + pose[:3, 3]
+        outline = board.outline_mm() @ pose[:3, :3].T + pose[:3, 3]
         entry = {"board2phone": _round(pose), "board2back": _round(phone2back @ pose)}
         for n in CAMERA_NAMES:
-            img, px, vis = _shot(cams[n], scene, corners, supersample, overlays[n])
+            window = object_window(cams[n], outline)
+            img, px, vis = _shot(
+                cams[n], scene, rooms[n], window, corners, supersample, overlays[n]
+            )
             images[f"pairs/{name}_{n}.png"] = img
             entry[f"corners_{n}_px"] = _round(px, 4)
             entry[f"corners_{n}_visible"] = bool(vis.all())
@@ -147,8 +210,11 @@ def simulate(
                 k: round(v / 10, 4) for k, v in segment_lengths_mm(standing_keypoints(h_mm)).items()
             },
         }
+        ends = np.array([p for a, b, _ in capsules for p in (a, b)], float)
+        radius = max(r for _, _, r in capsules)
         for n in CAMERA_NAMES:
-            img, px, vis = _shot(cams[n], scene, pts, supersample, overlays[n])
+            window = object_window(cams[n], ends, radius)
+            img, px, vis = _shot(cams[n], scene, rooms[n], window, pts, supersample, overlays[n])
             images[f"figure/figure_{n}.png"] = img
             fig[f"keypoints_{n}_px"] = _round(px, 4)
             fig[f"keypoints_{n}_visible"] = [bool(v) for v in vis]

@@ -31,6 +31,9 @@ FIGURE_RGB = np.array([200.0, 120.0, 80.0])
 ADAPTER_GREY = 150.0
 """Mid grey of the adapter and the phone, shaded by the facing ratio."""
 
+ROOM_ID = 0
+"""Surface id of the room (`shade_scene`)."""
+
 CHUNK_RAYS = 400_000
 """Rays traced at once (bounds the memory: about 100 bytes a ray)."""
 
@@ -151,38 +154,90 @@ def _capsule_hit(origins, dirs, a, b, radius):
 
 def shade_scene(
     origins: np.ndarray, dirs: np.ndarray, scene: Scene
-) -> tuple[np.ndarray, np.ndarray]:
-    """((N, 3) colours, (N,) depth) of rays entering the scene: the nearest board or capsule
-    (depth finite), else the room (depth inf)."""
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """((N, 3) colours, (N,) depth, (N,) surface id) of rays entering the scene: the nearest
+    board or capsule (depth finite), else the room (depth inf). The id tells surfaces apart
+    for the anti-aliasing (`ROOM_ID`, then a board's dark and light squares, then each
+    capsule): a pixel whose neighbours show another id is on an edge."""
     up = scene.up / np.linalg.norm(scene.up)
     mix = np.clip((dirs @ up + 1) / 2, 0, 1)[:, None]
     rgb = ROOM_LOW * (1 - mix) + ROOM_HIGH * mix
     depth = np.full(len(dirs), np.inf)
-    for board in scene.boards:
+    ident = np.full(len(dirs), ROOM_ID, np.int32)
+    for i, board in enumerate(scene.boards):
         t, val = _board_hit(origins, dirs, board)
         near = t < depth
         rgb[near] = val[near, None]
+        ident[near] = 1 + 2 * i + (val[near] > 127)
         depth = np.minimum(depth, t)
-    for a, b, r in scene.capsules:
+    first = 1 + 2 * len(scene.boards)
+    for i, (a, b, r) in enumerate(scene.capsules):
         t, facing = _capsule_hit(origins, dirs, np.asarray(a, float), np.asarray(b, float), r)
         near = t < depth
         rgb[near] = FIGURE_RGB * (0.55 + 0.45 * facing[near, None])
+        ident[near] = first + i
         depth = np.minimum(depth, t)
-    return rgb, depth
+    return rgb, depth, ident
 
 
 def _trace(k, camera2world, u, v, mirror, scene, supersample, start_mm):
-    """Per pixel (u, v): mean colour (N, 3), through-mirror fraction (N,), object hit (N,)."""
+    """Per pixel (u, v): mean colour (N, 3), through-mirror fraction (N,), object hit (N,) and
+    the surface id seen through the centre (N,; with the mirror's bit, for supersample 1)."""
     s2 = supersample * supersample
     origin, dirs = pixel_rays(k, camera2world, u, v, supersample)
     hit, pts, refl = mirror_hit(origin, dirs, mirror)
     starts = np.where(hit[:, None], pts, origin + start_mm * dirs)
-    rgb, depth = shade_scene(starts, np.where(hit[:, None], refl, dirs), scene)
+    rgb, depth, ident = shade_scene(starts, np.where(hit[:, None], refl, dirs), scene)
     return (
         rgb.reshape(-1, s2, 3).mean(axis=1),
         hit.reshape(-1, s2).mean(axis=1),
         np.isfinite(depth).reshape(-1, s2).any(axis=1),
+        (2 * ident + hit).reshape(-1, s2)[:, 0],
     )
+
+
+def _trace_window(k, camera2world, window, mirror, scene, supersample, start_mm):
+    """Trace the pixels of `window` (x0, y0, x1, y1; half-open) once through their centres,
+    then again with `supersample` x `supersample` rays where the picture changes (a neighbour
+    sees another surface, another square or the other side of the mirror's edge): (colour
+    (h*w, 3), through-mirror fraction (h*w,), object hit (h, w)). Edges of features smaller
+    than a pixel can be missed (a board's squares and the figure are many pixels wide)."""
+    x0, y0, x1, y1 = window
+    h, w = y1 - y0, x1 - x0
+    vv, uu = np.mgrid[y0:y1, x0:x1]
+    u, v = uu.ravel().astype(float), vv.ravel().astype(float)
+    rgb = np.empty((h * w, 3))
+    through = np.empty(h * w)
+    obj = np.empty(h * w, bool)
+    ident = np.empty(h * w, np.int32)
+    for a in range(0, h * w, CHUNK_RAYS):
+        b = min(h * w, a + CHUNK_RAYS)
+        rgb[a:b], through[a:b], obj[a:b], ident[a:b] = _trace(
+            k, camera2world, u[a:b], v[a:b], mirror, scene, 1, start_mm
+        )
+    if supersample > 1:
+        idx = np.flatnonzero(_edges(ident.reshape(h, w)).ravel())
+        step = max(1, CHUNK_RAYS // (supersample * supersample))
+        for a in range(0, len(idx), step):
+            sel = idx[a : a + step]
+            rgb[sel], through[sel], _, _ = _trace(
+                k, camera2world, u[sel], v[sel], mirror, scene, supersample, start_mm
+            )
+    return rgb, through, obj.reshape(h, w)
+
+
+def _shade_adapter(rgb, through, overlay, window, sel=None):
+    """Grey the pixels of `window` whose rays miss the clear aperture and hit the adapter."""
+    if overlay is None:
+        return
+    x0, y0, x1, y1 = window
+    blocked = overlay[0][y0:y1, x0:x1].ravel()
+    facing = overlay[1][y0:y1, x0:x1].ravel()
+    grey = (through < 0.5) & blocked
+    if sel is not None:
+        grey &= sel
+    idx = np.flatnonzero(grey)
+    rgb[idx] = ADAPTER_GREY * (0.45 + 0.55 * facing[idx, None])
 
 
 def render(
@@ -198,40 +253,60 @@ def render(
 ) -> tuple[np.ndarray, np.ndarray]:
     """(image (H, W, 3) uint8, through-mirror fraction (H, W) in [0, 1]) of one real camera.
 
-    Every pixel's centre ray is traced; pixels next to a board, the figure or the mirror's
-    edge are traced again with `supersample` x `supersample` rays and averaged (anti-aliased
-    edges, for sub-pixel corners). `overlay` greys the pixels whose centres miss the clear
-    aperture and hit the adapter or the phone (the gate checks that nothing blocks the mirror's
-    rays). Rays start
-    `start_mm` in front of the lens (its own rim belongs to the camera)."""
+    Every pixel's centre ray is traced; pixels on an edge (of a board's square, the figure or
+    the mirror's clear aperture) are traced again with `supersample` x `supersample` rays and
+    averaged (anti-aliased edges, for sub-pixel corners). `overlay` greys the pixels whose
+    centres miss the clear aperture and hit the adapter or the phone (the gate checks that
+    nothing blocks the mirror's rays). Rays start `start_mm` in front of the lens (its own rim
+    belongs to the camera)."""
     w, h = size
-    vv, uu = np.mgrid[0:h, 0:w]
-    u, v = uu.ravel().astype(float), vv.ravel().astype(float)
-    rgb = np.empty((h * w, 3))
-    through = np.empty(h * w)
-    obj = np.empty(h * w, bool)
-    for a in range(0, h * w, CHUNK_RAYS):
-        b = min(h * w, a + CHUNK_RAYS)
-        rgb[a:b], through[a:b], obj[a:b] = _trace(
-            k, camera2world, u[a:b], v[a:b], mirror, scene, 1, start_mm
-        )
-    if supersample > 1:
-        hit = (through > 0.5).reshape(h, w)
-        # boards and the figure, and the mirror's edge: where the picture changes
-        need = _near(obj.reshape(h, w)) | (_near(hit) & _near(~hit))
-        idx = np.flatnonzero(need.ravel())
-        step = max(1, CHUNK_RAYS // (supersample * supersample))
-        for a in range(0, len(idx), step):
-            sel = idx[a : a + step]
-            rgb[sel], through[sel], _ = _trace(
-                k, camera2world, u[sel], v[sel], mirror, scene, supersample, start_mm
-            )
-    if overlay is not None:
-        blocked, facing = overlay[0].ravel(), overlay[1].ravel()
-        sel = np.flatnonzero((through < 0.5) & blocked)
-        rgb[sel] = ADAPTER_GREY * (0.45 + 0.55 * facing[sel, None])
+    window = (0, 0, w, h)
+    rgb, through, _ = _trace_window(k, camera2world, window, mirror, scene, supersample, start_mm)
+    _shade_adapter(rgb, through, overlay, window)
     image = np.clip(np.rint(rgb), 0, 255).astype(np.uint8).reshape(h, w, 3)
     return image, through.reshape(h, w)
+
+
+def render_over(
+    background: np.ndarray,
+    k: np.ndarray,
+    camera2world: np.ndarray,
+    window: tuple[int, int, int, int],
+    mirror: MirrorPose,
+    scene: Scene,
+    *,
+    supersample: int = 1,
+    overlay: Overlay | None = None,
+    start_mm: float = 0.5,
+) -> np.ndarray:
+    """`render`'s image of `scene`, given the image of the empty room (`background`, (H, W, 3)
+    uint8, from `render` with the same camera, mirror, overlay and supersample) and a window
+    (x0, y0, x1, y1; half-open pixels) outside which the scene's objects are not seen: only the
+    window is traced, and only the pixels within one pixel of an object are replaced. The
+    result equals `render`'s wherever the window holds every object with a pixel to spare."""
+    x0, y0, x1, y1 = window
+    image = background.copy()
+    if x1 <= x0 or y1 <= y0:
+        return image
+    rgb, through, obj = _trace_window(k, camera2world, window, mirror, scene, supersample, start_mm)
+    sel = _near(obj).ravel()
+    _shade_adapter(rgb, through, overlay, window, sel)
+    patch = image[y0:y1, x0:x1].reshape(-1, 3)
+    patch[sel] = np.clip(np.rint(rgb[sel]), 0, 255).astype(np.uint8)
+    image[y0:y1, x0:x1] = patch.reshape(y1 - y0, x1 - x0, 3)
+    return image
+
+
+def _edges(ident: np.ndarray) -> np.ndarray:
+    """Pixels with a neighbour (of the 8) that shows another surface id."""
+    out = np.zeros(ident.shape, bool)
+    for dy, dx in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        a = ident[dy:, max(dx, 0) : ident.shape[1] + min(dx, 0)]
+        b = ident[: ident.shape[0] - dy, max(-dx, 0) : ident.shape[1] + min(-dx, 0)]
+        diff = a != b
+        out[dy:, max(dx, 0) : ident.shape[1] + min(dx, 0)] |= diff
+        out[: ident.shape[0] - dy, max(-dx, 0) : ident.shape[1] + min(-dx, 0)] |= diff
+    return out
 
 
 def _near(mask: np.ndarray) -> np.ndarray:

@@ -29,6 +29,22 @@ MIN_CORNERS = 6
 BOARD_MARGIN_SQUARES = 0.5
 """White margin around the outer squares, in squares (the detectors need a light border)."""
 
+FIND_MAX_SIDE_PX = 1600
+"""The board is found on a copy downscaled to at most this many pixels along its longer side
+(the chessboard detector's exhaustive search takes tens of seconds on a 20 Mpx image), then its
+corners are refined at full size (`refine_corners`), as OpenCV's documentation recommends."""
+
+SUBPIX_WINDOW_FRACTION = 0.3
+"""Half-size of `cornerSubPix`'s window as a fraction of the nearest corner spacing: large
+enough to average many edge pixels, small enough to keep the neighbouring corners' edges out
+(their gradients are not orthogonal to the lines through this corner and would pull it)."""
+
+SUBPIX_MIN_HALF_PX = 2
+"""Smallest half-size of the refinement window (a 5 x 5 window; below it there is no edge)."""
+
+SUBPIX_TERMINATION = (100, 1e-4)
+"""Iterations and the shift (px) at which `cornerSubPix` stops."""
+
 
 @dataclass(frozen=True)
 class BoardSpec:
@@ -157,13 +173,10 @@ def pattern_image(board: BoardSpec, px_per_mm: float) -> np.ndarray:
     margin = int(round(BOARD_MARGIN_SQUARES * board.square_mm * px_per_mm))
     if board.kind == "charuco":
         return charuco_board(board).generateImage((w, h), marginSize=margin, borderBits=1)
-    y, x = np.mgrid[0:h, 0:w]
-    bx = np.floor(
-        ((x + 0.5) / px_per_mm - BOARD_MARGIN_SQUARES * board.square_mm) / board.square_mm
-    )
-    by = np.floor(
-        ((y + 0.5) / px_per_mm - BOARD_MARGIN_SQUARES * board.square_mm) / board.square_mm
-    )
+    margin_mm = BOARD_MARGIN_SQUARES * board.square_mm
+    # square index of each texel's centre, per column and per row (the board is separable)
+    bx = np.floor(((np.arange(w) + 0.5) / px_per_mm - margin_mm) / board.square_mm)[None, :]
+    by = np.floor(((np.arange(h) + 0.5) / px_per_mm - margin_mm) / board.square_mm)[:, None]
     sx, sy = board.squares
     inside = (bx >= 0) & (by >= 0) & (bx < sx) & (by < sy)
     return np.where(inside & ((bx + by) % 2 == 0), 0, 255).astype(np.uint8)
@@ -183,23 +196,60 @@ class Detection:
 
 def detect(board: BoardSpec, gray: np.ndarray) -> Detection | None:
     """Find the board in a grey image (uint8, already flipped to the proper view); None if it
-    is not there (fewer than `MIN_CORNERS` corners)."""
+    is not there (fewer than `MIN_CORNERS` corners). Found on a copy at most
+    `FIND_MAX_SIDE_PX` along its longer side, refined at full size (`refine_corners`)."""
     import cv2
 
     obj = board.object_points()
+    factor = min(1.0, FIND_MAX_SIDE_PX / max(gray.shape))
+    small = gray if factor == 1.0 else cv2.resize(gray, None, fx=factor, fy=factor,
+                                                 interpolation=cv2.INTER_AREA)  # fmt: skip
     if board.kind == "chessboard":
         flags = cv2.CALIB_CB_NORMALIZE_IMAGE | cv2.CALIB_CB_EXHAUSTIVE | cv2.CALIB_CB_ACCURACY
-        ok, corners = cv2.findChessboardCornersSB(gray, (board.cols, board.rows), flags=flags)
+        ok, corners = cv2.findChessboardCornersSB(small, (board.cols, board.rows), flags=flags)
         if not ok:
             return None
-        px = corners.reshape(-1, 2).astype(float)
-        return Detection(px, obj, np.arange(len(obj)), two_orders=True)
-    detector = cv2.aruco.CharucoDetector(charuco_board(board))
-    corners, ids, _, _ = detector.detectBoard(gray)
-    if ids is None or len(ids) < MIN_CORNERS:
-        return None
-    ids = ids.ravel().astype(int)
-    return Detection(corners.reshape(-1, 2).astype(float), obj[ids], ids)
+        ids = np.arange(len(obj))
+    else:
+        detector = cv2.aruco.CharucoDetector(charuco_board(board))
+        corners, found, _, _ = detector.detectBoard(small)
+        if found is None or len(found) < MIN_CORNERS:
+            return None
+        ids = found.ravel().astype(int)
+    # pixel centres: small pixel i covers full pixels [i / factor, (i + 1) / factor)
+    px = (corners.reshape(-1, 2).astype(float) + 0.5) / factor - 0.5
+    px = refine_corners(gray, px, window_fraction(board))
+    return Detection(px, obj[ids], ids, two_orders=board.kind == "chessboard")
+
+
+def window_fraction(board: BoardSpec) -> float:
+    """`SUBPIX_WINDOW_FRACTION`, or less on a charuco board, whose markers come within
+    (square - marker) / 2 of each corner (their edges would pull it)."""
+    if board.kind == "chessboard":
+        return SUBPIX_WINDOW_FRACTION
+    return min(
+        SUBPIX_WINDOW_FRACTION, 0.8 * (board.square_mm - board.marker_mm) / 2 / board.square_mm
+    )
+
+
+def refine_corners(gray: np.ndarray, px: np.ndarray, fraction: float) -> np.ndarray:
+    """Corners (N, 2, px) refined by `cornerSubPix` in a window of `fraction` times the nearest
+    corner spacing (at least `SUBPIX_MIN_HALF_PX`). Its model (every edge pixel's gradient is
+    orthogonal to the line from the corner) holds exactly for a chessboard's straight edges
+    seen under any perspective, so it has no bias there; the chessboard detector's own estimate
+    is pulled outward by about 0.1 % of the board's size (0.1 deg of the virtual axes' angle on
+    the paper's rig)."""
+    import cv2
+
+    gaps = np.linalg.norm(px[:, None] - px[None], axis=2)
+    np.fill_diagonal(gaps, np.inf)
+    half = max(SUBPIX_MIN_HALF_PX, int(fraction * float(gaps.min(axis=1).min())))
+    criteria = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, *SUBPIX_TERMINATION)
+    out = cv2.cornerSubPix(
+        gray, np.ascontiguousarray(px, np.float32).reshape(-1, 1, 2), (half, half), (-1, -1),
+        criteria,
+    )  # fmt: skip
+    return out.reshape(-1, 2).astype(float)
 
 
 def markers_found(board: BoardSpec, gray: np.ndarray) -> int:
