@@ -3,8 +3,9 @@
 A standing adult of the profile's `targets.subject_height_m` (proportions of the paper's person,
 `analysis.body`) at d_min and at the working distance, taken as `targets.max_d_min_m` (the
 distance the user plans the room for), seen by the two virtual cameras of the designed rig; each
-keypoint gets Gaussian noise of `KEYPOINT_NOISE_PX` pixels (per coordinate, full-resolution
-images), and `analysis.measurement_error` triangulates them `TRIALS` times (seeded).
+keypoint gets Gaussian noise of `noise_px` pixels (per coordinate, full-resolution images;
+`analyze --keypoint-noise-px`, by default `adapter.keypoint_noise.KEYPOINT_NOISE_PX`), and
+`analysis.measurement_error` triangulates them `TRIALS` times (seeded).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from adapter.design import CAMERA_NAMES, ResolvedDesign
+from adapter.keypoint_noise import KEYPOINT_NOISE_PX
 from adapter.optics import design_rig, subject_direction
 from analysis.body import PAPER_SEGMENT
 from analysis.common_view import stereo_frame
@@ -20,10 +22,6 @@ from analysis.model import evaluate
 from analysis.pinhole import Camera
 from analysis.stereo import Intrinsics
 from analysis.views import rig_views
-
-KEYPOINT_NOISE_PX = 3.0
-"""Keypoint noise per image coordinate (px at full resolution): OpenPose's keypoints on a
-person a few metres away are off by a few pixels."""
 
 TRIALS = 2000
 """Monte Carlo trials: the RMS of each segment is then known to about 1.6 % (1 / sqrt(2 n))."""

@@ -204,24 +204,29 @@ def _trace_window(k, camera2world, window, mirror, scene, supersample, start_mm)
     than a pixel can be missed (a board's squares and the figure are many pixels wide)."""
     x0, y0, x1, y1 = window
     h, w = y1 - y0, x1 - x0
-    vv, uu = np.mgrid[y0:y1, x0:x1]
-    u, v = uu.ravel().astype(float), vv.ravel().astype(float)
-    rgb = np.empty((h * w, 3))
-    through = np.empty(h * w)
+
+    def pixels(flat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return (x0 + flat % w).astype(float), (y0 + flat // w).astype(float)
+
+    # float32 colours and fractions: a full-size image is 20 Mpx (uint8 in the end)
+    rgb = np.empty((h * w, 3), np.float32)
+    through = np.empty(h * w, np.float32)
     obj = np.empty(h * w, bool)
     ident = np.empty(h * w, np.int32)
     for a in range(0, h * w, CHUNK_RAYS):
         b = min(h * w, a + CHUNK_RAYS)
+        u, v = pixels(np.arange(a, b))
         rgb[a:b], through[a:b], obj[a:b], ident[a:b] = _trace(
-            k, camera2world, u[a:b], v[a:b], mirror, scene, 1, start_mm
+            k, camera2world, u, v, mirror, scene, 1, start_mm
         )
     if supersample > 1:
         idx = np.flatnonzero(_edges(ident.reshape(h, w)).ravel())
         step = max(1, CHUNK_RAYS // (supersample * supersample))
         for a in range(0, len(idx), step):
             sel = idx[a : a + step]
+            u, v = pixels(sel)
             rgb[sel], through[sel], _, _ = _trace(
-                k, camera2world, u[sel], v[sel], mirror, scene, supersample, start_mm
+                k, camera2world, u, v, mirror, scene, supersample, start_mm
             )
     return rgb, through, obj.reshape(h, w)
 

@@ -22,6 +22,8 @@ from analysis.measurement_error import segment_errors
 from analysis.pinhole import Camera, flip_x, pose_from_rt, rotation_about, triangulate
 from tests.conftest import MI_A2, ROOT
 
+MI_A2_OPTIMIZED = ROOT / "phones" / "mi_a2_optimized.yaml"
+
 
 def _pair():
     k = np.array([[800.0, 0, 320], [0, 800.0, 240], [0, 0, 1]])
@@ -115,6 +117,42 @@ def test_analyze_gives_the_predicted_error(tmp_path):
     pred = data["predicted_measurement_error"]
     assert set(pred["at"]) == {"d_min", "working_distance"}
     assert pred["at"]["working_distance"]["distance_m"] == 5.0
+
+
+def test_analyze_takes_the_keypoint_noise(tmp_path):
+    """The option reaches the prediction and is recorded: three times the noise gives between
+    three and nine times the error (the spread grows with the noise, the bias with its
+    square)."""
+    import json
+
+    from tests.conftest import run_cli
+
+    r = run_cli(
+        "analyze", str(MI_A2_OPTIMIZED), "--no-plots", "--keypoint-noise-px", "1",
+        "--out", str(tmp_path),
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert "predicted body-length error (1 px keypoint noise" in r.stdout
+    pred = json.loads((tmp_path / "mi_a2_optimized.analysis" / "analysis.json").read_text())[
+        "predicted_measurement_error"
+    ]
+    assert pred["keypoint_noise_px"] == 1.0
+    design = resolve(load_profile(str(MI_A2_OPTIMIZED), []))
+    default = predicted_errors(design, trials=pred["trials"])
+    assert default["keypoint_noise_px"] == 3.0
+    for at in ("d_min", "working_distance"):
+        ratio = default["at"][at]["mean_abs_cm"] / pred["at"][at]["mean_abs_cm"]
+        assert 2.7 < ratio < 9.0, (at, ratio)
+
+
+@pytest.mark.parametrize("value", ["-1", "101", "nan"])
+def test_analyze_refuses_a_bad_keypoint_noise(tmp_path, value):
+    from tests.conftest import run_cli
+
+    r = run_cli("analyze", str(MI_A2), "--keypoint-noise-px", value, "--out", str(tmp_path))
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.startswith("--keypoint-noise-px") and "Traceback" not in r.stderr
+    assert not any(tmp_path.iterdir())
 
 
 def test_report_section_of_the_predicted_error():

@@ -12,10 +12,13 @@ HELP = "print the optics numbers of a design (no CAD) and write them as JSON"
 EXAMPLES = """examples:
   python -m adapter analyze phones/mi_a2.yaml
   python -m adapter analyze phones/mi_a2.yaml --set design.mirror.angle_deg=50 --json
+  python -m adapter analyze phones/mi_a2_optimized.yaml --keypoint-noise-px 5
 """
 
 
 def register(sub) -> None:
+    from adapter.keypoint_noise import KEYPOINT_NOISE_PX
+
     p = sub.add_parser(
         "analyze",
         help=HELP,
@@ -28,17 +31,27 @@ def register(sub) -> None:
     p.add_argument(
         "--no-plots", action="store_true", help="skip ray_diagram.svg/png and dmin_vs_beta.svg/png"
     )
+    p.add_argument(
+        "--keypoint-noise-px",
+        type=float,
+        default=KEYPOINT_NOISE_PX,
+        metavar="P",
+        help="keypoint noise per image coordinate behind the predicted body-length error, in "
+        f"full-size pixels (default {KEYPOINT_NOISE_PX:g}: OpenPose is off by a few px)",
+    )
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
     from adapter.design import resolve
+    from adapter.keypoint_noise import check_keypoint_noise
     from adapter.measurement_prediction import format_predicted, predicted_errors
     from adapter.optics_summary import closed_form_analysis, format_table, model_analysis
     from adapter.outputs import staged_dir
     from adapter.profile import load_profile
 
     loaded = load_profile(args.profile, args.overrides)
+    noise_px = check_keypoint_noise(args.keypoint_noise_px)
     folder = output_dir(args.out, f"{loaded.name}.analysis")
     design = resolve(loaded)
     result = {
@@ -47,7 +60,7 @@ def run(args) -> int:
         "overrides": list(loaded.overrides),
         **closed_form_analysis(design),
         "model": model_analysis(design),
-        "predicted_measurement_error": predicted_errors(design),
+        "predicted_measurement_error": predicted_errors(design, noise_px),
     }
     with staged_dir(folder) as stage:
         write_json(stage / "analysis.json", result)

@@ -16,6 +16,8 @@ EXAMPLES = """examples:
 
 
 def register(sub) -> None:
+    from adapter.keypoint_noise import KEYPOINT_NOISE_PX
+
     p = sub.add_parser(
         "measure",
         help=HELP,
@@ -37,9 +39,9 @@ def register(sub) -> None:
     p.add_argument(
         "--keypoint-noise-px",
         type=float,
-        default=3.0,
+        default=KEYPOINT_NOISE_PX,
         help="keypoint noise behind each length's uncertainty, in the images' own pixels "
-        "(default 3: OpenPose's few px at full size)",
+        f"(default {KEYPOINT_NOISE_PX:g}: OpenPose's few px at full size)",
     )
     p.set_defaults(run=run)
 
@@ -52,13 +54,13 @@ def run(args) -> int:
     from adapter.calibration.files import read_calibration
     from adapter.calibration.keypoints import measure, read_keypoints
     from adapter.errors import ProfileError
+    from adapter.keypoint_noise import check_keypoint_noise
     from adapter.profile import load_profile
 
     loaded = load_profile(args.profile, args.overrides)
     if not 0 <= args.min_confidence <= 1:
         raise ProfileError.single("--min-confidence", "", "must be in [0, 1]")
-    if not 0 <= args.keypoint_noise_px <= 100:
-        raise ProfileError.single("--keypoint-noise-px", "", "must be in [0, 100] px")
+    check_keypoint_noise(args.keypoint_noise_px)
     cal = read_calibration(Path(args.calibration), loaded.name, loaded.digest())
     lf, nf, front = read_keypoints(Path(args.front))
     lb, nb, back = read_keypoints(Path(args.back))
