@@ -68,13 +68,48 @@ def test_ground_truth_corners_are_where_the_detector_finds_them(sim):
         assert cv2 is not None
 
 
+def _corner_bias(sim, refine: bool) -> tuple[np.ndarray, float]:
+    """(mean detected - true corner (2,), mean outward scale of the detected board) over every
+    view of the simulated pairs, in the flipped images' pixels."""
+    from adapter.calibration.boards import detect
+
+    root, truth, _ = sim
+    board = parse_board(truth["board"])
+    errs, scales = [], []
+    for name, entry in truth["pairs"].items():
+        for cam in ("back", "front"):
+            gray = np.asarray(Image.open(root / "pairs" / f"{name}_{cam}.png").convert("L"))
+            det = detect(board, np.ascontiguousarray(gray[:, ::-1]), refine=refine)
+            true = np.array(entry[f"corners_{cam}_px"])
+            true[:, 0] = gray.shape[1] - 1 - true[:, 0]
+            px = det.image_px
+            if np.abs(px[::-1] - true).max() < np.abs(px - true).max():
+                px = px[::-1]  # the chessboard's other order
+            rel = true - true.mean(axis=0)
+            errs.append(px - true)
+            scales.append(float(np.sum((px - true) * rel) / np.sum(rel * rel)))
+    return np.concatenate(errs).mean(axis=0), float(np.mean(scales))
+
+
+def test_refined_corners_have_no_bias(sim):
+    """The chessboard detector alone finds every board about 0.1 % too large (0.07 deg of the
+    virtual axes' angle at this size, 0.15 deg at a tenth); cornerSubPix at full size does
+    not."""
+    mean, scale = _corner_bias(sim, refine=True)
+    assert np.abs(mean).max() < 0.006 and abs(scale) < 1.5e-4, (mean, scale)
+    raw_mean, raw_scale = _corner_bias(sim, refine=False)
+    # the bias the refinement removes
+    assert np.abs(raw_mean).max() > 0.008 and raw_scale > 2e-4, (raw_mean, raw_scale)
+
+
 def test_calibration_recovers_the_design_noise_free(calibrated):
     folder, _ = calibrated
     cal = json.loads((folder / "calibration.json").read_text())
     vs = cal["vs_design"]
-    assert abs(vs["baseline_mm"]["measured"] - vs["baseline_mm"]["design"]) < 0.5
+    # the issue's targets are 0.5 mm and 0.1 deg; unrefined corners gave -0.12 mm, -0.067 deg here
+    assert abs(vs["baseline_mm"]["measured"] - vs["baseline_mm"]["design"]) < 0.1
     axes = vs["virtual_axes_angle_deg"]
-    assert abs(axes["measured"] - axes["design"]) < 0.1
+    assert abs(axes["measured"] - axes["design"]) < 0.04
     assert abs(vs["mirror_dihedral_deg"]["measured"] - vs["mirror_dihedral_deg"]["design"]) < 0.1
     est = vs["equal_mirrors_estimate"]
     assert abs(est["angle_deg"] - 55) < 0.2 and abs(est["distance_mm"] - 25) < 1.0
@@ -284,3 +319,35 @@ def test_a_pair_without_the_board_in_one_view_is_named_and_skipped(sim, tmp_path
     )  # fmt: skip
     assert out["pairs_skipped"] == {"pair02": "no board found in the front view"}
     assert "pair02" not in out["pairs_used"] and len(out["pairs_used"]) == PAIRS - 1
+
+
+def test_tracing_only_the_boards_window_changes_no_pixel():
+    """`render_over` on the empty room's image, in `object_window`, gives `render`'s image of
+    the whole scene pixel for pixel, tracing a fraction of it; a window that cuts the board
+    does not."""
+    from adapter.calibration.boards import BOARD_MARGIN_SQUARES, pattern_image
+    from adapter.simulation import PATTERN_PX_PER_MM, object_window, scaled_cameras
+    from analysis.render import Board, Scene, render, render_over
+    from analysis.scenes import board_poses
+    from analysis.views import rig_views
+
+    design = resolve(load_profile(str(MI_A2), []))
+    rig = design_rig(design)
+    board = parse_board("chessboard:9x6:40")
+    pose = board_poses(rig_views(rig), board.outline_mm(), 1, 5)[0]
+    margin = BOARD_MARGIN_SQUARES * board.square_mm
+    pattern = pattern_image(board, PATTERN_PX_PER_MM)
+    up = design.cameras["front"].axis
+    scene = Scene(up, boards=(Board(pattern, board.extent_mm(), (-margin, -margin), pose),))
+    outline = board.outline_mm() @ pose[:3, :3].T + pose[:3, 3]
+    for cam in scaled_cameras(design, rig, 0.05).values():
+        args = (cam["k"], cam["real"].camera2phone)
+        w, h = cam["size"]
+        full, _ = render(*args, cam["size"], cam["mirror"], scene, supersample=3)
+        room, _ = render(*args, cam["size"], cam["mirror"], Scene(up), supersample=3)
+        x0, y0, x1, y1 = window = object_window(cam, outline)
+        assert (x1 - x0) * (y1 - y0) < 0.3 * w * h
+        part = render_over(room, *args, window, cam["mirror"], scene, supersample=3)
+        assert np.array_equal(part, full) and not np.array_equal(room, full)
+        cut = (x0, y0, (x0 + x1) // 2, y1)
+        assert not np.array_equal(render_over(room, *args, cut, cam["mirror"], scene), full)

@@ -194,10 +194,11 @@ class Detection:
     """True for a chessboard: its corners may come back in either of two orders."""
 
 
-def detect(board: BoardSpec, gray: np.ndarray) -> Detection | None:
+def detect(board: BoardSpec, gray: np.ndarray, *, refine: bool = True) -> Detection | None:
     """Find the board in a grey image (uint8, already flipped to the proper view); None if it
     is not there (fewer than `MIN_CORNERS` corners). Found on a copy at most
-    `FIND_MAX_SIDE_PX` along its longer side, refined at full size (`refine_corners`)."""
+    `FIND_MAX_SIDE_PX` along its longer side, refined at full size (`refine_corners`; `refine`
+    False keeps the detector's own corners, for comparison)."""
     import cv2
 
     obj = board.object_points()
@@ -218,7 +219,8 @@ def detect(board: BoardSpec, gray: np.ndarray) -> Detection | None:
         ids = found.ravel().astype(int)
     # pixel centres: small pixel i covers full pixels [i / factor, (i + 1) / factor)
     px = (corners.reshape(-1, 2).astype(float) + 0.5) / factor - 0.5
-    px = refine_corners(gray, px, window_fraction(board))
+    if refine:
+        px = refine_corners(gray, px, window_fraction(board))
     return Detection(px, obj[ids], ids, two_orders=board.kind == "chessboard")
 
 
