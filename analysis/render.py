@@ -78,9 +78,13 @@ def pixel_rays(
     ox, oy = np.meshgrid(offs, offs)
     uu = (u.reshape(-1, 1) + ox.reshape(1, -1)).ravel()
     vv = (v.reshape(-1, 1) + oy.reshape(1, -1)).ravel()
-    d_cam = np.stack([(uu - k[0, 2]) / k[0, 0], (vv - k[1, 2]) / k[1, 1], np.ones_like(uu)], 1)
-    d = d_cam @ camera2world[:3, :3].T
-    return camera2world[:3, 3].copy(), d / np.linalg.norm(d, axis=1, keepdims=True)
+    x, y = (uu - k[0, 2]) / k[0, 0], (vv - k[1, 2]) / k[1, 1]
+    inv = 1.0 / np.sqrt(x * x + y * y + 1.0)  # a rotation keeps the length of (x, y, 1)
+    r = camera2world[:3, :3]
+    d = np.empty((len(uu), 3))
+    for j in range(3):
+        d[:, j] = (r[j, 0] * x + r[j, 1] * y + r[j, 2]) * inv
+    return camera2world[:3, 3].copy(), d
 
 
 def mirror_hit(

@@ -107,7 +107,9 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for profile in ("phones/mi_a2.yaml", "phones/mi_a2_optimized.yaml"):
             clean = one(str(ROOT / profile), args, 0.0, Path(tmp))
+            print(f"{profile}: simulate / calibrate {clean['seconds']}", file=sys.stderr)
             noisy = one(str(ROOT / profile), args, args.corner_noise, Path(tmp), clean["truth"])
+            print(f"{profile}: noisy calibrate {noisy['seconds'][1]:.0f} s", file=sys.stderr)
             rows.append((profile, clean, noisy))
     print(
         f"scale {args.scale} ({args.pairs} pairs, seed {args.seed}, board {args.board}); "
