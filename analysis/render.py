@@ -8,6 +8,10 @@ pattern image on a rectangle), a stick figure of capsules, and the room (a gradi
 so the board's white margin stands out). Images are RGB uint8 in the sensor's orientation, as
 the phone saves them: what the mirror shows is mirror-reversed.
 
+Cost: one ray per pixel, and `supersample`^2 only on edges (where a neighbour sees another
+surface); `render_over` traces only a window over the empty room's image, so a series of scenes
+(the calibration pairs) pays for the whole image once.
+
 Frames: world = the rig's frame (phone, mm). Pixels: OpenCV (x right, y down, centre of the
 top-left pixel at (0, 0)).
 """
