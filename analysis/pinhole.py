@@ -64,11 +64,49 @@ def pose_from_rt(rotation: np.ndarray, translation: np.ndarray) -> np.ndarray:
     return out
 
 
-def triangulate(p1: np.ndarray, p2: np.ndarray, uv1: np.ndarray, uv2: np.ndarray) -> np.ndarray:
-    """Linear (DLT) triangulation of matched pixels (..., 2) seen by projections P1, P2 (3x4).
+REFINE_ITERATIONS = 3
+"""Gauss-Newton steps after the linear triangulation (each one roughly squares the relative
+error of the estimate; three leave nothing to see in double precision)."""
 
-    Returns points (..., 3) in the frame the projections map from. Vectorised over any leading
-    axes (the Monte Carlo trials and the keypoints); NaN in, NaN out."""
+
+def triangulate(p1: np.ndarray, p2: np.ndarray, uv1: np.ndarray, uv2: np.ndarray) -> np.ndarray:
+    """Triangulation of matched pixels (..., 2) seen by projections P1, P2 (3x4): the linear
+    (DLT) estimate, refined by Gauss-Newton on the reprojection error in both images (the
+    maximum-likelihood point for equal Gaussian noise in the pixels of P1 and P2).
+
+    The DLT alone minimises an algebraic error that depends on the world frame: with the same
+    noisy pixels, points triangulated in a camera's own frame scatter twice as far as in a
+    frame between the cameras (3 px of keypoint noise on the optimized Mi A2); the refined
+    point does not depend on the frame. Returns points (..., 3) in the frame the projections
+    map from. Vectorised over any leading axes (the Monte Carlo trials and the keypoints); NaN
+    in, NaN out."""
+    x = linear_triangulation(p1, p2, uv1, uv2)
+    uv1, uv2 = np.asarray(uv1, float), np.asarray(uv2, float)
+    for _ in range(REFINE_ITERATIONS):
+        jtj = np.zeros((*x.shape[:-1], 3, 3))
+        jtr = np.zeros(x.shape)
+        for p, uv in ((p1, uv1), (p2, uv2)):
+            h = x @ p[:, :3].T + p[:, 3]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                r = uv - h[..., :2] / h[..., 2:3]
+                # d(h_i / h_2)/dX = (P_i - (h_i / h_2) P_2) / h_2, for i = 0, 1
+                jac = (p[None, :2, :3] - (h[..., :2, None] / h[..., 2:3, None]) * p[2, :3]) / (
+                    h[..., 2:3, None]
+                )
+            jtj += np.swapaxes(jac, -1, -2) @ jac
+            jtr += (np.swapaxes(jac, -1, -2) @ r[..., None])[..., 0]
+        ok = np.all(np.isfinite(jtj), axis=(-2, -1)) & (np.abs(np.linalg.det(
+            np.where(np.isfinite(jtj), jtj, 0.0))) > 0)  # fmt: skip
+        safe = np.where(ok[..., None, None], jtj, np.eye(3))
+        step = np.linalg.solve(safe, np.where(ok[..., None], jtr, 0.0)[..., None])[..., 0]
+        x = x + np.where(ok[..., None], step, 0.0)
+    return x
+
+
+def linear_triangulation(
+    p1: np.ndarray, p2: np.ndarray, uv1: np.ndarray, uv2: np.ndarray
+) -> np.ndarray:
+    """Linear (DLT) triangulation, rows normalised (see `triangulate`)."""
     uv1, uv2 = np.asarray(uv1, float), np.asarray(uv2, float)
     rows = np.stack(
         [

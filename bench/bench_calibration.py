@@ -110,6 +110,7 @@ def main() -> None:
             print(f"{profile}: simulate / calibrate {clean['seconds']}", file=sys.stderr)
             noisy = one(str(ROOT / profile), args, args.corner_noise, Path(tmp), clean["truth"])
             print(f"{profile}: noisy calibrate {noisy['seconds'][1]:.0f} s", file=sys.stderr)
+            clean["truth"] = noisy["truth"] = None  # the images: 1.3 GB a profile at full size
             rows.append((profile, clean, noisy))
     print(
         f"scale {args.scale} ({args.pairs} pairs, seed {args.seed}, board {args.board}); "

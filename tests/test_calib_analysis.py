@@ -42,6 +42,36 @@ def test_triangulation_inverts_projection():
                                        np.full((2, 2), np.nan), c2.project(pts[:2]))))  # fmt: skip
 
 
+def test_triangulation_of_noisy_pixels_does_not_depend_on_the_frame():
+    """The same noisy pixels give the same points whether the world is camera 1's frame or a
+    frame 2 m away (reprojection error refined: frame-invariant); the linear estimate alone
+    does not (its algebraic error depends on the frame), and it reprojects worse."""
+    from analysis.pinhole import linear_triangulation
+
+    c1, c2 = _pair()
+    rng = np.random.default_rng(2)
+    pts = rng.uniform([-500, -400, 1500], [500, 400, 4000], (200, 3))
+    uv1 = c1.project(pts) + rng.normal(0, 3.0, (200, 2))
+    uv2 = c2.project(pts) + rng.normal(0, 3.0, (200, 2))
+    moved = pose_from_rt(rotation_about(np.array([1.0, 0, 0]), 0.4), np.array([0, 2000.0, 0]))
+    cams_moved = [Camera(c.k, moved @ c.camera2world, 640, 480) for c in (c1, c2)]
+    here = triangulate(c1.projection(), c2.projection(), uv1, uv2)
+    there = triangulate(cams_moved[0].projection(), cams_moved[1].projection(), uv1, uv2)
+    back = (here @ moved[:3, :3].T) + moved[:3, 3]
+    assert np.abs(there - back).max() < 1e-6 * 4000
+
+    def reproj(x, a, b):
+        return np.mean(np.linalg.norm(a.project(x) - uv1, axis=1) ** 2
+                       + np.linalg.norm(b.project(x) - uv2, axis=1) ** 2)  # fmt: skip
+
+    lin_here = linear_triangulation(c1.projection(), c2.projection(), uv1, uv2)
+    lin_there = linear_triangulation(
+        cams_moved[0].projection(), cams_moved[1].projection(), uv1, uv2
+    )
+    assert np.abs(lin_there - (lin_here @ moved[:3, :3].T + moved[:3, 3])).max() > 1.0
+    assert reproj(here, c1, c2) < reproj(lin_here, c1, c2)
+
+
 def test_flip_is_an_involution():
     uv = np.array([[0.0, 1.0], [639.0, 5.0], [100.25, 3.0]])
     assert np.allclose(flip_x(flip_x(uv, 640), 640), uv)

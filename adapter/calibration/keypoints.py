@@ -60,7 +60,7 @@ def read_keypoints(path: Path) -> tuple[str, tuple, np.ndarray]:
     return layout, names, pts
 
 
-def _normalised(cal: StoredCalibration, cam: str, px: np.ndarray) -> np.ndarray:
+def _undistorted(cal: StoredCalibration, cam: str, px: np.ndarray) -> np.ndarray:
     import cv2
 
     w = cal.sizes[cam][0]
@@ -68,7 +68,10 @@ def _normalised(cal: StoredCalibration, cam: str, px: np.ndarray) -> np.ndarray:
     if cal.flips[cam] == 1:
         flipped[:, 1] = (cal.sizes[cam][1] - 1) - flipped[:, 1]
     n = cv2.undistortPoints(
-        np.ascontiguousarray(flipped, np.float64).reshape(-1, 1, 2), cal.k[cam], cal.d[cam]
+        np.ascontiguousarray(flipped, np.float64).reshape(-1, 1, 2),
+        cal.k[cam],
+        cal.d[cam],
+        P=cal.k[cam],  # undistorted pixels: the triangulation weighs pixels alike
     )
     return n.reshape(-1, 2)
 
@@ -86,10 +89,10 @@ def measure(
     """measure.json's numbers: per keypoint its 3D point (or null under the threshold in either
     view), per segment its length and predicted uncertainty (cm)."""
     ok = (front[:, 2] >= threshold) & (back[:, 2] >= threshold)
-    n1 = _normalised(cal, "back", back[:, :2])
-    n2 = _normalised(cal, "front", front[:, :2])
-    p1 = np.hstack([np.eye(3), np.zeros((3, 1))])
-    p2 = np.hstack([cal.rotation, cal.translation_mm.reshape(3, 1)])
+    n1 = _undistorted(cal, "back", back[:, :2])
+    n2 = _undistorted(cal, "front", front[:, :2])
+    p1 = cal.k["back"] @ np.hstack([np.eye(3), np.zeros((3, 1))])
+    p2 = cal.k["front"] @ np.hstack([cal.rotation, cal.translation_mm.reshape(3, 1)])
     xyz = triangulate(p1, p2, n1, n2)
     xyz[~ok] = np.nan
     # Uncertainty: the undistorted pinhole cameras of the calibration, camera 1 at the origin.

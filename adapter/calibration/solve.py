@@ -150,10 +150,12 @@ def plane_distances(
     mean distance from the board's plane (mm)."""
     import cv2
 
-    n1 = cv2.undistortPoints(_f32(px1).reshape(-1, 1, 2), cal.k["back"], cal.d["back"])
-    n2 = cv2.undistortPoints(_f32(px2).reshape(-1, 1, 2), cal.k["front"], cal.d["front"])
-    p1 = np.hstack([np.eye(3), np.zeros((3, 1))])
-    p2 = np.hstack([cal.rotation, cal.translation_mm.reshape(3, 1)])
+    # undistorted pixels, so the triangulation weighs the two cameras' pixels alike
+    k1, k2 = cal.k["back"], cal.k["front"]
+    n1 = cv2.undistortPoints(_f32(px1).reshape(-1, 1, 2), k1, cal.d["back"], P=k1)
+    n2 = cv2.undistortPoints(_f32(px2).reshape(-1, 1, 2), k2, cal.d["front"], P=k2)
+    p1 = k1 @ np.hstack([np.eye(3), np.zeros((3, 1))])
+    p2 = k2 @ np.hstack([cal.rotation, cal.translation_mm.reshape(3, 1)])
     xyz = triangulate(p1, p2, n1.reshape(-1, 2).astype(float), n2.reshape(-1, 2).astype(float))
     ideal = (r_board @ obj.T).T + t_board
     diff = np.abs(xyz - ideal)
