@@ -6,8 +6,12 @@ draws the adapter), calibrate noise-free and with a stated corner noise, triangu
 figure's true keypoints with a stated keypoint noise, and print one table side by side with the
 paper's (Table I, Table II, its 1.23 px and 5.4 cm).
 
-    python bench/bench_calibration.py --scale 1 --pairs 14          # full size (slow)
-    python bench/bench_calibration.py --scale 0.25 --pairs 14       # the RESULTS.md figures
+    python bench/bench_calibration.py --scale 1 --pairs 14 --cad --corner-noise 0.87 \
+        --keypoint-noise 3      # the RESULTS.md figures: full size, 7.5 min of CPU
+    python bench/bench_calibration.py --scale 0.25 --pairs 14      # a quarter size, quicker
+
+0.87 px of corner noise per coordinate gives the paper's 1.23 px rms (OpenCV's rms is over both
+coordinates: 0.87 sqrt 2); 3 px of keypoint noise is `analyze`'s default.
 """
 
 from __future__ import annotations
