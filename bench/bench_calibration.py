@@ -6,8 +6,12 @@ draws the adapter), calibrate noise-free and with a stated corner noise, triangu
 figure's true keypoints with a stated keypoint noise, and print one table side by side with the
 paper's (Table I, Table II, its 1.23 px and 5.4 cm).
 
-    python bench/bench_calibration.py --scale 1 --pairs 14          # full size (slow)
-    python bench/bench_calibration.py --scale 0.25 --pairs 14       # the RESULTS.md figures
+    python bench/bench_calibration.py --scale 1 --pairs 14 --cad --corner-noise 0.87 \
+        --keypoint-noise 3      # the RESULTS.md figures: full size, 7.5 min of CPU
+    python bench/bench_calibration.py --scale 0.25 --pairs 14      # a quarter size, quicker
+
+0.87 px of corner noise per coordinate gives the paper's 1.23 px rms (OpenCV's rms is over both
+coordinates: 0.87 sqrt 2); 3 px of keypoint noise is `analyze`'s default.
 """
 
 from __future__ import annotations
@@ -107,7 +111,10 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         for profile in ("phones/mi_a2.yaml", "phones/mi_a2_optimized.yaml"):
             clean = one(str(ROOT / profile), args, 0.0, Path(tmp))
+            print(f"{profile}: simulate / calibrate {clean['seconds']}", file=sys.stderr)
             noisy = one(str(ROOT / profile), args, args.corner_noise, Path(tmp), clean["truth"])
+            print(f"{profile}: noisy calibrate {noisy['seconds'][1]:.0f} s", file=sys.stderr)
+            clean["truth"] = noisy["truth"] = None  # the images: 1.3 GB a profile at full size
             rows.append((profile, clean, noisy))
     print(
         f"scale {args.scale} ({args.pairs} pairs, seed {args.seed}, board {args.board}); "

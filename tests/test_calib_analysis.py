@@ -22,6 +22,8 @@ from analysis.measurement_error import segment_errors
 from analysis.pinhole import Camera, flip_x, pose_from_rt, rotation_about, triangulate
 from tests.conftest import MI_A2, ROOT
 
+MI_A2_OPTIMIZED = ROOT / "phones" / "mi_a2_optimized.yaml"
+
 
 def _pair():
     k = np.array([[800.0, 0, 320], [0, 800.0, 240], [0, 0, 1]])
@@ -38,6 +40,36 @@ def test_triangulation_inverts_projection():
     assert np.allclose(got, pts, atol=1e-6 * 4000)
     assert np.all(np.isnan(triangulate(c1.projection(), c2.projection(),
                                        np.full((2, 2), np.nan), c2.project(pts[:2]))))  # fmt: skip
+
+
+def test_triangulation_of_noisy_pixels_does_not_depend_on_the_frame():
+    """The same noisy pixels give the same points whether the world is camera 1's frame or a
+    frame 2 m away (reprojection error refined: frame-invariant); the linear estimate alone
+    does not (its algebraic error depends on the frame), and it reprojects worse."""
+    from analysis.pinhole import linear_triangulation
+
+    c1, c2 = _pair()
+    rng = np.random.default_rng(2)
+    pts = rng.uniform([-500, -400, 1500], [500, 400, 4000], (200, 3))
+    uv1 = c1.project(pts) + rng.normal(0, 3.0, (200, 2))
+    uv2 = c2.project(pts) + rng.normal(0, 3.0, (200, 2))
+    moved = pose_from_rt(rotation_about(np.array([1.0, 0, 0]), 0.4), np.array([0, 2000.0, 0]))
+    cams_moved = [Camera(c.k, moved @ c.camera2world, 640, 480) for c in (c1, c2)]
+    here = triangulate(c1.projection(), c2.projection(), uv1, uv2)
+    there = triangulate(cams_moved[0].projection(), cams_moved[1].projection(), uv1, uv2)
+    back = (here @ moved[:3, :3].T) + moved[:3, 3]
+    assert np.abs(there - back).max() < 1e-6 * 4000
+
+    def reproj(x, a, b):
+        return np.mean(np.linalg.norm(a.project(x) - uv1, axis=1) ** 2
+                       + np.linalg.norm(b.project(x) - uv2, axis=1) ** 2)  # fmt: skip
+
+    lin_here = linear_triangulation(c1.projection(), c2.projection(), uv1, uv2)
+    lin_there = linear_triangulation(
+        cams_moved[0].projection(), cams_moved[1].projection(), uv1, uv2
+    )
+    assert np.abs(lin_there - (lin_here @ moved[:3, :3].T + moved[:3, 3])).max() > 1.0
+    assert reproj(here, c1, c2) < reproj(lin_here, c1, c2)
 
 
 def test_flip_is_an_involution():
@@ -115,6 +147,42 @@ def test_analyze_gives_the_predicted_error(tmp_path):
     pred = data["predicted_measurement_error"]
     assert set(pred["at"]) == {"d_min", "working_distance"}
     assert pred["at"]["working_distance"]["distance_m"] == 5.0
+
+
+def test_analyze_takes_the_keypoint_noise(tmp_path):
+    """The option reaches the prediction and is recorded: three times the noise gives between
+    three and nine times the error (the spread grows with the noise, the bias with its
+    square)."""
+    import json
+
+    from tests.conftest import run_cli
+
+    r = run_cli(
+        "analyze", str(MI_A2_OPTIMIZED), "--no-plots", "--keypoint-noise-px", "1",
+        "--out", str(tmp_path),
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr
+    assert "predicted body-length error (1 px keypoint noise" in r.stdout
+    pred = json.loads((tmp_path / "mi_a2_optimized.analysis" / "analysis.json").read_text())[
+        "predicted_measurement_error"
+    ]
+    assert pred["keypoint_noise_px"] == 1.0
+    design = resolve(load_profile(str(MI_A2_OPTIMIZED), []))
+    default = predicted_errors(design, trials=pred["trials"])
+    assert default["keypoint_noise_px"] == 3.0
+    for at in ("d_min", "working_distance"):
+        ratio = default["at"][at]["mean_abs_cm"] / pred["at"][at]["mean_abs_cm"]
+        assert 2.7 < ratio < 9.0, (at, ratio)
+
+
+@pytest.mark.parametrize("value", ["-1", "101", "nan"])
+def test_analyze_refuses_a_bad_keypoint_noise(tmp_path, value):
+    from tests.conftest import run_cli
+
+    r = run_cli("analyze", str(MI_A2), "--keypoint-noise-px", value, "--out", str(tmp_path))
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.startswith("--keypoint-noise-px") and "Traceback" not in r.stderr
+    assert not any(tmp_path.iterdir())
 
 
 def test_report_section_of_the_predicted_error():
