@@ -144,6 +144,7 @@ class ResolvedDesign:
     body_thickness_mm: float
     body_corner_radius_mm: float
     case_thickness_mm: float
+    phone_mass_g: float | None
     screen_top_bezel_mm: float | None
     screen_y_mm: tuple[float, float]  # the screen's span along y (below the top bezel)
     keep_out: tuple[KeepOutDesign, ...]
@@ -312,6 +313,7 @@ def resolve(loaded: LoadedProfile) -> ResolvedDesign:
         body_thickness_mm=body.thickness_mm,
         body_corner_radius_mm=body.corner_radius_mm,
         case_thickness_mm=p.phone.case_thickness_mm,
+        phone_mass_g=p.phone.mass_g,
         screen_top_bezel_mm=p.phone.screen_top_bezel_mm,
         screen_y_mm=screen_y,
         keep_out=tuple(keep),

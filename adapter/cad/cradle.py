@@ -40,6 +40,7 @@ from adapter.cad.geom import (
 )
 from adapter.cad.phone_seat import lead_in_cutter, relief_box, seat_domes, strip_box, tongue_cutters
 from adapter.cad.rail import rail_solids
+from adapter.cad.tripod import tripod_adds, tripod_cutters
 from adapter.design import CAMERA_NAMES
 from adapter.sizing.cradle import TRACE_LINE_PITCH
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, PartDims, TraceLabel
@@ -104,6 +105,9 @@ def build_cradle(dims: PartDims) -> Solid:
     )
     boss, clamp_cut = clamp_solids(c.clamp, clamp2phone)
     adds.append(boss)
+    if c.tripod is not None:
+        adds += tripod_adds(c.tripod)
+        cuts += tripod_cutters(c.tripod)
     solid = fuse_all(outer, adds, "cradle body")
     cavity = _rounded_slab(
         2 * c.inner_half_x_mm,

@@ -13,7 +13,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from pydantic.json_schema import JsonDict
 from pydantic_core import PydanticUndefined
 
-UNIT_SUFFIXES = ("_mm", "_deg", "_m", "_px", "_pct", "_g_cm3")
+UNIT_SUFFIXES = ("_mm", "_deg", "_m", "_px", "_pct", "_g_cm3", "_g")
 
 
 class Strict(BaseModel):

@@ -73,6 +73,14 @@ class Phone(Strict):
         reason="the cradle locates on the bare body (a case's own play would let the phone "
         "rock); give the case's wall thickness to keep a thin case on.",
     )
+    mass_g: float | None = quantity(
+        "The phone's mass, for the rig's centre of mass over the tripod socket.",
+        gt=20,
+        le=1000,
+        default=None,
+        reason="most profiles do not weigh the phone: the body's volume at 2.0 g/cm^3 (the "
+        "library phones' published masses give 1.9-2.2) places the centre within a few mm.",
+    )
     screen_top_bezel_mm: float | None = quantity(
         "Distance from the top edge to the top of the screen, when the front camera sits in a "
         "bezel above the screen (the cradle may cover the bezel freely, the screen below it "

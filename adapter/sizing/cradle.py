@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -13,6 +14,9 @@ from adapter.design import CameraName, ResolvedDesign
 from adapter.sizing.arm import ClampDims
 from adapter.sizing.base import fail as _fail
 from adapter.sizing.seat import PhoneSeat
+
+if TYPE_CHECKING:
+    from adapter.sizing.tripod import TripodDims
 
 KEEP_OUT_MARGIN_MM = 1.0
 """Extra room each side of a keep-out zone (button, port) so a finger or plug reaches it."""
@@ -136,6 +140,7 @@ class CradleDims:
     genus: int
     label: TraceLabel | None = None
     seat: PhoneSeat | None = None
+    tripod: TripodDims | None = None  # the tripod mount fused to the bed-side edge
 
 
 def view_cut_start(d: ResolvedDesign, name: CameraName, z_out: float) -> float:

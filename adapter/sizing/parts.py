@@ -15,7 +15,7 @@ Frames (mm):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -63,6 +63,7 @@ from adapter.sizing.seat import (
     place_tongue,
     seat_avoid,
 )
+from adapter.sizing.tripod import tripod_dims
 
 
 @dataclass(frozen=True)
@@ -327,4 +328,6 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         label=trace_label(d, half_x, half_z, outer_y, outer_r, end_cuts),
         seat=seat,
     )
+    tripod = tripod_dims(d, cradle, arms)
+    cradle = replace(cradle, genus=cradle.genus + tripod.genus, tripod=tripod)
     return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)
