@@ -33,6 +33,7 @@ from adapter.gate.phone_seat import relieved_meshes, seat_checks
 from adapter.gate.poses import PoseReading, built_rig
 from adapter.gate.slider import slider_checks
 from adapter.gate.structure import structure_checks
+from adapter.gate.tripod import tripod_checks
 from adapter.optics import subject_direction
 from adapter.structure.model import StructureResult
 from analysis import model
@@ -265,6 +266,7 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
     t0 = time.perf_counter()
     checks += mount_checks(built)
     checks += slider_checks(built)
+    checks += tripod_checks(built)
     seconds["mirror-mount"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()

@@ -279,7 +279,7 @@ def tripod_dims(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> T
     cam = d.cameras["back"]
 
     af = TRIPOD_NUT_ACROSS_FLATS_MM + TRIPOD_NUT_CLEARANCE_MM
-    corner = af / math.sqrt(3)
+    corner = af / math.sqrt(3)  # the pocket's circumradius: centre to a corner
     slot_t = TRIPOD_NUT_THICKNESS_MM + TRIPOD_NUT_CLEARANCE_MM
     wall = TRIPOD_NUT_WALL_MM
     height = max(TRIPOD_FLOOR_MM + slot_t, TRIPOD_SCREW_REACH_MM) + wall
@@ -320,7 +320,7 @@ def tripod_dims(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> T
     # the foot stays below the back carriage along y: the carriage leaves its rail down its
     # free end, and the rail's web runs to the bed face beside it (the slot would cut it)
     y_max = y_car - half_y
-    x_lim = x_bed - bed * (corner / 2 + wall)  # a wall on the bed side of the nut
+    x_lim = x_bed - bed * (corner + wall)  # a wall between the nut's corner and the bed
     frame = tripod_frame(up, np.zeros(3))
     masses: list[MassPoint] = list(base)
     for _ in range(4):  # the mount's own mass moves the centre a little: iterate
@@ -335,7 +335,7 @@ def tripod_dims(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> T
         web_yz = _web_outline(c, y_top, socket, half_y, float(foot_c[2]))
         area, (wy, wz) = _polygon_area_centroid(web_yz)
         rho = d.printer.filament_density_g_cm3 * 1e-3
-        foot_len = abs(x_bed - socket[0]) + corner / 2 + wall
+        foot_len = abs(x_bed - socket[0]) + corner + wall
         masses = [
             *base,
             MassPoint("tripod web", area * web_w * rho, ((web_x[0] + web_x[1]) / 2, wy, wz)),
@@ -350,7 +350,7 @@ def tripod_dims(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> T
     # the bed side of the foot runs past the bed plane (cut there by the builder when tilted)
     x_bed_t = float((np.linalg.inv(frame) @ np.array([x_bed, 0.0, 0.0, 1.0]))[0])
     lean = abs(float(frame[2, 0])) * height + ov
-    x_in = slot_dir * (corner / 2 + wall)
+    x_in = slot_dir * (corner + wall)
     x_out = x_bed_t - slot_dir * lean
     return TripodDims(
         up=tuple(float(v) for v in up),
