@@ -432,40 +432,25 @@ def test_rounded_rectangle_handles_fully_rounded_ends(w, h, r, area):
 
 
 def test_cradle_carries_its_debossed_label(built):
-    """The profile name and digest are debossed on the end wall: a blind cut, no deeper than
-    leaves the wall's floor, only within the label's band on the end wall's outer face."""
+    """The profile's digest (and name where it fits) is debossed into the tripod web's inner
+    face (the cradle's top face as it prints): a blind cut `depth_mm` deep, only within the
+    label's box on that face."""
     import dataclasses
 
     from adapter.cad.cradle import build_cradle
-    from adapter.sizing.cradle import TRACE_DEPTH_MM, TRACE_MIN_WALL_LEFT_MM
-    from adapter.sizing.parts import TRACE_LABEL_ON
 
     c = built.dims.cradle
     lab = c.label
-    if not TRACE_LABEL_ON or c.wall_mm - TRACE_DEPTH_MM < TRACE_MIN_WALL_LEFT_MM:
-        assert lab is None
-        return
-    if lab is None:
-        pytest.skip("no stretch of the end wall fits the label at the smallest font")
-    assert " ".join(lab.lines) == f"{built.design.name} {built.design.profile_digest[:8]}"
-    assert c.wall_mm - lab.depth_mm >= TRACE_MIN_WALL_LEFT_MM
+    assert lab is not None
+    assert built.design.profile_digest[:8] in " ".join(lab.lines)
     plain = build_cradle(dataclasses.replace(built.dims, cradle=dataclasses.replace(c, label=None)))
     removed = plain.volume - built.cradle.volume
-    assert 0 < removed < lab.max_width_mm * lab.font_mm * 2 * len(lab.lines) * lab.depth_mm
-    # everything removed lies in the label's slab on the end wall's outer face
+    y0, z0, y1, z1 = lab.box_mm
+    assert 0 < removed < (y1 - y0) * (z1 - z0) * lab.depth_mm
+    # everything removed lies in the label's slab under the web's inner face
+    xs = sorted((lab.face_x_mm - lab.into_x * 0.01, lab.face_x_mm + lab.into_x * lab.depth_mm))
     band = trimesh.creation.box(
-        bounds=[
-            (
-                lab.x_centre_mm - lab.max_width_mm / 2 - 0.1,
-                lab.y_face_mm - lab.depth_mm - 0.01,
-                lab.z_centre_mm - lab.font_mm * len(lab.lines),
-            ),
-            (
-                lab.x_centre_mm + lab.max_width_mm / 2 + 0.1,
-                lab.y_face_mm + 0.01,
-                lab.z_centre_mm + lab.font_mm * len(lab.lines),
-            ),
-        ]
+        bounds=[(xs[0] - 0.01, y0 - 0.1, z0 - 0.1), (xs[1] + 0.01, y1 + 0.1, z1 + 0.1)]
     )
     from adapter.cad.export import tessellate
 

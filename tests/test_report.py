@@ -143,6 +143,8 @@ def test_shopping_list_says_what_each_item_is_for(build):
     assert "first surface mirror 30 x 30 mm" in items[0]["search"]
     screws = sum(x["count"] for x in facts["maker"]["screws"])
     assert screws == facts["bom"]["screws"]["count"] == 3
+    assert facts["bom"]["tripod_nut"]["count"] == 1
+    assert any('1/4"-20' in x["item"] and "tripod" in x["for"] for x in items)
     times = facts["maker"]["print_time"]
     assert set(times["minutes"]) == set(facts["parts"]) and "estimate" in times["source"]
 

@@ -69,11 +69,19 @@ def test_keep_outs_cutting_a_plate_loose_is_a_profile_error():
     ],
 )
 def test_library_phones_get_a_readable_label(phone):
-    """The six library phones' end walls take the traceability label at a printable size."""
-    from adapter.sizing.cradle import TRACE_FONT_MM, TRACE_MIN_FONT_MM
+    """The six library phones' tripod webs take the traceability label (the digest at least)
+    at the font whose strokes are two nozzle widths, inside the web's inner face."""
+    from adapter.sizing.label import BOLD_STROKE_PER_EM, LABEL_DEPTH_MM
 
     d = resolve(load_profile(ROOT / "phones" / f"{phone}.yaml"))
-    lab = resolve_dims(d).cradle.label
+    c = resolve_dims(d).cradle
+    lab = c.label
     assert lab is not None
-    assert " ".join(lab.lines) == f"{d.name} {d.profile_digest[:8]}"
-    assert TRACE_MIN_FONT_MM <= lab.font_mm <= TRACE_FONT_MM
+    assert lab.lines[-1].split()[-1] == d.profile_digest[:8]
+    assert BOLD_STROKE_PER_EM * lab.font_mm == pytest.approx(2 * d.printer.nozzle_mm)
+    assert lab.depth_mm == LABEL_DEPTH_MM >= 0.6
+    t = c.tripod
+    assert lab.face_x_mm in t.web_x_mm
+    ys, zs = [p[0] for p in t.web_yz_mm], [p[1] for p in t.web_yz_mm]
+    y0, z0, y1, z1 = lab.box_mm
+    assert min(ys) < y0 < y1 < max(ys) and min(zs) < z0 < z1 < max(zs)

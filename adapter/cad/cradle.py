@@ -20,12 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 from build123d import (
-    Compound,
-    Plane,
     Pos,
-    Shape,
     Solid,
-    Text,
     extrude,
 )
 
@@ -35,15 +31,14 @@ from adapter.cad.geom import (
     cut_all,
     frame,
     fuse_all,
-    native_stderr_silenced,
     rounded_rectangle,
 )
+from adapter.cad.label import label_cutter
 from adapter.cad.phone_seat import lead_in_cutter, relief_box, seat_domes, strip_box, tongue_cutters
 from adapter.cad.rail import rail_solids
 from adapter.cad.tripod import tripod_adds, tripod_cutters
 from adapter.design import CAMERA_NAMES
-from adapter.sizing.cradle import TRACE_LINE_PITCH
-from adapter.sizing.parts import CUTTER_OVERLAP_MM, PartDims, TraceLabel
+from adapter.sizing.parts import PartDims
 from adapter.sizing.seat import PhoneSeat
 
 VIEW_CUT_SIZE_MM = 1000.0
@@ -55,29 +50,6 @@ def _rounded_slab(width: float, y0: float, y1: float, radius: float, z0: float, 
     h = y1 - y0
     shape = rounded_rectangle(width, h, radius)
     return Pos(0, (y0 + y1) / 2, z0) * extrude(shape, amount=z1 - z0)
-
-
-def label_cutter(lab: TraceLabel) -> Shape:
-    """The debossed label's cutter: text on the end wall's outer face, read from outside (+z up),
-    `depth_mm` deep (and out past the face), shrunk to fit `max_width_mm`."""
-    font = lab.font_mm
-    with native_stderr_silenced():  # fontconfig starts on the first text
-        width = max(Text(t, font_size=font).bounding_box().size.X for t in lab.lines)
-    if width > lab.max_width_mm:
-        font *= lab.max_width_mm / width
-    pitch = font * TRACE_LINE_PITCH
-    texts = [
-        Pos(0, ((len(lab.lines) - 1) / 2 - i) * pitch) * Text(t, font_size=font)
-        for i, t in enumerate(lab.lines)
-    ]
-    face = Plane(
-        origin=(lab.x_centre_mm, lab.y_face_mm - lab.depth_mm, lab.z_centre_mm),
-        x_dir=(-1, 0, 0),
-        z_dir=(0, 1, 0),
-    )
-    return face * Compound(
-        children=[extrude(t, amount=lab.depth_mm + CUTTER_OVERLAP_MM) for t in texts]
-    )
 
 
 def build_cradle(dims: PartDims) -> Solid:

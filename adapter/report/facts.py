@@ -91,8 +91,21 @@ def stereo_facts(design: ResolvedDesign, views) -> tuple[dict, object]:
     return facts, pair
 
 
+def tripod_nut_item() -> dict:
+    """The tripod socket's nut (`adapter.sizing.tripod`)."""
+    from adapter.sizing.tripod import TRIPOD_NUT_ACROSS_FLATS_MM, TRIPOD_NUT_THICKNESS_MM
+
+    return {
+        "item": '1/4"-20 UNC hex nut (ASME B18.2.2)',
+        "count": 1,
+        "size": f'7/16" ({TRIPOD_NUT_ACROSS_FLATS_MM:g} mm) across flats, '
+        f'7/32" ({TRIPOD_NUT_THICKNESS_MM:g} mm) thick',
+    }
+
+
 def bom(design: ResolvedDesign, volumes_mm3: dict[str, float]) -> dict:
-    """Bill of materials: mirrors, screws and nuts or inserts, filament per part."""
+    """Bill of materials: mirrors, screws and nuts or inserts, the tripod nut, filament per
+    part."""
     m = design.mirror_stock
     f = design.fasteners
     clamps = 3  # two slider clamps and the phone clamp
@@ -123,6 +136,7 @@ def bom(design: ResolvedDesign, volumes_mm3: dict[str, float]) -> dict:
             "size": f"head {f.screw_head_diameter_mm:g} mm",
         },
         "nuts_or_inserts": holder,
+        "tripod_nut": tripod_nut_item(),
         "filament_g": filament,
         "filament_total_g": round(sum(filament.values()), 2),
         "filament_density_g_cm3": density,

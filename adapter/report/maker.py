@@ -143,7 +143,9 @@ def assembly_steps(facts: dict, figures: dict[str, Figure]) -> Section:
             2,
             "Fit the nuts or inserts",
             f"{holder}. There is one clamp per arm and one phone clamp in the cradle's side "
-            f"wall ({where}).",
+            f'wall ({where}). Slide the 1/4"-20 nut flat into the slot in the end of the foot '
+            "under the cradle, flats first, until it sits over the round hole in the foot's "
+            "bottom: the tripod's screw goes into it from below.",
             figures.get("step_screws"),
         ),
         Step(
@@ -185,7 +187,9 @@ def assembly_steps(facts: dict, figures: dict[str, Figure]) -> Section:
             f"Move each arm until its edge lines up with the long zero tick on its rail (the "
             f"design b_m {s['design_b_m_mm']:g} mm), then tighten its clamp screw. The other "
             f"ticks are {s['tick_pitch_mm']:g} mm apart; see the next section for what moving "
-            "off the mark changes.",
+            "off the mark changes. On a tripod, screw the head's 1/4\" screw into the "
+            "socket in the foot until the head's plate presses the foot's flat bottom: the "
+            "phone lies screen up and level, the rig's weight over the screw.",
             figures.get("assembly"),
         ),
     ]

@@ -116,6 +116,12 @@ def shopping(design: ResolvedDesign, bom: dict) -> list[dict]:
             "search": ["M3 hex nut ISO 4032"] if f.clamp == "nut" else ["M3 heat set insert brass"],
         },
         {
+            **bom["tripod_nut"],
+            "for": "the tripod socket: it slides into the slot in the foot under the phone",
+            "tolerance": "a plain (finished) hex nut; a thin jam nut holds fewer threads",
+            "search": ['1/4"-20 hex nut steel', "1/4 inch UNC camera tripod nut"],
+        },
+        {
             "item": "PLA filament",
             "count": 1,
             "size": f"{bom['filament_total_g']:.0f} g (solid; less with infill)",

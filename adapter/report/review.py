@@ -194,7 +194,7 @@ def _bom(facts: dict) -> Section:
     b = facts["bom"]
     rows = tuple(
         (x["item"], str(x["count"]), x["size"])
-        for x in (b["mirrors"], b["screws"], b["nuts_or_inserts"])
+        for x in (b["mirrors"], b["screws"], b["nuts_or_inserts"], b["tripod_nut"])
     )
     rows += (
         (

@@ -1,5 +1,6 @@
 """Derived sizes of the cradle (phone frame): windows, the cut-back for the reflected views,
-keep-out cuts, the phone clamp's place, and the designed genus. Pure arithmetic; raises
+keep-out cuts, the phone clamp's place, and the designed genus (the tripod mount and the label
+are sized in `adapter.sizing.tripod` and `adapter.sizing.label`). Pure arithmetic; raises
 ProfileError."""
 
 from __future__ import annotations
@@ -16,84 +17,11 @@ from adapter.sizing.base import fail as _fail
 from adapter.sizing.seat import PhoneSeat
 
 if TYPE_CHECKING:
+    from adapter.sizing.label import LabelDims
     from adapter.sizing.tripod import TripodDims
 
 KEEP_OUT_MARGIN_MM = 1.0
 """Extra room each side of a keep-out zone (button, port) so a finger or plug reaches it."""
-TRACE_LABEL_ON = True
-"""Deboss the profile's name and the first 8 hex digits of its digest on the cradle's end wall,
-so a printed adapter says which profile (and which version of it) made it. A named constant, not
-a profile field: the schema is not this module's to change. A deboss adds no material, so it
-can never reach into a view, and a blind cut does not change the genus."""
-TRACE_DEPTH_MM = 0.4
-"""Depth of the deboss: two 0.2 mm layers' worth in a vertical wall, readable by eye."""
-TRACE_MIN_WALL_LEFT_MM = 1.2
-"""Wall left behind the deboss: the FDM wall floor (fabrication notes); thinner walls get none."""
-TRACE_FONT_MM = 4.0
-"""Cap height of the label: readable on a phone-thin end wall."""
-TRACE_MIN_FONT_MM = 2.0
-"""Smallest font worth printing with a 0.4 mm nozzle; a label that only fits smaller is left off."""
-TRACE_ADVANCE_PER_FONT = 0.6
-"""Average advance of one character per unit of font size (the CAD kernel's default sans font
-measures about 0.55): the label's font is shrunk until the text fits its stretch."""
-TRACE_LINE_PITCH = 1.3
-"""Line pitch per unit of font size when the label takes two lines (name, then digest)."""
-TRACE_EDGE_MARGIN_MM = 1.0
-"""Plain wall kept round the label (to the rounded corners, keep-out cuts and face planes)."""
-
-
-@dataclass(frozen=True)
-class TraceLabel:
-    """Debossed text on the end wall's outer face (y = `y_face_mm`, facing +y), read from
-    outside with +z up: one or two lines centred at (x_centre, z_centre), at most
-    `max_width_mm` long."""
-
-    lines: tuple[str, ...]
-    x_centre_mm: float
-    z_centre_mm: float
-    max_width_mm: float
-    font_mm: float
-    y_face_mm: float
-    depth_mm: float
-
-
-def trace_label(
-    d: ResolvedDesign,
-    half_x: float,
-    half_z: float,
-    outer_y: float,
-    outer_r: float,
-    end_cuts: list[tuple[float, float]],
-) -> TraceLabel | None:
-    """The label's place on the end wall: the longest stretch between the rounded corners that
-    no keep-out cut on the end crosses, within the side band |z| < half_z (the end wall is
-    there whatever the view cut-backs take). None when off, too thin or too cramped."""
-    w = d.wall_thickness_mm
-    if not TRACE_LABEL_ON or w - TRACE_DEPTH_MM < TRACE_MIN_WALL_LEFT_MM:
-        return None
-    m = TRACE_EDGE_MARGIN_MM
-    flat = half_x + w - outer_r - m
-    free, x = [], -flat
-    for a, b in sorted(end_cuts):
-        if a - m > x:
-            free.append((x, min(a - m, flat)))
-        x = max(x, b + m)
-    if x < flat:
-        free.append((x, flat))
-    if not free:
-        return None
-    lo, hi = max(free, key=lambda ab: ab[1] - ab[0])
-    band = 2 * (half_z - m)
-    for lines in ((f"{d.name} {d.profile_digest[:8]}",), (d.name, d.profile_digest[:8])):
-        longest = max(len(t) for t in lines)
-        font = min(
-            TRACE_FONT_MM,
-            band / (TRACE_LINE_PITCH * len(lines)),
-            (hi - lo) / (TRACE_ADVANCE_PER_FONT * longest),
-        )
-        if font >= TRACE_MIN_FONT_MM:
-            return TraceLabel(lines, (lo + hi) / 2, 0.0, hi - lo, font, outer_y, TRACE_DEPTH_MM)
-    return None
 
 
 @dataclass(frozen=True)
@@ -138,7 +66,7 @@ class CradleDims:
     clamp_y_mm: float
     clamp_z_mm: float  # the screw axis off the phone's mid-plane (see `place_phone_clamp`)
     genus: int
-    label: TraceLabel | None = None
+    label: LabelDims | None = None  # on the tripod web (`adapter.sizing.label`)
     seat: PhoneSeat | None = None
     tripod: TripodDims | None = None  # the tripod mount fused to the bed-side edge
 

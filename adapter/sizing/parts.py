@@ -42,18 +42,16 @@ from adapter.sizing.base import fail as _fail
 from adapter.sizing.cradle import (  # noqa: F401  (re-exported)
     CLAMP_MAX_OFFSET_FRACTION,
     KEEP_OUT_MARGIN_MM,
-    TRACE_LABEL_ON,
     Box3,
     ClampPlace,
     CradleDims,
-    TraceLabel,
     ViewCut,
     check_end_attached,
     check_plates_attached,
     place_phone_clamp,
-    trace_label,
     view_cut_start,
 )
+from adapter.sizing.label import label_dims
 from adapter.sizing.plate_cuts import link_strips, screen_relief
 from adapter.sizing.seat import (
     LEAD_IN_MM,
@@ -257,7 +255,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
                 )
             )
 
-    cuts, gaps, end_cuts = [], [], []
+    cuts, gaps = [], []
     side_links: list[tuple[str, CameraName, float]] = []
     for i, zone in enumerate(d.keep_out):
         key = f"keep-out-{i}"
@@ -289,7 +287,6 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
             gaps.append(("end", a, b))
             # from deep enough to follow the wall round a rounded corner
             cuts.append(Box3((a, c - max(ov, r), z0), (b, outer_y + ov, z1)))
-            end_cuts.append((a, b))
     check_plates_attached(d, gaps, steps, length, w)
     plate_z = {
         "back": (-(half_z + plate_t["back"]), -half_z),
@@ -325,9 +322,9 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         clamp_y_mm=clamp_y,
         clamp_z_mm=place.z_mm,
         genus=genus,
-        label=trace_label(d, half_x, half_z, outer_y, outer_r, end_cuts),
         seat=seat,
     )
     tripod = tripod_dims(d, cradle, arms)
-    cradle = replace(cradle, genus=cradle.genus + tripod.genus, tripod=tripod)
+    label = label_dims(d, tripod, arms["back"])
+    cradle = replace(cradle, genus=cradle.genus + tripod.genus, tripod=tripod, label=label)
     return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)

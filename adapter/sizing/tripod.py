@@ -20,7 +20,8 @@ The tripod frame T (`tripod2phone`) has its origin on the socket's axis in the c
   below, pulls it onto the floor under it. The flats hold the nut against the screw's torque.
 - The web (a plate in the phone's y-z plane, `TRIPOD_WEB_WIDTH_MM` thick, at the bed-side
   edge) joins the foot to the back plate's outer face and the back rail's web, clear of the back
-  arm, its window, the view cut-back and the phone seat's tongue.
+  arm, its window, the view cut-back and the phone seat's tongue. Its inner face is the top
+  face as the cradle prints: the label is cut there.
 """
 
 from __future__ import annotations
@@ -76,11 +77,12 @@ PHONE_DENSITY_G_CM3 = 2.0
 masses of the library phones give 1.9 (Mi A2, 166 g) to 2.2 g/cm^3 (iPhone 13, 174 g)."""
 GLASS_DENSITY_G_CM3 = 2.5
 """Float glass."""
-ARM_FILL_FRACTION = 0.45
+ARM_FILL_FRACTION = 0.35
 """An arm's volume over its outline's prism (profile area x rim width): the pocket, hollow and
-cavity take the rest (0.44-0.47 on the library phones' built arms)."""
-CRADLE_FILL_FRACTION = 0.85
-"""The cradle's volume over its shell-and-rails estimate: windows and cuts take the rest."""
+cavity take the rest (0.34-0.36 on the built Mi A2 and iPhone 13 arms)."""
+CRADLE_FILL_FRACTION = 0.65
+"""The cradle's volume over its shell-and-rails estimate: windows and cuts take the rest (0.58
+on the built iPhone 13, 0.71 on the Mi A2)."""
 SOCKET_CLAMP_TOLERANCE_MM = 1e-6
 """Slack on the socket's allowed range (rounding)."""
 
@@ -378,10 +380,9 @@ def tripod_dims(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> T
 def _web_outline(
     c: CradleDims, y_top: float, socket: np.ndarray, half_y: float, z_foot: float
 ) -> tuple[tuple[float, float], ...]:
-    """The web in (y, z): along the back plate's outer face from the cradle's open end to
-    `y_top`, down to the foot's mid-height, along to the foot's far end, and a brace back up
-    to the plate at the open end."""
+    """The web in (y, z): a rectangle from the foot's far end to `y_top`, from the foot's
+    mid-height to the back plate's outer face (fused to it from the cradle's open end on). Its
+    inner face carries the label (`adapter.sizing.label`)."""
     zt = c.plate_z_mm[0] + CUTTER_OVERLAP_MM
     y_far = socket[1] - half_y
-    y_end = min(-c.length_mm, y_top - TRIPOD_WEB_MIN_JOINT_MM)
-    return ((y_top, zt), (y_top, z_foot), (y_far, z_foot), (y_far, z_foot + half_y), (y_end, zt))
+    return ((y_top, zt), (y_top, z_foot), (y_far, z_foot), (y_far, zt))
