@@ -34,9 +34,10 @@ from build123d import (
     extrude,
 )
 
-from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc
+from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc, mouth_chamfer
 from adapter.cad.mount import find_datum_faces, mount_adds, mount_cuts
 from adapter.design import CameraName
+from adapter.sizing.base import ELEPHANT_FOOT_CHAMFER_MM
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims, PartDims
 
 JOINT_LABEL = "reflecting_plane"
@@ -107,7 +108,7 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     slot = box(
         (sx[0], rail_yc - d.slot_half_y_mm, z0 - ov), (sx[1], rail_yc + d.slot_half_y_mm, z1 + ov)
     )
-    cuts = [*mount_cuts(d), cavity, slot, *clamp_cut]
+    cuts = [*mount_cuts(d), cavity, slot, *clamp_cut, *bed_chamfers(d)]
     if d.hollow_yz_mm is not None:
         cuts.append(
             extrude(
@@ -132,6 +133,30 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
         ),
     )
     return BuiltArm(f"arm_{camera}", d, solid, tuple(datums), solid.volume)
+
+
+def bed_chamfers(d: ArmDims) -> list[Solid]:
+    """Elephant's-foot chamfers (`ELEPHANT_FOOT_CHAMFER_MM`) round the carriage channel's and
+    the web slot's mouths on the bed face (Z = z_top, the arm lying on it as it prints)."""
+    c, wd = ELEPHANT_FOOT_CHAMFER_MM, d.web_dir_x
+    rail_yc = (d.rail_y_mm[0] + d.rail_y_mm[1]) / 2
+    xs = sorted((0.0, wd * (d.carriage_half_x_mm + 2 * c + 1.0)))  # out past the outer face
+    return [
+        mouth_chamfer(
+            (-d.cavity_half_x_mm, d.cavity_y_mm[0]),
+            (d.cavity_half_x_mm, d.cavity_y_mm[1]),
+            d.z_top_mm,
+            -1.0,
+            c,
+        ),
+        mouth_chamfer(
+            (xs[0], rail_yc - d.slot_half_y_mm),
+            (xs[1], rail_yc + d.slot_half_y_mm),
+            d.z_top_mm,
+            -1.0,
+            c,
+        ),
+    ]
 
 
 def joint_matrix(location: Location) -> np.ndarray:

@@ -22,6 +22,7 @@ from build123d import (
     Sketch,
     SlotOverall,
     Solid,
+    extrude,
 )
 
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ClampDims
@@ -137,6 +138,21 @@ def clamp_solids(
         )
     place = loc(clamp2part)
     return place * boss, [place * t for t in cutters]
+
+
+def mouth_chamfer(
+    lo_xy: tuple[float, float], hi_xy: tuple[float, float], z_face: float, into: float, c: float
+) -> Solid:
+    """Cutter of a 45 deg chamfer `c` wide round the mouth of the rectangular opening lo_xy..hi_xy
+    where it meets the face z = `z_face` (the part lies on the `into` side, +-1 along z): a
+    tapered block from past the face (grown by c) to `c` inside it (the opening's own size)."""
+    ov = CUTTER_OVERLAP_MM
+    g = c + ov
+    w, h = hi_xy[0] - lo_xy[0] + 2 * g, hi_xy[1] - lo_xy[1] + 2 * g
+    start = Plane.XY.offset(z_face - into * ov) * Pos(
+        (lo_xy[0] + hi_xy[0]) / 2, (lo_xy[1] + hi_xy[1]) / 2
+    )
+    return extrude(start * Rectangle(w, h), amount=g, dir=(0, 0, into), taper=45)
 
 
 @contextlib.contextmanager

@@ -27,6 +27,7 @@ from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
 from adapter.cad.validity import INTERFERENCE_LIMIT_MM3, interference_failures, to_manifold
 from adapter.checks import Check, target_checks
 from adapter.design import CAMERA_NAMES, MirrorStock
+from adapter.gate.chamfers import chamfer_checks
 from adapter.gate.mirror_mount import mount_checks
 from adapter.gate.occlusion import Bundle, BundleResult, trace
 from adapter.gate.phone_seat import relieved_meshes, seat_checks
@@ -267,6 +268,7 @@ def run_gate(built: BuiltAdapter, print_failures: list[str]) -> GateResult:
     checks += mount_checks(built)
     checks += slider_checks(built)
     checks += tripod_checks(built)
+    checks += chamfer_checks(built)
     seconds["mirror-mount"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
