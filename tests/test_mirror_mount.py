@@ -49,7 +49,7 @@ def _arm_with(built, camera, **mount_changes):
 
 def test_every_mount_and_slider_check_passes_on_the_mi_a2(built):
     checks = mount_checks(built) + slider_checks(built)
-    assert len(checks) == 8
+    assert len(checks) == 10  # insertion, capture, end stop, play, shoe per arm
     for c in checks:
         assert c.passed, c.line()
 

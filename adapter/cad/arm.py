@@ -36,6 +36,7 @@ from build123d import (
 
 from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc, mouth_chamfer
 from adapter.cad.mount import find_datum_faces, mount_adds, mount_cuts
+from adapter.cad.shoe import shoe_cutters, shoe_nub
 from adapter.design import CameraName
 from adapter.sizing.base import ELEPHANT_FOOT_CHAMFER_MM
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims, PartDims
@@ -97,7 +98,13 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     rail_yc = (d.rail_y_mm[0] + d.rail_y_mm[1]) / 2
     wd = d.web_dir_x
     clamp2k = frame((-wd * d.cavity_half_x_mm, rail_yc, d.clamp_z_mm), (-wd, 0, 0), (0, 0, 1))
-    boss, clamp_cut = clamp_solids(d.clamp, clamp2k, (z0 - d.clamp_z_mm, z1 - d.clamp_z_mm))
+    shoe = d.shoe
+    hole_from = None if shoe is None else sum(shoe.back_slot_x_mm) / 2  # from behind the shoe
+    boss, clamp_cut = clamp_solids(
+        d.clamp, clamp2k, (z0 - d.clamp_z_mm, z1 - d.clamp_z_mm), hole_from
+    )
+    if shoe is not None:
+        clamp_cut += shoe_cutters(d, shoe, clamp2k)
     solid = fuse_all(body, [carriage, boss], f"{camera} arm body")
 
     cavity = box(
@@ -118,7 +125,8 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
             )
         )
     solid = cut_all(solid, cuts, f"{camera} arm cuts")
-    solid = fuse_all(solid, mount_adds(d), f"{camera} arm mount")
+    nub = [] if shoe is None else [shoe_nub(shoe, clamp2k)]
+    solid = fuse_all(solid, [*mount_adds(d), *nub], f"{camera} arm mount")
     if not solid.is_valid:
         raise ValueError(f"{camera} arm: invalid solid")
 

@@ -292,12 +292,12 @@ def pocket_genus(d: ArmDims) -> int:
 def piece_genus(built: BuiltAdapter, name: str) -> int:
     """The designed genus of a coupon piece, from the dims its part is built from (never the
     mesh's own): the pocket's by `pocket_genus`; the slider is the carriage, its clamp's
-    genus; the rail has none; the cradle end is counted by `cradle_end_genus`."""
+    and shoe's genus; the rail has none; the cradle end is counted by `cradle_end_genus`."""
     d = built.arms[f"arm_{COUPON_CAMERA}"].dims
     if name == "pocket":
         return pocket_genus(d)
     if name == "slider":
-        return d.clamp.genus
+        return d.carriage_clamp_genus
     if name == "rail":
         return 0
     if name == "cradle_end":

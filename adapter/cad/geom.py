@@ -93,11 +93,16 @@ def cut_all(base: Shape, tools: list[Shape], what: str) -> Solid:
 
 
 def clamp_solids(
-    c: ClampDims, clamp2part: np.ndarray, boss_y: tuple[float, float] | None = None
+    c: ClampDims,
+    clamp2part: np.ndarray,
+    boss_y: tuple[float, float] | None = None,
+    hole_from_mm: float | None = None,
 ) -> tuple[Solid, list[Solid]]:
     """(boss, cutters) of a screw clamp placed by `clamp2part` (see `ClampDims` for the clamp
-    frame). `boss_y` overrides the boss's extent along the clamp's y axis."""
+    frame). `boss_y` overrides the boss's extent along the clamp's y axis; `hole_from_mm` starts
+    the screw's hole at that clamp x instead of through the wall (a shoe takes the tip)."""
     ov = CUTTER_OVERLAP_MM
+    start = -ov if hole_from_mm is None else hole_from_mm
     y0, y1 = boss_y if boss_y is not None else (-c.boss_half_y_mm, c.boss_half_y_mm)
     boss = box((c.wall_mm - ov, y0, -c.boss_half_z_mm), (c.boss_length_mm, y1, c.boss_half_z_mm))
     along_x = Location(Plane(origin=(0, 0, 0), x_dir=(0, 1, 0), z_dir=(1, 0, 0)))
@@ -105,10 +110,10 @@ def clamp_solids(
     if c.kind == "nut":
         cutters.append(
             along_x
-            * Pos(0, 0, -ov)
+            * Pos(0, 0, start)
             * Cylinder(
                 c.screw_hole_mm / 2,
-                c.boss_length_mm + 2 * ov,
+                c.boss_length_mm + ov - start,
                 align=(Align.CENTER, Align.CENTER, Align.MIN),
             )
         )
@@ -122,9 +127,11 @@ def clamp_solids(
         x_ins = c.boss_length_mm - c.insert_length_mm
         cutters.append(
             along_x
-            * Pos(0, 0, -ov)
+            * Pos(0, 0, start)
             * Cylinder(
-                c.screw_hole_mm / 2, x_ins + 2 * ov, align=(Align.CENTER, Align.CENTER, Align.MIN)
+                c.screw_hole_mm / 2,
+                x_ins + ov - start,
+                align=(Align.CENTER, Align.CENTER, Align.MIN),
             )
         )
         cutters.append(

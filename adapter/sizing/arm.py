@@ -13,7 +13,14 @@ from adapter.optics import mirror_openings
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.base import fail as _fail
 from adapter.sizing.mount import MountDims, mount_dims
-from adapter.sizing.slider import SCALE_DEPTH_MM, SCALE_LINE_NOZZLES, StopGroove, stop_groove
+from adapter.sizing.slider import (
+    SCALE_DEPTH_MM,
+    SCALE_LINE_NOZZLES,
+    ShoeDims,
+    StopGroove,
+    shoe_dims,
+    stop_groove,
+)
 
 NUT_SLOT_CLEARANCE_MM = 0.2
 """Extra width and depth of a nut slot so an ISO nut drops in by hand."""
@@ -91,9 +98,15 @@ class ArmDims:
     tick_width_mm: float
     clamp: ClampDims
     clamp_z_mm: float
-    stop: StopGroove  # the end-stop groove the clamp screw's tip runs in
+    stop: StopGroove  # the end-stop groove the shoe's nub runs in
     min_z_mm: float
     genus: int
+    shoe: ShoeDims | None = None  # the pad the clamp screw presses (`adapter.sizing.slider`)
+
+    @property
+    def carriage_clamp_genus(self) -> int:
+        """The genus the clamp and its shoe give the carriage."""
+        return self.clamp.genus + (self.shoe.genus_delta if self.shoe is not None else 0)
 
     def arm2phone(self, slider_offset_mm: float = 0.0) -> np.ndarray:
         """4x4: the arm's build frame (K at offset 0) to the phone frame, slid
@@ -306,8 +319,24 @@ def arm_dims(
     n_ticks = int(math.floor(travel / d.slider_tick_pitch_mm + 1e-9))
     ticks = tuple(z_lo + k * d.slider_tick_pitch_mm for k in range(-n_ticks, n_ticks + 1))
 
-    genus = clamp.genus + sum(
-        1 for f in mount.flexures if hollow is not None and _cut_reaches(f, hollow, yz)
+    stop = stop_groove(
+        d.fasteners.screw_clearance_hole_mm, c_s, z_lo + clamp.boss_half_y_mm, travel
+    )
+    shoe = shoe_dims(
+        w,
+        cav_y,
+        z_lo,
+        z_lo + clamp.boss_half_y_mm,
+        max(2 * clamp.boss_half_y_mm, MIN_CARRIAGE_LENGTH_FACTOR * rail),  # the coupon's
+        stop.screw_radius_mm,
+        stop.half_y_mm,
+        c_s,
+        clamp.kind,
+    )
+    genus = (
+        clamp.genus
+        + shoe.genus_delta
+        + sum(1 for f in mount.flexures if hollow is not None and _cut_reaches(f, hollow, yz))
     )
     return ArmDims(
         camera=name,
@@ -351,11 +380,10 @@ def arm_dims(
         tick_width_mm=tick_width,
         clamp=clamp,
         clamp_z_mm=z_lo + clamp.boss_half_y_mm,
-        stop=stop_groove(
-            d.fasteners.screw_clearance_hole_mm, c_s, z_lo + clamp.boss_half_y_mm, travel
-        ),
+        stop=stop,
         min_z_mm=min_z,
         genus=genus,
+        shoe=shoe,
     )
 
 

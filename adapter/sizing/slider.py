@@ -1,17 +1,23 @@
-"""Sizes of the slider's end stop and its play, in camera frame K (see `adapter.sizing.parts`).
-Pure arithmetic.
+"""Sizes of the slider's shoe, end stop and play, in camera frame K (see
+`adapter.sizing.parts`). Pure arithmetic.
 
-The clamp screw's tip runs in a groove in the rail's face (the face it presses): the groove's
-closed ends are the end stops, so with the screw in (even loosened a turn) the arm cannot leave
-the rail; the arm goes on and off the rail with the screw backed out. Tightened, the screw
-pushes the rail's chamfered side into the carriage's web slot: the slot's two edges and the
-screw tip hold the rail across both transverse directions along the carriage's length.
+The clamp screw does not touch the rail: it presses a shoe, a tongue cut free in the carriage's
+clamp-side wall (open at the carriage's low end, its root toward the bed face), whose inner face
+bears on the rail's face either side of the stop groove, as a gib does in a machine slide: the
+load is spread over the shoe instead of the screw's tip denting and creeping into the PLA. A nub
+on the shoe runs in the groove; the groove's closed ends are the end stops: with the screw in
+(even loosened) the shoe cannot give, so the arm cannot leave the rail. With the screw backed
+out the shoe flexes (`shoe_strain`) and the nub's ramps let the arm on and off. Tightened, the
+screw pushes the rail's chamfered side into the carriage's web slot: the slot's two edges and the
+shoe hold the rail across both transverse directions along the carriage's length.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+from adapter.sizing.base import CUTTER_OVERLAP_MM
 
 SCREW_MAJOR_UNDER_CLEARANCE_MM = 0.4
 """The screw's thread diameter is its clearance hole less this (an M3 in its 3.4 mm FDM hole)."""
@@ -31,6 +37,85 @@ SCALE_FONT_MM = 4.0
 (fabrication notes); the rail head (a clearance hole and two walls, 7.4 mm for M3) holds it."""
 SLIDER_PLAY_LIMIT_DEG = 0.1
 """Largest tilt the clamped carriage may have on its rail."""
+SHOE_THICKNESS_MM = 1.2
+"""Thickness of the shoe: three 0.4 mm lines (it stands as the arm prints)."""
+SHOE_SLOT_MM = 0.8
+"""Width of the slots beside and behind the shoe: twice the nozzle, so the slicer leaves them
+open; behind it, room for the nub to ride over the rail's face."""
+SHOE_NUB_MM = 0.8
+"""Height of the nub over the shoe's face: clamped it stands this deep in the 1 mm groove (clear
+of its floor); at rest, less the slider clearance, it catches the groove's ends; its 45 deg ramps
+let it ride over the rail's face when the screw is backed out."""
+SHOE_MARGIN_MM = 0.4
+"""Plastic kept between the shoe's slots and the carriage's side walls (one 0.4 mm line)."""
+SHOE_ROOT_MARGIN_MM = 1.0
+"""The shoe's root stands this far inside the coupon's short carriage (so the coupon's slider
+has it whole)."""
+SHOE_LOOSENED_MM = 0.2
+"""The end-stop check takes the screw backed this far off the shoe (a bit under half a turn)."""
+SHOE_AREA_RATIO_MIN = 3.0
+"""The shoe's bearing area on the rail is at least this many times the screw thread's section
+(a cap screw's chamfered tip bears on less than its section)."""
+
+
+@dataclass(frozen=True)
+class ShoeDims:
+    """The shoe in the clamp frame (`ClampDims`: x out through the wall from its inner face,
+    y along K's Z from the screw's axis, z across the rail's face): x in [0, thickness], z within
+    +-half_width, y from the carriage's low end `y_open_mm` to its root `y_root_mm`. The nub
+    (x from -nub to 0) is `nub_half_mm` long and wide at its tip, its ramps 45 deg."""
+
+    thickness_mm: float
+    half_width_mm: float
+    slot_mm: float
+    y_open_mm: float
+    y_root_mm: float
+    nub_mm: float
+    nub_half_mm: float
+    back_slot_x_mm: tuple[float, float]  # the slot behind the shoe, clamp x
+    strain: float  # bending strain when the nub rides over the rail's face
+    bearing_mm2: float  # the shoe's face on the rail, either side of the groove
+    genus_delta: int  # the shoe's slots join the nut slot to the carriage's channel
+
+
+def shoe_strain(thickness_mm: float, deflection_mm: float, length_mm: float) -> float:
+    """Bending strain 1.5 t d / L^2 of a cantilever of thickness t pushed d at length L."""
+    return 1.5 * thickness_mm * deflection_mm / length_mm**2
+
+
+def shoe_dims(
+    wall_mm: float,
+    cavity_y_mm: tuple[float, float],
+    z_lo_mm: float,
+    clamp_z_mm: float,
+    short_carriage_mm: float,
+    screw_radius_mm: float,
+    groove_half_mm: float,
+    slider_clearance_mm: float,
+    clamp_kind: str,
+) -> ShoeDims:
+    """The shoe for a clamp screw at `clamp_z_mm` (K) on a carriage from `z_lo_mm`, its root
+    within the coupon's short carriage."""
+    half = (cavity_y_mm[1] - cavity_y_mm[0]) / 2 - SHOE_MARGIN_MM - SHOE_SLOT_MM
+    y_open = z_lo_mm - clamp_z_mm
+    y_root = y_open + short_carriage_mm - SHOE_ROOT_MARGIN_MM
+    length = y_root  # root to the nub (on the screw's axis)
+    ride = SHOE_NUB_MM - slider_clearance_mm
+    t = SHOE_THICKNESS_MM
+    back = (t, max(wall_mm, t + SHOE_SLOT_MM) + CUTTER_OVERLAP_MM)
+    return ShoeDims(
+        thickness_mm=t,
+        half_width_mm=half,
+        slot_mm=SHOE_SLOT_MM,
+        y_open_mm=y_open,
+        y_root_mm=y_root,
+        nub_mm=SHOE_NUB_MM,
+        nub_half_mm=screw_radius_mm,
+        back_slot_x_mm=back,
+        strain=shoe_strain(t, ride, length),
+        bearing_mm2=2 * (half - groove_half_mm) * (y_root - y_open),
+        genus_delta=-1 if clamp_kind == "nut" else 0,
+    )
 
 
 @dataclass(frozen=True)
@@ -46,9 +131,10 @@ class StopGroove:
 def stop_groove(
     screw_clearance_hole_mm: float, slider_clearance_mm: float, clamp_z_mm: float, travel_mm: float
 ) -> StopGroove:
-    """The groove for a screw at `clamp_z_mm` over +/- `travel_mm`."""
+    """The groove for the shoe's nub (as wide as the screw, `ShoeDims`) at `clamp_z_mm` over
+    +/- `travel_mm`: its ends stand a nub's half-length, its ramp and a clearance past it."""
     r = (screw_clearance_hole_mm - SCREW_MAJOR_UNDER_CLEARANCE_MM) / 2
-    reach = travel_mm + r + slider_clearance_mm
+    reach = travel_mm + r + SHOE_NUB_MM + slider_clearance_mm
     return StopGroove(
         r + slider_clearance_mm,
         (clamp_z_mm - reach, clamp_z_mm + reach),
