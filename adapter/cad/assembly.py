@@ -35,8 +35,9 @@ def supports(name: str, design: ResolvedDesign) -> tuple[bool, str]:
     """Whether a printed part needs supports in its print orientation, and why."""
     if name == "cradle":
         return False, (
-            "prints on its bed-side wall: plates, end wall and rail webs stand up; "
-            "the far wall, windows and nut slot are bridges under 25 mm"
+            "prints on its bed-side wall: plates, end wall, rail webs and the tripod web and "
+            "foot stand up; the far wall, windows, nut slot and the tripod screw's 7 mm hole "
+            "are bridges under 25 mm"
         )
     beta = design.mirror_angle_deg
     # the pocket's near wall; the pads' and the floor flexures' undersides (seat-parallel)
