@@ -148,3 +148,23 @@ def test_replacing_the_up_direction_moves_the_contact_plane_check(built):
     others = {n: m for n, m in built.placed_meshes(0.0).items() if n != "cradle"}
     found = socket_findings(tilted, built.meshes["cradle"], others)
     assert found.contact_area_mm2 < 150 or found.contact_tilt_deg > 0.1
+
+
+def test_a_back_camera_at_the_bed_edge_builds_without_a_mount_and_says_why(built):
+    """Five of 150 random buildable phones (seed 3) leave the web no room beside the back
+    carriage: sizing gives no mount (no refusal), the gate reports why (advisory)."""
+    from adapter.sizing.tripod import NoRoomForMount, tripod_dims
+
+    d = resolve(load_profile(MI_A2))
+    dims = resolve_dims(d)
+    back = dims.arms["back"]
+    # the bed side on the back camera's side, its wall just past the carriage
+    x = d.cameras["back"].centre_mm[0] + back.carriage_half_x_mm + 1.0 - dims.cradle.wall_mm
+    crowded = replace(dims.cradle, bed_side=1.0, inner_half_x_mm=x)
+    with pytest.raises(NoRoomForMount, match="no room"):
+        tripod_dims(d, crowded, {**dims.arms, "back": back})
+    from adapter.gate.tripod import tripod_checks
+
+    c = replace(built.dims.cradle, tripod=None, tripod_refusal="no room here")
+    (check,) = tripod_checks(replace(built, dims=replace(built.dims, cradle=c)))
+    assert not check.passed and check.advisory and "no room here" in check.detail

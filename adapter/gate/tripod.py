@@ -292,7 +292,19 @@ def balance_check(t: TripodDims, masses) -> Check:
 def tripod_checks(built: BuiltAdapter) -> list[Check]:
     t = built.dims.cradle.tripod
     if t is None:
-        return []
+        return [
+            Check(
+                "assembly.tripod_socket",
+                False,
+                "no tripod mount",
+                'a 1/4"-20 socket under the rig',
+                built.dims.cradle.tripod_refusal + "; built without it (advisory: the rig "
+                "still works held or on a table)",
+                1.0,
+                0.0,
+                advisory=True,
+            )
+        ]
     placed = {}
     for off in (-built.design.slider_travel_mm, built.design.slider_travel_mm):
         for n, m in built.placed_meshes(off, with_phone=True).items():

@@ -69,6 +69,7 @@ class CradleDims:
     label: LabelDims | None = None  # on the tripod web (`adapter.sizing.label`)
     seat: PhoneSeat | None = None
     tripod: TripodDims | None = None  # the tripod mount fused to the bed-side edge
+    tripod_refusal: str = ""  # why there is no mount, when there is none
 
 
 def view_cut_start(d: ResolvedDesign, name: CameraName, z_out: float) -> float:

@@ -61,7 +61,7 @@ from adapter.sizing.seat import (
     place_tongue,
     seat_avoid,
 )
-from adapter.sizing.tripod import tripod_dims
+from adapter.sizing.tripod import NoRoomForMount, tripod_dims
 
 
 @dataclass(frozen=True)
@@ -324,7 +324,11 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         genus=genus,
         seat=seat,
     )
-    tripod = tripod_dims(d, cradle, arms)
-    label = label_dims(d, tripod, arms["back"])
-    cradle = replace(cradle, genus=cradle.genus + tripod.genus, tripod=tripod, label=label)
+    try:
+        tripod = tripod_dims(d, cradle, arms)
+    except NoRoomForMount as exc:
+        cradle = replace(cradle, tripod_refusal=str(exc))
+    else:
+        label = label_dims(d, tripod, arms["back"])
+        cradle = replace(cradle, genus=cradle.genus + tripod.genus, tripod=tripod, label=label)
     return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)

@@ -34,7 +34,6 @@ import numpy as np
 from adapter.design import ResolvedDesign
 from adapter.sizing.arm import ArmDims
 from adapter.sizing.base import CUTTER_OVERLAP_MM
-from adapter.sizing.base import fail as _fail
 from adapter.sizing.cradle import CradleDims
 
 UNC_QUARTER_MAJOR_MM = 6.35
@@ -85,6 +84,11 @@ CRADLE_FILL_FRACTION = 0.65
 on the built iPhone 13, 0.71 on the Mi A2)."""
 SOCKET_CLAMP_TOLERANCE_MM = 1e-6
 """Slack on the socket's allowed range (rounding)."""
+
+
+class NoRoomForMount(Exception):
+    """The mount finds no room beside the back arm: the parts are built without it and the gate
+    says why (`assembly.tripod_socket` fails)."""
 
 
 @dataclass(frozen=True)
@@ -271,8 +275,8 @@ def _tongue_y_lo(c: CradleDims, x_lo: float, x_hi: float) -> float:
 
 
 def tripod_dims(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> TripodDims:
-    """Place and size the mount. Raises ProfileError when the web finds no room beside the back
-    arm (a back camera at the bed-side edge)."""
+    """Place and size the mount. Raises NoRoomForMount when the web finds no room beside the
+    back arm (a back camera at the bed-side edge)."""
     ov, gap = CUTTER_OVERLAP_MM, TRIPOD_GAP_MM
     up = up_direction(d)
     bed = c.bed_side
@@ -307,12 +311,11 @@ def tripod_dims(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> T
             y_top = min(y_top, cut.y_start_mm - gap)
     y_top = min(y_top, _tongue_y_lo(c, *web_x) - gap)
     if y_top - (-c.length_mm) < TRIPOD_WEB_MIN_JOINT_MM:
-        raise _fail(
-            d,
-            "cameras.back.optical_centre",
+        raise NoRoomForMount(
             f"the tripod mount's web would join the back plate over {y_top + c.length_mm:.1f} mm "
-            f"(at least {TRIPOD_WEB_MIN_JOINT_MM:g}): the back arm, its window or the phone "
-            "seat's tongue leave no room at the cradle's bed-side edge",
+            f"(at least {TRIPOD_WEB_MIN_JOINT_MM:g}): the back arm ({room:.1f} mm beside its "
+            "carriage), its window or the phone seat's tongue leave no room at the cradle's "
+            "bed-side edge"
         )
 
     # the contact plane, under everything; the socket under the centre of mass
