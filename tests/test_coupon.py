@@ -238,12 +238,14 @@ def test_designed_genus_is_the_check_not_the_mesh(written, pieces, tmp_path):
 
 @pytest.mark.parametrize("path", PHONES, ids=lambda p: p.stem)
 def test_the_cradle_end_genus_of_the_whole_cradle_is_the_cradles(path):
-    """Sliced at its open end, the 'slice' is the whole cradle: the coupon's count of openings
-    agrees with the sizing stage's own count (two independent counts, sizing only)."""
+    """Sliced at its open end, the 'slice' is the whole cradle but the tripod mount (which hangs
+    past the open end, under the phone): the coupon's count of openings agrees with the sizing
+    stage's own count (two independent counts, sizing only)."""
     from adapter.sizing.parts import resolve_dims
 
     dims = resolve_dims(resolve(load_profile(path)))
-    assert coupon.cradle_end_genus(dims, -dims.cradle.length_mm) == dims.cradle.genus
+    socket = dims.cradle.tripod.genus
+    assert coupon.cradle_end_genus(dims, -dims.cradle.length_mm) + socket == dims.cradle.genus
     # the end slice holds fewer openings than the whole (the far window or a keep-out cut)
     assert coupon.cradle_end_genus(dims, coupon.cradle_end_y_mm(dims)) < dims.cradle.genus
 
