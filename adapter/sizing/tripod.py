@@ -337,7 +337,10 @@ def tripod_dims(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> T
         socket = socket - (socket @ up - h0) * up
         frame = tripod_frame(up, socket)
         foot_c = frame @ np.array([0.0, 0.0, height / 2, 1.0])
-        web_yz = _web_outline(c, y_top, socket, half_y, float(foot_c[2]))
+        # the foot's mid-plane where the web meets it (the foot leans when up is not +z)
+        x_web = (web_x[0] + web_x[1]) / 2
+        z_mid = foot_c[2] - (up[0] * (x_web - foot_c[0]) + up[1] * (socket[1] - foot_c[1])) / up[2]
+        web_yz = _web_outline(c, y_top, socket, half_y, float(z_mid))
         area, (wy, wz) = _polygon_area_centroid(web_yz)
         rho = d.printer.filament_density_g_cm3 * 1e-3
         foot_len = abs(x_bed - socket[0]) + corner + wall
@@ -352,11 +355,12 @@ def tripod_dims(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> T
             MassPoint("tripod nut", TRIPOD_NUT_MASS_G, tuple(float(v) for v in foot_c[:3])),
         ]
     slot_dir = -bed * float(np.sign(frame[0, 0]))  # x_T toward the cradle's far side
-    # the bed side of the foot runs past the bed plane (cut there by the builder when tilted)
-    x_bed_t = float((np.linalg.inv(frame) @ np.array([x_bed, 0.0, 0.0, 1.0]))[0])
-    lean = abs(float(frame[2, 0])) * height + ov
+    # the bed side of the foot runs to the bed plane at every height of the foot (past it where
+    # the foot leans; the builder cuts it flush with the bed face)
+    x0, z0 = float(frame[0, 0]), float(frame[0, 2])
+    at_bed = [(x_bed - socket[0] - h * z0) / x0 for h in (0.0, height)]
+    x_out = max(at_bed, key=lambda v: -slot_dir * v) - slot_dir * ov
     x_in = slot_dir * (corner + wall)
-    x_out = x_bed_t - slot_dir * lean
     return TripodDims(
         up=tuple(float(v) for v in up),
         tripod2phone=frame,
