@@ -66,6 +66,8 @@ phone:
   #                            # to keep a thin case on (the cavity grows by it)
   # screen_top_bezel_mm: null  # schema default (screen to the top edge); the top edge to the
   #                            # screen's top when the front camera sits in a bezel above it
+  # mass_g: null               # schema default (the body's volume at 2.0 g/cm^3); the
+  #                            # phone's mass, for the balance over the tripod socket
   # clamp_end: top             # schema default (the end that carries the cameras); set
   #                            # `bottom` only if the cameras are at the bottom end
   # Stretches of the side edges the cradle must leave free (buttons, ports, speakers), seen
