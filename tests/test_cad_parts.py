@@ -318,14 +318,25 @@ def test_rail_ticks_every_pitch_over_the_travel(built, camera):
 
 def test_clamp_holes_match_the_fasteners(built):
     """The arm's clamp screw hole (along X_K at the clamp height, on the side away from the
-    web) is the screw's clearance size, and the nut slot or insert hole is there."""
+    web) is the screw's clearance size, and the nut slot or insert hole is there; the shoe
+    under the hole is solid (the screw presses it, not the rail)."""
     f = built.design.fasteners
     for camera in CAMERA_NAMES:
         d = built.dims.arms[camera]
         mesh = built.meshes[f"arm_{camera}"]
         yc = sum(d.rail_y_mm) / 2
         out = -d.web_dir_x
-        x_wall = out * (d.cavity_half_x_mm + d.clamp.wall_mm / 2)  # in the carriage wall
+        c = d.clamp
+        if d.shoe is None:
+            x_probe = c.wall_mm / 2  # in the carriage wall
+        elif f.clamp == "nut":
+            x_probe = (c.nut_slot_x_mm[1] + c.boss_length_mm) / 2  # the boss past the nut
+        else:
+            x_probe = (d.shoe.back_slot_x_mm[1] + c.boss_length_mm - f.insert_length_mm) / 2
+        if d.shoe is not None:
+            x_shoe = out * (d.cavity_half_x_mm + d.shoe.thickness_mm / 2)
+            assert _inside(mesh, (x_shoe, yc, d.clamp_z_mm))
+        x_wall = out * (d.cavity_half_x_mm + x_probe)
         r_in = f.screw_clearance_hole_mm / 2 - 0.1
         r_out = f.screw_clearance_hole_mm / 2 + 0.1
         assert _outside(mesh, (x_wall, yc + r_in, d.clamp_z_mm))
