@@ -327,20 +327,23 @@ def test_clamp_holes_match_the_fasteners(built):
         yc = sum(d.rail_y_mm) / 2
         out = -d.web_dir_x
         c = d.clamp
+        # the plain screw hole's span in clamp x (none where an insert meets the shoe's slot)
+        x_ins = c.boss_length_mm - f.insert_length_mm
         if d.shoe is None:
-            x_probe = c.wall_mm / 2  # in the carriage wall
+            span = (0.0, c.wall_mm)  # the carriage wall
         elif f.clamp == "nut":
-            x_probe = (c.nut_slot_x_mm[1] + c.boss_length_mm) / 2  # the boss past the nut
+            span = (c.nut_slot_x_mm[1], c.boss_length_mm)  # the boss past the nut
         else:
-            x_probe = (d.shoe.back_slot_x_mm[1] + c.boss_length_mm - f.insert_length_mm) / 2
+            span = (d.shoe.back_slot_x_mm[1], x_ins) if x_ins > d.shoe.back_slot_x_mm[1] else None
         if d.shoe is not None:
             x_shoe = out * (d.cavity_half_x_mm + d.shoe.thickness_mm / 2)
             assert _inside(mesh, (x_shoe, yc, d.clamp_z_mm))
-        x_wall = out * (d.cavity_half_x_mm + x_probe)
-        r_in = f.screw_clearance_hole_mm / 2 - 0.1
-        r_out = f.screw_clearance_hole_mm / 2 + 0.1
-        assert _outside(mesh, (x_wall, yc + r_in, d.clamp_z_mm))
-        assert _inside(mesh, (x_wall, yc + r_out, d.clamp_z_mm))
+        if span is not None:
+            x_wall = out * (d.cavity_half_x_mm + sum(span) / 2)
+            r_in = f.screw_clearance_hole_mm / 2 - 0.1
+            r_out = f.screw_clearance_hole_mm / 2 + 0.1
+            assert _outside(mesh, (x_wall, yc + r_in, d.clamp_z_mm))
+            assert _inside(mesh, (x_wall, yc + r_out, d.clamp_z_mm))
         if f.clamp == "nut":
             x_nut = out * (d.cavity_half_x_mm + sum(d.clamp.nut_slot_x_mm) / 2)
             assert _outside(mesh, (x_nut, yc + f.nut_across_flats_mm / 2 - 0.1, d.clamp_z_mm))
@@ -452,7 +455,8 @@ def test_cradle_carries_its_debossed_label(built):
 
     c = built.dims.cradle
     lab = c.label
-    assert lab is not None
+    if lab is None:  # the library phones all take one (tests/test_sizing.py)
+        pytest.skip("the tripod web's face is too small or thin for the label at its font")
     assert built.design.profile_digest[:8] in " ".join(lab.lines)
     plain = build_cradle(dataclasses.replace(built.dims, cradle=dataclasses.replace(c, label=None)))
     removed = plain.volume - built.cradle.volume

@@ -4,9 +4,12 @@ arm hang on a 2.0 x 3.7 mm strip of side wall, fails the tilt check on that weig
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from adapter.cad.assembly import build_parts, tessellate_all
+from adapter.cad.cradle import build_cradle
 from adapter.design import CAMERA_NAMES, resolve
 from adapter.gate.poses import built_rig
 from adapter.gate.structure import (
@@ -58,7 +61,16 @@ def mi_a2():
 
 @pytest.fixture(scope="module")
 def iphone_13():
-    return _built(ROOT / "phones" / "apple_iphone_13.yaml")
+    """The iPhone 13 without its tripod mount: the mount's web braces the back plate from the
+    bed-side edge (its back mirror then tilts 0.031 deg under its own weight), which is not the
+    thin link these tests are about."""
+    b = _built(ROOT / "phones" / "apple_iphone_13.yaml")
+    c = b.dims.cradle
+    bare = replace(c, tripod=None, label=None, genus=c.genus - c.tripod.genus)
+    b.dims = replace(b.dims, cradle=bare)
+    b.cradle = build_cradle(b.dims)
+    tessellate_all(b)
+    return b
 
 
 def test_the_gate_reports_tilt_and_stress_with_their_targets(mi_a2):

@@ -125,15 +125,16 @@ def clamp_solids(
         )
     else:
         x_ins = c.boss_length_mm - c.insert_length_mm
-        cutters.append(
-            along_x
-            * Pos(0, 0, start)
-            * Cylinder(
-                c.screw_hole_mm / 2,
-                x_ins + ov - start,
-                align=(Align.CENTER, Align.CENTER, Align.MIN),
+        if x_ins + ov > start:  # else the insert's hole opens straight into the shoe's slot
+            cutters.append(
+                along_x
+                * Pos(0, 0, start)
+                * Cylinder(
+                    c.screw_hole_mm / 2,
+                    x_ins + ov - start,
+                    align=(Align.CENTER, Align.CENTER, Align.MIN),
+                )
             )
-        )
         cutters.append(
             along_x
             * Pos(0, 0, x_ins)
