@@ -318,18 +318,32 @@ def test_rail_ticks_every_pitch_over_the_travel(built, camera):
 
 def test_clamp_holes_match_the_fasteners(built):
     """The arm's clamp screw hole (along X_K at the clamp height, on the side away from the
-    web) is the screw's clearance size, and the nut slot or insert hole is there."""
+    web) is the screw's clearance size, and the nut slot or insert hole is there; the shoe
+    under the hole is solid (the screw presses it, not the rail)."""
     f = built.design.fasteners
     for camera in CAMERA_NAMES:
         d = built.dims.arms[camera]
         mesh = built.meshes[f"arm_{camera}"]
         yc = sum(d.rail_y_mm) / 2
         out = -d.web_dir_x
-        x_wall = out * (d.cavity_half_x_mm + d.clamp.wall_mm / 2)  # in the carriage wall
-        r_in = f.screw_clearance_hole_mm / 2 - 0.1
-        r_out = f.screw_clearance_hole_mm / 2 + 0.1
-        assert _outside(mesh, (x_wall, yc + r_in, d.clamp_z_mm))
-        assert _inside(mesh, (x_wall, yc + r_out, d.clamp_z_mm))
+        c = d.clamp
+        # the plain screw hole's span in clamp x (none where an insert meets the shoe's slot)
+        x_ins = c.boss_length_mm - f.insert_length_mm
+        if d.shoe is None:
+            span = (0.0, c.wall_mm)  # the carriage wall
+        elif f.clamp == "nut":
+            span = (c.nut_slot_x_mm[1], c.boss_length_mm)  # the boss past the nut
+        else:
+            span = (d.shoe.back_slot_x_mm[1], x_ins) if x_ins > d.shoe.back_slot_x_mm[1] else None
+        if d.shoe is not None:
+            x_shoe = out * (d.cavity_half_x_mm + d.shoe.thickness_mm / 2)
+            assert _inside(mesh, (x_shoe, yc, d.clamp_z_mm))
+        if span is not None:
+            x_wall = out * (d.cavity_half_x_mm + sum(span) / 2)
+            r_in = f.screw_clearance_hole_mm / 2 - 0.1
+            r_out = f.screw_clearance_hole_mm / 2 + 0.1
+            assert _outside(mesh, (x_wall, yc + r_in, d.clamp_z_mm))
+            assert _inside(mesh, (x_wall, yc + r_out, d.clamp_z_mm))
         if f.clamp == "nut":
             x_nut = out * (d.cavity_half_x_mm + sum(d.clamp.nut_slot_x_mm) / 2)
             assert _outside(mesh, (x_nut, yc + f.nut_across_flats_mm / 2 - 0.1, d.clamp_z_mm))
@@ -432,40 +446,26 @@ def test_rounded_rectangle_handles_fully_rounded_ends(w, h, r, area):
 
 
 def test_cradle_carries_its_debossed_label(built):
-    """The profile name and digest are debossed on the end wall: a blind cut, no deeper than
-    leaves the wall's floor, only within the label's band on the end wall's outer face."""
+    """The profile's digest (and name where it fits) is debossed into the tripod web's inner
+    face (the cradle's top face as it prints): a blind cut `depth_mm` deep, only within the
+    label's box on that face."""
     import dataclasses
 
     from adapter.cad.cradle import build_cradle
-    from adapter.sizing.cradle import TRACE_DEPTH_MM, TRACE_MIN_WALL_LEFT_MM
-    from adapter.sizing.parts import TRACE_LABEL_ON
 
     c = built.dims.cradle
     lab = c.label
-    if not TRACE_LABEL_ON or c.wall_mm - TRACE_DEPTH_MM < TRACE_MIN_WALL_LEFT_MM:
-        assert lab is None
-        return
-    if lab is None:
-        pytest.skip("no stretch of the end wall fits the label at the smallest font")
-    assert " ".join(lab.lines) == f"{built.design.name} {built.design.profile_digest[:8]}"
-    assert c.wall_mm - lab.depth_mm >= TRACE_MIN_WALL_LEFT_MM
+    if lab is None:  # the library phones all take one (tests/test_sizing.py)
+        pytest.skip("the tripod web's face is too small or thin for the label at its font")
+    assert built.design.profile_digest[:8] in " ".join(lab.lines)
     plain = build_cradle(dataclasses.replace(built.dims, cradle=dataclasses.replace(c, label=None)))
     removed = plain.volume - built.cradle.volume
-    assert 0 < removed < lab.max_width_mm * lab.font_mm * 2 * len(lab.lines) * lab.depth_mm
-    # everything removed lies in the label's slab on the end wall's outer face
+    y0, z0, y1, z1 = lab.box_mm
+    assert 0 < removed < (y1 - y0) * (z1 - z0) * lab.depth_mm
+    # everything removed lies in the label's slab under the web's inner face
+    xs = sorted((lab.face_x_mm - lab.into_x * 0.01, lab.face_x_mm + lab.into_x * lab.depth_mm))
     band = trimesh.creation.box(
-        bounds=[
-            (
-                lab.x_centre_mm - lab.max_width_mm / 2 - 0.1,
-                lab.y_face_mm - lab.depth_mm - 0.01,
-                lab.z_centre_mm - lab.font_mm * len(lab.lines),
-            ),
-            (
-                lab.x_centre_mm + lab.max_width_mm / 2 + 0.1,
-                lab.y_face_mm + 0.01,
-                lab.z_centre_mm + lab.font_mm * len(lab.lines),
-            ),
-        ]
+        bounds=[(xs[0] - 0.01, y0 - 0.1, z0 - 0.1), (xs[1] + 0.01, y1 + 0.1, z1 + 0.1)]
     )
     from adapter.cad.export import tessellate
 

@@ -34,10 +34,12 @@ from build123d import (
     extrude,
 )
 
-from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc
+from adapter.cad.geom import box, clamp_solids, cut_all, frame, fuse_all, loc, mouth_chamfer
 from adapter.cad.hood import hood_adds, hood_cuts
 from adapter.cad.mount import find_datum_faces, mount_adds, mount_cuts
+from adapter.cad.shoe import shoe_cutters, shoe_nub
 from adapter.design import CameraName
+from adapter.sizing.base import ELEPHANT_FOOT_CHAMFER_MM
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims, PartDims
 
 JOINT_LABEL = "reflecting_plane"
@@ -97,7 +99,13 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     rail_yc = (d.rail_y_mm[0] + d.rail_y_mm[1]) / 2
     wd = d.web_dir_x
     clamp2k = frame((-wd * d.cavity_half_x_mm, rail_yc, d.clamp_z_mm), (-wd, 0, 0), (0, 0, 1))
-    boss, clamp_cut = clamp_solids(d.clamp, clamp2k, (z0 - d.clamp_z_mm, z1 - d.clamp_z_mm))
+    shoe = d.shoe
+    hole_from = None if shoe is None else sum(shoe.back_slot_x_mm) / 2  # from behind the shoe
+    boss, clamp_cut = clamp_solids(
+        d.clamp, clamp2k, (z0 - d.clamp_z_mm, z1 - d.clamp_z_mm), hole_from
+    )
+    if shoe is not None:
+        clamp_cut += shoe_cutters(d, shoe, clamp2k)
     solid = fuse_all(body, [carriage, boss, *hood_adds(d)], f"{camera} arm body")
 
     cavity = box(
@@ -108,7 +116,7 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     slot = box(
         (sx[0], rail_yc - d.slot_half_y_mm, z0 - ov), (sx[1], rail_yc + d.slot_half_y_mm, z1 + ov)
     )
-    cuts = [*mount_cuts(d), cavity, slot, *clamp_cut, *hood_cuts(d)]
+    cuts = [*mount_cuts(d), cavity, slot, *clamp_cut, *hood_cuts(d), *bed_chamfers(d)]
     if d.hollow_yz_mm is not None:
         cuts.append(
             extrude(
@@ -118,7 +126,8 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
             )
         )
     solid = cut_all(solid, cuts, f"{camera} arm cuts")
-    solid = fuse_all(solid, mount_adds(d), f"{camera} arm mount")
+    nub = [] if shoe is None else [shoe_nub(shoe, clamp2k)]
+    solid = fuse_all(solid, [*mount_adds(d), *nub], f"{camera} arm mount")
     if not solid.is_valid:
         raise ValueError(f"{camera} arm: invalid solid")
 
@@ -133,6 +142,30 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
         ),
     )
     return BuiltArm(f"arm_{camera}", d, solid, tuple(datums), solid.volume)
+
+
+def bed_chamfers(d: ArmDims) -> list[Solid]:
+    """Elephant's-foot chamfers (`ELEPHANT_FOOT_CHAMFER_MM`) round the carriage channel's and
+    the web slot's mouths on the bed face (Z = z_top, the arm lying on it as it prints)."""
+    c, wd = ELEPHANT_FOOT_CHAMFER_MM, d.web_dir_x
+    rail_yc = (d.rail_y_mm[0] + d.rail_y_mm[1]) / 2
+    xs = sorted((0.0, wd * (d.carriage_half_x_mm + 2 * c + 1.0)))  # out past the outer face
+    return [
+        mouth_chamfer(
+            (-d.cavity_half_x_mm, d.cavity_y_mm[0]),
+            (d.cavity_half_x_mm, d.cavity_y_mm[1]),
+            d.z_top_mm,
+            -1.0,
+            c,
+        ),
+        mouth_chamfer(
+            (xs[0], rail_yc - d.slot_half_y_mm),
+            (xs[1], rail_yc + d.slot_half_y_mm),
+            d.z_top_mm,
+            -1.0,
+            c,
+        ),
+    ]
 
 
 def joint_matrix(location: Location) -> np.ndarray:

@@ -22,6 +22,7 @@ from build123d import (
     Sketch,
     SlotOverall,
     Solid,
+    extrude,
 )
 
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ClampDims
@@ -92,11 +93,16 @@ def cut_all(base: Shape, tools: list[Shape], what: str) -> Solid:
 
 
 def clamp_solids(
-    c: ClampDims, clamp2part: np.ndarray, boss_y: tuple[float, float] | None = None
+    c: ClampDims,
+    clamp2part: np.ndarray,
+    boss_y: tuple[float, float] | None = None,
+    hole_from_mm: float | None = None,
 ) -> tuple[Solid, list[Solid]]:
     """(boss, cutters) of a screw clamp placed by `clamp2part` (see `ClampDims` for the clamp
-    frame). `boss_y` overrides the boss's extent along the clamp's y axis."""
+    frame). `boss_y` overrides the boss's extent along the clamp's y axis; `hole_from_mm` starts
+    the screw's hole at that clamp x instead of through the wall (a shoe takes the tip)."""
     ov = CUTTER_OVERLAP_MM
+    start = -ov if hole_from_mm is None else hole_from_mm
     y0, y1 = boss_y if boss_y is not None else (-c.boss_half_y_mm, c.boss_half_y_mm)
     boss = box((c.wall_mm - ov, y0, -c.boss_half_z_mm), (c.boss_length_mm, y1, c.boss_half_z_mm))
     along_x = Location(Plane(origin=(0, 0, 0), x_dir=(0, 1, 0), z_dir=(1, 0, 0)))
@@ -104,10 +110,10 @@ def clamp_solids(
     if c.kind == "nut":
         cutters.append(
             along_x
-            * Pos(0, 0, -ov)
+            * Pos(0, 0, start)
             * Cylinder(
                 c.screw_hole_mm / 2,
-                c.boss_length_mm + 2 * ov,
+                c.boss_length_mm + ov - start,
                 align=(Align.CENTER, Align.CENTER, Align.MIN),
             )
         )
@@ -119,13 +125,16 @@ def clamp_solids(
         )
     else:
         x_ins = c.boss_length_mm - c.insert_length_mm
-        cutters.append(
-            along_x
-            * Pos(0, 0, -ov)
-            * Cylinder(
-                c.screw_hole_mm / 2, x_ins + 2 * ov, align=(Align.CENTER, Align.CENTER, Align.MIN)
+        if x_ins + ov > start:  # else the insert's hole opens straight into the shoe's slot
+            cutters.append(
+                along_x
+                * Pos(0, 0, start)
+                * Cylinder(
+                    c.screw_hole_mm / 2,
+                    x_ins + ov - start,
+                    align=(Align.CENTER, Align.CENTER, Align.MIN),
+                )
             )
-        )
         cutters.append(
             along_x
             * Pos(0, 0, x_ins)
@@ -137,6 +146,21 @@ def clamp_solids(
         )
     place = loc(clamp2part)
     return place * boss, [place * t for t in cutters]
+
+
+def mouth_chamfer(
+    lo_xy: tuple[float, float], hi_xy: tuple[float, float], z_face: float, into: float, c: float
+) -> Solid:
+    """Cutter of a 45 deg chamfer `c` wide round the mouth of the rectangular opening lo_xy..hi_xy
+    where it meets the face z = `z_face` (the part lies on the `into` side, +-1 along z): a
+    tapered block from past the face (grown by c) to `c` inside it (the opening's own size)."""
+    ov = CUTTER_OVERLAP_MM
+    g = c + ov
+    w, h = hi_xy[0] - lo_xy[0] + 2 * g, hi_xy[1] - lo_xy[1] + 2 * g
+    start = Plane.XY.offset(z_face - into * ov) * Pos(
+        (lo_xy[0] + hi_xy[0]) / 2, (lo_xy[1] + hi_xy[1]) / 2
+    )
+    return extrude(start * Rectangle(w, h), amount=g, dir=(0, 0, into), taper=45)
 
 
 @contextlib.contextmanager

@@ -30,6 +30,7 @@ from adapter.checks import Check, target_checks
 from adapter.design import CAMERA_NAMES, MirrorStock
 from adapter.forked import Forked
 from adapter.gate import structure as structure_gate
+from adapter.gate.chamfers import chamfer_checks
 from adapter.gate.hood import hood_checks
 from adapter.gate.mirror_mount import mount_checks
 from adapter.gate.occlusion import Bundle, BundleResult, trace
@@ -38,6 +39,7 @@ from adapter.gate.poses import PoseReading, built_rig
 from adapter.gate.slider import slider_checks
 from adapter.gate.stray import StrayView, stray_checks, stray_readings
 from adapter.gate.structure import structure_checks
+from adapter.gate.tripod import tripod_checks
 from adapter.optics import subject_direction
 from adapter.structure.model import StructureResult
 from analysis import model
@@ -355,6 +357,8 @@ def start_gate(
     t0 = time.perf_counter()
     checks += mount_checks(built)
     checks += slider_checks(built)
+    checks += tripod_checks(built)
+    checks += chamfer_checks(built)
     seconds["mirror-mount"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()

@@ -130,6 +130,12 @@ def shopping(design: ResolvedDesign, bom: dict) -> list[dict]:
         },
         PHONE_CLAMP_PAD,
         {
+            **bom["tripod_nut"],
+            "for": "the tripod socket: it slides into the slot in the foot under the phone",
+            "tolerance": "a plain (finished) hex nut; a thin jam nut holds fewer threads",
+            "search": ['1/4"-20 hex nut steel', "1/4 inch UNC camera tripod nut"],
+        },
+        {
             "item": "PLA filament",
             "count": 1,
             "size": f"{bom['filament_total_g']:.0f} g (solid; less with infill)",

@@ -15,7 +15,7 @@ Frames (mm):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -42,18 +42,16 @@ from adapter.sizing.base import fail as _fail
 from adapter.sizing.cradle import (  # noqa: F401  (re-exported)
     CLAMP_MAX_OFFSET_FRACTION,
     KEEP_OUT_MARGIN_MM,
-    TRACE_LABEL_ON,
     Box3,
     ClampPlace,
     CradleDims,
-    TraceLabel,
     ViewCut,
     check_end_attached,
     check_plates_attached,
     place_phone_clamp,
-    trace_label,
     view_cut_start,
 )
+from adapter.sizing.label import label_dims
 from adapter.sizing.plate_cuts import link_strips, screen_relief
 from adapter.sizing.seat import (
     LEAD_IN_MM,
@@ -64,6 +62,7 @@ from adapter.sizing.seat import (
     seat_avoid,
 )
 from adapter.sizing.stiffening import rail_foot, seat_keep_out, thick_web
+from adapter.sizing.tripod import NoRoomForMount, tripod_dims
 
 
 @dataclass(frozen=True)
@@ -261,7 +260,7 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
                 )
             )
 
-    cuts, gaps, end_cuts = [], [], []
+    cuts, gaps = [], []
     side_links: list[tuple[str, CameraName, float]] = []
     for i, zone in enumerate(d.keep_out):
         key = f"keep-out-{i}"
@@ -293,7 +292,6 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
             gaps.append(("end", a, b))
             # from deep enough to follow the wall round a rounded corner
             cuts.append(Box3((a, c - max(ov, r), z0), (b, outer_y + ov, z1)))
-            end_cuts.append((a, b))
     check_plates_attached(d, gaps, steps, length, w)
     plate_z = {
         "back": (-(half_z + plate_t["back"]), -half_z),
@@ -340,8 +338,14 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         clamp_y_mm=clamp_y,
         clamp_z_mm=place.z_mm,
         genus=genus,
-        label=trace_label(d, half_x, half_z, outer_y, outer_r, end_cuts),
         seat=seat,
         rail_feet=tuple(feet),
     )
+    try:
+        tripod = tripod_dims(d, cradle, arms)
+    except NoRoomForMount as exc:
+        cradle = replace(cradle, tripod_refusal=str(exc))
+    else:
+        label = label_dims(d, tripod, arms["back"])
+        cradle = replace(cradle, genus=cradle.genus + tripod.genus, tripod=tripod, label=label)
     return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)
