@@ -137,21 +137,18 @@ def screen_relief(
     top = min(y_top - m, d.screen_y_mm[1])
     hw = d.body_width_mm / 2 - RELIEF_SIDE_FRAME_MM
     xs = np.arange(-hw, hw + 1e-9, RELIEF_GRID_MM)
-    best, best_area = None, 0.0
-    for i, xa in enumerate(xs):
-        for xb in xs[i + 1 :]:
-            if xb - xa < RELIEF_MIN_MM:
-                continue
-            yt = top
-            for a, c, b, _ in avoid:
-                if b + m > xa and a - m < xb:
-                    yt = min(yt, c - m)
-            depth = yt + length
-            if depth < RELIEF_MIN_MM:
-                continue
-            area = (xb - xa) * depth
-            if area > best_area:
-                best, best_area = (float(xa), float(xb), float(yt)), area
-    if best is None:
+    if len(xs) < 2:
         return None
-    return ScreenRelief((best[0], best[1]), best[2], plate_z)
+    xa, xb = xs[:, None], xs[None, :]  # every pair of edges, xa < xb above the diagonal
+    yt = np.full((len(xs), len(xs)), top)
+    for a, c, b, _ in avoid:  # each thing over the notch's width lowers its top
+        yt = np.where((b + m > xa) & (a - m < xb), np.minimum(yt, c - m), yt)
+    depth = yt + length
+    area = (xb - xa) * depth
+    ok = np.triu(np.ones(yt.shape, bool), 1) & (xb - xa >= RELIEF_MIN_MM)
+    area = np.where(ok & (depth >= RELIEF_MIN_MM) & (area > 0.0), area, 0.0)
+    k = int(np.argmax(area))  # the first of the largest, row by row
+    if area.flat[k] <= 0.0:
+        return None
+    i, j = np.unravel_index(k, area.shape)
+    return ScreenRelief((float(xs[i]), float(xs[j])), float(yt[i, j]), plate_z)

@@ -12,7 +12,6 @@ shallow domes (no edge), and the edge screw carries a felt or TPU pad (docs/addi
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,14 +20,20 @@ from adapter.design import CAMERA_NAMES, ResolvedDesign
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.base import fail as _fail
 from adapter.sizing.plate_cuts import LinkStrip, ScreenRelief
+from adapter.sizing.seat_grid import (  # noqa: F401  (SEAT_GRID_MM re-exported)
+    SEAT_GRID_MM,
+    boxes_clear,
+    boxes_within,
+    grid_xy,
+    in_outline,
+    points_clear,
+)
 
 DOME_BASE_RADIUS_MM = 3.0
 """Footprint radius of a datum pad and of the tongue's contact: a shallow spherical cap (for
 0.3 mm of height its sphere's radius is 15 mm), so the phone meets a smooth crown, no edge."""
 PAD_EDGE_MARGIN_MM = 1.0
 """Plain plate kept between a pad's footprint and a window, recess, cut-back or the body's edge."""
-SEAT_GRID_MM = 1.0
-"""Spacing of the candidate places for pads and the tongue."""
 PRELOAD_INTERFERENCE_MM = 0.5
 """How far the tongue's dome reaches past the nominal body face: the tongue's deflection with a
 nominal phone in, and so its preload."""
@@ -114,20 +119,6 @@ class PhoneSeat:
     lead_in_mm: float = 0.0
 
 
-def _in_outline(d: ResolvedDesign, x: float, y: float, m: float, length: float) -> bool:
-    """Is (x, y) at least `m` inside the flat of the body's face within the cradle?"""
-    hw, r = d.body_width_mm / 2, d.body_corner_radius_mm
-    if abs(x) > hw - m or y > -m or y < -length + m:
-        return False
-    if y > -r and abs(x) > hw - r:
-        return math.hypot(abs(x) - (hw - r), y + r) <= r - m
-    return True
-
-
-def _clear_of(x: float, y: float, m: float, rects: list[tuple[float, float, float, float]]) -> bool:
-    return all(x < a - m or x > b + m or y < c - m or y > e + m for a, c, b, e in rects)
-
-
 def box_rects(boxes) -> list[tuple[float, float, float, float]]:
     """(x0, y0, x1, y1) of boxes with `lo`/`hi` corners."""
     return [(b.lo[0], b.lo[1], b.hi[0], b.hi[1]) for b in boxes]
@@ -151,13 +142,6 @@ def seat_avoid(d: ResolvedDesign, sign: float, windows, recesses) -> list:
     return out
 
 
-def _grid(d: ResolvedDesign, length: float) -> list[tuple[float, float]]:
-    hw = d.body_width_mm / 2
-    xs = np.arange(-hw, hw + 1e-9, SEAT_GRID_MM)
-    ys = np.arange(-length, 0.0 + 1e-9, SEAT_GRID_MM)
-    return [(float(x), float(y)) for y in ys for x in xs]
-
-
 def pad_triangles(
     d: ResolvedDesign, length: float, y_top: float, avoid: list, face_z: float
 ) -> list[tuple[Dome, ...]]:
@@ -167,13 +151,9 @@ def pad_triangles(
     the point farthest from it on either side. Each pad clear of `avoid` and below `y_top` (the
     plate's view cut-back). Raises ProfileError if the plate has no room for a triangle."""
     m = DOME_BASE_RADIUS_MM + PAD_EDGE_MARGIN_MM
-    pts = np.array(
-        [
-            p
-            for p in _grid(d, length)
-            if _in_outline(d, *p, m, length) and p[1] < y_top - m and _clear_of(*p, m, avoid)
-        ]
-    )
+    x, y = grid_xy(d, length)
+    keep = in_outline(d, x, y, m, length) & (y < y_top - m) & points_clear(x, y, m, avoid)
+    pts = np.column_stack([x[keep], y[keep]])
     if len(pts) < 3:
         raise _fail(
             d,
@@ -268,30 +248,38 @@ def tongue_force_n(width: float, thickness: float, deflection: float, length: fl
 
 
 def _under(
-    d: ResolvedDesign, x: float, y: float, m: float, recesses: list
-) -> tuple[float, float] | None:
-    """(depth of the back plate's recess, height of the phone's surface) under (x, y) on the
-    back face, both as distances beyond the body face; None where a bump's or a recess's edge
-    is within `m` (the tongue's dome would straddle it)."""
-    depth = 0.0
+    d: ResolvedDesign, x: np.ndarray, y: np.ndarray, m: float, recesses: list
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per point (x, y) on the back face: the depth of the back plate's recess under it and the
+    height of the phone's surface there (a camera bump's top), both as distances beyond the
+    body face, and whether the point may carry the tongue's dome (False where a bump's or a
+    recess's edge is within `m`: the dome would straddle it)."""
+    depth, surface = np.zeros(np.shape(x)), np.zeros(np.shape(x))
+    straddles = np.zeros(np.shape(x), bool)
     for r in recesses:
-        dx = min(x - r.lo[0], r.hi[0] - x)
-        dy = min(y - r.lo[1], r.hi[1] - y)
-        if dx > m and dy > m:
-            depth = max(depth, r.hi[2] - r.lo[2] - CUTTER_OVERLAP_MM)
-        elif dx > -m and dy > -m:
-            return None
+        dx = np.minimum(x - r.lo[0], r.hi[0] - x)
+        dy = np.minimum(y - r.lo[1], r.hi[1] - y)
+        within = (dx > m) & (dy > m)
+        depth = np.where(within, np.maximum(depth, r.hi[2] - r.lo[2] - CUTTER_OVERLAP_MM), depth)
+        straddles |= ~within & (dx > -m) & (dy > -m)
+    settled = straddles.copy()  # the first bump a point is on or near decides it
     for n in CAMERA_NAMES:
         b = d.cameras[n].bump
         if b is None or float(d.cameras[n].axis[2]) > 0:
             continue
-        dx, dy = abs(x - b.centre_mm[0]), abs(y - b.centre_mm[1])
+        dx, dy = np.abs(x - b.centre_mm[0]), np.abs(y - b.centre_mm[1])
         hx, hy = b.size_x_mm / 2, b.size_y_mm / 2
-        if dx < hx - m and dy < hy - m:
-            return depth, b.height_mm
-        if dx < hx + m and dy < hy + m:
-            return None
-    return depth, 0.0
+        on = (dx < hx - m) & (dy < hy - m)
+        near = (dx < hx + m) & (dy < hy + m)
+        surface = np.where(~settled & on, b.height_mm, surface)
+        straddles |= ~settled & ~on & near
+        settled |= on | near
+    return depth, surface, ~straddles
+
+
+TONGUE_DIRECTIONS = ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0))
+"""The tongue runs from its root along one of these (x, y); among equally good places, +y
+first, then +x (the order breaks ties)."""
 
 
 def place_tongue(
@@ -314,59 +302,49 @@ def place_tongue(
     tri = [p.apex_mm[:2] for p in pads]
     centroid = np.mean(np.asarray(tri), axis=0)
     rec = box_rects(recesses)
-    best, best_key = None, None
-    grid = _grid(d, length)
-    inside = _inside_triangle(grid, tri, PRELOAD_INSIDE_MARGIN_MM)
-    for p in (q for q, ok in zip(grid, inside, strict=True) if ok):
-        under = _under(d, *p, TONGUE_DOME_RADIUS_MM + TONGUE_EDGE_MARGIN_MM, recesses)
-        if under is None:
-            continue
-        t = min(d.wall_thickness_mm, plate_z[1] - plate_z[0] - under[0])
-        lever = max(TONGUE_MIN_LENGTH_MM, math.sqrt(1.5 * t * travel / TONGUE_DESIGN_STRAIN))
-        lt = float(math.ceil(lever + tip_in))
-        for direction in ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)):
-            ux, uy = direction
-            root = (p[0] - ux * (lt - tip_in), p[1] - uy * (lt - tip_in))
-            tip = (root[0] + ux * (lt + s), root[1] + uy * (lt + s))
-            half = bw / 2 + s
-            xs = sorted((root[0], tip[0])) if ux else [p[0] - half, p[0] + half]
-            ys = sorted((root[1], tip[1])) if uy else [p[1] - half, p[1] + half]
-            corners = [(x, y) for x in xs for y in ys]
-            if not all(_in_outline(d, x, y, TONGUE_EDGE_MARGIN_MM, length) for x, y in corners):
-                continue
-            if ys[1] > y_top - TONGUE_EDGE_MARGIN_MM:
-                continue
-            if not all(
-                xs[1] < a - TONGUE_EDGE_MARGIN_MM
-                or xs[0] > b + TONGUE_EDGE_MARGIN_MM
-                or ys[1] < c - TONGUE_EDGE_MARGIN_MM
-                or ys[0] > e + TONGUE_EDGE_MARGIN_MM
-                for a, c, b, e in avoid
-            ):
-                continue
-            inside = [a <= xs[0] and xs[1] <= b and c <= ys[0] and ys[1] <= e for a, c, b, e in rec]
-            outside = [
-                xs[1] < a - TONGUE_EDGE_MARGIN_MM
-                or xs[0] > b + TONGUE_EDGE_MARGIN_MM
-                or ys[1] < c - TONGUE_EDGE_MARGIN_MM
-                or ys[0] > e + TONGUE_EDGE_MARGIN_MM
-                for a, c, b, e in rec
-            ]
-            if not all(i or o for i, o in zip(inside, outside, strict=True)):
-                continue
-            if (under[0] > 0) != any(inside):
-                continue
-            key = (round(float(np.hypot(*(np.asarray(p) - centroid))), 6), -uy, -ux)
-            if best_key is None or key < best_key:
-                best, best_key = (p, root, direction, t, lt, under), key
-    if best is None:
+    gx, gy = grid_xy(d, length)
+    inside = _inside_triangle(np.column_stack([gx, gy]), tri, PRELOAD_INSIDE_MARGIN_MM)
+    px, py = gx[inside], gy[inside]
+    depth, surface, ok = _under(d, px, py, TONGUE_DOME_RADIUS_MM + TONGUE_EDGE_MARGIN_MM, recesses)
+    t = np.minimum(d.wall_thickness_mm, plate_z[1] - plate_z[0] - depth)
+    lever = np.maximum(TONGUE_MIN_LENGTH_MM, np.sqrt(1.5 * t * travel / TONGUE_DESIGN_STRAIN))
+    lt = np.ceil(lever + tip_in)
+    m, half = TONGUE_EDGE_MARGIN_MM, bw / 2 + s
+    fits, roots = [], []
+    for ux, uy in TONGUE_DIRECTIONS:
+        rx, ry = px - ux * (lt - tip_in), py - uy * (lt - tip_in)
+        tx, ty = rx + ux * (lt + s), ry + uy * (lt + s)
+        x0, x1 = (np.minimum(rx, tx), np.maximum(rx, tx)) if ux else (px - half, px + half)
+        y0, y1 = (np.minimum(ry, ty), np.maximum(ry, ty)) if uy else (py - half, py + half)
+        f = ok & (y1 <= y_top - m) & boxes_clear(x0, y0, x1, y1, m, avoid)
+        for cx, cy in ((x0, y0), (x0, y1), (x1, y0), (x1, y1)):
+            f &= in_outline(d, cx, cy, m, length)
+        within = np.zeros(np.shape(px), bool)
+        for r in rec:  # wholly in or wholly out of each recess, and in one where it is deep
+            w = boxes_within(x0, y0, x1, y1, r)
+            f &= w | boxes_clear(x0, y0, x1, y1, m, [r])
+            within |= w
+        fits.append(f & ((depth > 0) == within))
+        roots.append((rx, ry))
+    fit = np.array(fits)  # direction x point
+    if not fit.any():
         raise _fail(
             d,
             "design.mirror.distance_mm",
             "no room in the back plate for the spring tongue that presses the phone onto its "
             "datum pads; move the mirrors further out (a longer cradle)",
         )
-    p, root, direction, t, lt, (recess, surface) = best
+    k_pt, k_dir = np.nonzero(fit.T)  # point by point (grid order), each one's directions
+    dist = np.hypot(px[k_pt] - centroid[0], py[k_pt] - centroid[1])
+    near = np.array([round(float(v), 6) for v in dist])
+    ux, uy = np.array(TONGUE_DIRECTIONS)[k_dir].T
+    # nearest the centroid, then +y, then +x; the first in grid order among equals
+    k = int(np.lexsort((np.arange(len(k_pt)), -ux, -uy, near))[0])
+    i, j = int(k_pt[k]), int(k_dir[k])
+    p = (float(px[i]), float(py[i]))
+    root = (float(roots[j][0][i]), float(roots[j][1][i]))
+    direction, recess, surface = TONGUE_DIRECTIONS[j], float(depth[i]), float(surface[i])
+    t, lt = float(t[i]), float(lt[i])
     floor = plate_z[1] - recess
     apex = -(d.body_thickness_mm / 2 + d.case_thickness_mm + surface) + PRELOAD_INTERFERENCE_MM
     dome = Dome((p[0], p[1], apex), 1.0, TONGUE_DOME_RADIUS_MM, apex - floor)
