@@ -183,9 +183,19 @@ def pad_triangles(
     return [tri for _, tri in sorted(out, key=lambda x: -x[0])]
 
 
+def _row_ends(pts: np.ndarray) -> np.ndarray:
+    """The first and last point (in x) of each row (equal y) of 2D points: every vertex of
+    their convex hull is one (a point between two others of its row is on no hull's corner),
+    and a grid's rows are far fewer than its points."""
+    q = pts[np.lexsort((pts[:, 0], pts[:, 1]))]
+    new_row = q[1:, 1] != q[:-1, 1]
+    return q[np.r_[True, new_row] | np.r_[new_row, True]]
+
+
 def _hull(pts: np.ndarray) -> np.ndarray:
-    """The convex hull's vertices of 2D points (Andrew's monotone chain)."""
-    order = sorted(map(tuple, pts))
+    """The convex hull's vertices of 2D points (Andrew's monotone chain; collinear points
+    dropped), counter-clockwise from the lowest x (then y)."""
+    order = sorted(map(tuple, _row_ends(pts)))
 
     def half(seq):
         out: list = []
