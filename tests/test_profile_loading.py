@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 
 from adapter.errors import ProfileError
@@ -138,3 +139,60 @@ def test_missing_provenance_is_named(tmp_path):
     with pytest.raises(ProfileError) as info:
         load_profile(path)
     assert "no provenance for width_mm, thickness_mm, corner_radius_mm" in str(info.value)
+
+
+def _outside_rounded_rect(px, py, w, h, r):
+    """Signed distance (mm, > 0 outside) of points from a w x h rectangle with corner radius r,
+    corner at the origin (the textbook rounded-box distance: an oracle independent of the rule)."""
+    qx = np.abs(px - w / 2) - (w / 2 - r)
+    qy = np.abs(py - h / 2) - (h / 2 - r)
+    out = np.hypot(np.maximum(qx, 0), np.maximum(qy, 0))
+    return out + np.minimum(np.maximum(qx, qy), 0) - r
+
+
+def test_bump_past_corner_is_how_far_its_outline_leaves_the_body():
+    from adapter.profile.rules import bump_past_corner_mm
+    from adapter.profile.schema_phone import Body, Bump
+
+    rng = np.random.default_rng(3)
+    prov = {"default": {"status": "estimated", "note": "test"}}
+    body = Body(height_mm=150, width_mm=70, thickness_mm=6, corner_radius_mm=12, provenance=prov)
+    t = np.linspace(0, 2 * np.pi, 4000, endpoint=False)
+    for _ in range(200):
+        side, rb = rng.uniform(4, 20), rng.uniform(0, 9)
+        rb = min(rb, side / 2)
+        cx, cy = rng.uniform(side / 2, side / 2 + 10, 2)  # in the top-left corner's reach
+        bump = Bump(
+            centre_from_top_mm=cy,
+            centre_from_left_mm=cx,
+            width_mm=side,
+            length_mm=side,
+            height_mm=1,
+            corner_radius_mm=rb,
+        )
+        # the bump's outline: its inner square's corners, each grown by rb
+        h = side / 2 - rb
+        pts = [
+            (cx + sx * h + rb * np.cos(t), cy + sy * h + rb * np.sin(t))
+            for sx in (-1, 1)
+            for sy in (-1, 1)
+        ]
+        worst = max(_outside_rounded_rect(x, y, 70, 150, 12).max() for x, y in pts)
+        assert bump_past_corner_mm(body, bump) == pytest.approx(max(worst, 0.0), abs=1e-4)
+
+
+def test_a_bump_past_the_rounded_corner_is_refused_in_one_line(tmp_path):
+    # issue 12's random_12_36: a 5.4 mm body with a 14.6 mm corner, the bump's square footprint
+    # past the round (the cradle met it in the corner wall: 7.4 mm^3 of interference)
+    (tmp_path / "base.yaml").write_text((ROOT / "tests/bad_profiles/_good.yaml").read_text())
+    (tmp_path / "p.yaml").write_text(
+        "extends: base.yaml\nphone: {body: {corner_radius_mm: 14.6, thickness_mm: 5.4}}\n"
+        "cameras: {back: {optical_centre: {from_top_mm: 8, from_left_mm: 8}, bump: "
+        "{centre_from_top_mm: 8.3, centre_from_left_mm: 8.3, width_mm: 16.5, length_mm: 16.5, "
+        "height_mm: 0.8, corner_radius_mm: 4.1}}}\n"
+    )
+    with pytest.raises(ProfileError) as info:
+        load_profile(tmp_path / "p.yaml")
+    (line,) = info.value.lines()
+    # the bump's inner corner 4.15 mm from both edges: sqrt(2) (14.6 - 4.15) - (14.6 - 4.1)
+    assert "cameras.back.bump: the bump reaches 4.28 mm past the body's rounded corner" in line

@@ -32,7 +32,7 @@ from adapter.cad.validity import to_manifold
 from adapter.checks import Check
 from adapter.design import CAMERA_NAMES
 from adapter.sizing.plate_cuts import MIN_PLATE_LINK_MM2
-from adapter.sizing.seat import THICKNESS_TOLERANCE_MM
+from adapter.sizing.seat import THICKNESS_TOLERANCE_MM, PhoneSeat
 from analysis.reflection import virtual_camera
 from analysis.rig import MirrorPose, Rig
 
@@ -353,7 +353,12 @@ def coverage_check(built: BuiltAdapter, pct: float) -> Check:
 def relieved_meshes(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]):
     """`meshes` with the tongue's designed preload zone cut out of the phone dummy, so the
     interference check counts everything but the preload (which the seating check measures)."""
-    seat = built.dims.cradle.seat
+    return preload_relieved(built.dims.cradle.seat, meshes)
+
+
+def preload_relieved(seat: PhoneSeat | None, meshes: dict[str, trimesh.Trimesh]):
+    """`meshes` with the preload zone of `seat`'s tongue cut out of the phone dummy (the
+    sizing's seat: a test can relieve a cradle built alone)."""
     if seat is None or seat.tongue is None or "phone_dummy" not in meshes:
         return meshes
     dome = seat.tongue.dome

@@ -10,12 +10,16 @@ from collections.abc import Callable
 
 from adapter.errors import Problem
 from adapter.profile.schema import Profile
-from adapter.profile.schema_phone import Camera
+from adapter.profile.schema_phone import Body, Bump, Camera
 
 MIN_ROUND_RADIUS_MM = 0.1
 """A corner radius is 0 (square) or at least this. OCCT's fillet fails (StdFail_NotDone) at
 1e-6 mm and below and builds from 1e-5 mm (measured on the Mi A2, body and bump); 0.1 mm, a
 quarter of the 0.4 mm nozzle, is the smallest round a print shows, so nothing is lost."""
+
+CORNER_TOLERANCE_MM = 0.01
+"""How far a bump may seem to reach past the body's rounded corner and still be taken as on the
+face: rounding of measured values (the cradle's cavity clearance, tenths of a mm, takes it)."""
 
 
 def _radius_problem(path: str, radius_mm: float, say) -> None:
@@ -26,6 +30,27 @@ def _radius_problem(path: str, radius_mm: float, say) -> None:
             f"must be 0 (square corners) or at least {MIN_ROUND_RADIUS_MM:g} mm: smaller rounds "
             "do not print and the CAD kernel cannot build them",
         )
+
+
+def bump_past_corner_mm(body: Body, bump: Bump) -> float:
+    """How far (mm) a bump's rounded rectangle reaches past the body's rounded corners in plan;
+    0 when it lies within them. The bump is its inner rectangle grown by its corner
+    radius rb, the body its own grown by r: the bump is inside the body when each corner of its
+    inner rectangle lies within r - rb of the body's inner rectangle. Only a corner in a
+    body's corner square (both edges nearer than r) can fail that alone; the bump's bounding
+    rectangle is checked against the body's edges separately. A bump rounder than the body
+    (rb >= r) is inside whenever its rectangle is."""
+    r, rb = body.corner_radius_mm, bump.corner_radius_mm
+    if rb >= r:
+        return 0.0
+    hx, hy = bump.width_mm / 2 - rb, bump.length_mm / 2 - rb
+    worst = 0.0
+    for x in (bump.centre_from_left_mm - hx, bump.centre_from_left_mm + hx):
+        for y in (bump.centre_from_top_mm - hy, bump.centre_from_top_mm + hy):
+            dx, dy = min(x, body.width_mm - x), min(y, body.height_mm - y)
+            if dx < r and dy < r:
+                worst = max(worst, math.hypot(r - dx, r - dy) - (r - rb))
+    return worst
 
 
 def _camera_problems(name: str, cam: Camera, profile: Profile, say) -> None:
@@ -55,6 +80,17 @@ def _camera_problems(name: str, cam: Camera, profile: Profile, say) -> None:
             or bump.centre_from_left_mm + half_w > body.width_mm
         ):
             say(f"{base}.bump", None, "the bump reaches past the edge of the body")
+        elif (
+            body.corner_radius_mm * 2 < body.width_mm  # else the radius itself is refused
+            and (past := bump_past_corner_mm(body, bump)) > CORNER_TOLERANCE_MM
+        ):
+            say(
+                f"{base}.bump",
+                None,
+                f"the bump reaches {past:.2f} mm past the body's rounded corner "
+                f"(phone.body.corner_radius_mm = {body.corner_radius_mm:g}): a bump lies on the "
+                "face, so give its own corner radius or move it in from the corner",
+            )
         if (
             abs(oc.from_top_mm - bump.centre_from_top_mm) > half_l
             or abs(oc.from_left_mm - bump.centre_from_left_mm) > half_w
