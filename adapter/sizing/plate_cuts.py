@@ -141,8 +141,11 @@ def screen_relief(
         return None
     xa, xb = xs[:, None], xs[None, :]  # every pair of edges, xa < xb above the diagonal
     yt = np.full((len(xs), len(xs)), top)
-    for a, c, b, _ in avoid:  # each thing over the notch's width lowers its top
-        yt = np.where((b + m > xa) & (a - m < xb), np.minimum(yt, c - m), yt)
+    for a, c, b, _ in avoid:  # each thing over the notch's width lowers its top:
+        # those pairs with xa < b + m and xb > a - m, a block of rows and columns (xs ascends)
+        i = np.searchsorted(xs, b + m, side="left")
+        j = np.searchsorted(xs, a - m, side="right")
+        np.minimum(yt[:i, j:], c - m, out=yt[:i, j:])
     depth = yt + length
     area = (xb - xa) * depth
     ok = np.triu(np.ones(yt.shape, bool), 1) & (xb - xa >= RELIEF_MIN_MM)

@@ -346,6 +346,10 @@ def place_tongue(
         )
     k_pt, k_dir = np.nonzero(fit.T)  # point by point (grid order), each one's directions
     dist = np.hypot(px[k_pt] - centroid[0], py[k_pt] - centroid[1])
+    # the distance rounded to 1e-6 mm ranks first: only places within 1e-6 of the nearest can
+    # tie with it (rounding the thousands of others would change nothing)
+    close = dist <= dist.min() + 2e-6
+    k_pt, k_dir, dist = k_pt[close], k_dir[close], dist[close]
     near = np.array([round(float(v), 6) for v in dist])
     ux, uy = np.array(TONGUE_DIRECTIONS)[k_dir].T
     # nearest the centroid, then +y, then +x; the first in grid order among equals
