@@ -7,6 +7,7 @@ apertures (`adapter.optics`) and the cradle's end edge (`adapter.design_clearanc
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 
 from adapter.design import ResolvedDesign, resolve
 from adapter.design_clearance import cradle_edge_problem
@@ -15,7 +16,7 @@ from adapter.optics import design_rig, mirror_openings
 from adapter.profile.loader import LoadedProfile
 from adapter.profile.ranges import schema_range
 from adapter.profile.rules import buildability_problems
-from adapter.sizing.parts import resolve_dims
+from adapter.sizing.parts import CradleSection, resolve_dims
 from analysis.layout_search import Aperture
 
 ANGLE_KEY, DISTANCE_KEY, SIDE_KEY, TRAVEL_KEY = (
@@ -76,6 +77,22 @@ def with_layout(
     )
 
 
+class _EdgeRefusal(Exception):
+    """The cradle's end edge refused the layout (raised inside the sizing, before the seat)."""
+
+
+def _edge_screen(design: ResolvedDesign, d_min_by_offset) -> Callable[[CradleSection], None]:
+    """`resolve_dims`'s `before_seat`: raises _EdgeRefusal where the cradle's end edge would
+    block a common view."""
+
+    def screen(section: CradleSection) -> None:
+        why = cradle_edge_problem(design, section, d_min_by_offset)
+        if why is not None:
+            raise _EdgeRefusal(why)
+
+    return screen
+
+
 def refusal(
     cand: LoadedProfile, apertures: bool = True, d_min_by_offset=None, edge: bool = True
 ) -> str | None:
@@ -86,18 +103,24 @@ def refusal(
     `apertures=False` for layouts its grid scored: a finite d_min at b_m and both ends already
     means the clear apertures exist there (`layout_search.clear_spans`); `d_min_by_offset` as
     in `cradle_edge_problem`; `edge=False` leaves the cradle's edge out (the sizing's own
-    words only)."""
+    words only).
+
+    The edge is asked as soon as the sizing has the cradle's section, before the phone seat
+    (most of the sizing's time; the edge refuses many of the layouts the search tries first),
+    so a layout both would refuse is named by the edge."""
     problems = buildability_problems(cand.profile, lambda _path: cand.shown)
     if problems:
         return problems[0].render()
     try:
         design = resolve(cand)
-        dims = resolve_dims(design)
+        resolve_dims(design, _edge_screen(design, d_min_by_offset) if edge else None)
         for off in (-design.slider_travel_mm, 0.0, design.slider_travel_mm) if apertures else ():
             design_rig(design, off)
     except ProfileError as exc:
         return exc.problems[0].render()
-    return cradle_edge_problem(design, dims, d_min_by_offset) if edge else None
+    except _EdgeRefusal as exc:
+        return str(exc)
+    return None
 
 
 def design_aperture(design: ResolvedDesign) -> Aperture:

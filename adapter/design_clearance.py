@@ -4,7 +4,7 @@ cradle reaches past it by its clearance and end wall, and stands on the face by 
 where a view cut-back took the plate, by the clearance). A reflected view that heads back
 toward the phone can clear the phone's edge and still graze the cradle's: the design gate's
 ray trace then finds the common view blocked. This checks that edge (from the sizing stage's
-`CradleDims`) with the same rule as the gate: no ray of the common view at d_min may be
+`CradleSection`) with the same rule as the gate: no ray of the common view at d_min may be
 blocked. No CAD; the gate remains the judge of every other part.
 """
 
@@ -14,7 +14,7 @@ import numpy as np
 
 from adapter.design import CAMERA_NAMES, ResolvedDesign
 from adapter.optics import design_rig, subject_direction
-from adapter.sizing.parts import PartDims
+from adapter.sizing.parts import CradleSection
 from analysis import model
 from analysis.rig import Occluder
 from analysis.views import HALFSPACE_LABELS, View, clip_polygon, occluder_row, rig_views
@@ -27,11 +27,10 @@ BLOCKED_SIDE_MM = 1.0
 names the same side)."""
 
 
-def cradle_edges(design: ResolvedDesign, dims: PartDims) -> dict[str, Occluder]:
+def cradle_edges(design: ResolvedDesign, c: CradleSection) -> dict[str, Occluder]:
     """Per camera, the cradle's end edge on that camera's side: the outer top edge of the end
     wall (y = the end wall's outer face), at the face plane where a view cut-back took the
     plate, else at the plate's outer face."""
-    c = dims.cradle
     out = {}
     for n in CAMERA_NAMES:
         s = float(design.cameras[n].axis[2])
@@ -106,12 +105,14 @@ def blocked_common_fraction(view: View, other: View, edge: Occluder, d_min_m) ->
 
 
 def cradle_edge_problem(
-    design: ResolvedDesign, dims: PartDims, d_min_by_offset: dict[float, float | None] | None = None
+    design: ResolvedDesign,
+    section: CradleSection,
+    d_min_by_offset: dict[float, float | None] | None = None,
 ) -> str | None:
     """Where the cradle's end edge would block a common view (the design b_m or an end of the
     slider travel), in words; None if it blocks none. `d_min_by_offset` ({0, -t, +t}: m or
     None) saves the model's run where the caller knows it (the search's grid)."""
-    edges = cradle_edges(design, dims)
+    edges = cradle_edges(design, section)
     direction = subject_direction(design)
     t = design.slider_travel_mm
     for off in (0.0, -t, t):

@@ -260,8 +260,8 @@ def test_the_cradle_edge_check_refuses_a_view_the_gate_found_blocked():
 
     design = resolve(loaded)  # the paper-like design the library ships: its views clear it
     dims = resolve_dims(design)
-    assert cradle_edge_problem(design, dims) is None
-    edges = cradle_edges(design, dims)
+    assert cradle_edge_problem(design, dims.section) is None
+    edges = cradle_edges(design, dims.section)
     for e in edges.values():
         assert e.point_mm[1] == dims.cradle.outer_y_max_mm  # the end wall's outer face
         assert abs(e.point_mm[2]) >= dims.cradle.inner_half_z_mm

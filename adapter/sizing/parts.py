@@ -15,6 +15,7 @@ Frames (mm):
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -66,12 +67,30 @@ from adapter.sizing.seat import (
 
 
 @dataclass(frozen=True)
+class CradleSection:
+    """The cradle's section as sized before its seat (phone frame, mm): the cavity's half
+    thickness, the end wall's outer face, the plates' outer faces (back, front) and the view
+    cut-backs. What decides whether the cradle's end edge meets a view."""
+
+    inner_half_z_mm: float
+    outer_y_max_mm: float
+    plate_z_mm: tuple[float, float]
+    view_cuts: tuple[ViewCut, ...]
+
+
+@dataclass(frozen=True)
 class PartDims:
     """All derived sizes: the two arms (with rails) and the cradle."""
 
     arms: dict[CameraName, ArmDims]
     cradle: CradleDims
     chord_tolerance_mm: float
+
+    @property
+    def section(self) -> CradleSection:
+        """The cradle's section (what `resolve_dims` gave `before_seat`)."""
+        c = self.cradle
+        return CradleSection(c.inner_half_z_mm, c.outer_y_max_mm, c.plate_z_mm, c.view_cuts)
 
 
 def _too_long(by_camera: dict[str, float], length: float) -> tuple[str, str]:
@@ -150,8 +169,14 @@ def phone_seat(
     raise AssertionError("unreachable")
 
 
-def resolve_dims(d: ResolvedDesign) -> PartDims:
-    """All derived sizes of the parts. Raises ProfileError when a size cannot be met."""
+def resolve_dims(
+    d: ResolvedDesign, before_seat: Callable[[CradleSection], None] | None = None
+) -> PartDims:
+    """All derived sizes of the parts. Raises ProfileError when a size cannot be met.
+
+    `before_seat`, if given, is called with the cradle's section once it is sized, before the
+    phone seat (the costliest step) is placed; whatever it raises ends the sizing there (the
+    optimizer asks the cradle's end edge of each layout there)."""
     w, c = d.wall_thickness_mm, d.cavity_clearance_mm
     ov = CUTTER_OVERLAP_MM
     if w < 1.2:  # the schema's floor; kept here so the builders never see a thinner wall
@@ -294,6 +319,9 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         "back": (-(half_z + plate_t["back"]), -half_z),
         "front": (half_z, half_z + plate_t["front"]),
     }
+    if before_seat is not None:
+        plates = (plate_z["back"][0], plate_z["front"][1])
+        before_seat(CradleSection(half_z, outer_y, plates, tuple(steps[n] for n in sorted(steps))))
     seat = phone_seat(d, gaps, steps, length, half_x, plate_z, outer_y, windows, recesses, arms)
     strip_sides = {(s.camera, s.side) for s in seat.strips}
     for key, n, sx in side_links:  # a link strip parts a side notch from its plate's cut-back
