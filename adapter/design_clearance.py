@@ -115,7 +115,7 @@ def cradle_edge_problem(
     edges = cradle_edges(design, section)
     direction = subject_direction(design)
     t = design.slider_travel_mm
-    for off in (0.0, -t, t):
+    for off in (0.0, -t, t) if t else (0.0,):  # a travel of 0: one rig
         rig = design_rig(design, off)
         if d_min_by_offset is not None:
             d_min = d_min_by_offset[off]

@@ -221,14 +221,8 @@ def test_phones_says_passes_fails_or_not_checked(tmp_path, capsys):
 
 @pytest.mark.parametrize(
     "seed",
-    [
-        # seed 1's search takes about 170 s (most of its layouts are refused by the sizing
-        # stage, each through `resolve_dims`): a known slowness of the optimizer, run in the
-        # slow lane (`pytest -m slow`) until the search screens cheaper
-        pytest.param(1, marks=pytest.mark.slow),
-        2,
-        3,
-    ],
+    # seed 1: about 900 layouts refused, most by the cradle's end edge (asked before the seat)
+    [1, 2, 3],
 )
 def test_random_phones_get_candidates_the_sizing_accepts(tmp_path, seed):
     data = random_profile(np.random.default_rng(seed)).data
