@@ -82,8 +82,7 @@ def test_optimize_writes_an_overlay_that_loads(tmp_path, capsys):
     best = result["candidates"][0]
     assert best["meets_targets"] and best["d_min_m"] < result["current"]["d_min_m"]
     assert best["side_mm"] in (20.0, 30.0) and best["refused"] is None
-    for ext in ("svg", "png"):
-        assert (tmp_path / "out/mi_a2.optimize" / f"pareto.{ext}").stat().st_size > 1000
+    assert (tmp_path / "out/mi_a2.optimize/pareto.svg").stat().st_size > 1000
     side = yaml.safe_load((tmp_path / "out/mi_a2.optimize/optimized.yaml").read_text())
     assert side["extends"] == "mi_a2.yaml"
     assert side["design"]["mirror"]["side_mm"] == best["side_mm"]

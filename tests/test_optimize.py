@@ -151,6 +151,29 @@ def test_pareto_front_is_the_set_no_point_beats():
         assert (i in front) == (not beaten)
 
 
+def test_pareto_picture_draws_every_layout_the_front_and_the_marks():
+    from xml.etree import ElementTree
+
+    from analysis.pareto_plot import MAX_CLOUD_POINTS, pareto_svg
+
+    rng = np.random.default_rng(4)
+    for n in (300, 4 * MAX_CLOUD_POINTS):
+        d, e = rng.uniform(1, 5, n), rng.uniform(50, 250, n)
+        front = layout_search.pareto_front(d, e)
+        marks = [("current", 4.5, 170.0), ("#1", 1.8, 120.0)]
+        root = ElementTree.fromstring(pareto_svg(d, e, front, marks, "t", 5.0))
+        ns = "{http://www.w3.org/2000/svg}"
+        (cloud,) = [g for g in root.iter(f"{ns}g") if g.get("class") == "cloud"]
+        assert len(cloud) == len(d[:: max(1, n // MAX_CLOUD_POINTS)])
+        (line,) = [p for p in root.iter(f"{ns}polyline") if p.get("class") == "front"]
+        xy = np.array([p.split(",") for p in line.get("points").split()], float)
+        assert len(xy) == len(front)
+        # the front runs to larger d_min (right) and smaller error (down the picture: larger y)
+        assert np.all(np.diff(xy[:, 0]) >= 0) and np.all(np.diff(xy[:, 1]) >= 0)
+        labels = {t.text: float(t.get("x")) for t in root.iter(f"{ns}text") if t.get("class")}
+        assert labels["#1"] < labels["current"]
+
+
 def test_sensitivity_lines_quote_rates_computed_from_their_own_values(mi_a2):
     text = format_report(mi_a2)
     lines = text.splitlines()

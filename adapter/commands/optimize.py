@@ -31,7 +31,7 @@ depth_error (depth per pixel of disparity at the working distance, dZ = Z^2 / (f
 longest baseline whose d_min is within the working distance). The table shows the best layout
 of each stock size (the profile's search.stock_sides_mm, or --sizes). Writes
 out/<name>.optimize/: optimize.json, optimized.yaml (an overlay extending the profile by file
-name) and pareto.svg/.png; --write-overlay also places the overlay next to the profile after
+name) and pareto.svg; --write-overlay also places the overlay next to the profile after
 the design gate passes on it (this imports the CAD and takes about a minute).
 """
 OBJECTIVES = ("d_min", "depth_error")
