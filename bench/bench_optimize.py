@@ -5,8 +5,9 @@ full design gate (`check`: the CAD built, poses read back, optics, interference,
 printability).
 
 Run: python bench/bench_optimize.py [--runs 5] [--random 30] [--seed 12] [--no-gate]
-Prints one line per phone (d_min, baseline, depth error, travel, optimize's own seconds, gate
-verdict) and the totals. Target: optimize < 2 s whole process; every #1 passes the gate.
+Prints one line per phone (d_min, baseline, depth error, travel, the search's wall and CPU
+seconds in this process, gate verdict) and the totals. Target: optimize < 2 s whole process;
+every #1 passes the gate.
 """
 
 from __future__ import annotations
@@ -52,9 +53,14 @@ def gate_one(path: Path, gate: bool) -> dict:
     from adapter.design_search import run_search, with_layout
     from adapter.errors import CheckFailed, ProfileError
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     r = run_search(str(path), [], None, 5)
-    row = {"name": path.stem, "search_s": time.perf_counter() - t0, "best": None}
+    row = {
+        "name": path.stem,
+        "search_s": time.perf_counter() - t0,
+        "search_cpu_s": time.process_time() - c0,
+        "best": None,
+    }
     if not r.candidates:
         row["verdict"] = "no candidate: " + "; ".join(
             f"{o.side_mm:g} mm: {o.top_reason() or 'nothing meets the targets'}" for o in r.sizes
@@ -82,14 +88,14 @@ def gate_one(path: Path, gate: bool) -> dict:
 
 def line(row: dict) -> str:
     b = row["best"]
+    times = f"{row['search_s']:5.2f} s {row['search_cpu_s']:5.2f} s"
     if b is None:
-        return f"{row['name']:22s} {'':>52s} {row['search_s']:5.2f} s  {row['verdict']}"
+        return f"{row['name']:22s} {'':>52s} {times}  {row['verdict']}"
     return (
         f"{row['name']:22s} {b.angle_deg:5.1f} {b.distance_mm:5.1f} {b.side_mm:3g} "
         f"{b.travel_mm:3g} {b.result.d_min_m:6.3f} {b.end_d_min_m:6.3f} "
         f"{b.result.baseline_mm:6.1f} {1000 * b.depth_error_m_per_px:6.1f} "
-        f"{row['search_s']:5.2f} s  {row['verdict']}"
-        + (f" ({row['gate_s']:.0f} s)" if "gate_s" in row else "")
+        f"{times}  {row['verdict']}" + (f" ({row['gate_s']:.0f} s)" if "gate_s" in row else "")
     )
 
 
@@ -122,7 +128,7 @@ def main() -> int:
 
     print(
         f"{'phone':22s} {'beta':>5s} {'b_m':>5s} {'l_m':>3s} {'t':>3s} {'d_min':>6s} "
-        f"{'ends':>6s} {'base':>6s} {'dZ/px':>6s} {'search':>7s}  gate of #1"
+        f"{'ends':>6s} {'base':>6s} {'dZ/px':>6s} {'search':>7s} {'CPU':>7s}  gate of #1"
     )
     print(
         f"{'':22s} {'deg':>5s} {'mm':>5s} {'mm':>3s} {'mm':>3s} {'m':>6s} {'m':>6s} "
@@ -148,7 +154,8 @@ def main() -> int:
     passed = [r for r in have if r["verdict"] == "PASS"]
     print(
         f"\n{len(rows)} phones: {len(have)} with a candidate, {len(passed)} of them pass the "
-        f"gate; search median {statistics.median(r['search_s'] for r in rows):.2f} s in-process"
+        f"gate; search median {statistics.median(r['search_s'] for r in rows):.2f} s in-process "
+        f"({statistics.median(r['search_cpu_s'] for r in rows):.2f} s CPU)"
     )
     return 0 if len(passed) == len(have) or args.no_gate else 1
 

@@ -284,6 +284,35 @@ def test_the_cradle_edge_check_refuses_a_view_the_gate_found_blocked():
         assert abs(e.point_mm[2]) >= dims.cradle.inner_half_z_mm
 
 
+def test_the_edge_asked_before_the_seat_refuses_what_it_refuses_after_the_sizing():
+    # the search asks the cradle's edge inside the sizing (before the costly seat): the same
+    # layouts must be refused as by the whole sizing followed by the edge
+    from adapter.design_clearance import cradle_edge_problem
+    from adapter.sizing.parts import resolve_dims
+
+    loaded = load_profile(ROOT / "phones" / "samsung_galaxy_s23.yaml")
+    design = resolve(loaded)
+    seen = []
+    dims = resolve_dims(design, seen.append)
+    assert seen == [dims.section]  # the section the cradle is built with
+    rng = np.random.default_rng(8)
+    kinds = set()
+    for a, d in zip(
+        rng.uniform(46, 50, 16).round(1), rng.uniform(20, 36, 16).round(1), strict=True
+    ):
+        cand = with_layout(loaded, float(a), float(d), 50.0, 3.0)
+        sizing = refusal(cand, edge=False)
+        if sizing is None:
+            cd = resolve(cand)
+            edge = cradle_edge_problem(cd, resolve_dims(cd).section)
+            assert refusal(cand) == edge
+            kinds.add("edge" if edge else "accepted")
+        else:
+            assert refusal(cand) is not None
+            kinds.add("sizing")
+    assert kinds == {"edge", "accepted", "sizing"}  # the sample meets all three
+
+
 @pytest.mark.parametrize("command", [["optimize", "phones/mi_a2.yaml"], ["phones"]])
 def test_optimize_and_phones_do_not_import_the_cad(tmp_path, command):
     import subprocess
