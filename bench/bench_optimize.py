@@ -5,6 +5,7 @@ full design gate (`check`: the CAD built, poses read back, optics, interference,
 printability).
 
 Run: python bench/bench_optimize.py [--runs 5] [--random 30] [--seed 12] [--no-gate]
+     python bench/bench_optimize.py --time-library --timing-only --runs 3   (timing alone)
 Prints one line per phone (d_min, baseline, depth error, travel, the search's wall and CPU
 seconds in this process, gate verdict) and the totals. Target: optimize < 2 s whole process;
 every #1 passes the gate.
@@ -115,15 +116,24 @@ def main() -> int:
         help="draw random phones until --random of them have a #1 (the others are listed)",
     )
     ap.add_argument("--no-timing", action="store_true", help="skip the whole-process timing")
+    ap.add_argument(
+        "--time-library", action="store_true", help="time every library phone, not only the Mi A2"
+    )
+    ap.add_argument("--timing-only", action="store_true", help="only the whole-process timing")
     args = ap.parse_args()
 
-    cmd = [sys.executable, "-m", "adapter", "optimize", str(MI_A2.relative_to(ROOT))]
-    times, cpu = wall(cmd, args.runs) if not args.no_timing else ([0.0], [0.0])
-    print(
-        f"optimize phones/mi_a2.yaml, whole process: median {statistics.median(times):.3f} s "
-        f"wall (min {min(times):.3f}, max {max(times):.3f}, {args.runs} runs), median "
-        f"{statistics.median(cpu):.3f} s CPU; load average {os.getloadavg()[0]:.1f}"
-    )
+    timed = sorted((ROOT / "phones").glob("*.yaml")) if args.time_library else [MI_A2]
+    for path in [] if args.no_timing else timed:
+        rel = path.relative_to(ROOT)
+        times, cpu = wall([sys.executable, "-m", "adapter", "optimize", str(rel)], args.runs)
+        print(
+            f"optimize {rel}, whole process: median {statistics.median(times):.3f} s "
+            f"wall (min {min(times):.3f}, max {max(times):.3f}, {args.runs} runs), median "
+            f"{statistics.median(cpu):.3f} s CPU; load average {os.getloadavg()[0]:.1f}",
+            flush=True,
+        )
+    if args.timing_only:
+        return 0
     from adapter.sweep_profiles import random_profile
 
     print(
