@@ -77,3 +77,19 @@ def test_library_phones_get_a_readable_label(phone):
     assert lab is not None
     assert " ".join(lab.lines) == f"{d.name} {d.profile_digest[:8]}"
     assert TRACE_MIN_FONT_MM <= lab.font_mm <= TRACE_FONT_MM
+
+
+def test_glass_too_heavy_for_its_springs_is_refused_by_the_sizing():
+    # bench_optimize found it (random_12_19): the 49.7 mm x 5.85 mm glass the optimizer chose
+    # passed the sizing and failed the gate's assembly.mirror_capture (3.5 x its weight)
+    from adapter.sizing.mount import PRELOAD_MIN_WEIGHTS
+
+    mi_a2 = ROOT / "phones" / "mi_a2_optimized.yaml"  # 50 mm glass, 2 mm thick
+    with pytest.raises(ProfileError) as info:
+        resolve_dims(resolve(load_profile(mi_a2, ["design.mirror.thickness_mm=5.85"])))
+    (line,) = info.value.lines()
+    assert "design.mirror.thickness_mm" in line and "3.5 x its weight (at least 5 x" in line
+    # the library's glass is held with margin: the ratio the gate reads off the same springs
+    for arm in resolve_dims(resolve(load_profile(mi_a2))).arms.values():
+        m = arm.mount
+        assert m.preload_force_n() >= 2 * PRELOAD_MIN_WEIGHTS * m.glass_weight_n()

@@ -27,7 +27,7 @@ from adapter.cad.assembly import BuiltAdapter
 from adapter.cad.validity import to_manifold
 from adapter.checks import Check
 from adapter.design import CAMERA_NAMES
-from adapter.sizing.mount import PLA_YIELD_STRAIN, Flexure
+from adapter.sizing.mount import PLA_YIELD_STRAIN, PRELOAD_MIN_WEIGHTS, Flexure
 from adapter.sizing.parts import ArmDims
 
 CONTACT_TOLERANCE_MM = 0.01
@@ -39,9 +39,6 @@ CAPTURE_MOVE_MM = 1.0
 """The move in each direction that must be blocked at the seat."""
 PATH_MARGIN_MM = 2.0
 """The insertion path runs until the glass is this far past the arm's farthest point along v."""
-PRELOAD_MIN_WEIGHTS = 5.0
-"""The springs must press the glass onto its pads with this many times its weight: it stays
-on its datum whichever way up the rig is held, and through a knock."""
 FREE_LIMIT_FRACTION = 1e-3
 """A flexure counts as cut free when the arm fills at most this fraction of its slot."""
 

@@ -47,6 +47,11 @@ PLA_MODULUS_MPA = 2500.0
 """PLA's Young's modulus, for the springs' preload force."""
 GLASS_DENSITY_G_MM3 = 2.5e-3
 """Soda-lime glass, for the weight the preload must beat."""
+PRELOAD_MIN_WEIGHTS = 5.0
+"""The springs must press the glass onto its pads with this many times its weight: it stays
+on its datum whichever way up the rig is held, and through a knock (the gate's
+`assembly.mirror_capture` checks it on the built springs; `check_preload` refuses glass too
+heavy for them at the sizing stage)."""
 
 
 @dataclass(frozen=True)
@@ -221,3 +226,20 @@ def mount_dims(design: ResolvedDesign, name: CameraName) -> MountDims:
         flexures=(*springs, latch),
         preload_mm=mount.preload_mm,
     )
+
+
+def check_preload(design: ResolvedDesign, mount: MountDims) -> None:
+    """Raises ProfileError if the mount's springs press its glass onto the pads with less than
+    PRELOAD_MIN_WEIGHTS times its weight (a thick, large glass; the same figures as the gate's
+    `assembly.mirror_capture`). Not part of `mount_dims`: the optics read the pocket's
+    openings from it for any glass."""
+    force, weight = mount.preload_force_n(), mount.glass_weight_n()
+    if force < PRELOAD_MIN_WEIGHTS * weight:
+        raise fail(
+            design,
+            "design.mirror.thickness_mm",
+            f"the {mount.side_mm:g} mm x {mount.thickness_mm:g} mm glass weighs {weight:.2f} N "
+            f"and its springs press it onto its pads with {force:.2f} N, {force / weight:.1f} x "
+            f"its weight (at least {PRELOAD_MIN_WEIGHTS:g} x, so it stays on its datum in any "
+            "pose); use thinner or smaller glass",
+        )
