@@ -67,6 +67,8 @@ def test_insertion_bends_each_flexure_by_its_designed_travel(built, camera):
         catch = mount.preload_mm if f.role == "spring" else mount.latch_catch_mm
         want = 2 * m.thickness_tolerance_mm + catch
         assert got.deflections_mm[f.name] == pytest.approx(want, abs=0.01), f.name
+        # what the sizing's check_mount predicts (the optimizer refuses by it)
+        assert m.insertion_deflection_mm(f) == pytest.approx(want, abs=1e-9), f.name
         t, lever = mount.flexure_thickness_mm, f.lever_mm
         assert got.strains[f.name] == pytest.approx(1.5 * t * want / lever**2, rel=0.02)
         assert 0 < got.strains[f.name] <= PLA_YIELD_STRAIN

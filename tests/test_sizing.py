@@ -93,3 +93,17 @@ def test_glass_too_heavy_for_its_springs_is_refused_by_the_sizing():
     for arm in resolve_dims(resolve(load_profile(mi_a2))).arms.values():
         m = arm.mount
         assert m.preload_force_n() >= 2 * PRELOAD_MIN_WEIGHTS * m.glass_weight_n()
+
+
+def test_a_mirror_too_small_for_its_springs_to_bend_safely_is_refused_by_the_sizing():
+    # bench_optimize found it (random_12_03): a 13.6 mm mirror's 2.6 mm springs, bent 0.6 mm by
+    # the glass sliding in, passed the sizing and failed the gate (15.4 % strain, 2 % allowed);
+    # on the Mi A2 a 20 mm mirror's 4.9 mm springs reach 4.5 %, a 25 mm one's 1.97 %
+    from adapter.design_candidate import with_layout
+
+    loaded = load_profile(ROOT / "phones" / "mi_a2.yaml")
+    with pytest.raises(ProfileError) as info:
+        resolve_dims(resolve(with_layout(loaded, 48.6, 15.3, 20.0, 2.0)))
+    (line,) = info.value.lines()
+    assert "design.mirror.side_mm" in line and "bend it 4.5 % as it slides in" in line
+    resolve_dims(resolve(with_layout(loaded, 48.1, 16.2, 25.0, 2.0)))

@@ -50,7 +50,7 @@ GLASS_DENSITY_G_MM3 = 2.5e-3
 PRELOAD_MIN_WEIGHTS = 5.0
 """The springs must press the glass onto its pads with this many times its weight: it stays
 on its datum whichever way up the rig is held, and through a knock (the gate's
-`assembly.mirror_capture` checks it on the built springs; `check_preload` refuses glass too
+`assembly.mirror_capture` checks it on the built springs; `check_mount` refuses glass too
 heavy for them at the sizing stage)."""
 
 
@@ -141,6 +141,13 @@ class MountDims:
     def glass_weight_n(self) -> float:
         return self.side_mm**2 * self.thickness_mm * GLASS_DENSITY_G_MM3 * 9.81e-3
 
+    def insertion_deflection_mm(self, f: Flexure) -> float:
+        """How far the thickest glass pushes flexure `f` down as it slides in over its nub
+        (mm): the nub's top above the glass's rear face (what the gate's
+        `assembly.mirror_insertion` measures on the built arm)."""
+        rear = self.glass_n_mm(self.thickness_mm + self.thickness_tolerance_mm)[0]
+        return max(0.0, f.nub_top_n_mm - rear)
+
 
 def mount_dims(design: ResolvedDesign, name: CameraName) -> MountDims:
     """The mount of `name`'s glass. Raises ProfileError if the mirror leaves no room for its
@@ -228,11 +235,24 @@ def mount_dims(design: ResolvedDesign, name: CameraName) -> MountDims:
     )
 
 
-def check_preload(design: ResolvedDesign, mount: MountDims) -> None:
-    """Raises ProfileError if the mount's springs press its glass onto the pads with less than
-    PRELOAD_MIN_WEIGHTS times its weight (a thick, large glass; the same figures as the gate's
-    `assembly.mirror_capture`). Not part of `mount_dims`: the optics read the pocket's
-    openings from it for any glass."""
+def check_mount(design: ResolvedDesign, mount: MountDims) -> None:
+    """Raises ProfileError if a flexure would bend past PLA_YIELD_STRAIN as the thickest glass
+    slides in (a small mirror's short springs), or if the springs press the glass onto its pads
+    with less than PRELOAD_MIN_WEIGHTS times its weight (a thick, large glass): the figures of
+    the gate's `assembly.mirror_insertion` and `assembly.mirror_capture`, from the designed
+    flexures. Not part of `mount_dims`: the optics read the pocket's openings from it for any
+    glass."""
+    thick = mount.thickness_mm + mount.thickness_tolerance_mm
+    for f in mount.flexures:
+        strain = f.strain(mount.insertion_deflection_mm(f))
+        if strain > PLA_YIELD_STRAIN:
+            raise fail(
+                design,
+                "design.mirror.side_mm",
+                f"the {mount.side_mm:g} mm mirror leaves its {f.name} {f.lever_mm:.1f} mm long: "
+                f"the {thick:g} mm glass would bend it {100 * strain:.1f} % as it slides in (at "
+                f"most {100 * PLA_YIELD_STRAIN:g} % for PLA); use a larger mirror",
+            )
     force, weight = mount.preload_force_n(), mount.glass_weight_n()
     if force < PRELOAD_MIN_WEIGHTS * weight:
         raise fail(

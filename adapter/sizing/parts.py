@@ -55,7 +55,7 @@ from adapter.sizing.cradle import (  # noqa: F401  (re-exported)
     trace_label,
     view_cut_start,
 )
-from adapter.sizing.mount import check_preload
+from adapter.sizing.mount import check_mount
 from adapter.sizing.plate_cuts import link_strips, screen_relief
 from adapter.sizing.seat import (
     LEAD_IN_MM,
@@ -230,7 +230,7 @@ def resolve_dims(
 
     arms = {n: arm_dims(d, n, bed_side, plate_outer_k, clamp) for n in CAMERA_NAMES}
     for n in CAMERA_NAMES:
-        check_preload(d, arms[n].mount)
+        check_mount(d, arms[n].mount)
     by_camera = {n: -(d.cameras[n].centre_mm[1] + arms[n].rail_y_mm[0]) + w for n in CAMERA_NAMES}
     length = max(max(by_camera.values()), -(clamp_y - hb))
     if length > d.body_height_mm / 2:
