@@ -9,13 +9,14 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Callable
 
-from adapter.design import ResolvedDesign, resolve
+from adapter.design import CAMERA_NAMES, ResolvedDesign, resolve
 from adapter.design_clearance import cradle_edge_problem
 from adapter.errors import ProfileError
 from adapter.optics import design_rig, mirror_openings
 from adapter.profile.loader import LoadedProfile
 from adapter.profile.ranges import schema_range
 from adapter.profile.rules import buildability_problems
+from adapter.sizing.mount import check_mount, mount_dims
 from adapter.sizing.parts import CradleSection, resolve_dims
 from analysis.layout_search import Aperture
 
@@ -137,3 +138,25 @@ def aperture(loaded: LoadedProfile, side_mm: float) -> Aperture:
     return design_aperture(
         resolve(dataclasses.replace(loaded, profile=p.model_copy(update={"design": design})))
     )
+
+
+def stock_refusal(loaded: LoadedProfile, side_mm: float) -> str | None:
+    """Why every layout with glass of this side would be refused, whatever its angle, distance
+    and travel: the glass's mount (`adapter.sizing.mount`: room for the springs, their strain
+    as the glass slides in and their preload depend on the glass alone), in the sizing's
+    words; None if the mount holds it. The search asks it once per size instead of refusing
+    every layout of the size in turn."""
+    p = loaded.profile
+    mirror = p.design.mirror.model_copy(update={"side_mm": side_mm})
+    design = resolve(
+        dataclasses.replace(
+            loaded,
+            profile=p.model_copy(update={"design": p.design.model_copy(update={"mirror": mirror})}),
+        )
+    )
+    try:
+        for n in CAMERA_NAMES:
+            check_mount(design, mount_dims(design, n))
+    except ProfileError as exc:
+        return exc.problems[0].render()
+    return None

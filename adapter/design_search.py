@@ -32,6 +32,7 @@ from adapter.design_candidate import (  # noqa: F401  (re-exported for the comma
     mirror_overrides,
     parse_sizes,
     refusal,
+    stock_refusal,
     with_layout,
 )
 from adapter.optics import (
@@ -231,6 +232,10 @@ def search_size(s: SearchSetup, side_mm: float) -> SizeOutcome:
     angles = layout_search.axis(*ANGLE_RANGE_DEG, COARSE_ANGLE_STEP_DEG)
     dists = layout_search.axis(*DISTANCE_RANGE_MM, COARSE_DISTANCE_STEP_MM)
     out.coarse = layout_search.grid(s.scene, angles, dists, side_mm, ap, s.goal)
+    why = stock_refusal(s.loaded, side_mm)  # the glass's mount refuses every layout alike
+    if why is not None:
+        out.note(why)
+        return out
     seed = _walk(s, out.coarse, out, MAX_TRIES_PER_SIZE)
     if seed is None:
         return out

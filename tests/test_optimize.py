@@ -151,6 +151,17 @@ def test_pareto_front_is_the_set_no_point_beats():
         assert (i in front) == (not beaten)
 
 
+def test_a_stock_its_mount_cannot_hold_is_refused_once_not_layout_by_layout(mi_a2):
+    from adapter.design_candidate import stock_refusal
+
+    (small,) = [o for o in mi_a2.sizes if o.side_mm == 20.0]
+    # 20 mm glass: its springs would bend 4.5 % as it slides in, whatever the layout
+    assert small.best is None and small.refused == 1 and "slides in" in small.top_reason()
+    assert small.coarse is not None  # its optics still join the Pareto cloud
+    assert stock_refusal(mi_a2.setup.loaded, 25.0) is None
+    assert any(o.best is not None for o in mi_a2.sizes if o.side_mm == 25.0)
+
+
 def test_pareto_picture_draws_every_layout_the_front_and_the_marks():
     from xml.etree import ElementTree
 
