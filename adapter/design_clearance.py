@@ -19,9 +19,12 @@ from analysis import model
 from analysis.rig import Occluder
 from analysis.views import HALFSPACE_LABELS, View, clip_polygon, occluder_row, rig_views
 
-PROBE_SAMPLES_PER_EDGE = 12
-"""Points sampled along each edge of a triangle of the blocked part of the aperture (a lattice
-of about 90 points per triangle): finer than the gate's 0.5 mm rays on any mirror that fits."""
+PROBE_PITCH_MM = 0.5
+"""Spacing of the points probed on the blocked part of the aperture: a square grid inside it and
+points along its edges (so a sliver narrower than the grid is still probed), as fine as the
+gate's rays (`adapter.gate.occlusion.RAY_PITCH_MM`). A fixed count per triangle (the lattice
+before) left 4 mm between probes along a long thin sliver: random_12_12's #1 passed this check
+and the gate found 0.01 % of its common view blocked by the cradle."""
 BLOCKED_SIDE_MM = 1.0
 """How far inside the cradle the edge's `blocked_mm` point is taken (any positive distance
 names the same side)."""
@@ -54,19 +57,37 @@ def _usable(view: View) -> np.ndarray:
     return poly
 
 
-def _samples(poly: np.ndarray) -> np.ndarray:
-    """Points covering a convex polygon: a barycentric lattice on each fan triangle."""
+def _samples(poly: np.ndarray, pitch_mm: float = PROBE_PITCH_MM) -> np.ndarray:
+    """Points covering a convex planar polygon (K, 3): its vertices, points along its edges and
+    a square grid inside it, all `pitch_mm` apart (every point of it lies within a pitch of
+    one)."""
     if len(poly) < 3:
         return np.zeros((0, 3))
-    k = PROBE_SAMPLES_PER_EDGE
-    i, j = np.meshgrid(np.arange(k + 1), np.arange(k + 1), indexing="ij")
-    keep = i + j <= k
-    a, b = i[keep] / k, j[keep] / k
-    pts = [
-        poly[0] + a[:, None] * (poly[m] - poly[0]) + b[:, None] * (poly[m + 1] - poly[0])
-        for m in range(1, len(poly) - 1)
+    p0 = poly[0]
+    u = poly[1] - p0
+    u /= np.linalg.norm(u)
+    normal = np.cross(poly[1] - p0, poly[2] - p0)
+    v = np.cross(normal / np.linalg.norm(normal), u)
+    uv = np.column_stack([(poly - p0) @ u, (poly - p0) @ v])
+    lo, hi = uv.min(axis=0), uv.max(axis=0)
+    gu, gv = np.meshgrid(np.arange(lo[0], hi[0], pitch_mm), np.arange(lo[1], hi[1], pitch_mm))
+    grid = np.column_stack([gu.ravel(), gv.ravel()])
+    inside = np.ones(len(grid), bool)
+    nxt = np.roll(uv, -1, axis=0)
+    orient = np.sign(np.sum(uv[:, 0] * nxt[:, 1] - nxt[:, 0] * uv[:, 1]))  # +1 anticlockwise
+    for a, b in zip(uv, nxt, strict=True):
+        e = b - a
+        inside &= orient * (e[0] * (grid[:, 1] - a[1]) - e[1] * (grid[:, 0] - a[0])) >= 0
+    steps = [
+        max(2, int(np.ceil(np.linalg.norm(b - a) / pitch_mm)) + 1)
+        for a, b in zip(uv, nxt, strict=True)
     ]
-    return np.concatenate(pts)
+    edges = [
+        a + np.linspace(0.0, 1.0, n)[:, None] * (b - a)
+        for a, b, n in zip(uv, nxt, steps, strict=True)
+    ]
+    flat = np.concatenate([grid[inside], *edges])
+    return p0 + flat[:, :1] * u + flat[:, 1:] * v
 
 
 def _area(p: np.ndarray) -> float:

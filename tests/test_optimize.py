@@ -324,6 +324,19 @@ def test_the_edge_asked_before_the_seat_refuses_what_it_refuses_after_the_sizing
     assert kinds == {"edge", "accepted", "sizing"}  # the sample meets all three
 
 
+def test_the_cradle_edge_probes_a_long_thin_sliver_the_gate_found_blocked(tmp_path):
+    # bench_optimize's random_12_12: its #1 passed the edge check (a lattice of 12 probes per
+    # edge of the blocked sliver, 4 mm apart along it) and the gate found 0.01 % of the front
+    # view's common field blocked by the cradle at -2 mm; probes at the gate's ray pitch find it
+    rng = np.random.default_rng(12)
+    for _ in range(13):
+        data = random_profile(rng).data
+    path = tmp_path / "random_12_12.yaml"
+    path.write_text(yaml.safe_dump(data))
+    why = refusal(with_layout(load_profile(path), 47.0, 58.3, 50.0, 2.0))
+    assert why is not None and "at slider -2 mm the front view" in why and "end edge" in why
+
+
 @pytest.mark.parametrize("command", [["optimize", "phones/mi_a2.yaml"], ["phones"]])
 def test_optimize_and_phones_do_not_import_the_cad(tmp_path, command):
     import subprocess
