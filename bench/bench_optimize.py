@@ -5,8 +5,10 @@ full design gate (`check`: the CAD built, poses read back, optics, interference,
 printability).
 
 Run: python bench/bench_optimize.py [--runs 5] [--random 30] [--seed 12] [--no-gate]
-Prints one line per phone (d_min, baseline, depth error, travel, optimize's own seconds, gate
-verdict) and the totals. Target: optimize < 2 s whole process; every #1 passes the gate.
+     python bench/bench_optimize.py --time-library --timing-only --runs 3   (timing alone)
+Prints one line per phone (d_min, baseline, depth error, travel, the search's wall and CPU
+seconds in this process, gate verdict) and the totals. Target: optimize < 2 s whole process;
+every #1 passes the gate.
 """
 
 from __future__ import annotations
@@ -52,9 +54,14 @@ def gate_one(path: Path, gate: bool) -> dict:
     from adapter.design_search import run_search, with_layout
     from adapter.errors import CheckFailed, ProfileError
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     r = run_search(str(path), [], None, 5)
-    row = {"name": path.stem, "search_s": time.perf_counter() - t0, "best": None}
+    row = {
+        "name": path.stem,
+        "search_s": time.perf_counter() - t0,
+        "search_cpu_s": time.process_time() - c0,
+        "best": None,
+    }
     if not r.candidates:
         row["verdict"] = "no candidate: " + "; ".join(
             f"{o.side_mm:g} mm: {o.top_reason() or 'nothing meets the targets'}" for o in r.sizes
@@ -82,14 +89,14 @@ def gate_one(path: Path, gate: bool) -> dict:
 
 def line(row: dict) -> str:
     b = row["best"]
+    times = f"{row['search_s']:5.2f} s {row['search_cpu_s']:5.2f} s"
     if b is None:
-        return f"{row['name']:22s} {'':>52s} {row['search_s']:5.2f} s  {row['verdict']}"
+        return f"{row['name']:22s} {'':>52s} {times}  {row['verdict']}"
     return (
         f"{row['name']:22s} {b.angle_deg:5.1f} {b.distance_mm:5.1f} {b.side_mm:3g} "
         f"{b.travel_mm:3g} {b.result.d_min_m:6.3f} {b.end_d_min_m:6.3f} "
         f"{b.result.baseline_mm:6.1f} {1000 * b.depth_error_m_per_px:6.1f} "
-        f"{row['search_s']:5.2f} s  {row['verdict']}"
-        + (f" ({row['gate_s']:.0f} s)" if "gate_s" in row else "")
+        f"{times}  {row['verdict']}" + (f" ({row['gate_s']:.0f} s)" if "gate_s" in row else "")
     )
 
 
@@ -109,20 +116,29 @@ def main() -> int:
         help="draw random phones until --random of them have a #1 (the others are listed)",
     )
     ap.add_argument("--no-timing", action="store_true", help="skip the whole-process timing")
+    ap.add_argument(
+        "--time-library", action="store_true", help="time every library phone, not only the Mi A2"
+    )
+    ap.add_argument("--timing-only", action="store_true", help="only the whole-process timing")
     args = ap.parse_args()
 
-    cmd = [sys.executable, "-m", "adapter", "optimize", str(MI_A2.relative_to(ROOT))]
-    times, cpu = wall(cmd, args.runs) if not args.no_timing else ([0.0], [0.0])
-    print(
-        f"optimize phones/mi_a2.yaml, whole process: median {statistics.median(times):.3f} s "
-        f"wall (min {min(times):.3f}, max {max(times):.3f}, {args.runs} runs), median "
-        f"{statistics.median(cpu):.3f} s CPU; load average {os.getloadavg()[0]:.1f}"
-    )
+    timed = sorted((ROOT / "phones").glob("*.yaml")) if args.time_library else [MI_A2]
+    for path in [] if args.no_timing else timed:
+        rel = path.relative_to(ROOT)
+        times, cpu = wall([sys.executable, "-m", "adapter", "optimize", str(rel)], args.runs)
+        print(
+            f"optimize {rel}, whole process: median {statistics.median(times):.3f} s "
+            f"wall (min {min(times):.3f}, max {max(times):.3f}, {args.runs} runs), median "
+            f"{statistics.median(cpu):.3f} s CPU; load average {os.getloadavg()[0]:.1f}",
+            flush=True,
+        )
+    if args.timing_only:
+        return 0
     from adapter.sweep_profiles import random_profile
 
     print(
         f"{'phone':22s} {'beta':>5s} {'b_m':>5s} {'l_m':>3s} {'t':>3s} {'d_min':>6s} "
-        f"{'ends':>6s} {'base':>6s} {'dZ/px':>6s} {'search':>7s}  gate of #1"
+        f"{'ends':>6s} {'base':>6s} {'dZ/px':>6s} {'search':>7s} {'CPU':>7s}  gate of #1"
     )
     print(
         f"{'':22s} {'deg':>5s} {'mm':>5s} {'mm':>3s} {'mm':>3s} {'m':>6s} {'m':>6s} "
@@ -148,7 +164,8 @@ def main() -> int:
     passed = [r for r in have if r["verdict"] == "PASS"]
     print(
         f"\n{len(rows)} phones: {len(have)} with a candidate, {len(passed)} of them pass the "
-        f"gate; search median {statistics.median(r['search_s'] for r in rows):.2f} s in-process"
+        f"gate; search median {statistics.median(r['search_s'] for r in rows):.2f} s in-process "
+        f"({statistics.median(r['search_cpu_s'] for r in rows):.2f} s CPU)"
     )
     return 0 if len(passed) == len(have) or args.no_gate else 1
 

@@ -151,6 +151,40 @@ def test_pareto_front_is_the_set_no_point_beats():
         assert (i in front) == (not beaten)
 
 
+def test_a_stock_its_mount_cannot_hold_is_refused_once_not_layout_by_layout(mi_a2):
+    from adapter.design_candidate import stock_refusal
+
+    (small,) = [o for o in mi_a2.sizes if o.side_mm == 20.0]
+    # 20 mm glass: its springs would bend 4.5 % as it slides in, whatever the layout
+    assert small.best is None and small.refused == 1 and "slides in" in small.top_reason()
+    assert small.coarse is not None  # its optics still join the Pareto cloud
+    assert stock_refusal(mi_a2.setup.loaded, 25.0) is None
+    assert any(o.best is not None for o in mi_a2.sizes if o.side_mm == 25.0)
+
+
+def test_pareto_picture_draws_every_layout_the_front_and_the_marks():
+    from xml.etree import ElementTree
+
+    from analysis.pareto_plot import MAX_CLOUD_POINTS, pareto_svg
+
+    rng = np.random.default_rng(4)
+    for n in (300, 4 * MAX_CLOUD_POINTS):
+        d, e = rng.uniform(1, 5, n), rng.uniform(50, 250, n)
+        front = layout_search.pareto_front(d, e)
+        marks = [("current", 4.5, 170.0), ("#1", 1.8, 120.0)]
+        root = ElementTree.fromstring(pareto_svg(d, e, front, marks, "t", 5.0))
+        ns = "{http://www.w3.org/2000/svg}"
+        (cloud,) = [g for g in root.iter(f"{ns}g") if g.get("class") == "cloud"]
+        assert len(cloud) == len(d[:: max(1, n // MAX_CLOUD_POINTS)])
+        (line,) = [p for p in root.iter(f"{ns}polyline") if p.get("class") == "front"]
+        xy = np.array([p.split(",") for p in line.get("points").split()], float)
+        assert len(xy) == len(front)
+        # the front runs to larger d_min (right) and smaller error (down the picture: larger y)
+        assert np.all(np.diff(xy[:, 0]) >= 0) and np.all(np.diff(xy[:, 1]) >= 0)
+        labels = {t.text: float(t.get("x")) for t in root.iter(f"{ns}text") if t.get("class")}
+        assert labels["#1"] < labels["current"]
+
+
 def test_sensitivity_lines_quote_rates_computed_from_their_own_values(mi_a2):
     text = format_report(mi_a2)
     lines = text.splitlines()
@@ -221,14 +255,8 @@ def test_phones_says_passes_fails_or_not_checked(tmp_path, capsys):
 
 @pytest.mark.parametrize(
     "seed",
-    [
-        # seed 1's search takes about 170 s (most of its layouts are refused by the sizing
-        # stage, each through `resolve_dims`): a known slowness of the optimizer, run in the
-        # slow lane (`pytest -m slow`) until the search screens cheaper
-        pytest.param(1, marks=pytest.mark.slow),
-        2,
-        3,
-    ],
+    # seed 1: about 900 layouts refused, most by the cradle's end edge (asked before the seat)
+    [1, 2, 3],
 )
 def test_random_phones_get_candidates_the_sizing_accepts(tmp_path, seed):
     data = random_profile(np.random.default_rng(seed)).data
@@ -260,11 +288,53 @@ def test_the_cradle_edge_check_refuses_a_view_the_gate_found_blocked():
 
     design = resolve(loaded)  # the paper-like design the library ships: its views clear it
     dims = resolve_dims(design)
-    assert cradle_edge_problem(design, dims) is None
-    edges = cradle_edges(design, dims)
+    assert cradle_edge_problem(design, dims.section) is None
+    edges = cradle_edges(design, dims.section)
     for e in edges.values():
         assert e.point_mm[1] == dims.cradle.outer_y_max_mm  # the end wall's outer face
         assert abs(e.point_mm[2]) >= dims.cradle.inner_half_z_mm
+
+
+def test_the_edge_asked_before_the_seat_refuses_what_it_refuses_after_the_sizing():
+    # the search asks the cradle's edge inside the sizing (before the costly seat): the same
+    # layouts must be refused as by the whole sizing followed by the edge
+    from adapter.design_clearance import cradle_edge_problem
+    from adapter.sizing.parts import resolve_dims
+
+    loaded = load_profile(ROOT / "phones" / "samsung_galaxy_s23.yaml")
+    design = resolve(loaded)
+    seen = []
+    dims = resolve_dims(design, seen.append)
+    assert seen == [dims.section]  # the section the cradle is built with
+    rng = np.random.default_rng(8)
+    kinds = set()
+    for a, d in zip(
+        rng.uniform(46, 50, 16).round(1), rng.uniform(20, 36, 16).round(1), strict=True
+    ):
+        cand = with_layout(loaded, float(a), float(d), 50.0, 3.0)
+        sizing = refusal(cand, edge=False)
+        if sizing is None:
+            cd = resolve(cand)
+            edge = cradle_edge_problem(cd, resolve_dims(cd).section)
+            assert refusal(cand) == edge
+            kinds.add("edge" if edge else "accepted")
+        else:
+            assert refusal(cand) is not None
+            kinds.add("sizing")
+    assert kinds == {"edge", "accepted", "sizing"}  # the sample meets all three
+
+
+def test_the_cradle_edge_probes_a_long_thin_sliver_the_gate_found_blocked(tmp_path):
+    # bench_optimize's random_12_12: its #1 passed the edge check (a lattice of 12 probes per
+    # edge of the blocked sliver, 4 mm apart along it) and the gate found 0.01 % of the front
+    # view's common field blocked by the cradle at -2 mm; probes at the gate's ray pitch find it
+    rng = np.random.default_rng(12)
+    for _ in range(13):
+        data = random_profile(rng).data
+    path = tmp_path / "random_12_12.yaml"
+    path.write_text(yaml.safe_dump(data))
+    why = refusal(with_layout(load_profile(path), 47.0, 58.3, 50.0, 2.0))
+    assert why is not None and "at slider -2 mm the front view" in why and "end edge" in why
 
 
 @pytest.mark.parametrize("command", [["optimize", "phones/mi_a2.yaml"], ["phones"]])

@@ -15,6 +15,7 @@ Frames (mm):
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -52,6 +53,7 @@ from adapter.sizing.cradle import (  # noqa: F401  (re-exported)
     view_cut_start,
 )
 from adapter.sizing.label import label_dims
+from adapter.sizing.mount import check_mount
 from adapter.sizing.plate_cuts import link_strips, screen_relief
 from adapter.sizing.seat import (
     LEAD_IN_MM,
@@ -66,12 +68,30 @@ from adapter.sizing.tripod import NoRoomForMount, tripod_dims
 
 
 @dataclass(frozen=True)
+class CradleSection:
+    """The cradle's section as sized before its seat (phone frame, mm): the cavity's half
+    thickness, the end wall's outer face, the plates' outer faces (back, front) and the view
+    cut-backs. What decides whether the cradle's end edge meets a view."""
+
+    inner_half_z_mm: float
+    outer_y_max_mm: float
+    plate_z_mm: tuple[float, float]
+    view_cuts: tuple[ViewCut, ...]
+
+
+@dataclass(frozen=True)
 class PartDims:
     """All derived sizes: the two arms (with rails) and the cradle."""
 
     arms: dict[CameraName, ArmDims]
     cradle: CradleDims
     chord_tolerance_mm: float
+
+    @property
+    def section(self) -> CradleSection:
+        """The cradle's section (what `resolve_dims` gave `before_seat`)."""
+        c = self.cradle
+        return CradleSection(c.inner_half_z_mm, c.outer_y_max_mm, c.plate_z_mm, c.view_cuts)
 
 
 def _too_long(by_camera: dict[str, float], length: float) -> tuple[str, str]:
@@ -154,8 +174,14 @@ def phone_seat(
     raise AssertionError("unreachable")
 
 
-def resolve_dims(d: ResolvedDesign) -> PartDims:
-    """All derived sizes of the parts. Raises ProfileError when a size cannot be met."""
+def resolve_dims(
+    d: ResolvedDesign, before_seat: Callable[[CradleSection], None] | None = None
+) -> PartDims:
+    """All derived sizes of the parts. Raises ProfileError when a size cannot be met.
+
+    `before_seat`, if given, is called with the cradle's section once it is sized, before the
+    phone seat (the costliest step) is placed; whatever it raises ends the sizing there (the
+    optimizer asks the cradle's end edge of each layout there)."""
     w, c = d.wall_thickness_mm, d.cavity_clearance_mm
     ov = CUTTER_OVERLAP_MM
     if w < 1.2:  # the schema's floor; kept here so the builders never see a thinner wall
@@ -207,6 +233,8 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
     clamp_y, bed_side = place.y_mm, -place.side
 
     arms = {n: arm_dims(d, n, bed_side, plate_outer_k, clamp) for n in CAMERA_NAMES}
+    for n in CAMERA_NAMES:
+        check_mount(d, arms[n].mount)
     by_camera = {n: -(d.cameras[n].centre_mm[1] + arms[n].rail_y_mm[0]) + w for n in CAMERA_NAMES}
     length = max(max(by_camera.values()), -(clamp_y - hb))
     if length > d.body_height_mm / 2:
@@ -297,6 +325,9 @@ def resolve_dims(d: ResolvedDesign) -> PartDims:
         "back": (-(half_z + plate_t["back"]), -half_z),
         "front": (half_z, half_z + plate_t["front"]),
     }
+    if before_seat is not None:
+        plates = (plate_z["back"][0], plate_z["front"][1])
+        before_seat(CradleSection(half_z, outer_y, plates, tuple(steps[n] for n in sorted(steps))))
     seat = phone_seat(d, gaps, steps, length, half_x, plate_z, outer_y, windows, recesses, arms)
     arms = {
         n: thick_web(arms[n], tuple(d.cameras[n].centre_mm), seat_keep_out(seat, n))
