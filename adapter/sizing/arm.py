@@ -120,6 +120,7 @@ class ArmDims:
     def web_taper_x_mm(self) -> float:
         """|X_K| where the web's 45 deg narrowing ends (its thin part starts)."""
         return self.web_thick_x_mm + self.web_half_y_mm - self.web_thin_half_y_mm
+
     shoe: ShoeDims | None = None  # the pad the clamp screw presses (`adapter.sizing.slider`)
 
     @property
