@@ -54,25 +54,30 @@ EXTREMES: dict[str, dict] = {
         },
         "cameras.front.optical_centre": {"from_top_mm": 10, "from_left_mm": 100},
     },
-    # smallest mirror and thinnest glass at a shallow angle; b_m 14 mm, the nearest to the
-    # schema's 5 mm at which the arm clears the cradle at -travel. 38 deg, not the schema's 30:
-    # below about 38 deg the reflected views fold back over the cradle's end and the gate's
+    # smallest mirror the mount takes and thinnest glass at a shallow angle; b_m 20 mm, the
+    # nearest to the schema's 5 mm at which the 25 mm glass's arm clears the cradle at -travel
+    # and the front plate keeps room for its pads' triangle. 38 deg, not the schema's 30: below
+    # about 38 deg the reflected views fold back over the cradle's end and the gate's
     # occlusion check refuses the design (test_views_crossing_over_the_other_arm_fail_...)
     "small_mirror_38deg": {
         "design.mirror": {
-            "side_mm": 10,
+            # 25 mm, not the schema's 10: the slide-in mount's springs on a smaller glass bend
+            # past PLA's 2 % as it goes in (the sizing's check_mount refuses it)
+            "side_mm": 25,
             "thickness_mm": 0.5,
             "kind": "first_surface",
             "angle_deg": 38,
-            "distance_mm": 14,
+            "distance_mm": 20,
         },
     },
-    # largest mirror, thickest glass, steepest angle, back-surface: b_m raised to 60 mm, the
+    # largest mirror, thickest glass its springs hold, steepest angle, back-surface: b_m raised to 60 mm, the
     # nearest distance at which the arm clears the cradle at -travel
     "large_mirror_75deg_back_surface": {
         "design.mirror": {
             "side_mm": 60,
-            "thickness_mm": 6,
+            # 2.5 mm, not the schema's 6: the springs hold a 60 mm glass on its pads with at
+            # least 5 x its weight only up to about 2.9 mm (check_mount)
+            "thickness_mm": 2.5,
             "kind": "back_surface",
             "angle_deg": 75,
             "distance_mm": 60,
