@@ -5,6 +5,11 @@ The CAD is the slow part of the suite, so each profile is built and gated at mos
 `mi_a2_outputs` is one real `build` of the Mi A2 into a session folder (its parts and gate are
 the ones `builds` hands out for the Mi A2). Tests must not change what they are given: copy
 (`dataclasses.replace`, `dict(...)`) before altering a build.
+
+A command's exit status and messages are `adapter.cli.main`'s: `cli` runs it in this process
+(no interpreter start, no second CAD import); `run_cli` runs `python -m adapter` in a fresh one,
+for what only a real process shows (its exit on a signal, what it imports, the installed
+script, a rebuild from scratch). Keep at least one `run_cli` test per command.
 """
 
 from __future__ import annotations
@@ -29,18 +34,76 @@ def in_root(monkeypatch):
     return ROOT
 
 
-def run_cli(*args: str, cwd: Path = ROOT, env: dict | None = None) -> subprocess.CompletedProcess:
-    """Run `python -m adapter ARGS` in a fresh interpreter and capture its output."""
+def run_cli(
+    *args: str, cwd: Path = ROOT, env: dict | None = None, python_options: tuple[str, ...] = ()
+) -> subprocess.CompletedProcess:
+    """Run `python [python_options] -m adapter ARGS` in a fresh interpreter and capture its
+    output."""
     full_env = {**os.environ, **(env or {})}
     full_env["PYTHONPATH"] = str(ROOT) + os.pathsep + full_env.get("PYTHONPATH", "")
     return subprocess.run(
-        [sys.executable, "-m", "adapter", *args],
+        [sys.executable, *python_options, "-m", "adapter", *args],
         cwd=cwd,
         env=full_env,
         capture_output=True,
         text=True,
         timeout=300,
     )
+
+
+@dataclass(frozen=True)
+class CliResult:
+    """What a command run in this process returned and printed (as `run_cli`'s result)."""
+
+    returncode: int
+    stdout: str
+    stderr: str
+
+
+@pytest.fixture
+def cli(capsys, monkeypatch):
+    """`cli(*args)`: `python -m adapter ARGS` run in this process from the repository root
+    (`adapter.cli.main`, which installs no signal handler when given its arguments), with its
+    exit status (argparse's own `SystemExit` included) and its captured stdout and stderr."""
+    from adapter.cli import main
+
+    monkeypatch.chdir(ROOT)
+
+    def run(*args: str) -> CliResult:
+        capsys.readouterr()  # only this command's output
+        try:
+            code = main(list(args))
+        except SystemExit as exc:  # --help, an unknown command or option
+            code = 0 if exc.code is None else exc.code if isinstance(exc.code, int) else 1
+        printed = capsys.readouterr()
+        return CliResult(code, printed.out, printed.err)
+
+    return run
+
+
+@dataclass(frozen=True)
+class AnalyzeRun:
+    """`python -X importtime -m adapter analyze phones/mi_a2.yaml --out DIR` in a fresh
+    process: its exit status, stdout, stderr without the import timings, the modules it
+    imported and the folder it wrote (DIR/mi_a2.analysis)."""
+
+    returncode: int
+    stdout: str
+    stderr: str
+    imported: frozenset[str]
+    folder: Path
+
+
+@pytest.fixture(scope="session")
+def mi_a2_analysis(tmp_path_factory) -> AnalyzeRun:
+    """`analyze` of the Mi A2 (with its pictures) run once per session as a user runs it."""
+    out = tmp_path_factory.mktemp("mi_a2_analyze")
+    done = run_cli("analyze", str(MI_A2), "--out", str(out), python_options=("-X", "importtime"))
+    lines = done.stderr.splitlines(keepends=True)
+    timings = [line for line in lines if line.startswith("import time:")]
+    imported = frozenset(line.rsplit("|", 1)[-1].strip() for line in timings[1:])  # 1: header
+    stderr = "".join(line for line in lines if not line.startswith("import time:"))
+    return AnalyzeRun(done.returncode, done.stdout, stderr, imported, out / "mi_a2.analysis")
 
 
 @dataclass(frozen=True)

@@ -9,17 +9,17 @@ import pytest
 from tests.conftest import run_cli
 
 
-def test_analyze_prints_table_and_writes_json(tmp_path):
-    result = run_cli("analyze", "phones/mi_a2.yaml", "--out", str(tmp_path))
+def test_analyze_prints_table_and_writes_json(mi_a2_analysis):
+    result = mi_a2_analysis  # `python -m adapter analyze phones/mi_a2.yaml`, once per session
     assert result.returncode == 0, result.stderr
     assert "alpha_virtual" in result.stdout and "47.082" in result.stdout
-    data = json.loads((tmp_path / "mi_a2.analysis" / "analysis.json").read_text())
+    data = json.loads((result.folder / "analysis.json").read_text())
     assert data["closed_form"]["front"]["alpha_virtual_deg"] == pytest.approx(47.082, abs=1e-3)
     assert data["inputs"]["mirror_angle_deg"] == 55
 
 
-def test_analyze_json_to_stdout_equals_file(tmp_path):
-    result = run_cli(
+def test_analyze_json_to_stdout_equals_file(tmp_path, cli):
+    result = cli(
         "analyze",
         "phones/mi_a2.yaml",
         "--json",
@@ -35,20 +35,11 @@ def test_analyze_json_to_stdout_equals_file(tmp_path):
     assert printed["overrides"] == ["design.mirror.angle_deg=50"]
 
 
-def test_analyze_does_not_import_build123d(tmp_path):
-    code = (
-        "import sys; from adapter.cli import main; "
-        f"rc = main(['analyze', 'phones/mi_a2.yaml', '--out', {str(tmp_path)!r}]); "
-        "assert 'build123d' not in sys.modules and 'OCP' not in sys.modules, 'CAD imported'; "
-        "raise SystemExit(rc)"
-    )
-    import subprocess
-    import sys
-
-    from tests.conftest import ROOT
-
-    result = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True)
-    assert result.returncode == 0, result.stderr
+def test_analyze_does_not_import_build123d(mi_a2_analysis):
+    assert mi_a2_analysis.returncode == 0, mi_a2_analysis.stderr
+    assert "numpy" in mi_a2_analysis.imported  # the import timings were read
+    cad = {m for m in mi_a2_analysis.imported if m.split(".")[0] in ("build123d", "OCP")}
+    assert not cad, sorted(cad)[:5]
 
 
 def test_schema_is_json_schema():
@@ -68,8 +59,8 @@ def test_phones_lists_profiles():
 @pytest.mark.parametrize(
     "args", [["--help"], ["analyze", "--help"], ["schema", "--help"], ["phones", "--help"]]
 )
-def test_help_has_examples(args):
-    result = run_cli(*args)
+def test_help_has_examples(args, cli):
+    result = cli(*args)
     assert result.returncode == 0
     assert "example" in result.stdout
 
@@ -80,7 +71,7 @@ def test_unknown_command_is_bad_input():
     assert "Traceback" not in result.stderr
 
 
-def test_missing_file_is_bad_input(tmp_path):
-    result = run_cli("analyze", "phones/nope.yaml", "--out", str(tmp_path))
+def test_missing_file_is_bad_input(tmp_path, cli):
+    result = cli("analyze", "phones/nope.yaml", "--out", str(tmp_path))
     assert result.returncode == 2
     assert result.stderr.strip() == "phones/nope.yaml: file not found"

@@ -13,8 +13,8 @@ from tests.conftest import ROOT, run_cli
 
 
 @pytest.mark.parametrize(("command", "words"), [("analyze", "(no CAD)"), ("schema", "JSON Schema")])
-def test_help_keeps_the_capitals_of_its_words(command, words):
-    result = run_cli(command, "--help")
+def test_help_keeps_the_capitals_of_its_words(command, words, cli):
+    result = cli(command, "--help")
     assert result.returncode == 0
     assert words in result.stdout
 
@@ -26,14 +26,14 @@ def test_every_command_description_is_a_sentence():
         assert p.description[0].isupper() and p.description.endswith("."), name
 
 
-def test_phones_says_what_is_wrong_with_its_folder(tmp_path):
-    missing = run_cli("phones", str(tmp_path / "nope"))
+def test_phones_says_what_is_wrong_with_its_folder(tmp_path, cli):
+    missing = cli("phones", str(tmp_path / "nope"))
     assert missing.returncode == 2
     assert missing.stderr.strip() == f"{tmp_path / 'nope'}: no such folder"
-    a_file = run_cli("phones", "phones/mi_a2.yaml")
+    a_file = cli("phones", "phones/mi_a2.yaml")
     assert a_file.returncode == 2
     assert "is a file, not a folder of profiles" in a_file.stderr
-    empty = run_cli("phones", str(tmp_path))
+    empty = cli("phones", str(tmp_path))
     assert empty.returncode == 2 and "no *.yaml profiles in this folder" in empty.stderr
 
 

@@ -22,11 +22,11 @@ def run(*args, cwd=ROOT):
     )
 
 
-def test_analyze_does_not_import_build123d_and_writes_pictures(tmp_path):
-    p = run("-X", "importtime", "-m", "adapter", "analyze", str(PROFILE), "--out", str(tmp_path))
+def test_analyze_does_not_import_build123d_and_writes_pictures(mi_a2_analysis):
+    p = mi_a2_analysis  # `python -X importtime -m adapter analyze`, once per session
     assert p.returncode == 0, p.stderr
-    assert "build123d" not in p.stderr
-    folder = tmp_path / "mi_a2.analysis"
+    assert p.imported and not any(m.split(".")[0] in ("build123d", "OCP") for m in p.imported)
+    folder = p.folder
     for name in (
         "analysis.json",
         "ray_diagram.svg",
@@ -56,12 +56,12 @@ def test_analysis_package_imports_neither_adapter_nor_matplotlib():
     assert p.returncode == 0, p.stdout + p.stderr
 
 
-def test_svg_is_reproducible(tmp_path):
-    for out in ("a", "b"):
-        assert main(["analyze", str(PROFILE), "--out", str(tmp_path / out)]) == 0
+def test_svg_is_reproducible(tmp_path, mi_a2_analysis):
+    """Here and in the session's run in another process: the same bytes."""
+    assert main(["analyze", str(PROFILE), "--out", str(tmp_path)]) == 0
     for name in ("ray_diagram.svg", "dmin_vs_beta.svg"):
-        assert (tmp_path / "a/mi_a2.analysis" / name).read_bytes() == (
-            tmp_path / "b/mi_a2.analysis" / name
+        assert (tmp_path / "mi_a2.analysis" / name).read_bytes() == (
+            mi_a2_analysis.folder / name
         ).read_bytes()
 
 

@@ -54,9 +54,9 @@ def _problem_line_ok(line: str) -> bool:
         "extends_long_name",
     ],
 )
-def test_cli_rejects_with_status_2_no_traceback_no_output(case, tmp_path):
+def test_cli_rejects_with_status_2_no_traceback_no_output(case, tmp_path, cli):
     out = tmp_path / "out"
-    result = run_cli("analyze", f"tests/bad_profiles/{case}.yaml", "--out", str(out))
+    result = cli("analyze", f"tests/bad_profiles/{case}.yaml", "--out", str(out))
     assert result.returncode == 2
     assert "Traceback" not in result.stderr
     assert result.stdout == ""

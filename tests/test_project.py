@@ -89,7 +89,7 @@ def test_analysis_never_imports_the_cad_or_adapter():
 CAD_IMPORT = re.compile(
     r"^\s*(from|import)\s+(build123d|OCP|adapter\.(cad|build|gate|sweep))\b", re.M
 )
-CAD_COMMAND = re.compile(r"\b(run_cli|main)\(\s*\[?\s*\"(build|check|coupon)\"")
+CAD_COMMAND = re.compile(r"\b(run_cli|cli|main)\(\s*\[?\s*\"(build|check|coupon)\"")
 LANES = {
     "cad": lambda text: CAD_IMPORT.search(text) or CAD_COMMAND.search(text),
     "slicer": lambda text: "prusa-slicer" in text,
@@ -123,4 +123,5 @@ def test_every_test_module_is_in_its_lanes():
 def test_the_lane_rule_sees_a_cad_module():
     assert LANES["cad"]("import numpy\nfrom adapter.cad.arm import build_arm\n")
     assert LANES["cad"]('    done = run_cli("build", "phones/mi_a2.yaml")')
+    assert LANES["cad"]('    done = cli("check", "phones/mi_a2.yaml")')
     assert not LANES["cad"]("x = \"'build123d' in sys.modules\"\nfrom adapter.design import x")

@@ -19,7 +19,7 @@ from adapter.limits import MAX_EXTENDS_DEPTH, MAX_NAME_BYTES, MAX_PROFILE_BYTES
 from adapter.profile import load_profile
 from adapter.profile.rules import MIN_ROUND_RADIUS_MM
 from adapter.sizing.base import fail
-from tests.conftest import ROOT, run_cli
+from tests.conftest import ROOT
 
 GOOD = ROOT / "tests" / "bad_profiles" / "_good.yaml"
 BOMB_SET = (
@@ -361,9 +361,9 @@ def test_an_unexpected_error_exits_3_with_one_line(monkeypatch, capsys):
         main(["--debug", "schema"])
 
 
-def test_a_failing_check_and_bad_input_keep_their_statuses():
-    assert run_cli("analyze", "phones/nope.yaml").returncode == 2
-    assert run_cli("frobnicate").returncode == 2
+def test_a_failing_check_and_bad_input_keep_their_statuses(cli):
+    assert cli("analyze", "phones/nope.yaml").returncode == 2
+    assert cli("frobnicate").returncode == 2
 
 
 @pytest.mark.parametrize("out", ["out\nx", "out\udcff", "o" * 300, "out\x1b[31m"])
