@@ -61,14 +61,9 @@ def test_simulated_camera_views_for_the_report(built_mi_a2_for_views):
 
 
 @pytest.fixture(scope="module")
-def built_mi_a2_for_views():
-    from adapter.cad.assembly import build_parts, tessellate_all
-    from adapter.design import resolve
+def built_mi_a2_for_views(mi_a2):
     from adapter.gate.poses import built_rig
-    from adapter.profile import load_profile
 
-    design = resolve(load_profile(str(MI_A2), []))
-    built = build_parts(design)
-    tessellate_all(built)
+    design, built = mi_a2.design, mi_a2.built  # the session's build (tests/conftest.py)
     rig, _ = built_rig(built)
     return design, rig, built.placed_meshes(0.0)

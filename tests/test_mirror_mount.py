@@ -7,16 +7,14 @@ import dataclasses
 import math
 
 import pytest
-from conftest import MI_A2
 
 from adapter.cad.arm import build_arm
-from adapter.cad.assembly import build_parts, tessellate_all
 from adapter.cad.cradle import build_cradle
 from adapter.cad.export import tessellate
 from adapter.cad.geom import loc
 from adapter.cad.rail import scale_labels, scale_number_cutters
 from adapter.cad.validity import to_manifold
-from adapter.design import CAMERA_NAMES, resolve
+from adapter.design import CAMERA_NAMES
 from adapter.gate.mirror_mount import (
     capture,
     capture_check,
@@ -25,7 +23,6 @@ from adapter.gate.mirror_mount import (
     mount_checks,
 )
 from adapter.gate.slider import end_stop, end_stop_check, play_check, slider_checks
-from adapter.profile import load_profile
 from adapter.sizing.mount import PLA_YIELD_STRAIN
 from adapter.sizing.slider import SCALE_FONT_MM
 
@@ -33,10 +30,8 @@ pytestmark = pytest.mark.cad
 
 
 @pytest.fixture(scope="module")
-def built():
-    b = build_parts(resolve(load_profile(MI_A2)))
-    tessellate_all(b)
-    return b
+def built(mi_a2):
+    return mi_a2.built  # the session's build (tests/conftest.py)
 
 
 def _arm_with(built, camera, **mount_changes):

@@ -10,10 +10,8 @@ import numpy as np
 import pytest
 from cad_profiles import ROOT
 
-from adapter.cad.assembly import build_parts, tessellate_all
 from adapter.cad.cradle import build_cradle
 from adapter.cad.export import tessellate
-from adapter.design import resolve
 from adapter.gate.phone_seat import (
     SEAT_TILT_LIMIT_DEG,
     plate_link_check,
@@ -25,7 +23,6 @@ from adapter.gate.phone_seat import (
     virtual_rotation_deg,
 )
 from adapter.gate.poses import built_rig
-from adapter.profile import load_profile
 from adapter.sizing.plate_cuts import MIN_PLATE_LINK_MM2
 
 pytestmark = pytest.mark.cad
@@ -34,10 +31,8 @@ IPHONE = ROOT / "phones" / "apple_iphone_15.yaml"
 
 
 @pytest.fixture(scope="module")
-def built():
-    b = build_parts(resolve(load_profile(IPHONE)))
-    tessellate_all(b)
-    return b
+def built(builds):
+    return builds.get(IPHONE).built  # the session's build (tests/conftest.py)
 
 
 def _with_seat(built, **changes):

@@ -11,23 +11,18 @@ import zipfile
 
 import numpy as np
 import pytest
-from cad_profiles import BASE
 
-from adapter.build import build_adapter
 from adapter.cad.assembly import PRINTED_PARTS
 from adapter.cad.export import read_3mf_objects
 from adapter.cad.print_settings import BRIM_MM, PERIMETERS
-from adapter.profile import load_profile
 
 SLICER = shutil.which("prusa-slicer")
 pytestmark = [pytest.mark.cad, pytest.mark.slicer]
 
 
 @pytest.fixture(scope="module")
-def out(tmp_path_factory):
-    folder = tmp_path_factory.mktemp("plate") / "mi_a2"
-    build_adapter(load_profile(BASE), folder)
-    return folder
+def out(mi_a2_outputs):
+    return mi_a2_outputs.folder  # the session's build of phones/mi_a2.yaml (tests/conftest.py)
 
 
 def _object_settings(path) -> dict[str, dict[str, str]]:

@@ -1,6 +1,8 @@
 """Real builds under stress (issue 14): the smallest radii the schema allows build, a disk that
-fills during a real build keeps the previous output, and a build killed at a random (seeded)
-moment leaves nothing a rebuild does not heal. bench/bench_kill.py runs many more kills."""
+fills while a real build writes its files keeps the previous output, and a build killed at a
+random (seeded) moment leaves nothing a rebuild does not heal. The disk and the healing rebuild
+write the session's Mi A2 build (`write_outputs`, the stage that writes: the parts and the gate
+before it neither write nor heal). bench/bench_kill.py runs many more kills."""
 
 from __future__ import annotations
 
@@ -15,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from adapter.build import build_adapter
+from adapter.build import write_outputs
 from adapter.design import resolve
 from adapter.errors import OutputError
 from adapter.profile import load_profile
@@ -59,7 +61,7 @@ def _mount_tmpfs(where: Path, size: str) -> bool:
     return subprocess.run(cmd, capture_output=True).returncode == 0
 
 
-def test_a_disk_that_fills_during_a_real_build(tmp_path):
+def test_a_disk_that_fills_during_a_real_build(tmp_path, mi_a2):
     disk = tmp_path / "disk"
     if not _mount_tmpfs(disk, "40m"):
         pytest.skip("cannot mount a tmpfs here (needs root)")
@@ -78,7 +80,7 @@ def test_a_disk_that_fills_during_a_real_build(tmp_path):
                     assert exc.errno == errno.ENOSPC
 
         with pytest.raises(OutputError) as info:
-            build_adapter(load_profile(MI_A2), previous, after_exports=fill_the_disk)
+            write_outputs(*_parts_and_gate(mi_a2), previous, after_exports=fill_the_disk)
         [line] = info.value.lines()
         assert line.startswith(f"{previous}: cannot write the output: ")
         assert "(mi_a2 kept as it was)" in line
@@ -122,7 +124,12 @@ def test_ctrl_c_while_the_cad_is_imported_is_an_interrupt_not_an_error(tmp_path)
     assert "internal error" not in err and "Traceback" not in err
 
 
-def test_killed_builds_are_healed_by_the_next(tmp_path):
+def _parts_and_gate(build) -> tuple:
+    """A session build as `write_outputs` takes it: (loaded, built, meshes, gate)."""
+    return build.loaded, build.built, build.meshes, build.gate
+
+
+def test_killed_builds_are_healed_by_the_next(tmp_path, mi_a2):
     out = tmp_path / "out"
     rng = random.Random(KILL_SEED)
     # 1: SIGTERM at a random moment of the run (import, CAD, gate or export)
@@ -144,10 +151,8 @@ def test_killed_builds_are_healed_by_the_next(tmp_path):
     proc.kill()
     proc.communicate(timeout=180)
     assert [p.name for p in out.iterdir() if p.name.startswith(".mi_a2.new-")]  # left behind
-    # 3: the next build heals: the leftovers go, the output is whole
-    proc = _build(out)
-    _, err = proc.communicate(timeout=300)
-    assert proc.returncode == 0, err
+    # 3: the next build's writing stage heals: the leftovers go, the output is whole
+    write_outputs(*_parts_and_gate(mi_a2), out / "mi_a2")
     assert _listing(out) == ["mi_a2"]
     files = _listing(out / "mi_a2")
     for name in ("cradle.stl", "arm_front.stl", "arm_back.stl", "plate.3mf", "assembly.step"):

@@ -202,10 +202,8 @@ def test_failing_gate_writes_only_a_report_beside_the_output(tmp_path, capsys):
     assert 'class="status FAIL"' in (rejected / "report.html").read_text()
 
 
-def test_cli_quiet_and_check_command(tmp_path):
-    done = run_cli("build", "phones/mi_a2.yaml", "--out", str(tmp_path), "--quiet")
-    assert done.returncode == 0, done.stderr
-    assert done.stdout == "" and done.stderr == ""
+def test_check_command_names_each_failure_once_and_hints_optimize(tmp_path):
+    # `build --quiet` printing nothing: test_cad_export's rebuild in another process
     check = run_cli(
         "check", "phones/mi_a2.yaml", "--set", "design.mirror.angle_deg=58", "--out", str(tmp_path)
     )

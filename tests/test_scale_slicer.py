@@ -10,13 +10,9 @@ import subprocess
 
 import numpy as np
 import pytest
-from conftest import MI_A2
 
-from adapter.cad.assembly import build_parts
 from adapter.cad.coupon import coupon_meshes
 from adapter.cad.export import tessellate, write_stl
-from adapter.design import resolve
-from adapter.profile import load_profile
 
 SLICER = shutil.which("prusa-slicer")
 pytestmark = [
@@ -71,9 +67,8 @@ def _gaps(xs: np.ndarray, lo: float, hi: float) -> list[float]:
     return out
 
 
-def test_scale_lines_are_separate_extrusions_in_the_gcode(tmp_path):
-    design = resolve(load_profile(MI_A2))
-    built = build_parts(design)
+def test_scale_lines_are_separate_extrusions_in_the_gcode(tmp_path, mi_a2):
+    design, built = mi_a2.design, mi_a2.built  # the session's build (tests/conftest.py)
     piece, mesh = coupon_meshes(built)["rail"]
     d = built.dims.arms["back"]
     stl = tmp_path / "rail.stl"

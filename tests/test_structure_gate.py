@@ -23,6 +23,7 @@ pytestmark = pytest.mark.cad
 
 
 def _built(path):
+    """A fresh build of a profile the session's `builds` do not hold (a modified layout)."""
     b = build_parts(resolve(load_profile(path)))
     tessellate_all(b)
     return b
@@ -52,13 +53,13 @@ def _faces_held(built):
 
 
 @pytest.fixture(scope="module")
-def mi_a2():
-    return _built(MI_A2)
+def mi_a2(builds):
+    return builds.get(MI_A2).built  # the session's builds (tests/conftest.py)
 
 
 @pytest.fixture(scope="module")
-def iphone_13():
-    return _built(ROOT / "phones" / "apple_iphone_13.yaml")
+def iphone_13(builds):
+    return builds.get(ROOT / "phones" / "apple_iphone_13.yaml").built
 
 
 def test_the_gate_reports_tilt_and_stress_with_their_targets(mi_a2):
