@@ -15,6 +15,7 @@ script, a rebuild from scratch). Keep at least one `run_cli` test per command.
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 from dataclasses import dataclass
@@ -187,3 +188,32 @@ def mi_a2(builds) -> PhoneBuild:
 def mi_a2_outputs(builds) -> OutputsBuild:
     """The Mi A2's written build folder (STL, 3MF, STEP, report), made once per session."""
     return builds.outputs()
+
+
+SLICER = shutil.which("prusa-slicer")
+
+
+@dataclass(frozen=True)
+class Sliced:
+    """PrusaSlicer's command line run on one file: the finished process and its G-code."""
+
+    done: subprocess.CompletedProcess
+    gcode: str
+
+
+@pytest.fixture(scope="session")
+def mi_a2_plate_sliced(mi_a2_outputs, tmp_path_factory) -> Sliced:
+    """The Mi A2's plate.3mf sliced once per session, its positions kept (--dont-arrange, so
+    a brim can be matched to its part). Skips where PrusaSlicer is not installed."""
+    if SLICER is None:
+        pytest.skip("prusa-slicer is not installed (.ci/run installs it)")
+    gcode = tmp_path_factory.mktemp("plate_gcode") / "plate.gcode"
+    plate = mi_a2_outputs.folder / "plate.3mf"
+    done = subprocess.run(
+        [SLICER, "--export-gcode", "--dont-arrange", str(plate), "--output", str(gcode)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+    )
+    return Sliced(done, gcode.read_text(errors="replace") if gcode.is_file() else "")

@@ -1,4 +1,6 @@
-"""Every exported STL and the 3MF plate slice without errors in PrusaSlicer (command line)."""
+"""Every exported STL and the 3MF plate slice without errors in PrusaSlicer (command line).
+The plate is the session's one slice of it (`mi_a2_plate_sliced`), which test_print_settings
+reads too."""
 
 from __future__ import annotations
 
@@ -24,7 +26,15 @@ def out(mi_a2_outputs):
     return mi_a2_outputs.folder
 
 
-@pytest.mark.parametrize("name", [*(f"{n}.stl" for n in PRINTED_PARTS), "plate.3mf"])
+def _assert_sliced(done: subprocess.CompletedProcess, gcode: str) -> None:
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "G1" in gcode
+    log = (done.stdout + done.stderr).lower()
+    assert "[error]" not in log and "error:" not in log, log
+    assert "slicing result exported" in log
+
+
+@pytest.mark.parametrize("name", [f"{n}.stl" for n in PRINTED_PARTS])
 def test_slices_without_errors(out, name, tmp_path):
     gcode = tmp_path / "part.gcode"
     done = subprocess.run(
@@ -34,9 +44,8 @@ def test_slices_without_errors(out, name, tmp_path):
         timeout=300,
         check=False,
     )
-    assert done.returncode == 0, done.stdout + done.stderr
-    text = gcode.read_text(errors="replace")
-    assert "G1" in text
-    log = (done.stdout + done.stderr).lower()
-    assert "[error]" not in log and "error:" not in log, log
-    assert "slicing result exported" in log
+    _assert_sliced(done, gcode.read_text(errors="replace"))
+
+
+def test_the_plate_slices_without_errors(mi_a2_plate_sliced):
+    _assert_sliced(mi_a2_plate_sliced.done, mi_a2_plate_sliced.gcode)

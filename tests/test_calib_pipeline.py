@@ -135,7 +135,7 @@ def _write_kp(path, count):
         ("missing_file", "no such keypoint file"),
     ],
 )
-def test_measure_bad_input_exits_2_and_writes_nothing(calibrated, tmp_path, case, needle):
+def test_measure_bad_input_exits_2_and_writes_nothing(calibrated, tmp_path, case, needle, cli):
     folder, _ = calibrated
     cal = folder / "stereo_calibration.yml"
     front, back = tmp_path / "f.json", tmp_path / "b.json"
@@ -145,21 +145,19 @@ def test_measure_bad_input_exits_2_and_writes_nothing(calibrated, tmp_path, case
     if case == "missing_file":
         back.unlink()
     out = tmp_path / "out"
-    r = run_cli("measure", profile, "--calibration", str(cal), "--front", str(front),
-                "--back", str(back), "--out", str(out))  # fmt: skip
+    r = cli("measure", profile, "--calibration", str(cal), "--front", str(front),
+            "--back", str(back), "--out", str(out))  # fmt: skip
     assert r.returncode == 2, r.stderr
     assert needle in r.stderr and "Traceback" not in r.stderr
     assert len(r.stderr.strip().splitlines()) == 1
     assert not out.exists()
 
 
-def test_calibrate_bad_input(sim, tmp_path):
+def test_calibrate_bad_input(sim, tmp_path, cli):
     root, _, _ = sim
     out = tmp_path / "out"
     # a wrong board spec
-    r = run_cli(
-        "calibrate", str(MI_A2), str(root / "pairs"), "--board", "chess:9x6", "--out", str(out)
-    )
+    r = cli("calibrate", str(MI_A2), str(root / "pairs"), "--board", "chess:9x6", "--out", str(out))
     assert r.returncode == 2 and "unknown board kind" in r.stderr
     # a missing partner, an unreadable image
     bad = tmp_path / "bad"
@@ -167,15 +165,15 @@ def test_calibrate_bad_input(sim, tmp_path):
     for p in sorted((root / "pairs").iterdir())[:4]:
         (bad / p.name).write_bytes(p.read_bytes())
     (bad / "lonely_front.png").write_bytes((root / "pairs" / "pair01_front.png").read_bytes())
-    r = run_cli("calibrate", str(MI_A2), str(bad), "--out", str(out))
+    r = cli("calibrate", str(MI_A2), str(bad), "--out", str(out))
     assert r.returncode == 2 and "lonely_back" in r.stderr
     (bad / "lonely_back.png").write_bytes(b"not a png")
-    r = run_cli("calibrate", str(MI_A2), str(bad), "--out", str(out))
+    r = cli("calibrate", str(MI_A2), str(bad), "--out", str(out))
     assert r.returncode == 2 and "cannot read the image" in r.stderr
     # too few pairs (two), a pair whose board is missing in one view named and skipped
     (bad / "lonely_front.png").unlink()
     (bad / "lonely_back.png").unlink()
-    r = run_cli("calibrate", str(MI_A2), str(bad), "--out", str(out))
+    r = cli("calibrate", str(MI_A2), str(bad), "--out", str(out))
     assert r.returncode == 2 and "at least 3" in r.stderr
     assert not out.exists()
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import re
 import shutil
-import subprocess
 import xml.etree.ElementTree as ET
 import zipfile
 
@@ -75,25 +74,10 @@ def _first_layer_brim(gcode: str) -> np.ndarray:
 
 
 @pytest.mark.skipif(SLICER is None, reason="prusa-slicer is not installed (.ci/run installs it)")
-def test_prusaslicer_honours_the_plate_settings(out, tmp_path):
-    gcode = tmp_path / "plate.gcode"
-    # --dont-arrange keeps the plate's positions, so the brim can be matched to its part
-    done = subprocess.run(
-        [
-            SLICER,
-            "--export-gcode",
-            "--dont-arrange",
-            str(out / "plate.3mf"),
-            "--output",
-            str(gcode),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-        check=False,
-    )
+def test_prusaslicer_honours_the_plate_settings(out, mi_a2_plate_sliced):
+    # the session's slice keeps the plate's positions, so the brim can be matched to its part
+    done, text = mi_a2_plate_sliced.done, mi_a2_plate_sliced.gcode
     assert done.returncode == 0, done.stdout + done.stderr
-    text = gcode.read_text(errors="replace")
     assert ";TYPE:Support material" not in text
     assert ";TYPE:Support material interface" not in text
     # layers every 0.2 mm from 0.2 (;HEIGHT also marks bridges, at the nozzle's diameter)
