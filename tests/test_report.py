@@ -238,11 +238,11 @@ def test_build_shows_its_stages_on_stderr_and_results_on_stdout(tmp_path):
     assert first.startswith("phones/mi_a2.yaml (Xiaomi Mi A2): ") and "checks pass" in first
 
 
-def test_design_rule_refusal_names_the_file_the_value_and_the_camera(tmp_path):
+def test_design_rule_refusal_names_the_file_the_value_and_the_camera(cli):
     """A camera moved to mid-body makes the cradle too long: the refusal blames that camera's
     position, in the user's file, with its value (not the body's height, not the profile's
     name)."""
-    result = run_cli(
+    result = cli(
         "check", "phones/mi_a2.yaml", "--set", "cameras.front.optical_centre.from_top_mm=70"
     )
     assert result.returncode == 2
