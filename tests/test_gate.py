@@ -76,12 +76,26 @@ def _wrong_arm(built, camera: str, rotate_deg: float = 0.0, shift_mm: float = 0.
     return wrong
 
 
+@pytest.fixture(scope="module")
+def wrong_front_gate(built):
+    """`wrong_front_gate(rotate_deg, shift_mm)`: the gate of the Mi A2 with its front arm
+    turned or shifted (`_wrong_arm`), each layout gated once in this module."""
+    gates = {}
+
+    def gate_of(rotate_deg: float, shift_mm: float = 0.0):
+        key = (rotate_deg, shift_mm)
+        if key not in gates:
+            gates[key] = run_gate(_wrong_arm(built, "front", rotate_deg, shift_mm), [])
+        return gates[key]
+
+    return gate_of
+
+
 @pytest.mark.parametrize(
     "rotate_deg, shift_mm, off_deg, off_mm", [(2.0, 0.0, 2.0, None), (0.0, 3.0, 0.0, 3.0)]
 )
-def test_a_wrong_arm_is_caught(built, rotate_deg, shift_mm, off_deg, off_mm):
-    wrong = _wrong_arm(built, "front", rotate_deg, shift_mm)
-    gate = run_gate(wrong, [])
+def test_a_wrong_arm_is_caught(wrong_front_gate, rotate_deg, shift_mm, off_deg, off_mm):
+    gate = wrong_front_gate(rotate_deg, shift_mm)
     checks = _checks(gate)
     pose = checks["geometry.mirror_pose.front"]
     assert not pose.passed and checks["geometry.mirror_pose.back"].passed
@@ -92,9 +106,8 @@ def test_a_wrong_arm_is_caught(built, rotate_deg, shift_mm, off_deg, off_mm):
     assert any(line.startswith("geometry.mirror_pose.front:") for line in gate.failures())
 
 
-def test_the_optics_run_on_the_geometry_not_the_profile(built, gate):
-    wrong = _wrong_arm(built, "front", rotate_deg=2.0)
-    wrong_gate = run_gate(wrong, [])
+def test_the_optics_run_on_the_geometry_not_the_profile(wrong_front_gate, gate):
+    wrong_gate = wrong_front_gate(rotate_deg=2.0)  # the turned arm test_a_wrong_arm gated
     # beta is 2 deg off on the printed part: d_min moves by tens of percent (optics note)
     assert abs(wrong_gate.model.d_min_m / gate.model.d_min_m - 1) > 0.1
 
