@@ -190,6 +190,29 @@ def mi_a2_outputs(builds) -> OutputsBuild:
     return builds.outputs()
 
 
+@pytest.fixture(scope="session")
+def random_phone_search(tmp_path_factory):
+    """`random_phone_search(seed)`: the optimizer's search (`run_search`, top 3) on the seeded
+    random phone `random_profile(np.random.default_rng(seed))`, run once per session (the
+    optimizer's tests and its gate test read the same search). No CAD."""
+    results: dict[int, Any] = {}
+
+    def search(seed: int):
+        if seed not in results:
+            import numpy as np
+            import yaml
+
+            from adapter.design_search import run_search
+            from adapter.sweep_profiles import random_profile
+
+            path = tmp_path_factory.mktemp(f"random_{seed}") / f"r{seed}.yaml"
+            path.write_text(yaml.safe_dump(random_profile(np.random.default_rng(seed)).data))
+            results[seed] = run_search(str(path), [], None, 3)
+        return results[seed]
+
+    return search
+
+
 SLICER = shutil.which("prusa-slicer")
 
 

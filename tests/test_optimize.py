@@ -9,7 +9,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-import yaml
 
 from adapter import check_status
 from adapter.design import resolve
@@ -23,7 +22,6 @@ from adapter.design_search_text import OVERLAY_MARK, format_report, overlay_targ
 from adapter.errors import ProfileError
 from adapter.optics import clear_aperture, design_rig, mirror_openings, subject_direction
 from adapter.profile import load_profile
-from adapter.sweep_profiles import random_profile
 from analysis import layout_search, model
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -230,11 +228,8 @@ def test_phones_says_passes_fails_or_not_checked(tmp_path, capsys):
         3,
     ],
 )
-def test_random_phones_get_candidates_the_sizing_accepts(tmp_path, seed):
-    data = random_profile(np.random.default_rng(seed)).data
-    path = tmp_path / f"r{seed}.yaml"
-    path.write_text(yaml.safe_dump(data))
-    r = run_search(str(path), [], None, 3)
+def test_random_phones_get_candidates_the_sizing_accepts(random_phone_search, seed):
+    r = random_phone_search(seed)  # the session's search (tests/conftest.py)
     if not r.candidates:  # said in words, per size
         assert all(o.best is None for o in r.sizes)
         assert "no layout meets the targets" in format_report(r)

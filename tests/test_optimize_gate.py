@@ -8,17 +8,14 @@ import json
 import shutil
 from pathlib import Path
 
-import numpy as np
 import pytest
-import yaml
 
 from adapter.cli import main
 from adapter.design import resolve
-from adapter.design_search import run_search, with_layout
+from adapter.design_search import with_layout
 from adapter.design_search_text import OVERLAY_MARK
 from adapter.errors import ProfileError
 from adapter.profile import load_profile
-from adapter.sweep_profiles import random_profile
 
 pytestmark = pytest.mark.cad
 
@@ -76,12 +73,10 @@ def test_an_overlay_the_gate_refuses_is_not_left_behind(phones, tmp_path):
     assert not fresh.exists()
 
 
-def test_a_random_phones_number_one_passes_the_gate(tmp_path):
+def test_a_random_phones_number_one_passes_the_gate(random_phone_search):
     from adapter.build import build_and_gate
 
-    path = tmp_path / "random_2.yaml"
-    path.write_text(yaml.safe_dump(random_profile(np.random.default_rng(2)).data))
-    r = run_search(str(path), [], None, 3)
+    r = random_phone_search(2)  # test_optimize's search of the same phone (tests/conftest.py)
     b = r.candidates[0]
     design = resolve(
         with_layout(r.setup.loaded, b.angle_deg, b.distance_mm, b.side_mm, b.travel_mm)
