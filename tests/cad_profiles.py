@@ -70,8 +70,8 @@ EXTREMES: dict[str, dict] = {
             "distance_mm": 20,
         },
     },
-    # largest mirror, thickest glass its springs hold, steepest angle, back-surface: b_m raised to 60 mm, the
-    # nearest distance at which the arm clears the cradle at -travel
+    # largest mirror, thickest glass its springs hold, steepest angle, back-surface: b_m raised
+    # to 60 mm, the nearest distance at which the arm clears the cradle at -travel
     "large_mirror_75deg_back_surface": {
         "design.mirror": {
             "side_mm": 60,

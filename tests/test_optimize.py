@@ -258,11 +258,8 @@ def test_phones_says_passes_fails_or_not_checked(tmp_path, capsys):
     # seed 1: about 900 layouts refused, most by the cradle's end edge (asked before the seat)
     [1, 2, 3],
 )
-def test_random_phones_get_candidates_the_sizing_accepts(tmp_path, seed):
-    data = random_profile(np.random.default_rng(seed)).data
-    path = tmp_path / f"r{seed}.yaml"
-    path.write_text(yaml.safe_dump(data))
-    r = run_search(str(path), [], None, 3)
+def test_random_phones_get_candidates_the_sizing_accepts(random_phone_search, seed):
+    r = random_phone_search(seed)  # the session's search (tests/conftest.py)
     if not r.candidates:  # said in words, per size
         assert all(o.best is None for o in r.sizes)
         assert "no layout meets the targets" in format_report(r)

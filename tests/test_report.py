@@ -205,10 +205,8 @@ def test_failing_gate_writes_only_a_report_beside_the_output(tmp_path, capsys):
     assert 'class="status FAIL"' in (rejected / "report.html").read_text()
 
 
-def test_cli_quiet_and_check_command(tmp_path):
-    done = run_cli("build", "phones/mi_a2.yaml", "--out", str(tmp_path), "--quiet")
-    assert done.returncode == 0, done.stderr
-    assert done.stdout == "" and done.stderr == ""
+def test_check_command_names_each_failure_once_and_hints_optimize(tmp_path):
+    # `build --quiet` printing nothing: test_cad_export's rebuild in another process
     check = run_cli(
         "check", "phones/mi_a2.yaml", "--set", "design.mirror.angle_deg=58", "--out", str(tmp_path)
     )
@@ -247,11 +245,11 @@ def test_build_shows_its_stages_on_stderr_and_results_on_stdout(tmp_path):
     assert first.startswith("phones/mi_a2.yaml (Xiaomi Mi A2): ") and "checks pass" in first
 
 
-def test_design_rule_refusal_names_the_file_the_value_and_the_camera(tmp_path):
+def test_design_rule_refusal_names_the_file_the_value_and_the_camera(cli):
     """A camera moved to mid-body makes the cradle too long: the refusal blames that camera's
     position, in the user's file, with its value (not the body's height, not the profile's
     name)."""
-    result = run_cli(
+    result = cli(
         "check", "phones/mi_a2.yaml", "--set", "cameras.front.optical_centre.from_top_mm=70"
     )
     assert result.returncode == 2
