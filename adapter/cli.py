@@ -136,6 +136,15 @@ def environment_error_line(exc: OSError) -> str:
     return f"{where}{exc.strerror or exc}"
 
 
+def _stopped(exc: BaseException) -> int:
+    """Say what stopped the command (Ctrl-C or a stop signal) and give its exit status."""
+    if isinstance(exc, Stopped):
+        print(f"stopped by {signal.Signals(exc.signum).name}", file=sys.stderr)
+        return 128 + exc.signum
+    print("interrupted", file=sys.stderr)
+    return 128 + signal.SIGINT
+
+
 def main(argv: list[str] | None = None) -> int:
     if argv is None:  # the real command line (tests call main with a list)
         install_signal_handlers()
@@ -143,12 +152,8 @@ def main(argv: list[str] | None = None) -> int:
         # importing the commands takes a second or more on a busy machine: a stop signal
         # may land here, before the command's own handling below
         parser = build_parser()
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 128 + signal.SIGINT
-    except Stopped as exc:
-        print(f"stopped by {signal.Signals(exc.signum).name}", file=sys.stderr)
-        return 128 + exc.signum
+    except (KeyboardInterrupt, Stopped) as exc:
+        return _stopped(exc)
     args = parser.parse_args(argv)
     if not args.command:
         parser.print_help()
@@ -167,12 +172,8 @@ def main(argv: list[str] | None = None) -> int:
         for line in exc.failures:
             print(f"FAILED {printable(line)}", file=sys.stderr)
         return EXIT_CHECK_FAILED
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 128 + signal.SIGINT
-    except Stopped as exc:
-        print(f"stopped by {signal.Signals(exc.signum).name}", file=sys.stderr)
-        return 128 + exc.signum
+    except (KeyboardInterrupt, Stopped) as exc:
+        return _stopped(exc)
     except BrokenPipeError:
         # The reader closed the pipe (`... | head`): not an error; silence the final flush.
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
