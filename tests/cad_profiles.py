@@ -54,9 +54,10 @@ EXTREMES: dict[str, dict] = {
         },
         "cameras.front.optical_centre": {"from_top_mm": 10, "from_left_mm": 100},
     },
-    # smallest mirror the mount takes and thinnest glass at a shallow angle; b_m 20 mm, the
-    # nearest to the schema's 5 mm at which the 25 mm glass's arm clears the cradle at -travel
-    # and the front plate keeps room for its pads' triangle. 38 deg, not the schema's 30: below
+    # smallest mirror the mount takes and thinnest glass at a shallow angle; b_m 24 mm, near
+    # the nearest at which the 25 mm glass's arm clears the cradle at -travel, the front plate
+    # keeps room for its pads' triangle and the views pass clear of the arm and the cradle (at
+    # 20 mm 1.1 % of the front view is blocked). 38 deg, not the schema's 30: below
     # about 38 deg the reflected views fold back over the cradle's end and the gate's
     # occlusion check refuses the design (test_views_crossing_over_the_other_arm_fail_...)
     "small_mirror_38deg": {
@@ -67,7 +68,7 @@ EXTREMES: dict[str, dict] = {
             "thickness_mm": 0.5,
             "kind": "first_surface",
             "angle_deg": 38,
-            "distance_mm": 20,
+            "distance_mm": 24,
         },
     },
     # largest mirror, thickest glass its springs hold, steepest angle, back-surface: b_m raised

@@ -108,7 +108,8 @@ def test_cradle_end_holds_the_whole_phone_seat_without_its_rails(pieces):
         assert _inside(mesh, (x, y, z - dome.sign * 2 * PROBE_MM)), dome
     assert coupon.cradle_end_y_mm(built.dims) < coupon.seat_low_y_mm(built.dims)
     z0, z1 = coupon.cradle_end_z_mm(built.dims)
-    assert z0 <= mesh.bounds[0][2] and mesh.bounds[1][2] <= z1
+    eps = 1e-9  # the tessellation's round-off
+    assert z0 - eps <= mesh.bounds[0][2] and mesh.bounds[1][2] <= z1 + eps
     assert z1 + 5 < built.cradle.bounding_box().max.Z  # the full cradle's rails stand out
 
 

@@ -109,6 +109,13 @@ def test_mutated_leaf_is_validated_and_named(folder, index, value):
     same_type = isinstance(value, type(original)) or (
         isinstance(original, float) and isinstance(value, int) and not isinstance(value, bool)
     )
+    numbers = all(isinstance(v, int | float) and not isinstance(v, bool) for v in (value, original))
+    if numbers and not same_type:  # a float for a number written as an int: kept as given
+        stored = loaded.profile.model_dump()
+        for key in path:
+            stored = stored[key]
+        assert stored == value, f"{dotted} = {value!r} was read as {stored!r}"
+        same_type = True
     assert same_type or value is None, f"{dotted} accepted {value!r} for {original!r}"
     if isinstance(value, float):
         assert math.isfinite(value)

@@ -45,6 +45,7 @@ def test_progress_names_each_stage(build):
         "gate",
         "scenes",
         "exports",
+        "stiffness",
         "report",
     ]
 

@@ -98,6 +98,9 @@ def screw_holes(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> list[Scre
         for p, d, spans in lines:
             a, b = p + min(s[0] for s in spans) * d, p + max(s[1] for s in spans) * d
             gap = _widest_gap(spans)
+            if gap is None:  # a slot at one end of the hole (a shoe's slot runs into it):
+                # the screw runs on through the nut in it, so the hole reaches past the slot
+                gap, a, b = _slot_at_an_end(built, name, p, d, a, b)
             ends = []
             for end, out in ((a, -d), (b, d)):
                 probe = end + PROBE_MM * out
@@ -144,6 +147,30 @@ def _planes(built: BuiltAdapter, name: str, near_mm: np.ndarray) -> list:
 def _span(face, p: np.ndarray, d: np.ndarray) -> tuple[float, float]:
     ts = [float(np.dot(np.array(tuple(v)) - p, d)) for v in face.vertices()]
     return min(ts), max(ts)
+
+
+def _slot_at_an_end(
+    built: BuiltAdapter, name: str, p: np.ndarray, d: np.ndarray, a: np.ndarray, b: np.ndarray
+) -> tuple[float | None, np.ndarray, np.ndarray]:
+    """(where along the hole's axis from `p` a nut slot opens at one of the hole's ends `a`,
+    `b`, those ends with that one moved past the slot), part frame: the end past which a
+    nut's thickness of air lies between two flat walls half the slot's width off the axis
+    (the slot's sides); (None, a, b) when neither end has one."""
+    f = built.design.fasteners
+    half_width = (f.nut_across_flats_mm + NUT_SLOT_CLEARANCE_MM) / 2
+    half_t = (f.nut_thickness_mm + NUT_SLOT_CLEARANCE_MM) / 2
+    for end, out in ((a, -d), (b, d)):
+        centre = end + half_t * out
+        walls = [
+            n
+            for point, n in _planes(built, name, centre)
+            if abs(np.dot(n, d)) < 1e-6
+            and abs(abs(np.dot(point - centre, n)) - half_width) < HOLE_MATCH_MM
+        ]
+        if len(walls) >= 2 and any(np.dot(walls[0], n) < -0.999 for n in walls[1:]):
+            past = end + 2 * half_t * out
+            return float(np.dot(centre - p, d)), *((past, b) if end is a else (a, past))
+    return None, a, b
 
 
 def _widest_gap(spans: list[tuple[float, float]]) -> float | None:
