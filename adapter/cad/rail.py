@@ -9,7 +9,7 @@ from build123d import FontStyle, Plane, Polygon, Solid, Text, extrude
 
 from adapter.cad.geom import box, loc, native_stderr_silenced
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims
-from adapter.sizing.slider import SCALE_FONT_MM, SCALE_MAJOR_MM, scale_number_band
+from adapter.sizing.slider import SCALE_FONT_MM, SCALE_MAJOR_MM
 
 SCALE_NUMBER_GAP_MM = 0.8
 """Least gap between two numbers along the rail (two 0.4 mm lines of plastic)."""
@@ -109,13 +109,7 @@ def scale_number_cutters(d: ArmDims) -> list[Solid]:
     its line, reading along the rail. A number that would touch its neighbour is left out (the
     line still marks the place)."""
     ov = CUTTER_OVERLAP_MM
-    band = scale_number_band(
-        d.rail_half_x_mm,
-        d.rail_chamfer_mm,
-        (d.rail_y_mm[1] - d.rail_y_mm[0]) / 2 - d.stop.half_y_mm,
-        d.tick_depth_mm,
-        d.stop.depth_mm,
-    )
+    band = d.number_band_mm()
     if band is None:
         return []
     lo, hi = band  # along -web_dir_x from the head's centre

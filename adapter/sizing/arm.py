@@ -19,6 +19,7 @@ from adapter.sizing.slider import (
     SCALE_LINE_NOZZLES,
     ShoeDims,
     StopGroove,
+    scale_number_band,
     shoe_dims,
     stop_groove,
 )
@@ -127,6 +128,17 @@ class ArmDims:
     def carriage_clamp_genus(self) -> int:
         """The genus the clamp and its shoe give the carriage."""
         return self.clamp.genus + (self.shoe.genus_delta if self.shoe is not None else 0)
+
+    def number_band_mm(self) -> tuple[float, float] | None:
+        """The band across the rail head (from its centre, along -web_dir_x) the scale's
+        numbers take (`scale_number_band`), or None when the head has no room for them."""
+        return scale_number_band(
+            self.rail_half_x_mm,
+            self.rail_chamfer_mm,
+            (self.rail_y_mm[1] - self.rail_y_mm[0]) / 2 - self.stop.half_y_mm,
+            self.tick_depth_mm,
+            self.stop.depth_mm,
+        )
 
     def arm2phone(self, slider_offset_mm: float = 0.0) -> np.ndarray:
         """4x4: the arm's build frame (K at offset 0) to the phone frame, slid

@@ -27,7 +27,7 @@ from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.cradle import Box3
 from adapter.sizing.plate_cuts import RELIEF_MARGIN_MM
 from adapter.sizing.seat import TONGUE_EDGE_MARGIN_MM, PhoneSeat
-from adapter.sizing.slider import SCALE_FONT_MM, SCALE_MAJOR_MM, scale_number_band
+from adapter.sizing.slider import SCALE_FONT_MM, SCALE_MAJOR_MM
 
 SCALE_GLYPH_ADVANCE_PER_HEIGHT = 1.0
 """Length along the rail of one character of the scale's numbers per unit of digit height: a
@@ -76,13 +76,7 @@ def _lowest_number_mm(arm: ArmDims) -> tuple[float, float] | None:
     """(Z_K of the lowest scale number's lower end, the web-side edge of the numbers' band
     across the head in X_K) or None when the rail carries no numbers (`adapter.cad.rail`
     cuts them: one per `SCALE_MAJOR_MM` line, `SCALE_FONT_MM` digits along the rail)."""
-    band = scale_number_band(
-        arm.rail_half_x_mm,
-        arm.rail_chamfer_mm,
-        (arm.rail_y_mm[1] - arm.rail_y_mm[0]) / 2 - arm.stop.half_y_mm,
-        arm.tick_depth_mm,
-        arm.stop.depth_mm,
-    )
+    band = arm.number_band_mm()
     if band is None:
         return None
     height = min(SCALE_FONT_MM, band[1] - band[0])
