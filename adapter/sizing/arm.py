@@ -29,8 +29,8 @@ NUT_SLOT_CLEARANCE_MM = 0.2
 INSERT_WALL_MM = 1.6
 """Least plastic around a heat-set insert (common insert data sheets)."""
 HOLLOW_MIN_BETA_DEG = 45.0
-"""The wedge behind the seat is hollowed from the bed face only when beta >= this: the hollow's
-ceiling (the seat plate's rear) then overhangs at most 45 deg and prints without support."""
+"""The wedge behind the seat is hollowed only when beta >= this: the hollow's ceiling (the seat
+plate's rear) then overhangs at most 45 deg and prints without support."""
 RAIL_SHOULDER_MM = 1.2
 """Width of the rail head's 45 deg chamfer each side of its web: the head prints over the web
 without support, and the carriage's web slot (the web's width and the slider clearance each
@@ -40,6 +40,10 @@ RAIL_WEB_COLLAR_MM = 3.0
 """How far past the carriage's side the web stays `rail_web_mm` thick before it narrows at 45 deg
 to a wall's thickness on its way to the bed face: the rail's root is stiff across the web where
 the rail bends and twists, and the rest of the web takes no more of the plate than a wall."""
+MIN_BED_OPENING_MM = 0.4
+"""A flexure's cut ends at least this far from the bed face (through the hollow's lid or short
+of it), or the bed face moves out to a wall past the cut: nearer, it would leave a sliver of a
+hole (narrower than a nozzle's line across) or a film of plastic in the first layers."""
 MIN_CARRIAGE_LENGTH_FACTOR = 2.0
 """A carriage at least this many rail widths long does not rock on its rail."""
 
@@ -86,7 +90,7 @@ class ArmDims:
     lip_inner_half_mm: float
     mount: MountDims
     profile_yz_mm: tuple[tuple[float, float], ...]  # arm body outline in (Y, Z), extruded on X
-    hollow_yz_mm: tuple[tuple[float, float], ...] | None  # the wedge's hollow, open at the bed
+    hollow_yz_mm: tuple[tuple[float, float], ...] | None  # the wedge's hollow, closed by a lid
     hollow_half_x_mm: float
     z_top_mm: float  # the print bed face of the arm
     y_wedge_mm: float  # the vertical face the carriage sits on
@@ -276,11 +280,7 @@ def arm_dims(
     # the reflecting plane shades its edges. Only the three datum pads rise above it.
     p1, f1, f2, p2 = yz(-rim, rear), yz(-rim, datum), yz(rim, datum), yz(rim, rear)
     # the flexures' cuts must stay inside the arm: below its bed face by a wall
-    cut_z = max(
-        yz(v, f.relief_n_mm)[1]
-        for f in mount.flexures
-        for v in (f.v_root_mm, f.v_tip_mm + f.slot_mm)
-    )
+    cut_z = max(_cut_top_z(f, yz) for f in mount.flexures)
 
     c_s = fits.slider_clearance_mm
     rail = rail_width_mm(d)
@@ -298,29 +298,19 @@ def arm_dims(
     if line is not None:  # the hood prints on the arm's bed face: the bed reaches its far end
         z_top = max(z_top, hood_top_z_mm(line, d.hood.max_length_mm))
 
-    # the hollow: behind the seat plate's rear face, a wall's width inside the carriage face,
-    # out through the bed face; each flexure's cut that reaches it is a through hole
-    def hollow_at(z_top_mm: float):
-        if d.mirror_angle_deg < HOLLOW_MIN_BETA_DEG:
-            return None
-        ya = y_w + w
-        za = b_m + (ya * sb - rear) / cb  # on the rear face n = rear
-        zb = z_top_mm + CUTTER_OVERLAP_MM
-        yb = ((zb - b_m) * cb + rear) / sb
-        if zb - za > 2 * w and yb - ya > 2 * w and yb < f2[0] - w:
-            return ((ya, za), (yb, zb), (ya, zb))
-        yc = f2[0] - w  # a hood's taller bed: the hollow keeps a wall inside the far face
-        zc = b_m + (yc * sb - rear) / cb
-        if line is not None and zb - zc > CUTTER_OVERLAP_MM and yc - ya > 2 * w:
-            return ((ya, za), (yc, zc), (yc, zb), (ya, zb))
-        return None
-
-    hollow = hollow_at(z_top)
-    # the flexures' room is cut into solid wedge, or would open through the bed face by more
-    # than a wall (past the hollow's mouth): a wall under the bed face instead
-    if hollow is None or cut_z > z_top + w:
+    hollow = _closed_hollow(d, y_w, rear, b_m, z_top, f2[0], line is not None)
+    # the flexures' room is cut into solid wedge, would open through the bed face by more than
+    # a wall, or ends at it: a wall under the bed face instead
+    if (
+        hollow is None
+        or cut_z > z_top + w
+        or any(abs(_cut_top_z(f, yz) - z_top) < MIN_BED_OPENING_MM for f in mount.flexures)
+    ):
         z_top = max(z_top, cut_z + w)
-        hollow = hollow_at(z_top)
+        hollow = _closed_hollow(d, y_w, rear, b_m, z_top, f2[0], line is not None)
+    if hollow is not None and not any(_cut_reaches(f, hollow, yz) for f in mount.flexures):
+        hollow = None  # sealed, it would be a second shell inside the arm: solid instead
+        z_top = max(z_top, cut_z + w)
     profile = (p1, f1, f2, (f2[0], z_top), (y_w, z_top))
     rail_top = z_top + d.slider_travel_mm
     web_dir = bed_side * s  # the bed side (phone x), in X_K
@@ -388,11 +378,7 @@ def arm_dims(
         c_s,
         clamp.kind,
     )
-    genus = (
-        clamp.genus
-        + shoe.genus_delta
-        + sum(1 for f in mount.flexures if hollow is not None and _cut_reaches(f, hollow, yz))
-    )
+    genus = clamp.genus + shoe.genus_delta + _hollow_genus(mount, hollow, yz, z_top)
     genus += 0 if hood is None else 1  # the glass's slot through the hood
     return ArmDims(
         camera=name,
@@ -444,6 +430,60 @@ def arm_dims(
         web_thin_half_y_mm=thin_half,
         shoe=shoe,
     )
+
+
+def _closed_hollow(
+    d: ResolvedDesign,
+    y_wedge_mm: float,
+    rear_n_mm: float,
+    b_m_mm: float,
+    z_top_mm: float,
+    y_far_mm: float,
+    hooded: bool,
+) -> tuple[tuple[float, float], ...] | None:
+    """The wedge's hollow in (Y, Z) of K, or None (a solid wedge): behind the seat plate's rear
+    face (n = `rear_n_mm`), a wall inside the carriage face (`y_wedge_mm`) and closed by a lid a
+    wall thick under the bed face (`z_top_mm`). Closed, the wedge is a box section: the gate's
+    stiffness model gave the Mi A2's arms alone (cradle rigid) 0.025 deg of tilt open at the
+    bed face and 0.005 deg with the lid, for 1.3 g per arm (a solid wedge: 0.0015 deg for 8 g).
+    The lid is the arm's first layers as it prints; the ceiling overhangs as before. With a
+    hood's taller bed (`hooded`) the hollow keeps a wall inside the far face (`y_far_mm`)."""
+    if d.mirror_angle_deg < HOLLOW_MIN_BETA_DEG:
+        return None
+    w = d.wall_thickness_mm
+    beta = math.radians(d.mirror_angle_deg)
+    cb, sb = math.cos(beta), math.sin(beta)
+    ya = y_wedge_mm + w
+    za = b_m_mm + (ya * sb - rear_n_mm) / cb  # on the rear face n = rear
+    zb = z_top_mm - w  # the lid's inner face
+    yb = ((zb - b_m_mm) * cb + rear_n_mm) / sb
+    if zb - za > 2 * w and yb - ya > 2 * w and yb < y_far_mm - w:
+        return ((ya, za), (yb, zb), (ya, zb))
+    yc = y_far_mm - w
+    zc = b_m_mm + (yc * sb - rear_n_mm) / cb
+    if hooded and zb - zc > CUTTER_OVERLAP_MM and yc - ya > 2 * w:
+        return ((ya, za), (yc, zc), (yc, zb), (ya, zb))
+    return None
+
+
+def _cut_top_z(f, yz) -> float:
+    """Z in K of a flexure's cut's corner nearest the bed face (its room's far, deep corner)."""
+    return max(yz(v, f.relief_n_mm)[1] for v in (f.v_root_mm, f.v_tip_mm + f.slot_mm))
+
+
+def _hollow_genus(mount: MountDims, hollow, yz, z_top_mm: float) -> int:
+    """The handles the flexures' cuts and the closed hollow give the arm. Each cut opens to the
+    pocket, and to the bed face too where it reaches past it (through the lid); a void with m
+    mouths is m - 1 handles. The hollow and the cuts that reach it are one void; a cut that
+    does not is its own."""
+    joined, alone = [], 0
+    for f in mount.flexures:
+        mouths = 1 + int(_cut_top_z(f, yz) > z_top_mm)
+        if hollow is not None and _cut_reaches(f, hollow, yz):
+            joined.append(mouths)
+        else:
+            alone += mouths - 1
+    return (sum(joined) - 1 if joined else 0) + alone
 
 
 def _cut_reaches(f, hollow, yz) -> bool:

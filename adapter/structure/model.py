@@ -31,7 +31,7 @@ import trimesh
 from adapter.design import CAMERA_NAMES, ResolvedDesign
 from adapter.sizing.parts import ArmDims, PartDims
 from adapter.structure import fem
-from adapter.structure.voxels import Grid, face_planes, fill_fractions
+from adapter.structure.voxels import MIN_CELL_MM, Grid, face_planes, fill_fractions
 
 E_PLA_MPA = 2500.0
 """Young's modulus of printed PLA (the issue's figure; datasheets give 2.3-3.5 GPa solid, a
@@ -59,6 +59,9 @@ SEAT_DEPTH_VOXELS = 1.5
 TIP_DEPTH_VOXELS = 1.0
 """The tip region: arm nodes within this many voxels of the arm body's farthest point from its
 carriage (the datum pads in front of the reflecting plane left out)."""
+BOND_MARGIN_MM = MIN_CELL_MM
+"""Slack round a carriage-rail contact box when its nodes are picked: the grid merges planes
+closer than `MIN_CELL_MM` (the fit's gap), so a contact face's nodes lie within it."""
 CONTACT_DEPTH_VOXELS = 1.0
 """Cradle nodes within this many voxels of a phone contact face are held."""
 
@@ -140,6 +143,41 @@ def carriage_region(d: ArmDims, slider_offset_mm: float = 0.0) -> Region:
     return Region(f"{d.camera} carriage", tuple(p.min(0)), tuple(p.max(0)))
 
 
+def carriage_bonds(d: ArmDims) -> list[Region]:
+    """Where the clamped carriage bears on its rail (phone frame, slider offset 0): the screw
+    presses the shoe onto the rail's screw-side face and so the rail's chamfers onto the web
+    slot's two edges (`adapter.sizing.slider`). Those three contacts, each along the
+    carriage's length, are bonded in every direction (the clamp's preload, far above the
+    handling loads, holds them by friction); the head's other faces keep their fit gap. Each
+    box spans its contact face and the chamfer or shoe it lies on, in K."""
+    wd = d.web_dir_x
+    yc = (d.rail_y_mm[0] + d.rail_y_mm[1]) / 2
+    z0, z1 = d.z_carriage_mm
+
+    def x_band(a: float, b: float) -> tuple[float, float]:
+        return min(a, b), max(a, b)
+
+    screw_x = x_band(-wd * d.rail_half_x_mm, -wd * d.cavity_half_x_mm)
+    if d.shoe is not None:
+        half = d.shoe.half_width_mm
+        zs = (d.clamp_z_mm + d.shoe.y_open_mm, d.clamp_z_mm + d.shoe.y_root_mm)
+    else:  # the screw's tip on the rail's face
+        half = d.clamp.screw_hole_mm / 2
+        zs = (d.clamp_z_mm - half, d.clamp_z_mm + half)
+    boxes = [("shoe", screw_x, (yc - half, yc + half), zs)]
+    # the slot's edges land on the chamfers, between the web's face and the head's side
+    chamfer_x = x_band(wd * (d.rail_half_x_mm - d.rail_chamfer_mm), wd * d.cavity_half_x_mm)
+    for side, sy in (("low", -1.0), ("high", 1.0)):
+        ys = sorted((yc + sy * d.web_half_y_mm, yc + sy * d.rail_half_x_mm))
+        boxes.append((f"slot edge {side}", chamfer_x, tuple(ys), (z0, z1)))
+    out = []
+    for name, xs, ys, zs_ in boxes:
+        corners = np.array([[x, y, z, 1.0] for x in xs for y in ys for z in zs_])
+        p = (d.arm2phone(0.0) @ corners.T).T[:, :3]
+        out.append(Region(f"{d.camera} {name}", tuple(p.min(0)), tuple(p.max(0))))
+    return out
+
+
 @dataclass(frozen=True)
 class MirrorStructure:
     camera: str
@@ -205,7 +243,11 @@ def analyse(
         else:
             d = dims.arms[name[4:]]
             pos = _key_to_mm(k, grid)
-            bond = carriage_region(d).contains(pos.reshape(-1, 3), pitch_mm).reshape(k.shape)
+            flat = pos.reshape(-1, 3)
+            bond = np.zeros(len(flat), bool)
+            for region in carriage_bonds(d):
+                bond |= region.contains(flat, BOND_MARGIN_MM)
+            bond = bond.reshape(k.shape)
             bond &= np.isin(k, cradle_keys)
             glob = np.where(bond, k, k + p * n_grid)
         ijk.append(idx)
