@@ -78,6 +78,15 @@ def test_a_hood_built_for_the_designed_distance_alone_would_enter_the_view():
     assert np.max((pts - line.start) @ free) > 0.0
 
 
+def _cuts_through_bed(arm) -> int:
+    """Flexure cuts whose far, deep corner lies past the arm's bed face."""
+    return sum(
+        max(arm.mirror_point(v, f.relief_n_mm)[1] for v in (f.v_root_mm, f.v_tip_mm + f.slot_mm))
+        > arm.z_top_mm
+        for f in arm.mount.flexures
+    )
+
+
 def test_the_hood_prints_on_the_arms_bed_face_and_adds_one_through_hole():
     plain = resolve_dims(_design("mi_a2.yaml")).arms
     hooded = resolve_dims(_design("mi_a2.yaml", enabled=True)).arms
@@ -87,8 +96,11 @@ def test_the_hood_prints_on_the_arms_bed_face_and_adds_one_through_hole():
         outline = np.array(b.hood.profile_yz_mm)
         assert outline[:, 1].max() == pytest.approx(b.z_top_mm)
         assert b.z_top_mm > a.z_top_mm
-        # the glass's slot through the hood is one more through hole
-        assert b.genus == a.genus + 1
+        # the glass's slot through the hood is one more through hole; a flexure's cut that
+        # reaches through the bed face (the hollow's lid) is one more mouth of the hollow, and
+        # the hood's taller bed keeps them all under it
+        assert _cuts_through_bed(b) == 0
+        assert b.genus == a.genus + 1 - _cuts_through_bed(a)
         # the void's ceiling leans 45 deg: it prints without support
         (y1, z1), (y2, z2), _ = b.hood.void_yz_mm
         assert math.degrees(math.atan2(y2 - y1, z2 - z1)) == pytest.approx(45.0)
