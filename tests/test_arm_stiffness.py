@@ -19,14 +19,12 @@ from adapter.design import CAMERA_NAMES
 from adapter.gate.poses import built_rig
 from adapter.gate.structure import MAX_MIRROR_TILT_DEG
 from adapter.sizing.base import CUTTER_OVERLAP_MM
-from adapter.structure.model import BOND_MARGIN_MM, Region, analyse, carriage_bonds
+from adapter.structure.model import BOND_MARGIN_MM, analyse, carriage_bonds
 
 pytestmark = pytest.mark.cad
 
 ARM_SIDE_SHARE = 0.5
 """The arms' share of the tilt budget with the cradle rigid (the cradle's side takes the rest)."""
-RIGID_CRADLE = [Region("the whole cradle", (-np.inf,) * 3, (np.inf,) * 3)]
-"""Every cradle node held (the carriages' bonded nodes with them): the arms alone deform."""
 
 
 def _arm_side(built: BuiltAdapter):
@@ -36,7 +34,7 @@ def _arm_side(built: BuiltAdapter):
         built.dims,
         built.design,
         {n: poses[n].mirror2phone for n in CAMERA_NAMES},
-        contacts=RIGID_CRADLE,
+        rigid=("cradle",),
     )
 
 

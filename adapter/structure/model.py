@@ -6,8 +6,8 @@ Model (phone frame, mm, N, MPa):
 - Parts: each part's triangle mesh is voxelised on one shared grid (`adapter.structure.voxels`,
   fill fractions); a voxel's stiffness and mass scale with its fill. Each part has its own nodes,
   so parts only touch where joined: an arm's carriage is bonded to its rail (nodes merged)
-  inside the carriage's box, as the clamped carriage is; elsewhere a gap narrower than a voxel
-  stays a gap.
+  where the clamped carriage bears on it (`carriage_bonds`: the shoe and the web slot's two
+  edges); elsewhere a gap narrower than a voxel stays a gap.
 - Support: the phone is rigid and held fixed; the cradle is held where it bears on the phone
   (`phone_contacts`): the datum side wall the clamp screw presses the phone against, and the
   screw itself (its boss). The plates have play on the phone's faces, so they are not held.
