@@ -8,7 +8,8 @@ Built in the camera frame K (see `adapter.sizing.parts`), the same shape for bot
   `mirror_lip_thickness_mm` thick) rise above it;
 - behind the seat (away from the camera) a wedge fills the corner between the seat, the
   carriage face (Y = const) and the bed face (Z = const, the highest Z), so all structure stays
-  behind the mirror plane or beside the mirror, out of both ray bundles;
+  behind the mirror plane or beside the mirror, out of both ray bundles; its hollow stops a
+  wall under the bed face (a closed box section, stiff in twist);
 - the carriage is a C-channel round the rail's head (slot for the rail's web), with a screw
   clamp (nut slot or heat-set insert) bearing on the rail.
 

@@ -444,8 +444,8 @@ def _closed_hollow(
     """The wedge's hollow in (Y, Z) of K, or None (a solid wedge): behind the seat plate's rear
     face (n = `rear_n_mm`), a wall inside the carriage face (`y_wedge_mm`) and closed by a lid a
     wall thick under the bed face (`z_top_mm`). Closed, the wedge is a box section: the gate's
-    stiffness model gave the Mi A2's arms alone (cradle rigid) 0.025 deg of tilt open at the
-    bed face and 0.005 deg with the lid, for 1.3 g per arm (a solid wedge: 0.0015 deg for 8 g).
+    stiffness model gave the Mi A2's arms alone (cradle rigid) 0.027 / 0.023 deg of tilt open at
+    the bed face and 0.008 / 0.006 deg with the lid, for 1.3 g per arm (docs/structure.md).
     The lid is the arm's first layers as it prints; the ceiling overhangs as before. With a
     hood's taller bed (`hooded`) the hollow keeps a wall inside the far face (`y_far_mm`)."""
     if d.mirror_angle_deg < HOLLOW_MIN_BETA_DEG:
