@@ -3,6 +3,12 @@
 
     /tmp/v0/bin/python bench/bench_structure.py [--repeats 3] [--phones mi_a2,...]
     /tmp/v0/bin/python bench/bench_structure.py --convergence mi_a2 [--pitches 4,3,2.5,2,1.5]
+    /tmp/v0/bin/python bench/bench_structure.py --rigid none --rigid arms --rigid cradle
+
+`--rigid` (repeatable; "none", or a comma list of the model's regions or groups, e.g. "arms",
+"cradle", "front rail,back rail") makes those regions rigid in the model (`analyse(rigid=...)`):
+with the arms rigid the tilt is the cradle side's own, with the cradle rigid the arms'. Each
+phone is built once and modelled once per `--rigid` value (one row each).
 
 Target: under about 3 s per phone at the gate's pitch (on a 2-core machine). Wall and CPU
 time are both printed: on a shared machine the wall time is mostly waiting for a core. The
@@ -39,18 +45,26 @@ def _inputs(name: str):
     return built.placed_meshes(0.0, with_phone=False), built.dims, built.design, poses, print_g
 
 
-def _row(name: str, pitch: float, repeats: int, max_elements: int = MAX_ELEMENTS) -> str:
-    meshes, dims, design, poses, print_g = _inputs(name)
+def _row(
+    name: str,
+    pitch: float,
+    repeats: int,
+    max_elements: int = MAX_ELEMENTS,
+    rigid: tuple[str, ...] = (),
+    inputs=None,
+) -> str:
+    meshes, dims, design, poses, print_g = inputs or _inputs(name)
     times, cpu, result = [], [], None
     for _ in range(repeats):
         t, c = time.perf_counter(), time.process_time()
-        result = analyse(meshes, dims, design, poses, pitch, max_elements=max_elements)
+        result = analyse(meshes, dims, design, poses, pitch, max_elements=max_elements, rigid=rigid)
         times.append(time.perf_counter() - t)
         cpu.append(time.process_time() - c)
     m = result.mirrors
     energy = ", ".join(f"{k} {100 * v:.0f} %" for k, v in list(result.energy_share.items())[:3])
     return (
-        f"| {name} | {result.pitch_mm:g} | {result.elements} | {result.dofs} | "
+        f"| {name} | {'+'.join(rigid) or 'none'} | {result.pitch_mm:g} | "
+        f"{result.elements} | {result.dofs} | "
         f"{m['front'].tilt_deg:.3f} / {m['back'].tilt_deg:.3f} | "
         f"{m['front'].gravity_tilt_deg:.4f} / {m['back'].gravity_tilt_deg:.4f} | "
         f"{result.peak_stress_mpa:.2f} | {print_g:.1f} | {statistics.median(times):.2f} s | "
@@ -64,18 +78,20 @@ def main() -> None:
     ap.add_argument("--phones", default="")
     ap.add_argument("--convergence", default="")
     ap.add_argument("--pitches", default="4,3,2.5,2,1.5")
+    ap.add_argument("--rigid", action="append", default=[])
     args = ap.parse_args()
+    variants = [tuple(x for x in v.split(",") if x and x != "none") for v in args.rigid or ["none"]]
     print(f"load average before: {os.getloadavg()[0]:.1f}")
     print(
-        "| phone | pitch mm | elements | unknowns | tilt front / back deg (weight + 2 N) "
+        "| phone | rigid | pitch mm | elements | unknowns | tilt front / back deg (weight + 2 N) "
         "| weight alone deg | peak stress MPa | print mass g | FEA wall time | FEA CPU time "
         "| strain energy (largest three) |"
     )
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     if args.convergence:
         for p in (float(x) for x in args.pitches.split(",")):
             # no size cap: the study is about the pitch
-            print(_row(args.convergence, p, 1, max_elements=10**9), flush=True)
+            print(_row(args.convergence, p, 1, max_elements=10**9, rigid=variants[0]), flush=True)
         return
     names = (
         args.phones.split(",")
@@ -83,7 +99,9 @@ def main() -> None:
         else sorted(p.stem for p in (ROOT / "phones").glob("*.yaml"))
     )
     for name in names:
-        print(_row(name, PITCH_MM, args.repeats), flush=True)
+        inputs = _inputs(name)
+        for rigid in variants:
+            print(_row(name, PITCH_MM, args.repeats, rigid=rigid, inputs=inputs), flush=True)
     print(f"load average after: {os.getloadavg()[0]:.1f}")
 
 

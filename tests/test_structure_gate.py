@@ -180,3 +180,22 @@ def test_a_rig_too_large_for_the_budget_is_modelled_coarser(built):
     assert result.elements <= 3000 and result.pitch_mm > 3.0
     tilt, _ = tilt_and_stress_checks(result, advisory=False)
     assert f"at {result.pitch_mm:g} mm" in tilt.detail
+
+
+def test_each_side_made_rigid_leaves_the_other_sides_own_tilt(built, as_built):
+    """The diagnostic seam: with the arms rigid the tilt is the cradle side's own, with the
+    cradle rigid the arms'. Each is below the whole, the two add up to about the whole (the
+    figures are bounds over the load directions, so not exactly), the rigid side holds no
+    strain energy, and the mass is the same. A name that is no region is refused up front."""
+    arms_rigid = _analyse(built, rigid=("arms",))
+    cradle_rigid = _analyse(built, rigid=("cradle",))
+    for n in CAMERA_NAMES:
+        whole = as_built.mirrors[n].tilt_deg
+        cradle_side, arm_side = arms_rigid.mirrors[n].tilt_deg, cradle_rigid.mirrors[n].tilt_deg
+        assert 0 < cradle_side < whole and 0 < arm_side < whole
+        assert 0.8 * whole < cradle_side + arm_side < 1.2 * whole
+        assert arms_rigid.energy_share[f"{n} arm"] < 1e-3
+    assert sum(v for k, v in cradle_rigid.energy_share.items() if "arm" not in k) < 1e-3
+    assert arms_rigid.mass_g == pytest.approx(as_built.mass_g)
+    with pytest.raises(ValueError, match="no region 'front rails'"):
+        _analyse(built, rigid=("front rails",))

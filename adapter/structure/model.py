@@ -61,6 +61,25 @@ TIP_DEPTH_VOXELS = 1.0
 carriage (the datum pads in front of the reflecting plane left out)."""
 CONTACT_DEPTH_VOXELS = 1.0
 """Cradle nodes within this many voxels of a phone contact face are held."""
+RIGID_FACTOR = 1.0e4
+"""How much stiffer than PLA a region made rigid by `analyse(rigid=...)` is: its own share of a
+tilt falls by this factor (to round-off at the figures' three decimals), while the system stays
+well conditioned for the direct solve."""
+CRADLE_REGIONS = (
+    "front rail",
+    "back rail",
+    "front rail foot",
+    "back rail foot",
+    "front plate",
+    "back plate",
+    "walls",
+)
+"""The cradle's regions of the strain-energy breakdown (`_energy_regions`)."""
+REGION_GROUPS = {
+    "arms": tuple(f"{n} arm" for n in CAMERA_NAMES),
+    "cradle": CRADLE_REGIONS,
+}
+"""Names `analyse(rigid=...)` takes for several regions at once: each side of the load path."""
 
 
 @dataclass(frozen=True)
@@ -181,15 +200,21 @@ def analyse(
     contacts: list[Region] | None = None,
     handling_load_n: float = HANDLING_LOAD_N,
     max_elements: int = MAX_ELEMENTS,
+    rigid: tuple[str, ...] = (),
 ) -> StructureResult:
     """The structural model of the cradle and both arms placed by `meshes` (phone frame, at the
     slider offset the carriages are bonded at: 0). `mirror2phone` is each reflecting plane's
     pose read back off the built arm. `contacts` overrides `phone_contacts` and
     `handling_load_n` the tip load, `max_elements` the size cap (seams for tests and studies).
-    Raises ValueError if an arm is not joined to the phone at all."""
+    `rigid` names regions of the strain-energy breakdown ("front arm", "back rail foot", ...;
+    or a group of `REGION_GROUPS`: "arms", "cradle") made `RIGID_FACTOR` times stiffer, a
+    diagnostic: with the arms rigid the tilt is the cradle side's own, and the other way round.
+    Their mass is unchanged. Raises ValueError if an arm is not joined to the phone at all, or
+    for a name in `rigid` that is no region."""
     import time
 
     t0 = time.perf_counter()
+    made_rigid = _rigid_regions(rigid)
     parts = ("cradle", *(f"arm_{n}" for n in CAMERA_NAMES))
     grid, fills, pitch_mm = _voxelise(meshes, parts, pitch_mm, max_elements)
     n_grid = int(np.prod(np.array(grid.shape) + 1))
@@ -275,7 +300,9 @@ def analyse(
     for axis in range(3):
         loads[3 * np.arange(len(nodes)) + axis, axis] = node_weight
 
-    k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
+    names = _energy_regions(mesh.element_centres_mm(), part_of, dims)
+    stiff_mesh = _made_rigid(mesh, names, made_rigid)
+    k = fem.stiffness(stiff_mesh, E_PLA_MPA, NU_PLA)
     keep = np.zeros(len(nodes), bool)
     keep[used] = True
     # nodes of dropped pieces carry no stiffness: hold them so the system stays regular
@@ -299,12 +326,11 @@ def analyse(
         mirrors[cam] = MirrorStructure(
             cam, math.degrees(grav + tips), math.degrees(grav), int(len(seat))
         )
-    per_case = fem.strain_energy(mesh, u, E_PLA_MPA, NU_PLA)
+    per_case = fem.strain_energy(stiff_mesh, u, E_PLA_MPA, NU_PLA)
     energy = per_case[:, 3:].sum(axis=1)
     if not energy.any():  # no handling load: the weight's
         energy = per_case[:, :3].sum(axis=1)
     share = {}
-    names = _energy_regions(mesh.element_centres_mm(), part_of, dims)
     for name in dict.fromkeys(names):
         share[name] = float(energy[names == name].sum() / max(energy.sum(), 1e-300))
     vm = fem.von_mises_mpa(mesh, u, E_PLA_MPA, NU_PLA)
@@ -323,6 +349,30 @@ def analyse(
         time.perf_counter() - t0,
         dict(sorted(share.items(), key=lambda kv: -kv[1])),
     )
+
+
+def _rigid_regions(rigid: tuple[str, ...]) -> frozenset[str]:
+    """The regions `rigid` names, its groups expanded. Raises ValueError for a name that is
+    neither a region of the strain-energy breakdown nor a group of `REGION_GROUPS`."""
+    known = set(CRADLE_REGIONS) | set(REGION_GROUPS["arms"])
+    out: set[str] = set()
+    for name in rigid:
+        if name not in known and name not in REGION_GROUPS:
+            raise ValueError(
+                f"rigid: no region {name!r} (regions: {', '.join(sorted(known))}; "
+                f"groups: {', '.join(REGION_GROUPS)})"
+            )
+        out.update(REGION_GROUPS.get(name, (name,)))
+    return frozenset(out)
+
+
+def _made_rigid(mesh: fem.VoxelMesh, names: np.ndarray, rigid: frozenset[str]) -> fem.VoxelMesh:
+    """`mesh` with the elements of the regions in `rigid` `RIGID_FACTOR` times stiffer (for the
+    stiffness only: the mass is the volume's, `mesh.scale` unchanged where it is used)."""
+    if not rigid:
+        return mesh
+    scale = np.where(np.isin(names, list(rigid)), RIGID_FACTOR, 1.0) * mesh.scale
+    return fem.VoxelMesh(mesh.nodes_mm, mesh.elements, scale, mesh.kind, mesh.sizes_mm)
 
 
 def _energy_regions(centres: np.ndarray, part_of: np.ndarray, dims: PartDims) -> np.ndarray:
