@@ -17,7 +17,10 @@ from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.parts import rail_rects, resolve_dims
 from adapter.sizing.slider import clamped_play_deg
 from adapter.sizing.stiffening import (
+    RAIL_BOX_CLEARANCE_MM,
+    RAIL_BOX_MIN_CELL_MM,
     RAIL_FOOT_CLEARANCE_MM,
+    rail_box,
     rail_foot,
     seat_keep_out,
     thick_web,
@@ -154,3 +157,65 @@ def test_the_thick_web_stops_short_of_what_the_seat_needs(sized):
         # a keep-out off the web's strip changes nothing
         off = thick_web(before, centre, [(x_mid - 1, yc + 5, x_mid + 1, yc + 7)])
         assert off.web_thin_half_y_mm == 0.0
+
+
+def _mine(boxes, arm):
+    return [b for b in boxes if (b.lo[2] + b.hi[2]) * arm.sign > 0]
+
+
+def test_every_rail_has_a_box_beside_the_carriage_behind_its_wedge(sized):
+    """Each rail's box runs along its web from a clearance past the carriage's side to the bed
+    face, between the cradle's open end (or a keep-out) and a clearance short of the wedge face,
+    from the plate's outer face to the rail's top: out of the carriage's way over its whole
+    travel (the carriage only moves along the rail) and out of the bundles (they start at the
+    camera, past the wedge face). It has a lid at the rail's top and a cap on the bed face, and
+    keeps off the windows, the tongue and the relief."""
+    d, dims = sized
+    c = dims.cradle
+    for n in CAMERA_NAMES:
+        arm = dims.arms[n]
+        mine = _mine(c.rail_boxes, arm)
+        assert len(mine) in (3, 4), n  # lid, cap, and a solid or a skin and a thick web
+        k = np.array([_k(arm, [b.lo, b.hi]) for b in mine])  # (boxes, 2, 3) in K
+        xk = np.sort(k[:, :, 0] * arm.web_dir_x, axis=1)  # toward the bed face
+        yk, zk = np.sort(k[:, :, 1], axis=1), np.sort(k[:, :, 2], axis=1)
+        assert xk[:, 0].min() == pytest.approx(arm.carriage_half_x_mm + RAIL_BOX_CLEARANCE_MM)
+        assert xk[:, 1].max() == pytest.approx(abs(arm.web_x_end_mm))
+        assert yk[:, 1].max() <= arm.y_wedge_mm - RAIL_BOX_CLEARANCE_MM + 1e-9
+        assert yk[:, 0].min() >= -c.length_mm - d.cameras[n].centre_mm[1] - 1e-9
+        assert zk[:, 0].min() == pytest.approx(arm.rail_z_mm[0])
+        assert zk[:, 1].max() == pytest.approx(arm.rail_z_mm[1])
+        t = d.wall_thickness_mm
+        lid = [i for i in range(len(mine)) if zk[i, 1] - zk[i, 0] == pytest.approx(t)]
+        cap = [i for i in range(len(mine)) if xk[i, 1] - xk[i, 0] == pytest.approx(t)]
+        assert lid and cap, n
+        win = c.windows[n]
+        for b in mine:
+            rect = (b.lo[0], b.lo[1], b.hi[0], b.hi[1])
+            assert not _overlap(rect, (win.lo[0], win.lo[1], win.hi[0], win.hi[1]))
+            for r in seat_keep_out(c.seat, n):
+                assert not _overlap(rect, r), (n, rect, r)
+
+
+def test_a_narrow_cell_is_filled_and_a_keep_out_across_the_web_leaves_no_box(sized):
+    """The box is hollow (a skin at the open end, the web thickened to the wedge line) only
+    where the slot between them is at least `RAIL_BOX_MIN_CELL_MM` wide; a keep-out across the
+    web's strip leaves no box; one on the camera's side of the web only narrows it."""
+    d, dims = sized
+    c = dims.cradle
+    for n in CAMERA_NAMES:
+        arm = dims.arms[n]
+        centre = tuple(d.cameras[n].centre_mm)
+        free = rail_box(arm, -c.length_mm, centre, d.wall_thickness_mm, [])
+        web_y0 = sum(arm.rail_y_mm) / 2 - arm.web_half_y_mm
+        cell = web_y0 - (-c.length_mm - centre[1] + d.wall_thickness_mm)
+        assert len(free) == (4 if cell >= RAIL_BOX_MIN_CELL_MM else 3)
+        lo = np.min([b.lo for b in free], axis=0)
+        hi = np.max([b.hi for b in free], axis=0)
+        web_y = centre[1] + sum(arm.rail_y_mm) / 2
+        across = (lo[0], web_y - 0.5, hi[0], web_y + 0.5)
+        assert rail_box(arm, -c.length_mm, centre, d.wall_thickness_mm, [across]) == []
+        edge = web_y + arm.web_half_y_mm + 0.3
+        beside = (lo[0], edge, hi[0], hi[1] + 1)
+        narrowed = rail_box(arm, -c.length_mm, centre, d.wall_thickness_mm, [beside])
+        assert narrowed and max(b.hi[1] for b in narrowed) == pytest.approx(edge)

@@ -116,7 +116,7 @@ def old_rails(built):
         )
         for n, a in built.dims.arms.items()
     }
-    cradle = dataclasses.replace(built.dims.cradle, rail_feet=())
+    cradle = dataclasses.replace(built.dims.cradle, rail_feet=(), rail_boxes=())
     dims = dataclasses.replace(built.dims, arms=arms, cradle=cradle)
     parts = {f"arm_{n}": build_arm(dims, n) for n in CAMERA_NAMES}
     old = BuiltAdapter(built.design, dims, build_cradle(dims), parts, built.phone)
@@ -124,9 +124,21 @@ def old_rails(built):
     return old
 
 
-def test_the_rail_feet_and_webs_stiffen_the_rails(built, as_built, old_rails):
-    """The old rails tilt both mirrors at least twice as far; the feet are on the cradle (their
-    volume is in it) and the check fails on the old layout."""
+@pytest.fixture(scope="module")
+def no_boxes(built):
+    """The same adapter without the rails' boxes (the feet and thick webs kept)."""
+    dims = dataclasses.replace(
+        built.dims, cradle=dataclasses.replace(built.dims.cradle, rail_boxes=())
+    )
+    out = BuiltAdapter(built.design, dims, build_cradle(dims), built.arms, built.phone)
+    tessellate_all(out)
+    return out
+
+
+def test_the_rail_feet_and_webs_stiffen_the_rails(built, as_built, old_rails, no_boxes):
+    """The old rails (no feet, no boxes, thin webs) tilt both mirrors at least twice as far;
+    the feet are on the cradle (their volume is in it) and the check fails on the old
+    layout."""
     c = built.dims.cradle
     assert len(c.rail_feet) >= 2  # one per rail at least (a second box in front of the numbers)
     feet = sum(float(np.prod(np.subtract(b.hi, b.lo))) for b in c.rail_feet)
@@ -138,7 +150,7 @@ def test_the_rail_feet_and_webs_stiffen_the_rails(built, as_built, old_rails):
         for a in arms
     )
     # the feet sit on the plates outside the cavity and the webs grew: most of their volume
-    added = built.solid("cradle").volume - old_rails.cradle.volume
+    added = no_boxes.cradle.volume - old_rails.cradle.volume
     assert 0.5 * (feet + webs) < added <= feet + webs
     weak = _analyse(old_rails)
     for n in CAMERA_NAMES:
@@ -199,3 +211,22 @@ def test_each_side_made_rigid_leaves_the_other_sides_own_tilt(built, as_built):
     assert arms_rigid.mass_g == pytest.approx(as_built.mass_g)
     with pytest.raises(ValueError, match="no region 'front rails'"):
         _analyse(built, rigid=("front rails",))
+
+
+def test_the_rail_boxes_stiffen_the_cradle_side(built, no_boxes):
+    """With the arms rigid (the cradle side's own tilt), the rails without their boxes tilt
+    both mirrors at least 1.8 times as far; the boxes are in the cradle (its volume grew by
+    most of theirs: they overlap the webs and feet) and the genus is unchanged (their cells
+    open upward as printed)."""
+    c = built.dims.cradle
+    assert {(b.lo[2] + b.hi[2]) > 0 for b in c.rail_boxes} == {True, False}
+    with_boxes = _analyse(built, rigid=("arms",))
+    without = _analyse(no_boxes, rigid=("arms",))
+    for n in CAMERA_NAMES:
+        assert without.mirrors[n].tilt_deg > 1.8 * with_boxes.mirrors[n].tilt_deg, n
+    assert with_boxes.energy_share["front rail box"] > 0
+    added = built.solid("cradle").volume - no_boxes.cradle.volume
+    boxes = sum(float(np.prod(np.subtract(b.hi, b.lo))) for b in c.rail_boxes)
+    assert 0.3 * boxes < added < boxes
+    genus = {b: 1 - a.meshes["cradle"].euler_number // 2 for b, a in ((1, built), (0, no_boxes))}
+    assert genus[1] == genus[0] == c.genus

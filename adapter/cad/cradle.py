@@ -77,7 +77,7 @@ def build_cradle(dims: PartDims) -> Solid:
     )
     boss, clamp_cut = clamp_solids(c.clamp, clamp2phone)
     adds.append(boss)
-    adds += [box(b.lo, b.hi) for b in c.rail_feet]
+    adds += [box(b.lo, b.hi) for b in (*c.rail_feet, *c.rail_boxes)]
     if c.tripod is not None:
         adds += tripod_adds(c.tripod)
         cuts += tripod_cutters(c.tripod)

@@ -69,6 +69,7 @@ class CradleDims:
     label: LabelDims | None = None  # on the tripod web (`adapter.sizing.label`)
     seat: PhoneSeat | None = None
     rail_feet: tuple[Box3, ...] = ()  # `adapter.sizing.stiffening`: one per rail that has one
+    rail_boxes: tuple[Box3, ...] = ()  # `adapter.sizing.stiffening.rail_box`: each rail's box
     tripod: TripodDims | None = None  # the tripod mount fused to the bed-side edge
     tripod_refusal: str = ""  # why there is no mount, when there is none
 

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 from adapter.design import ResolvedDesign
 from adapter.sizing.arm import ArmDims
+from adapter.sizing.cradle import Box3
 from adapter.sizing.tripod import TripodDims
 
 LABEL_DEPTH_MM = 0.6
@@ -58,10 +59,13 @@ def label_font_mm(nozzle_mm: float) -> float:
     return LABEL_STROKE_NOZZLES * nozzle_mm / BOLD_STROKE_PER_EM
 
 
-def label_dims(d: ResolvedDesign, t: TripodDims, back: ArmDims) -> LabelDims | None:
+def label_dims(
+    d: ResolvedDesign, t: TripodDims, back: ArmDims, rail_boxes: tuple[Box3, ...] = ()
+) -> LabelDims | None:
     """The label on the web's inner face, in the rectangle above the foot, below the back
-    plate and short of the back rail's web (which crosses the face); None if the web is too
-    thin for the deboss or no line fits at the stroke's font."""
+    plate and short of the back rail's web and of any of `rail_boxes` (the cradle's, phone
+    frame) that cross the face; None if the web is too thin for the deboss or no line fits at
+    the stroke's font."""
     web_w = t.web_x_mm[1] - t.web_x_mm[0]
     if web_w - LABEL_DEPTH_MM < d.wall_thickness_mm:
         return None
@@ -74,11 +78,13 @@ def label_dims(d: ResolvedDesign, t: TripodDims, back: ArmDims) -> LabelDims | N
         for y in (-t.foot_half_y_mm, t.foot_half_y_mm)
     )
     rail_web = d.cameras["back"].centre_mm[1] + sum(back.rail_y_mm) / 2 - back.web_half_y_mm
-    y0, y1 = min(ys) + m, min(max(ys), rail_web) - m
+    # the back rail's box (`adapter.sizing.stiffening.rail_box`) crosses the face too
+    face = t.web_x_mm[0] if t.bed_side > 0 else t.web_x_mm[1]
+    boxes = [b.lo[1] for b in rail_boxes if b.lo[0] < face < b.hi[0] and b.hi[2] < 0]
+    y0, y1 = min(ys) + m, min(max(ys), rail_web, *boxes) - m
     z0, z1 = max(min(zs), foot_top) + m, max(zs) - m
     font = label_font_mm(d.printer.nozzle_mm)
     name, digest = d.name, d.profile_digest[:8]
-    face = t.web_x_mm[0] if t.bed_side > 0 else t.web_x_mm[1]
     for lines in ((f"{name} {digest}",), (name, digest), (digest,)):
         width = BOLD_ADVANCE_PER_EM * font * max(len(s) for s in lines)
         height = font * (LABEL_HEIGHT_PER_EM + LABEL_LINE_PITCH * (len(lines) - 1))

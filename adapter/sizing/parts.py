@@ -63,7 +63,7 @@ from adapter.sizing.seat import (
     place_tongue,
     seat_avoid,
 )
-from adapter.sizing.stiffening import rail_foot, seat_keep_out, thick_web
+from adapter.sizing.stiffening import rail_box, rail_foot, seat_keep_out, thick_web
 from adapter.sizing.tripod import NoRoomForMount, tripod_dims
 
 
@@ -340,6 +340,13 @@ def resolve_dims(
             arms[n], -length, tuple(d.cameras[n].centre_mm), seat_keep_out(seat, n)
         )
     ]
+    boxes = [
+        box
+        for n in CAMERA_NAMES
+        for box in rail_box(
+            arms[n], -length, tuple(d.cameras[n].centre_mm), w, seat_keep_out(seat, n)
+        )
+    ]
     strip_sides = {(s.camera, s.side) for s in seat.strips}
     for key, n, sx in side_links:  # a link strip parts a side notch from its plate's cut-back
         if (n, sx) not in strip_sides:
@@ -371,12 +378,13 @@ def resolve_dims(
         genus=genus,
         seat=seat,
         rail_feet=tuple(feet),
+        rail_boxes=tuple(boxes),
     )
     try:
         tripod = tripod_dims(d, cradle, arms)
     except NoRoomForMount as exc:
         cradle = replace(cradle, tripod_refusal=str(exc))
     else:
-        label = label_dims(d, tripod, arms["back"])
+        label = label_dims(d, tripod, arms["back"], cradle.rail_boxes)
         cradle = replace(cradle, genus=cradle.genus + tripod.genus, tripod=tripod, label=label)
     return PartDims(arms=arms, cradle=cradle, chord_tolerance_mm=CHORD_TOLERANCE_MM)

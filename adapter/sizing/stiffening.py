@@ -163,3 +163,68 @@ def rail_foot(
         lo, hi = p.min(axis=0), p.max(axis=0)
         out.append(Box3(tuple(float(v) for v in lo), tuple(float(v) for v in hi)))  # type: ignore[arg-type]
     return out
+
+
+RAIL_BOX_CLEARANCE_MM = 1.0
+"""Gap between the rail's box and the carriage's side (along the web) and its wedge face (along
+y): the same reason as `RAIL_FOOT_CLEARANCE_MM` (a clearance-sized gap would fuse when
+printed), and the carriage slides past it over its whole travel."""
+RAIL_BOX_MIN_CELL_MM = 2.0
+"""Narrowest slot left between the box's outer skin and the web: a narrower one is filled (it
+would print as a deep slit whose perimeters touch, and it saves under 4 g)."""
+
+
+def rail_box(
+    arm: ArmDims,
+    open_end_y_mm: float,
+    centre_mm: tuple[float, float, float],
+    wall_mm: float,
+    keep_out: list[Rect],
+) -> list[Box3]:
+    """A torsion box round `arm`'s web, as boxes in the phone frame (none where a `keep_out`
+    rectangle lies on its footprint). Under a load at the arm's tip the rail's moment about the
+    phone's x (a push along y, or along the camera's axis, at the tip's height) must reach the
+    datum side wall along the web; the web and its foot are an open section in that torsion.
+    The box closes it: along the web, from `RAIL_BOX_CLEARANCE_MM` past the carriage's side to
+    the bed face, a skin `wall_mm` thick at the cradle's open end, the web thickened toward the
+    camera up to a clearance short of the carriage's wedge face, a lid at the rail's top and a
+    cap on the bed face; a slot narrower than `RAIL_BOX_MIN_CELL_MM` between the skin and the
+    web is filled. The box lies behind the carriage's wedge face (away from the camera, out of
+    the ray bundles) and beside the carriage (clear of its travel). Each piece is a prism along
+    the phone's x, the cradle's print direction, with its cell open upward as printed: it
+    prints without supports and opens nothing (the genus is unchanged)."""
+    wd, t = arm.web_dir_x, wall_mm
+    x_k = (wd * (arm.carriage_half_x_mm + RAIL_BOX_CLEARANCE_MM), arm.web_x_end_mm)
+    y0 = open_end_y_mm - centre_mm[1]
+    y1 = arm.y_wedge_mm - RAIL_BOX_CLEARANCE_MM
+    z_k = arm.rail_z_mm
+    yc = (arm.rail_y_mm[0] + arm.rail_y_mm[1]) / 2
+    web_y0 = yc - arm.web_half_y_mm
+    xs = sorted(centre_mm[0] + arm.sign * x for x in x_k)
+    for r in keep_out:  # the box keeps to the web's side of a keep-out on its footprint
+        if r[2] <= xs[0] or r[0] >= xs[1] or r[3] <= centre_mm[1] + y0:
+            continue
+        if r[1] >= centre_mm[1] + y1:
+            continue
+        if r[3] <= centre_mm[1] + web_y0:  # on the open end's side of the web
+            y0 = r[3] - centre_mm[1]
+        elif r[1] >= centre_mm[1] + yc + arm.web_half_y_mm or (
+            arm.web_thin_half_y_mm > 0 and r[1] >= centre_mm[1] + yc + arm.web_thin_half_y_mm
+        ):  # on the camera's side of the web
+            y1 = r[1] - centre_mm[1]
+        else:
+            return []
+    if abs(x_k[1] - x_k[0]) < 2 * t or y1 - y0 < 2 * t or y1 <= web_y0:
+        return []
+    pieces = [(x_k, (y0, y1), (z_k[1] - t, z_k[1])), (((x_k[1] - wd * t), x_k[1]), (y0, y1), z_k)]
+    if web_y0 - (y0 + t) < RAIL_BOX_MIN_CELL_MM:
+        pieces.append((x_k, (y0, y1), z_k))
+    else:
+        pieces += [(x_k, (y0, y0 + t), z_k), (x_k, (web_y0, y1), z_k)]
+    out = []
+    for xr, yr, zr in pieces:
+        corners = np.array([(x, y, z, 1.0) for x in xr for y in yr for z in zr])
+        p = (arm.k2phone @ corners.T).T[:, :3]
+        lo, hi = p.min(axis=0), p.max(axis=0)
+        out.append(Box3(tuple(float(v) for v in lo), tuple(float(v) for v in hi)))  # type: ignore[arg-type]
+    return out

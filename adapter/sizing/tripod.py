@@ -182,7 +182,8 @@ def _arm_mass(d: ResolvedDesign, arm: ArmDims) -> MassPoint:
 
 
 def _cradle_mass(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> MassPoint:
-    """The cradle as plates, side walls, end wall and rails with their webs."""
+    """The cradle as plates, side walls, end wall, rails with their webs and the rails'
+    boxes."""
     w, L = c.wall_mm, c.length_mm
     width = 2 * (c.inner_half_x_mm + w)
     plates = width * L * (c.plate_z_mm[1] - c.plate_z_mm[0] - 2 * c.inner_half_z_mm)
@@ -197,6 +198,9 @@ def _cradle_mass(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> 
         mid = (z0 + z1) / 2
         parts.append((rail, (a.k2phone @ np.array([0.0, yc, mid, 1.0]))[:3]))
         parts.append((web, (a.k2phone @ np.array([a.web_x_end_mm / 2, yc, mid, 1.0]))[:3]))
+    for b in c.rail_boxes:  # overlapping the webs and each other a little: an estimate
+        lo, hi = np.array(b.lo), np.array(b.hi)
+        parts.append((float(np.prod(hi - lo)), (lo + hi) / 2))
     vol = sum(v for v, _ in parts) * CRADLE_FILL_FRACTION
     centre = sum(v * p for v, p in parts) / sum(v for v, _ in parts)
     rho = d.printer.filament_density_g_cm3 * 1e-3
