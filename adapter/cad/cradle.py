@@ -25,6 +25,7 @@ from build123d import (
     extrude,
 )
 
+from adapter.cad.deboss import Deboss, glue_all
 from adapter.cad.geom import (
     box,
     clamp_solids,
@@ -33,7 +34,7 @@ from adapter.cad.geom import (
     fuse_all,
     rounded_rectangle,
 )
-from adapter.cad.label import label_cutter
+from adapter.cad.label import label_cutter, label_deboss
 from adapter.cad.phone_seat import lead_in_cutter, relief_box, seat_domes, strip_box, tongue_cutters
 from adapter.cad.rail import rail_solids
 from adapter.cad.tripod import tripod_adds, tripod_cutters
@@ -52,9 +53,11 @@ def _rounded_slab(width: float, y0: float, y1: float, radius: float, z0: float, 
     return Pos(0, (y0 + y1) / 2, z0) * extrude(shape, amount=z1 - z0)
 
 
-def build_cradle(dims: PartDims) -> Solid:
-    """The cradle with both rails, in the phone frame (mm). Raises ValueError if a boolean
-    does not give one valid solid."""
+def build_cradle(dims: PartDims, layered: bool = True) -> Solid:
+    """The cradle with both rails, in the phone frame (mm). `layered` debosses the label and
+    the scale's numbers and seats the domes by gluing (`adapter.cad.deboss`: the same solid
+    for a third of the booleans' time; False runs the plain cuts and fuse). Raises
+    ValueError if a boolean does not give one valid solid."""
     c = dims.cradle
     seat = c.seat if c.seat is not None else PhoneSeat((), None, (), {})
     w = c.wall_mm
@@ -65,11 +68,12 @@ def build_cradle(dims: PartDims) -> Solid:
     outer = outer.intersect(
         box((-out_w, -c.length_mm, z0 - 1), (out_w, c.outer_y_max_mm + 1, z1 + 1))
     ).solids()[0]
-    adds, cuts = [], []
+    adds, cuts, debosses = [], [], []
     for n in CAMERA_NAMES:
-        solids, ticks = rail_solids(dims.arms[n])
+        solids, ticks, numbers = rail_solids(dims.arms[n], layered)
         adds += solids
         cuts += ticks
+        debosses += numbers
     clamp2phone = frame(
         (-c.bed_side * c.inner_half_x_mm, c.clamp_y_mm, c.clamp_z_mm),
         (-c.bed_side, 0, 0),
@@ -111,13 +115,31 @@ def build_cradle(dims: PartDims) -> Solid:
     if seat.relief is not None:
         cuts.append(relief_box(seat.relief, -c.length_mm - hidden - 1.0))
     if c.label is not None:
-        cuts.append(label_cutter(c.label))
-    solid = cut_all(solid, cuts, "cradle cuts")
-    solid = fuse_all(solid, seat_domes(seat), "cradle seat pads")
+        label = label_deboss(c.label) if layered else None
+        if label is None:
+            cuts.append(label_cutter(c.label))
+        else:
+            debosses.append(label)
+    solid = _cut_and_seat(solid, cuts, debosses, seat)
     if not solid.is_valid:
         raise ValueError("cradle: invalid solid")
     solid.label = "cradle"
     return solid
+
+
+def _cut_and_seat(body: Solid, cuts: list[Solid], debosses: list[Deboss], seat) -> Solid:
+    """`body` less `cuts` and the `debosses`, with the seat's domes: the debosses' pockets
+    with the cuts, then their layers and the domes (their bases on the plates' faces) glued
+    in; if gluing does not give the pieces' volume, the plain cut of the glyphs and fuse of
+    the sunk domes instead."""
+    if debosses:
+        cut = cut_all(body, [*cuts, *(d.pocket for d in debosses)], "cradle cuts")
+        pieces = [*(s for d in debosses for s in d.layers), *seat_domes(seat, sunk_mm=0.0)]
+        glued = glue_all(cut, pieces, "cradle debosses and seat pads")
+        if glued is not None:
+            return glued
+    solid = cut_all(body, [*cuts, *(s for d in debosses for s in d.cutters)], "cradle cuts")
+    return fuse_all(solid, seat_domes(seat), "cradle seat pads")
 
 
 def print2part_cradle(dims: PartDims) -> np.ndarray:

@@ -24,6 +24,11 @@ from build123d import (
     Solid,
     extrude,
 )
+from OCP.BOPAlgo import BOPAlgo_GlueShift
+from OCP.BRepAlgoAPI import BRepAlgoAPI_BooleanOperation, BRepAlgoAPI_Cut, BRepAlgoAPI_Fuse
+from OCP.collections import List_TopoDS_Shape
+from OCP.ShapeUpgrade import ShapeUpgrade_UnifySameDomain
+from OCP.TopoDS import TopoDS_Shape
 
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ClampDims
 
@@ -82,14 +87,54 @@ def one_solid(shape: Shape, what: str) -> Solid:
     return solids[0]
 
 
+def _shape_list(shapes) -> List_TopoDS_Shape:
+    out = List_TopoDS_Shape()
+    for s in shapes:
+        out.Append(s.wrapped)
+    return out
+
+
+def unify_faces(shape: TopoDS_Shape) -> Shape:
+    """`shape` with the faces (and edges) that lie on one surface merged into one, as
+    build123d's `clean()`, without its record of what became of each sub-shape."""
+    upgrader = ShapeUpgrade_UnifySameDomain(shape, True, True, True)
+    upgrader.AllowInternalEdges(False)
+    try:
+        upgrader.Build()
+    except Exception:  # noqa: BLE001 - OCP gives OCCT's failures no common base class
+        return Shape.cast(shape)  # as build123d does: the uncleaned shape is still right
+    return Shape.cast(upgrader.Shape())
+
+
+def boolean(
+    op: BRepAlgoAPI_BooleanOperation, base: Shape, tools: list[Shape], glue: bool = False
+) -> Shape:
+    """`base` (op) all `tools` in one OCCT boolean on both cores, then `unify_faces`. The
+    same result as build123d's `base.cut(*tools).clean()` (or fuse) at less cost: no history
+    of the sub-shapes is kept (nothing reads it) and the result is cleaned once, not twice.
+    `glue` (OCCT's partial gluing, `BOPAlgo_GlueShift`) is only for tools that touch the base
+    or each other along coinciding faces and do not cross any face: it skips the face/face
+    intersections, and gives a wrong result if a tool does cross one."""
+    op.SetArguments(_shape_list([base]))
+    op.SetTools(_shape_list(tools))
+    op.SetRunParallel(True)
+    op.SetToFillHistory(False)
+    if glue:
+        op.SetGlue(BOPAlgo_GlueShift)
+    op.Build()
+    if not op.IsDone():
+        raise ValueError("the boolean failed")
+    return unify_faces(op.Shape())
+
+
 def fuse_all(base: Shape, tools: list[Shape], what: str) -> Solid:
     """One batched fuse (much faster than sequential ones)."""
-    return one_solid(base.fuse(*tools).clean(), what) if tools else base
+    return one_solid(boolean(BRepAlgoAPI_Fuse(), base, tools), what) if tools else base
 
 
 def cut_all(base: Shape, tools: list[Shape], what: str) -> Solid:
     """One batched cut."""
-    return one_solid(base.cut(*tools).clean(), what) if tools else base
+    return one_solid(boolean(BRepAlgoAPI_Cut(), base, tools), what) if tools else base
 
 
 def clamp_solids(

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from build123d import Compound, FontStyle, Plane, Pos, Shape, Text, extrude
 
+from adapter.cad.deboss import Deboss, layered_deboss, room_in_plane
 from adapter.cad.geom import native_stderr_silenced
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.label import LABEL_LINE_PITCH, LabelDims
@@ -43,3 +44,15 @@ def label_cutter(lab: LabelDims) -> Shape:
     return plane * Compound(
         children=[extrude(t, amount=lab.depth_mm + CUTTER_OVERLAP_MM) for t in label_texts(lab)]
     )
+
+
+def label_deboss(lab: LabelDims) -> Deboss | None:
+    """The deboss as a pocket and the layer glued back round the text (`adapter.cad.deboss`),
+    kept inside the label's box (flat face, clear of the foot, plate and rail web by the
+    sizing's margin); None where that form does not apply (then `label_cutter`)."""
+    plane = label_plane(lab)
+    y0, z0, y1, z1 = lab.box_mm
+    x = lab.face_x_mm
+    room = room_in_plane(plane, [(x, y0, z0), (x, y1, z1)])
+    glyphs = [f for t in label_texts(lab) for f in t.faces()]
+    return layered_deboss(glyphs, plane, lab.depth_mm, room)

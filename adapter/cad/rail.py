@@ -5,18 +5,21 @@ fuses the rail and web and cuts the rest (`adapter.cad.cradle`)."""
 
 from __future__ import annotations
 
-from build123d import FontStyle, Plane, Polygon, Solid, Text, extrude
+from build123d import Compound, FontStyle, Plane, Polygon, Solid, Text, extrude
 
+from adapter.cad.deboss import Deboss, layered_deboss, plain_cutters, room_in_plane
 from adapter.cad.geom import box, loc, native_stderr_silenced
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims
-from adapter.sizing.slider import SCALE_FONT_MM, SCALE_MAJOR_MM
+from adapter.sizing.slider import SCALE_FONT_MM, SCALE_MAJOR_MM, SCALE_NUMBER_MARGIN_MM
 
 SCALE_NUMBER_GAP_MM = 0.8
 """Least gap between two numbers along the rail (two 0.4 mm lines of plastic)."""
 
 
-def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid]]:
-    """(rail head + web, tick cutters) of one rail, in the phone frame."""
+def rail_solids(d: ArmDims, layered: bool = False) -> tuple[list[Solid], list[Solid], list[Deboss]]:
+    """(rail head + web, tick cutters, layered debosses) of one rail, in the phone frame. The
+    scale's numbers are among the cutters, or with `layered` as debosses where that form
+    applies (`adapter.cad.deboss`: the same geometry at less cost)."""
     hx, (y0, y1), ch = d.rail_half_x_mm, d.rail_y_mm, d.rail_chamfer_mm
     wd = d.web_dir_x
     # head outline in (X, Y), chamfered at 45 deg toward the web so it prints unsupported
@@ -33,9 +36,14 @@ def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid]]:
     rail = extrude(Plane.XY.offset(z0) * Polygon(*head, align=None), amount=z1 - z0, dir=(0, 0, 1))
     yc = (y0 + y1) / 2
     web = _web(d, z0, z1, yc)
-    ticks = [*scale_cutters(d), *scale_number_cutters(d), stop_groove_cutter(d)]
+    debosses, numbers = scale_number_debosses(d) if layered else ([], scale_number_cutters(d))
+    ticks = [*scale_cutters(d), *numbers, stop_groove_cutter(d)]
     place = loc(d.k2phone)
-    return [place * rail, place * web], [place * t for t in ticks]
+    return (
+        [place * rail, place * web],
+        [place * t for t in ticks],
+        [b.moved(place) for b in debosses],
+    )
 
 
 def _web(d: ArmDims, z0: float, z1: float, yc: float) -> Solid:
@@ -103,12 +111,11 @@ def scale_labels(d: ArmDims) -> list[tuple[float, str]]:
     return out
 
 
-def scale_number_cutters(d: ArmDims) -> list[Solid]:
-    """The scale's numbers, their digits `SCALE_FONT_MM` tall (bold), debossed `tick_depth_mm`
-    into the rail head's -Y face (toward the phone's body, seen from outside), each centred on
-    its line, reading along the rail. A number that would touch its neighbour is left out (the
-    line still marks the place)."""
-    ov = CUTTER_OVERLAP_MM
+def scale_number_glyphs(d: ArmDims) -> list[tuple[Plane, Compound]]:
+    """The scale's numbers as 2D glyphs, each with the plane of its deboss's floor (K): their
+    digits `SCALE_FONT_MM` tall (bold), on the rail head's -Y face (toward the phone's body,
+    seen from outside), each centred on its line, reading along the rail. A number that would
+    touch its neighbour is left out (the line still marks the place)."""
     band = d.number_band_mm()
     if band is None:
         return []
@@ -130,5 +137,37 @@ def scale_number_cutters(d: ArmDims) -> list[Solid]:
             x_dir=(0, 0, 1),
             z_dir=(0, -1, 0),
         )
-        out.append(face * extrude(glyphs, amount=d.tick_depth_mm + ov))
+        out.append((face, glyphs))
     return out
+
+
+def scale_number_cutters(d: ArmDims) -> list[Solid]:
+    """The scale's numbers (`scale_number_glyphs`), debossed `tick_depth_mm` into the rail
+    head's -Y face (K)."""
+    ov = CUTTER_OVERLAP_MM
+    return [face * extrude(g, amount=d.tick_depth_mm + ov) for face, g in scale_number_glyphs(d)]
+
+
+def scale_number_room(d: ArmDims, face: Plane) -> tuple[float, float, float, float]:
+    """The flat face a number's layer may take (`adapter.cad.deboss`), in its plane: across,
+    the band grown by half its margin to the head's edges; along, the rail less that much at
+    each end."""
+    lo, hi = d.number_band_mm() or (0.0, 0.0)
+    grow = SCALE_NUMBER_MARGIN_MM / 2
+    xs = sorted((-d.web_dir_x * (lo - grow), -d.web_dir_x * (hi + grow)))
+    z0, z1 = d.rail_z_mm[0] + grow, d.rail_z_mm[1] - grow
+    y = face.origin.Y
+    return room_in_plane(face, [(xs[0], y, z0), (xs[1], y, z1)])
+
+
+def scale_number_debosses(d: ArmDims) -> tuple[list[Deboss], list[Solid]]:
+    """(layered debosses, plain cutters) of the scale's numbers in K: each number as a pocket
+    and its glued layer where that form applies (`adapter.cad.deboss`), else cut plainly."""
+    layered, plain = [], []
+    for face, g in scale_number_glyphs(d):
+        deboss = layered_deboss(g.faces(), face, d.tick_depth_mm, scale_number_room(d, face))
+        if deboss is None:
+            plain += plain_cutters(g.faces(), face, d.tick_depth_mm)
+        else:
+            layered.append(deboss)
+    return layered, plain
