@@ -61,7 +61,7 @@ def test_the_layered_deboss_gives_the_plain_cut():
         [*deboss.layers, dome_solid(dome, sunk_mm=0.0)],
         "layers",
     )
-    plain = fuse_all(cut_all(plate, list(deboss.cutters), "text"), [dome_solid(dome)], "dome")
+    plain = fuse_all(cut_all(plate, deboss.cutters(), "text"), [dome_solid(dome)], "dome")
     assert glued is not None
     _same_solid(glued, plain)
     assert plate.volume - glued.volume > 10 * DEPTH_MM  # the text is there

@@ -138,7 +138,7 @@ def _cut_and_seat(body: Solid, cuts: list[Solid], debosses: list[Deboss], seat) 
         glued = glue_all(cut, pieces, "cradle debosses and seat pads")
         if glued is not None:
             return glued
-    solid = cut_all(body, [*cuts, *(s for d in debosses for s in d.cutters)], "cradle cuts")
+    solid = cut_all(body, [*cuts, *(s for d in debosses for s in d.cutters())], "cradle cuts")
     return fuse_all(solid, seat_domes(seat), "cradle seat pads")
 
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from build123d import Align, Box, Face, Plane, Pos, Solid, Vector, Wire, extrude
+from build123d import Align, Box, Face, Location, Plane, Pos, Solid, Vector, Wire, extrude
 from OCP.BRepAlgoAPI import BRepAlgoAPI_Fuse
 
 from adapter.cad.geom import boolean, one_solid
@@ -38,19 +38,31 @@ piece crossed a face, which gluing cannot handle: the plain booleans are run ins
 @dataclass(frozen=True)
 class Deboss:
     """`pocket` goes with the part's cutters and `layers` are glued in after the cut; or the
-    plain way, `cutters` (the glyphs extruded from the floor out past the face) are cut."""
+    plain way, `cutters()` (the glyphs extruded from the floor out past the face) are cut.
+    The glyphs are faces in `plane`'s x, y; `place` (if any) moves all of it."""
 
     pocket: Solid
     layers: tuple[Solid, ...]
-    cutters: tuple[Solid, ...]
+    glyphs: tuple[Face, ...]
+    plane: Plane
+    depth_mm: float
+    place: Location | None = None
 
-    def moved(self, place) -> Deboss:
-        """The deboss placed by the Location `place`."""
+    def moved(self, place: Location) -> Deboss:
+        """The deboss placed by `place` (after its own placement, if any)."""
         return Deboss(
             place * self.pocket,
             tuple(place * s for s in self.layers),
-            tuple(place * s for s in self.cutters),
+            self.glyphs,
+            self.plane,
+            self.depth_mm,
+            place if self.place is None else place * self.place,
         )
+
+    def cutters(self) -> list[Solid]:
+        """The plain cutters (made only when the layered form fails: 0.25 s of extrusions)."""
+        out = plain_cutters(list(self.glyphs), self.plane, self.depth_mm)
+        return out if self.place is None else [self.place * c for c in out]
 
 
 def glue_all(base: Solid, pieces: list[Solid], what: str) -> Solid | None:
@@ -97,8 +109,8 @@ def layered_deboss(
     """The deboss of the 2D `glyphs` (faces in `plane`'s x, y) `depth_mm` deep, as a pocket
     and its layers; `room` (x0, y0, x1, y1 in the plane) is flat face with nothing else cut
     or added within it, which the layer's rectangle must stay inside. None where the layered
-    form does not apply (glyph boxes that overlap, no room for the margin, a face OCCT
-    calls invalid): the caller cuts the glyphs plainly (`plain_cutters`)."""
+    form does not apply (glyph boxes that overlap, no room for the margin): the caller cuts
+    the glyphs plainly (`plain_cutters`)."""
     if not glyphs or not _apart(glyphs):
         return None
     m = LAYER_MARGIN_MM
@@ -109,13 +121,12 @@ def layered_deboss(
     rim = Wire.make_polygon([(x0, y0, 0), (x1, y0, 0), (x1, y1, 0), (x0, y1, 0)], close=True)
     faces = [Face(rim, [g.outer_wire() for g in glyphs])]
     faces += [Face(w) for g in glyphs for w in g.inner_wires()]  # the islands
-    if not all(f.is_valid for f in faces):
-        return None
-    layers = tuple(plane * extrude(f, amount=depth_mm) for f in faces)
+    # build123d's `extrude` would clean and copy each layer (0.2 s): the glue's clean does it
+    layers = tuple(Solid.extrude(plane * f, plane.z_dir * depth_mm) for f in faces)
     height = depth_mm + CUTTER_OVERLAP_MM
     block = Box(x1 - x0, y1 - y0, height, align=(Align.CENTER, Align.CENTER, Align.MIN))
     pocket = plane * Pos((x0 + x1) / 2, (y0 + y1) / 2, 0.0) * block
-    return Deboss(pocket, layers, tuple(plain_cutters(glyphs, plane, depth_mm)))
+    return Deboss(pocket, layers, tuple(glyphs), plane, depth_mm)
 
 
 def room_in_plane(plane: Plane, corners: list[tuple[float, float, float]]) -> tuple:
