@@ -33,3 +33,13 @@ def test_a_cut_short_or_misnamed_step_fails(tmp_path):
     assert any(f.startswith("step-complete") for f in step_failures(tmp_path / "short.step"))
     (tmp_path / "named.step").write_text(GOOD.replace("'arm_back','arm_back'", "'x','x'"))
     assert any(f.startswith("step-names") for f in step_failures(tmp_path / "named.step"))
+
+
+def test_only_product_entities_give_names():
+    """A type that only ends in PRODUCT (`XPRODUCT`, `APPLIED_PRODUCT`) names no part; a
+    PRODUCT at the very start of the text or after a `#1=` does."""
+    from adapter.cad.stages import step_product_names
+
+    text = "PRODUCT('a','a');#2=XPRODUCT('b');#3=APPLIED_PRODUCT('c');\n#4 = PRODUCT('d',"
+    assert step_product_names(text) == ["a", "d"]
+    assert step_product_names(GOOD) == ["adapter", "cradle", "arm_front", "arm_back", "phone_dummy"]

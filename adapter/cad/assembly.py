@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import manifold3d
 import numpy as np
 import trimesh
 from build123d import Solid
@@ -20,6 +21,7 @@ from adapter.cad.cradle import build_cradle, print2part_cradle
 from adapter.cad.export import tessellate, transformed
 from adapter.cad.geom import loc
 from adapter.cad.phone_dummy import build_phone_dummy
+from adapter.cad.validity import to_manifold
 from adapter.design import CAMERA_NAMES, ResolvedDesign
 from adapter.errors import CheckFailed
 from adapter.sizing.parts import PartDims, resolve_dims
@@ -66,6 +68,7 @@ class BuiltAdapter:
     phone: Solid
     meshes: dict[str, trimesh.Trimesh] = field(default_factory=dict)
     _assembled_cradle: Solid | None = field(default=None, init=False, repr=False)
+    _manifolds: dict = field(default_factory=dict, init=False, repr=False)
 
     def solid(self, name: str) -> Solid:
         if name == "cradle":
@@ -101,6 +104,26 @@ class BuiltAdapter:
     ) -> dict[str, trimesh.Trimesh]:
         names = [*PRINTED_PARTS, "phone_dummy"] if with_phone else list(PRINTED_PARTS)
         return {n: transformed(self.meshes[n], self.part2phone(n, slider_offset_mm)) for n in names}
+
+    def manifold(self, name: str) -> manifold3d.Manifold:
+        """The part's mesh (build frame) as a manifold3d solid (`to_manifold`), converted once
+        per mesh: the gate's checks ask for each part at every slider offset."""
+        mesh = self.meshes[name]
+        cached = self._manifolds.get(name)
+        if cached is None or cached[0] is not mesh:  # a mesh replaced since: convert anew
+            cached = (mesh, to_manifold(mesh))
+            self._manifolds[name] = cached
+        return cached[1]
+
+    def placed_manifolds(
+        self, slider_offset_mm: float, with_phone: bool = True
+    ) -> dict[str, manifold3d.Manifold]:
+        """`placed_meshes` as manifold3d solids: each part's `manifold` moved to its place."""
+        names = [*PRINTED_PARTS, "phone_dummy"] if with_phone else list(PRINTED_PARTS)
+        return {
+            n: self.manifold(n).transform(self.part2phone(n, slider_offset_mm)[:3, :4])
+            for n in names
+        }
 
     def assembly_solids(self, slider_offset_mm: float = 0.0) -> list[Solid]:
         """Labelled solids in the phone frame as assembled, the phone dummy included: the

@@ -124,15 +124,22 @@ def write_3mf(
     path.write_bytes(buf.getvalue())
 
 
+def shared_handle(shape: Shape) -> Shape:
+    """A new build123d object on the same OCCT shape, location and label: an assembly can
+    take it as a child (which sets its parent) while `shape` stays out of that assembly. A
+    deep copy of the B-rep (`copy.deepcopy`) cost 30-90 ms a part for the same file."""
+    out = Shape.cast(shape.wrapped)
+    out.label, out.color = shape.label, shape.color
+    return out
+
+
 _NAUO_ID = re.compile(r"(NEXT_ASSEMBLY_USAGE_OCCURRENCE\()'\d+'")
 
 
 def write_step(parts: list[Shape], path: Path) -> None:
-    """STEP assembly of the labelled `parts` (deep copies, which keep their labels)."""
-    children = [copy.deepcopy(p) for p in parts]
-    for child, p in zip(children, parts, strict=True):
-        child.label = p.label
-    assembly = Compound(children=children, label="adapter")
+    """STEP assembly of the labelled `parts`, which are left as they were: the assembly holds
+    new handles on their B-reps (`shared_handle`), not deep copies."""
+    assembly = Compound(children=[shared_handle(p) for p in parts], label="adapter")
     export_step(assembly, str(path), timestamp=STEP_TIMESTAMP)
     # OCCT numbers assembly occurrences with a counter that lives as long as the process, so a
     # second export in one process (a parallel build's worker) wrote '5'.. instead of '1'..:

@@ -96,9 +96,21 @@ def file_failures(built: BuiltAdapter, folder: Path) -> list[str]:
     return out + step_failures(folder / STEP_FILE)
 
 
-_STEP_PRODUCT = re.compile(r"\bPRODUCT\('([^']*)'")
+_STEP_PRODUCT = re.compile(r"PRODUCT\('([^']*)'")
+"""A STEP PRODUCT entity's name. No leading `\b`: it made the search try the pattern at each
+of the file's 4 million characters (90 ms); the word boundary is checked on the match."""
 STEP_ROOT_LABEL = "adapter"
 """The label of the STEP assembly's root (`adapter.cad.export.write_step`)."""
+
+
+def step_product_names(text: str) -> list[str]:
+    """The names of the STEP text's PRODUCT entities, in file order (not those of entities
+    whose type only ends in PRODUCT)."""
+    return [
+        m.group(1)
+        for m in _STEP_PRODUCT.finditer(text)
+        if m.start() == 0 or not (text[m.start() - 1].isalnum() or text[m.start() - 1] == "_")
+    ]
 
 
 def step_failures(path: Path) -> list[str]:
@@ -109,7 +121,7 @@ def step_failures(path: Path) -> list[str]:
     out = []
     if not text.startswith("ISO-10303-21;") or not text.rstrip().endswith("END-ISO-10303-21;"):
         out.append("step-complete: the file is cut short")
-    names = sorted(n for n in _STEP_PRODUCT.findall(text) if n != STEP_ROOT_LABEL)
+    names = sorted(n for n in step_product_names(text) if n != STEP_ROOT_LABEL)
     want = sorted([*PRINTED_PARTS, "phone_dummy"])
     if names != want:
         out.append(f"step-names: {names} vs {want}")

@@ -87,10 +87,20 @@ def _bounds_overlap(p, q) -> bool:
 
 
 def interference_failures(meshes: dict[str, trimesh.Trimesh], where: str) -> list[str]:
-    """Pairwise intersection volumes of parts placed in one frame."""
+    """Pairwise intersection volumes of parts placed in one frame (`intersection_volume`,
+    each mesh converted to a solid once, not once per pair)."""
     out = []
+    solids: dict[str, manifold3d.Manifold] = {}
+
+    def solid(name: str) -> manifold3d.Manifold:
+        if name not in solids:
+            solids[name] = to_manifold(meshes[name])
+        return solids[name]
+
     for (na, a), (nb, b) in itertools.combinations(sorted(meshes.items()), 2):
-        vol = intersection_volume(a, b)
+        if not _bounds_overlap(a.bounds, b.bounds):
+            continue
+        vol = float((solid(na) ^ solid(nb)).volume())
         if vol > INTERFERENCE_LIMIT_MM3:
             out.append(
                 f"interference-{na}-{nb}-{where}: {vol:.4f} mm^3 vs <= "

@@ -12,7 +12,6 @@ from __future__ import annotations
 import manifold3d
 import numpy as np
 
-from adapter.cad.validity import to_manifold
 from adapter.checks import Check
 from adapter.gate.occlusion import INTRUSION_TOLERANCE_MM3, Bundle, bundle_solids
 from adapter.sizing.hood import HOOD_RAY_CLEARANCE_MM, HoodDims
@@ -35,7 +34,7 @@ def built_hood(built, camera: str) -> manifold3d.Manifold | None:
     arm = built.arms[f"arm_{camera}"]
     if arm.dims.hood is None:
         return None
-    return to_manifold(built.meshes[f"arm_{camera}"]) ^ hood_region(arm.dims.hood)
+    return built.manifold(f"arm_{camera}") ^ hood_region(arm.dims.hood)
 
 
 def hood_checks(

@@ -219,7 +219,7 @@ def seating(built: BuiltAdapter, rig: Rig) -> Seating:
     """The seat's play measured on the built cradle (see the module's docstring)."""
     c = built.dims.cradle
     probes = _face_points(built)
-    gaps = _gaps(to_manifold(built.meshes["cradle"]), probes)
+    gaps = _gaps(built.manifold("cradle"), probes)
     faces = np.array([f for _, _, f in probes])
     pts = np.array([p for p, _, _ in probes])
     nrm = np.array([n for _, n, _ in probes])
@@ -313,7 +313,7 @@ def _section(m: manifold3d.Manifold, z: float) -> manifold3d.CrossSection:
 def plate_links_mm2(built: BuiltAdapter) -> dict[str, float]:
     """Per plate, the wall section (mm^2) it hangs on, measured on the cradle mesh."""
     c = built.dims.cradle
-    m = to_manifold(built.meshes["cradle"])
+    m = built.manifold("cradle")
     band = c.inner_half_z_mm / 2
     out = {}
     for name, (z0, z1) in (
@@ -344,7 +344,7 @@ def screen_coverage_pct(built: BuiltAdapter) -> float:
     """Share (%) of the screen the cradle covers: the cradle in front of the screen, projected
     on it, over the screen's area (the face below the top bezel, corners taken square)."""
     d = built.design
-    m = to_manifold(built.meshes["cradle"]).trim_by_plane((0, 0, 1), d.body_thickness_mm / 2)
+    m = built.manifold("cradle").trim_by_plane((0, 0, 1), d.body_thickness_mm / 2)
     shadow = m.project()
     y0, y1 = d.screen_y_mm
     w = d.body_width_mm

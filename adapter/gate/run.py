@@ -25,7 +25,7 @@ import manifold3d
 import numpy as np
 
 from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
-from adapter.cad.validity import INTERFERENCE_LIMIT_MM3, interference_failures, to_manifold
+from adapter.cad.validity import INTERFERENCE_LIMIT_MM3, interference_failures
 from adapter.checks import Check, target_checks
 from adapter.design import CAMERA_NAMES, MirrorStock
 from adapter.forked import Forked
@@ -148,7 +148,7 @@ def _occlusion(
     d_min_m: float | None,
 ) -> dict[str, BundleResult]:
     design = built.design
-    placed = {n: to_manifold(m) for n, m in built.placed_meshes(offset).items()}
+    placed = built.placed_manifolds(offset)
     glass = {
         f"mirror_{n}": glass_solid(poses[n].mirror2phone, design.mirror_stock) for n in CAMERA_NAMES
     }

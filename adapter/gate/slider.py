@@ -19,7 +19,6 @@ import manifold3d
 import numpy as np
 
 from adapter.cad.assembly import BuiltAdapter
-from adapter.cad.validity import to_manifold
 from adapter.checks import Check
 from adapter.design import CAMERA_NAMES
 from adapter.sizing.parts import ArmDims
@@ -231,13 +230,13 @@ def shoe_check(camera: str, d: ArmDims, found: dict[str, float]) -> Check:
 
 
 def slider_checks(built: BuiltAdapter) -> list[Check]:
-    cradle = to_manifold(built.meshes["cradle"])
+    cradle = built.manifold("cradle")
     out = []
     for cam in CAMERA_NAMES:
         d = built.arms[f"arm_{cam}"].dims
         out.append(end_stop_check(cam, d, end_stop(d, cradle)))
         out.append(play_check(cam, d))
         if d.shoe is not None:
-            arm = to_manifold(built.meshes[f"arm_{cam}"])
+            arm = built.manifold(f"arm_{cam}")
             out.append(shoe_check(cam, d, shoe_findings(d, arm)))
     return out

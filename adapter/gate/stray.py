@@ -20,7 +20,7 @@ import manifold3d
 import numpy as np
 
 from adapter.checks import Check
-from adapter.gate.occlusion import LENS_CLEARANCE_MM
+from adapter.gate.occlusion import LENS_CLEARANCE_MM, segments_blocked
 from analysis.render import mirror_hit
 from analysis.rig import CameraPose, MirrorPose
 
@@ -78,13 +78,15 @@ def stray_view(
     dirs = pixel_directions(camera)
     origin = camera.centre_mm
     on_mirror, _, _ = mirror_hit(origin, dirs, mirror)
-    blocked = 0
-    for d in dirs[~on_mirror]:
-        start = (origin + LENS_CLEARANCE_MM * d).tolist()
-        end = (origin + STRAY_REACH_MM * d).tolist()
-        if any(solid.ray_cast(start, end) for solid in obstacles):
-            blocked += 1
-    return StrayView(camera.name, slider_offset_mm, len(dirs), int(on_mirror.sum()), blocked)
+    off = dirs[~on_mirror]
+    starts, ends = origin + LENS_CLEARANCE_MM * off, origin + STRAY_REACH_MM * off
+    blocked = np.zeros(len(off), bool)
+    for solid in obstacles:  # a ray already blocked is not cast again
+        rest = np.flatnonzero(~blocked)
+        blocked[rest] = segments_blocked(solid, starts[rest], ends[rest])
+    return StrayView(
+        camera.name, slider_offset_mm, len(dirs), int(on_mirror.sum()), int(blocked.sum())
+    )
 
 
 def stray_checks(
@@ -121,11 +123,9 @@ def stray_checks(
 def stray_readings(built, rigs: dict) -> dict[float, dict[str, StrayView]]:
     """Each camera's stray view at each slider offset of `rigs` ({offset: Rig as built}),
     against the adapter's placed parts and the phone (`built`: a tessellated BuiltAdapter)."""
-    from adapter.cad.validity import to_manifold
-
     out: dict[float, dict[str, StrayView]] = {}
     for off, rig in rigs.items():
-        solids = [to_manifold(m) for m in built.placed_meshes(off).values()]
+        solids = list(built.placed_manifolds(off).values())
         out[off] = {
             cam.name: stray_view(cam, mirror, solids, off)
             for cam, mirror in zip(rig.cameras, rig.mirrors, strict=True)

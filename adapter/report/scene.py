@@ -14,6 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import trimesh
+from OCP.BRepClass3d import BRepClass3d_SolidClassifier
+from OCP.gp import gp_Pnt
+from OCP.TopAbs import TopAbs_IN
 
 from adapter.cad.arm import reflecting_plane_pose
 from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
@@ -72,12 +75,33 @@ def mirror_mesh(built: BuiltAdapter, camera: str, slider_offset_mm: float) -> tr
     return box
 
 
+INSIDE_TOLERANCE_MM = 1e-6
+"""A point this near a solid's face counts as inside it (build123d's `is_inside` default)."""
+
+
+class InsideTest:
+    """`Solid.is_inside` for many points of one solid: OCCT's classifier is loaded once (the
+    load, which sorts every face, is what made each `is_inside` call cost 20 ms)."""
+
+    def __init__(self, solid, tolerance_mm: float = INSIDE_TOLERANCE_MM):
+        self._solid, self._tolerance_mm = solid, tolerance_mm
+        self._classifier = None  # loaded at the first point: some solids are never asked
+
+    def __call__(self, point_mm) -> bool:
+        """Whether the point (the solid's frame, mm) is inside the solid or on its surface."""
+        if self._classifier is None:
+            self._classifier = BRepClass3d_SolidClassifier(self._solid.wrapped)
+        c = self._classifier
+        c.Perform(gp_Pnt(*(float(x) for x in point_mm)), self._tolerance_mm)
+        return c.State() == TopAbs_IN or c.IsOnAFace()
+
+
 def screw_holes(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> list[ScrewHole]:
     """Every clamp screw hole of the printed parts, in the phone frame at the slider offset."""
-    from build123d import GeomType, Vector
+    from build123d import GeomType
 
     radius = built.design.fasteners.screw_clearance_hole_mm / 2
-    others = {n: built.solid(n) for n in (*PRINTED_PARTS, "phone_dummy")}
+    others = {n: InsideTest(built.solid(n)) for n in (*PRINTED_PARTS, "phone_dummy")}
     holes = []
     for name in PRINTED_PARTS:
         part2phone = built.part2phone(name, slider_offset_mm)
@@ -105,15 +129,13 @@ def screw_holes(built: BuiltAdapter, slider_offset_mm: float = 0.0) -> list[Scre
             for end, out in ((a, -d), (b, d)):
                 probe = end + PROBE_MM * out
                 hit = any(
-                    solid.is_inside(
-                        Vector(
-                            *_apply(
-                                np.linalg.inv(built.part2phone(o, slider_offset_mm)) @ part2phone,
-                                probe,
-                            )
+                    inside(
+                        _apply(
+                            np.linalg.inv(built.part2phone(o, slider_offset_mm)) @ part2phone,
+                            probe,
                         )
                     )
-                    for o, solid in others.items()
+                    for o, inside in others.items()
                     if o != name
                 )
                 ends.append(hit)

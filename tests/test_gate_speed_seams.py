@@ -1,0 +1,119 @@
+"""The faster forms of the gate's, the scenes' and the exports' steps against the plain ones
+they replaced: the stray view's rays cast in a batch against each obstacle's box, the parts'
+solids converted once and moved, one point classifier per solid, the STEP assembly on shared
+handles."""
+
+from __future__ import annotations
+
+import manifold3d
+import numpy as np
+import pytest
+
+from adapter.cad.validity import interference_failures, to_manifold
+from adapter.gate.occlusion import LENS_CLEARANCE_MM
+from adapter.gate.stray import STRAY_REACH_MM, pixel_directions, stray_view
+from analysis.render import mirror_hit
+from analysis.rig import CameraPose, MirrorPose
+
+pytestmark = pytest.mark.cad
+
+
+def _per_ray(camera, mirror, obstacles) -> int:
+    """The stray view's blocked count as it was first written: every ray off the mirror cast
+    at every obstacle until one is hit."""
+    dirs = pixel_directions(camera)
+    on_mirror, _, _ = mirror_hit(camera.centre_mm, dirs, mirror)
+    blocked = 0
+    for d in dirs[~on_mirror]:
+        start = (camera.centre_mm + LENS_CLEARANCE_MM * d).tolist()
+        end = (camera.centre_mm + STRAY_REACH_MM * d).tolist()
+        blocked += any(s.ray_cast(start, end) for s in obstacles)
+    return blocked
+
+
+def test_the_batched_stray_view_counts_what_each_ray_cast_counts():
+    camera = CameraPose("c", np.eye(4), 100.0, 80.0, 640, 480)  # looks along +z
+    pose = np.eye(4)
+    pose[:3, 1], pose[:3, 2], pose[:3, 3] = (0, -1, 0), (0, 0, -1), (5, 0, 10)
+    mirror = MirrorPose("m", pose, 10.0, 20.0)
+    rng = np.random.default_rng(7)
+    obstacles = [  # overlapping boxes, one behind the camera (its box meets no ray)
+        manifold3d.Manifold.cube(list(rng.uniform(5, 30, 3))).translate(list(t))
+        for t in rng.uniform(-40, 40, (6, 3)) + (0, 0, 30)
+    ] + [manifold3d.Manifold.cube([5.0, 5.0, 5.0]).translate([0.0, 0.0, -20.0])]
+    view = stray_view(camera, mirror, obstacles)
+    assert 0 < view.adapter < view.rays - view.mirror  # some rays blocked, some stray
+    assert view.adapter == _per_ray(camera, mirror, obstacles)
+
+
+def test_the_parts_solids_are_converted_once_and_placed_like_their_meshes(mi_a2):
+    built = mi_a2.built
+    assert built.manifold("cradle") is built.manifold("cradle")
+    travel = built.design.slider_travel_mm
+    solids = built.placed_manifolds(travel)
+    for name, mesh in built.placed_meshes(travel).items():
+        plain = to_manifold(mesh)
+        assert solids[name].volume() == pytest.approx(plain.volume(), rel=1e-6), name
+        assert solids[name].bounding_box() == pytest.approx(plain.bounding_box(), abs=1e-4)
+        assert solids[name].genus() == plain.genus()
+
+
+def test_a_replaced_mesh_is_converted_anew(mi_a2):
+    import dataclasses
+
+    built = mi_a2.built
+    before = built.manifold("arm_front").volume()
+    small = built.meshes["arm_front"].copy()
+    small.apply_scale(0.5)
+    other = dataclasses.replace(built, meshes={**built.meshes, "arm_front": small})
+    assert other.manifold("arm_front").volume() == pytest.approx(before / 8, rel=1e-6)
+    other.meshes["arm_front"] = built.meshes["arm_front"]
+    assert other.manifold("arm_front").volume() == pytest.approx(before, rel=1e-6)
+
+
+def test_interference_converts_each_mesh_once_and_finds_each_overlap():
+    import trimesh
+
+    boxes = {
+        n: trimesh.creation.box(
+            (10, 10, 10), transform=trimesh.transformations.translation_matrix(t)
+        )
+        for n, t in (("a", (0, 0, 0)), ("b", (8, 0, 0)), ("c", (0, 9, 0)), ("far", (99, 0, 0)))
+    }
+    found = {f.split(": ")[0]: f.split(": ")[1] for f in interference_failures(boxes, "here")}
+    assert {k: float(v.split()[0]) for k, v in found.items()} == pytest.approx(
+        {  # overlaps of 2 x 10, 10 x 1 and 2 x 1 mm, 10 mm deep; "far" meets nothing
+            "interference-a-b-here": 200.0,
+            "interference-a-c-here": 100.0,
+            "interference-b-c-here": 20.0,
+        }
+    )
+
+
+def test_one_classifier_per_solid_answers_like_is_inside():
+    from build123d import Box, Cylinder
+
+    from adapter.report.scene import InsideTest
+
+    solid = Box(20, 20, 20) - Cylinder(4, 30)
+    inside = InsideTest(solid)
+    rng = np.random.default_rng(3)
+    points = [*rng.uniform(-12, 12, (40, 3)), (10.0, 0.0, 0.0), (4.0, 0.0, 0.0), (0, 0, 0)]
+    assert [inside(p) for p in points] == [solid.is_inside(tuple(p)) for p in points]
+    assert inside((10.0, 0.0, 0.0)) and not inside((0.0, 0.0, 0.0))  # on a face; in the hole
+
+
+def test_the_step_assembly_leaves_its_parts_as_they_were(tmp_path):
+    from build123d import Box, Pos
+
+    from adapter.cad.export import write_step
+
+    parts = [Pos(30 * i, 0, 0) * Box(10, 10, 10) for i in range(2)]
+    for i, p in enumerate(parts):
+        p.label = f"part_{i}"
+    write_step(parts, tmp_path / "a.step")
+    write_step(parts, tmp_path / "b.step")
+    assert [(p.parent, p.label) for p in parts] == [(None, "part_0"), (None, "part_1")]
+    text = (tmp_path / "a.step").read_text()
+    assert "PRODUCT('part_0'" in text and "PRODUCT('part_1'" in text
+    assert (tmp_path / "a.step").read_bytes() == (tmp_path / "b.step").read_bytes()
