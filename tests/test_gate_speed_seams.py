@@ -117,3 +117,75 @@ def test_the_step_assembly_leaves_its_parts_as_they_were(tmp_path):
     text = (tmp_path / "a.step").read_text()
     assert "PRODUCT('part_0'" in text and "PRODUCT('part_1'" in text
     assert (tmp_path / "a.step").read_bytes() == (tmp_path / "b.step").read_bytes()
+
+
+def test_the_mirror_pose_is_the_joint_of_the_placed_part(mi_a2):
+    from adapter.cad.arm import JOINT_LABEL, joint_matrix, reflecting_plane_pose
+
+    built = mi_a2.built
+    for name, arm in built.arms.items():
+        for off in (-built.design.slider_travel_mm, 0.0, 1.7):
+            placed = joint_matrix(arm.placed(off).joints[JOINT_LABEL].location)
+            assert np.allclose(reflecting_plane_pose(arm, off), placed, atol=1e-12), (name, off)
+
+
+def _3mf_model_lines(parts) -> str:
+    """The 3MF model's vertex and triangle lines written a line at a time (the first writer)."""
+    out = []
+    for _, mesh in parts:
+        out += [
+            f'     <vertex x="{x:.6f}" y="{y:.6f}" z="{z:.6f}"/>\n' for x, y, z in mesh.vertices
+        ]
+        out += [f'     <triangle v1="{a}" v2="{b}" v3="{c}"/>\n' for a, b, c in mesh.faces]
+    return "".join(out)
+
+
+def test_the_3mf_text_is_the_line_at_a_time_text_and_reads_back(tmp_path):
+    import zipfile
+
+    import trimesh
+
+    from adapter.cad.export import read_3mf_objects, write_3mf
+
+    ball = trimesh.creation.icosphere(3)
+    ball.vertices = ball.vertices * 40 + np.random.default_rng(5).normal(
+        0, 1, (len(ball.vertices), 3)
+    )
+    ball.vertices[0] = (-0.0, -4e-7, 123456.5)  # a negative zero, a rounding to -0, a large value
+    parts = [("ball", ball), ("box", trimesh.creation.box((3, 4, 5)))]
+    write_3mf(parts, tmp_path / "p.3mf")
+    model = zipfile.ZipFile(tmp_path / "p.3mf").read("3D/3dmodel.model").decode()
+    lines = [ln + "\n" for ln in model.splitlines() if "<vertex " in ln or "<triangle " in ln]
+    assert "".join(lines) == _3mf_model_lines(parts)
+    back = read_3mf_objects(tmp_path / "p.3mf")
+    for name, mesh in parts:
+        assert np.allclose(back[name].vertices, mesh.vertices, atol=5e-7)
+        assert np.array_equal(back[name].faces, mesh.faces)
+
+
+def test_a_3mf_vertex_without_a_number_is_refused(tmp_path):
+    import zipfile
+
+    import trimesh
+
+    from adapter.cad.export import read_3mf_objects, write_3mf
+
+    write_3mf([("box", trimesh.creation.box())], tmp_path / "p.3mf")
+    model = zipfile.ZipFile(tmp_path / "p.3mf").read("3D/3dmodel.model").decode()
+    with zipfile.ZipFile(tmp_path / "bad.3mf", "w") as z:
+        z.writestr("3D/3dmodel.model", model.replace(' y="', ' w="', 1))
+    with pytest.raises(ValueError, match="'box': a vertex without 3 numbers"):
+        read_3mf_objects(tmp_path / "bad.3mf")
+
+
+def test_a_part_volume_is_computed_once_per_solid(mi_a2):
+    import dataclasses
+
+    from build123d import Box
+
+    built = mi_a2.built
+    assert built.volume_mm3("cradle") == pytest.approx(built.cradle.volume, rel=1e-12)
+    other = dataclasses.replace(built)
+    assert other.volume_mm3("cradle") == built.volume_mm3("cradle")
+    other.cradle = Box(10, 10, 10)  # a solid replaced after a first question
+    assert other.volume_mm3("cradle") == pytest.approx(1000.0)

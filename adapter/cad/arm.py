@@ -180,8 +180,10 @@ def joint_matrix(location: Location) -> np.ndarray:
 
 def reflecting_plane_pose(built: BuiltArm, slider_offset_mm: float = 0.0) -> np.ndarray:
     """4x4 of the reflecting plane (x = u, z = normal toward the camera) in the phone frame at
-    the slider offset, read off the part's joint."""
-    return joint_matrix(built.placed(slider_offset_mm).joints[JOINT_LABEL].location)
+    the slider offset, read off the part's joint: where `placed` puts it (the part moved to
+    the offset carries its joints' relative locations along), without copying the B-rep."""
+    joint = built.part.joints[JOINT_LABEL]
+    return joint_matrix(loc(built.dims.arm2phone(slider_offset_mm)) * joint.relative_location)
 
 
 def seat_pose_from_brep(

@@ -69,6 +69,7 @@ class BuiltAdapter:
     meshes: dict[str, trimesh.Trimesh] = field(default_factory=dict)
     _assembled_cradle: Solid | None = field(default=None, init=False, repr=False)
     _manifolds: dict = field(default_factory=dict, init=False, repr=False)
+    _volumes: dict = field(default_factory=dict, init=False, repr=False)
 
     def solid(self, name: str) -> Solid:
         if name == "cradle":
@@ -76,6 +77,16 @@ class BuiltAdapter:
         if name == "phone_dummy":
             return self.phone
         return self.arms[name].part
+
+    def volume_mm3(self, name: str) -> float:
+        """The part's B-rep volume (mm^3), computed once per solid (the print checks, the
+        written files' checks and the report each ask for it; 30 ms a time for the cradle)."""
+        solid = self.solid(name)
+        cached = self._volumes.get(name)
+        if cached is None or cached[0] is not solid:  # a solid replaced since: computed anew
+            cached = (solid, solid.volume)
+            self._volumes[name] = cached
+        return cached[1]
 
     def genus(self, name: str) -> int:
         """The designed genus of a printed part."""
