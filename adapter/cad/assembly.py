@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+import manifold3d
 import numpy as np
 import trimesh
 from build123d import Solid
@@ -20,6 +21,7 @@ from adapter.cad.cradle import build_cradle, print2part_cradle
 from adapter.cad.export import tessellate, transformed
 from adapter.cad.geom import loc
 from adapter.cad.phone_dummy import build_phone_dummy
+from adapter.cad.validity import to_manifold
 from adapter.design import CAMERA_NAMES, ResolvedDesign
 from adapter.errors import CheckFailed
 from adapter.sizing.parts import PartDims, resolve_dims
@@ -66,6 +68,8 @@ class BuiltAdapter:
     phone: Solid
     meshes: dict[str, trimesh.Trimesh] = field(default_factory=dict)
     _assembled_cradle: Solid | None = field(default=None, init=False, repr=False)
+    _manifolds: dict = field(default_factory=dict, init=False, repr=False)
+    _volumes: dict = field(default_factory=dict, init=False, repr=False)
 
     def solid(self, name: str) -> Solid:
         if name == "cradle":
@@ -73,6 +77,16 @@ class BuiltAdapter:
         if name == "phone_dummy":
             return self.phone
         return self.arms[name].part
+
+    def volume_mm3(self, name: str) -> float:
+        """The part's B-rep volume (mm^3), computed once per solid (the print checks, the
+        written files' checks and the report each ask for it; 30 ms a time for the cradle)."""
+        solid = self.solid(name)
+        cached = self._volumes.get(name)
+        if cached is None or cached[0] is not solid:  # a solid replaced since: computed anew
+            cached = (solid, solid.volume)
+            self._volumes[name] = cached
+        return cached[1]
 
     def genus(self, name: str) -> int:
         """The designed genus of a printed part."""
@@ -101,6 +115,26 @@ class BuiltAdapter:
     ) -> dict[str, trimesh.Trimesh]:
         names = [*PRINTED_PARTS, "phone_dummy"] if with_phone else list(PRINTED_PARTS)
         return {n: transformed(self.meshes[n], self.part2phone(n, slider_offset_mm)) for n in names}
+
+    def manifold(self, name: str) -> manifold3d.Manifold:
+        """The part's mesh (build frame) as a manifold3d solid (`to_manifold`), converted once
+        per mesh: the gate's checks ask for each part at every slider offset."""
+        mesh = self.meshes[name]
+        cached = self._manifolds.get(name)
+        if cached is None or cached[0] is not mesh:  # a mesh replaced since: convert anew
+            cached = (mesh, to_manifold(mesh))
+            self._manifolds[name] = cached
+        return cached[1]
+
+    def placed_manifolds(
+        self, slider_offset_mm: float, with_phone: bool = True
+    ) -> dict[str, manifold3d.Manifold]:
+        """`placed_meshes` as manifold3d solids: each part's `manifold` moved to its place."""
+        names = [*PRINTED_PARTS, "phone_dummy"] if with_phone else list(PRINTED_PARTS)
+        return {
+            n: self.manifold(n).transform(self.part2phone(n, slider_offset_mm)[:3, :4])
+            for n in names
+        }
 
     def assembly_solids(self, slider_offset_mm: float = 0.0) -> list[Solid]:
         """Labelled solids in the phone frame as assembled, the phone dummy included: the
