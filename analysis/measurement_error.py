@@ -79,9 +79,17 @@ def segment_errors(
     for i, c in enumerate((camera1, camera2)):
         uv[i] = np.where(c.in_image(uv[i])[:, None], uv[i], np.nan)
     noisy = [u[None] + rng.normal(0.0, noise_px, (trials, *u.shape)) for u in uv]
-    xyz = triangulate(camera1.projection(), camera2.projection(), noisy[0], noisy[1])
+    pairs = segment_index_pairs(names)
+    # only the keypoints a segment joins (12 of BODY_25's 25): each point is triangulated on
+    # its own, so the others would change nothing but the time (the noise is drawn for all,
+    # as before, so the seeded draws stay the same)
+    used = sorted({i for ab in pairs.values() for i in ab})
+    xyz = np.full((trials, len(points_mm), 3), np.nan)
+    xyz[:, used] = triangulate(
+        camera1.projection(), camera2.projection(), noisy[0][:, used], noisy[1][:, used]
+    )
     out = {}
-    for name, (a, b) in segment_index_pairs(names).items():
+    for name, (a, b) in pairs.items():
         true = float(np.linalg.norm(points_mm[a] - points_mm[b]))
         err = np.linalg.norm(xyz[:, a] - xyz[:, b], axis=-1) - true
         out[name] = SegmentError(

@@ -100,6 +100,25 @@ def test_monte_carlo_error_scales_with_noise_and_vanishes_without_it():
     assert segment_errors(c1, c2, pts, 1.0, 200, 7) == segment_errors(c1, c2, pts, 1.0, 200, 7)
 
 
+def test_segment_errors_equal_a_triangulation_of_every_keypoint():
+    """Only the keypoints a segment joins are triangulated: the errors are exactly those of
+    triangulating all 25 from the same seeded noise."""
+    from analysis.measurement_error import segment_index_pairs
+
+    c1, c2 = _pair()
+    pts = np.array([standing_keypoints(1800.0)[n] for n in BODY_25])
+    pts = pts[:, [0, 2, 1]] * [1, -1, 1] + [0, 900, 3000]
+    got = segment_errors(c1, c2, pts, 1.5, 300, 4)
+    rng = np.random.default_rng(4)
+    uv = [c.project(pts) for c in (c1, c2)]
+    noisy = [u[None] + rng.normal(0.0, 1.5, (300, *u.shape)) for u in uv]
+    xyz = triangulate(c1.projection(), c2.projection(), noisy[0], noisy[1])
+    for name, (a, b) in segment_index_pairs(BODY_25).items():
+        err = np.linalg.norm(xyz[:, a] - xyz[:, b], axis=-1) - np.linalg.norm(pts[a] - pts[b])
+        assert got[name].rms_mm == float(np.sqrt(np.mean(err**2)))
+        assert got[name].bias_mm == float(np.mean(err))
+
+
 def test_predicted_error_grows_with_distance_and_shrinks_with_the_optimized_design():
     paper = predicted_errors(resolve(load_profile(str(MI_A2), [])), trials=400)
     opt = resolve(load_profile(str(ROOT / "phones" / "mi_a2_optimized.yaml"), []))
