@@ -106,6 +106,33 @@ def test_the_plain_element_is_scikit_fems_hexahedron():
     assert np.allclose(k_sk[np.ix_(perm, perm)], ours[0], rtol=1e-9, atol=1e-9 * np.abs(ours).max())
 
 
+def test_the_fast_assembly_and_element_loops_equal_the_plain_ones():
+    """The node-block assembly equals the entry-by-entry scatter, and the chunked stress and
+    energy equal each element's C B u and u' K u / 2, on a mesh of several cell sizes and
+    fills and more elements than one chunk."""
+    mesh, clamped, _ = _beam(0.5)
+    rng = np.random.default_rng(3)
+    m = len(mesh.elements)
+    assert m > 2048
+    sizes = rng.uniform(0.4, 2.5, (5, 3))
+    mesh = fem.VoxelMesh(mesh.nodes_mm, mesh.elements, rng.uniform(0.1, 1, m),
+                         rng.integers(0, 5, m), sizes)  # fmt: skip
+    k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
+    ref = fem.stiffness_by_entries(mesh, E_PLA_MPA, NU_PLA)
+    assert abs(k - ref).max() <= 1e-12 * abs(ref).max()
+    u = rng.normal(size=(k.shape[0], 2)) * 1e-3
+    ke, strain = fem.element_matrices(sizes, E_PLA_MPA, NU_PLA)
+    ue = u[(3 * mesh.elements[:, :, None] + np.arange(3)).reshape(-1, 24)]
+    stress = np.einsum("ij,mpjk,mkc->mpic", fem.elasticity_matrix(E_PLA_MPA, NU_PLA),
+                       strain[mesh.kind], ue)  # fmt: skip
+    xx, yy, zz, yz, xz, xy = np.moveaxis(stress, 2, 0)
+    vm = 0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2) + 3 * (xy**2 + yz**2 + xz**2)
+    assert np.allclose(fem.von_mises_mpa(mesh, u, E_PLA_MPA, NU_PLA), np.sqrt(vm.max(axis=1)),
+                       rtol=1e-12, atol=0)  # fmt: skip
+    energy = 0.5 * np.einsum("mic,mij,mjc->mc", ue, ke[mesh.kind], ue) * mesh.scale[:, None]
+    assert np.allclose(fem.strain_energy(mesh, u, E_PLA_MPA, NU_PLA), energy, rtol=1e-12, atol=0)
+
+
 def test_rigid_motions_need_no_force():
     mesh, _, _ = _beam(2.0)
     k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)

@@ -154,7 +154,27 @@ def _dofs(mesh: VoxelMesh) -> np.ndarray:
 
 
 def stiffness(mesh: VoxelMesh, e_mpa: float, nu: float) -> sp.csr_matrix:
-    """Global stiffness (3 n x 3 n, N/mm)."""
+    """Global stiffness (3 n x 3 n, N/mm), assembled by node pairs: each element adds a 3x3
+    block to each of its 64 (node, node) pairs, the blocks of a pair are summed (in element
+    order) and laid out as a block-sparse matrix (64 keys per element to sort instead of
+    576 entries: `stiffness_by_entries` is the plain scatter it equals)."""
+    ke, _ = element_matrices(mesh.sizes_mm, e_mpa, nu)
+    n = len(mesh.nodes_mm)
+    el = mesh.elements.astype(np.int64)
+    pairs, where = np.unique((el[:, :, None] * n + el[:, None, :]).ravel(), return_inverse=True)
+    # (kind, 24, 24) -> (kind, node a, node b, 3 x 3): dof 3 * node + component
+    blocks = np.ascontiguousarray(ke.reshape(-1, 8, 3, 8, 3).transpose(0, 1, 3, 2, 4))
+    data = mesh.scale[:, None, None, None, None] * blocks[mesh.kind]
+    slot = where.reshape(-1, 8, 8, 1) * 9 + np.arange(9).reshape(3, 3).ravel()
+    summed = np.bincount(slot.ravel(), data.ravel(), 9 * len(pairs))
+    row, col = np.divmod(pairs, n)
+    indptr = np.searchsorted(row, np.arange(n + 1))
+    k = sp.bsr_matrix((summed.reshape(-1, 3, 3), col, indptr), shape=(3 * n, 3 * n))
+    return k.tocsr()
+
+
+def stiffness_by_entries(mesh: VoxelMesh, e_mpa: float, nu: float) -> sp.csr_matrix:
+    """`stiffness` by scattering each element's 576 entries (slower; kept as its reference)."""
     ke, _ = element_matrices(mesh.sizes_mm, e_mpa, nu)
     dofs = _dofs(mesh)
     rows = np.repeat(dofs, 24, axis=1).ravel()
@@ -223,18 +243,21 @@ def von_mises_mpa(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np
     half a cell out (4 % low for a 40 mm cantilever in 3 mm cells). The material's stress, not
     scaled by the fill."""
     _, strain = element_matrices(mesh.sizes_mm, e_mpa, nu)
-    stress = np.einsum("ij,tpjk->tpik", elasticity_matrix(e_mpa, nu), strain)
+    stress = np.einsum("ij,tpjk->tpik", elasticity_matrix(e_mpa, nu), strain).reshape(-1, 48, 24)
     ue = u[_dofs(mesh)]  # (m, 24, cases)
     out = np.empty((len(mesh.elements), u.shape[1]))
-    for t in range(len(mesh.sizes_mm)):
-        sel = np.flatnonzero(mesh.kind == t)
-        if len(sel) == 0:
-            continue
-        s = np.tensordot(ue[sel], stress[t].reshape(48, 24), axes=([1], [1]))
-        xx, yy, zz, yz, xz, xy = np.moveaxis(s.reshape(len(sel), -1, 8, 6), 3, 0)
+    for sel in _chunks(len(mesh.elements)):
+        s = stress[mesh.kind[sel]] @ ue[sel]  # (chunk, 8 corners x 6, cases)
+        xx, yy, zz, yz, xz, xy = np.moveaxis(s.reshape(len(s), 8, 6, -1), 2, 0)
         vm = 0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2) + 3 * (xy**2 + yz**2 + xz**2)
-        out[sel] = np.sqrt(vm.max(axis=2))
+        out[sel] = np.sqrt(vm.max(axis=1))
     return out
+
+
+def _chunks(m: int, size: int = 2048) -> list[slice]:
+    """Slices of `size` elements: the per-element matrices are gathered a chunk at a time
+    (all at once they would take about 10 KB per element)."""
+    return [slice(i, min(i + size, m)) for i in range(0, m, size)]
 
 
 def strain_energy(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np.ndarray:
@@ -243,11 +266,8 @@ def strain_energy(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np
     ke, _ = element_matrices(mesh.sizes_mm, e_mpa, nu)
     ue = u[_dofs(mesh)]  # (m, 24, cases)
     out = np.empty((len(mesh.elements), u.shape[1]))
-    for t in range(len(mesh.sizes_mm)):
-        sel = np.flatnonzero(mesh.kind == t)
-        if len(sel) == 0:
-            continue
-        ku = np.einsum("ij,mjc->mic", ke[t], ue[sel])
+    for sel in _chunks(len(mesh.elements)):
+        ku = ke[mesh.kind[sel]] @ ue[sel]
         out[sel] = 0.5 * np.einsum("mic,mic->mc", ue[sel], ku) * mesh.scale[sel, None]
     return out
 
