@@ -15,6 +15,7 @@ runs at once, here. No CAD kernel is needed in the child: what it runs must not 
 from __future__ import annotations
 
 import ctypes
+import gc
 import multiprocessing
 import os
 import pickle
@@ -94,7 +95,13 @@ class Forked:
             self._child = ctx.Process(
                 target=_run_in_child, args=(send, fn, args, os.getpid()), daemon=True
             )
-            self._child.start()
+            # The child's garbage collector would walk every object it inherits (a build holds
+            # millions) and so copy each of their pages: frozen at the fork, it skips them.
+            gc.freeze()
+            try:
+                self._child.start()
+            finally:
+                gc.unfreeze()
             send.close()
             return
         t0 = time.perf_counter()

@@ -3,12 +3,17 @@ exports, report) against a bare `python -c "import build123d"`, as ratios measur
 the commands alternate, so a busy machine slows them alike. Target: at most 2x (wall time).
 
 Run: python bench/bench_build_ratio.py [--runs 5] [--also OTHER_CHECKOUT]. Prints medians of
-wall time and of CPU time (user + system of the build's own process: the kernel does not pass
-on to us the time of the children it forks (measured), so this is the build's critical path
-when a core is free for them; the CPU time is what a shared machine disturbs least; the wall
-time is what a user waits), and the median of
-each stage's time as the build prints it on stderr. `--also` times the same build from another
-checkout of the project (e.g. before a change) in the same run.
+wall time and of CPU time, user and system apart (of the process and of the children it
+waited for: the build's forked children, which run on a second core while it goes on; the CPU
+time is what a shared machine disturbs least; the wall time is what a user waits), and the
+median of each stage's time as the build prints it on stderr. `--also` times the same build
+from another checkout of the project (e.g. before a change) in the same run.
+
+Both commands run as a user's Python does, reading compiled bytecode: with
+PYTHONDONTWRITEBYTECODE set (as in some sandboxes) every build would compile the project's
+200-odd modules from source (0.4-0.7 s) while build123d's come compiled with it. So both run
+with a bytecode cache of their own (PYTHONPYCACHEPREFIX, a temporary folder: nothing is
+written into the checkouts), filled by a first untimed run of each command.
 """
 
 from __future__ import annotations
@@ -16,7 +21,7 @@ from __future__ import annotations
 import argparse
 import os
 import re
-import resource
+import shutil
 import statistics
 import subprocess
 import sys
@@ -41,22 +46,30 @@ def stage_seconds(stderr: str) -> dict[str, float]:
     return out
 
 
-def timed(cmd: list[str], root: Path, stages: dict | None = None) -> tuple[float, float]:
-    """(wall seconds, CPU seconds) of `cmd` run in `root` with `root` first on the path;
-    `stages` collects the stage times the command prints (name -> list of seconds)."""
-    env = {**os.environ, "PYTHONPATH": str(root)}
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t0 = time.perf_counter()
-    done = subprocess.run(cmd, cwd=root, env=env, capture_output=True, text=True)
-    wall = time.perf_counter() - t0
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if done.returncode != 0:
-        raise SystemExit(f"{' '.join(cmd)} failed:\n{done.stderr}")
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+PYCACHE = Path(tempfile.gettempdir()) / f"bench-build-ratio-pycache-{os.getpid()}"
+"""The bytecode cache of the timed commands (see the module docstring)."""
+
+
+def timed(cmd: list[str], root: Path, stages: dict | None = None) -> tuple[float, float, float]:
+    """(wall, user CPU, system CPU) seconds of `cmd` run in `root` with `root` first on the
+    path, its CPU including the children it waited for; `stages` collects the stage times
+    the command prints (name -> list of seconds)."""
+    env = {**os.environ, "PYTHONPATH": str(root), "PYTHONPYCACHEPREFIX": str(PYCACHE)}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    with tempfile.TemporaryFile("w+") as err:
+        t0 = time.perf_counter()
+        child = subprocess.Popen(cmd, cwd=root, env=env, stdout=subprocess.DEVNULL, stderr=err)
+        _, status, usage = os.wait4(child.pid, 0)
+        wall = time.perf_counter() - t0
+        child.returncode = os.waitstatus_to_exitcode(status)
+        err.seek(0)
+        stderr = err.read()
+    if child.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed:\n{stderr}")
     if stages is not None:
-        for name, sec in stage_seconds(done.stderr).items():
+        for name, sec in stage_seconds(stderr).items():
             stages.setdefault(name, []).append(sec)
-    return wall, cpu
+    return wall, usage.ru_utime, usage.ru_stime
 
 
 def main() -> int:
@@ -65,31 +78,43 @@ def main() -> int:
     ap.add_argument("--also", type=Path, help="another checkout whose build is timed too")
     args = ap.parse_args()
     bare = [sys.executable, "-c", "import build123d"]
-    timed(bare, ROOT)  # warm the file cache
     roots = {"this checkout": ROOT}
     if args.also:
         roots[f"{args.also}"] = args.also.resolve()
-    results: dict[str, list[tuple[float, float]]] = {"import": []}
+    cmd = [sys.executable, "-m", "adapter", "build", "phones/mi_a2.yaml", "--out"]
+    try:
+        return _run(args.runs, roots, bare, cmd)
+    finally:
+        shutil.rmtree(PYCACHE, ignore_errors=True)
+
+
+def _run(runs: int, roots: dict[str, Path], bare: list[str], cmd: list[str]) -> int:
+    timed(bare, ROOT)  # warm the file cache and write the bytecode
+    for root in roots.values():
+        with tempfile.TemporaryDirectory() as tmp:
+            timed([*cmd, tmp], root)
+    results: dict[str, list[tuple[float, float, float]]] = {"import": []}
     stages: dict[str, dict[str, list[float]]] = {label: {} for label in roots}
-    for _ in range(args.runs):
+    for _ in range(runs):
         results["import"].append(timed(bare, ROOT))
         for label, root in roots.items():
             with tempfile.TemporaryDirectory() as tmp:
-                cmd = [sys.executable, "-m", "adapter", "build", "phones/mi_a2.yaml"]
                 # progress on (it is what a user sees; printing it costs nothing measurable)
-                results.setdefault(label, []).append(
-                    timed([*cmd, "--out", tmp], root, stages[label])
-                )
-    wall0 = statistics.median(w for w, _ in results["import"])
-    cpu0 = statistics.median(c for _, c in results["import"])
+                results.setdefault(label, []).append(timed([*cmd, tmp], root, stages[label]))
+    med = {
+        label: tuple(statistics.median(x[i] for x in xs) for i in range(3))
+        for label, xs in results.items()
+    }
+    wall0, user0, sys0 = med["import"]
     print(f"load average at the end: {os.getloadavg()[0]:.1f} on {os.cpu_count()} CPUs")
-    print(f"{'':34s} {'wall':>8s} {'CPU':>8s} {'wall ratio':>11s} {'CPU ratio':>10s}")
-    for label, xs in results.items():
-        wall = statistics.median(w for w, _ in xs)
-        cpu = statistics.median(c for _, c in xs)
+    print(f"{'':34s} {'wall':>8s} {'user':>8s} {'sys':>7s} {'wall ratio':>11s} {'CPU ratio':>10s}")
+    for label, (wall, user, system) in med.items():
         name = "python -c 'import build123d'" if label == "import" else f"build ({label})"
-        print(f"{name:34s} {wall:7.2f}s {cpu:7.2f}s {wall / wall0:10.2f}x {cpu / cpu0:9.2f}x")
-    print("target: build <= 2x the import (wall)")
+        print(
+            f"{name:34s} {wall:7.2f}s {user:7.2f}s {system:6.2f}s {wall / wall0:10.2f}x "
+            f"{(user + system) / (user0 + sys0):9.2f}x"
+        )
+    print("target: build <= 2x the import (wall); CPU includes the build's forked children")
     for label, by_stage in stages.items():
         print(f"stages, median seconds ({label}):")
         for name, xs in by_stage.items():

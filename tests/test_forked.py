@@ -63,6 +63,23 @@ def test_an_error_that_cannot_cross_comes_back_with_its_traceback():
     assert "_fails_oddly" in str(caught.value)  # the child's traceback names where it failed
 
 
+def _frozen() -> int:
+    import gc
+
+    return gc.get_freeze_count()
+
+
+def test_the_child_leaves_what_it_inherits_to_the_parents_collector():
+    """The objects alive at the fork are frozen in the child (its collector does not walk,
+    and so copy, the parent's pages); the parent's own collector still sees them."""
+    import gc
+
+    assert gc.get_freeze_count() == 0
+    keep = [[i] for i in range(1000)]  # objects the child inherits
+    assert Forked(_frozen).result() >= len(keep)
+    assert gc.get_freeze_count() == 0
+
+
 def test_a_child_dies_with_its_parent_even_by_sigkill():
     script = (
         "import os, sys, time\n"
