@@ -59,7 +59,11 @@ def _write_report(
     from adapter.report.review import review_document
 
     cad = stages.build_report(built, meshes)
-    facts, pair = collect(loaded, design, gate, gate.views, cad, files)
+    # drawn beside the pictures where they were (EarlyFigures), else predicted here
+    early = getattr(pending, "prediction", None)
+    facts, pair = collect(
+        loaded, design, gate, gate.views, cad, files, early() if early is not None else None
+    )
     figures, view = pending.result()
     facts["maker"] = maker_facts(design, facts, pending.screws)
     doc = review_document(facts, figures, view)
@@ -166,22 +170,26 @@ def build_adapter(
         return out
 
     design = resolve(loaded)
-    built, meshes, print_failures = _parts(design, step)
     jobs: list = []  # what runs in forked children, stopped if the build fails
     pictures = None
     scratch = Path(tempfile.mkdtemp(prefix="adapter-figures-"))
     try:
         if draw_aside:
-            # the pictures start as soon as the optics as built are read, alongside the
-            # other checks and the exports (their scenes need the CAD kernel: taken here)
+            from adapter.report.pictures import EarlyFigures
+
+            # forked before the parts: the child imports what drawing needs and predicts the
+            # measurement error on the core the CAD leaves idle, then draws the pictures as
+            # soon as the optics as built are read, alongside the other checks and the
+            # exports
+            pictures = EarlyFigures(design, in_child=True)
+            jobs.append(pictures)
+        built, meshes, print_failures = _parts(design, step)
+        if draw_aside:
+            # the scenes need the CAD kernel: taken here
             scenes = step("scenes", _scenes, built)
 
             def draw(optics) -> None:
-                from adapter.report.pictures import PendingFigures
-
-                nonlocal pictures
-                pictures = PendingFigures(design, optics, scenes, scratch / "figures", True)
-                jobs.append(pictures)
+                pictures.draw(optics, scenes, scratch / "figures")
 
         gate = step(
             "gate", start_gate, built, print_failures, draw_aside, draw if draw_aside else None

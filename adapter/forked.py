@@ -144,3 +144,98 @@ class Forked:
         if self._error is not None:
             raise self._error
         return self._value
+
+
+def _run_primed(
+    send, recv, theirs, fn: Callable, args: tuple, prepare: Callable, parent_pid: int
+) -> None:
+    die_with_parent(parent_pid)
+    theirs.close()  # the parent's end: its closing is how the child learns it was dropped
+    try:
+        t0 = time.perf_counter()
+        ready = prepare(*args)
+        busy = time.perf_counter() - t0
+        try:
+            where = recv.recv()
+        except EOFError:  # the parent dropped the job before handing over the rest
+            os._exit(0)
+        with open(where, "rb") as f:
+            later = pickle.load(f)
+        t0 = time.perf_counter()
+        value = fn(ready, *args, *later)
+        send.send(("ok", value, busy + time.perf_counter() - t0))
+    except BaseException as exc:
+        send.send(("error", _sendable(exc, traceback.format_exc()), 0.0))
+    finally:
+        send.close()
+
+
+class Primed(Forked):
+    """`fn(prepare(*args), *args, *later)` in a child forked now, before `later` exists: the
+    child runs `prepare(*args)` (imports, work that needs only `args`) on a spare core while
+    this process goes on, then waits for `give(folder, *later)`, which pickles `later` into a
+    file in `folder` (a pipe would block this process until the child reads it) and hands the
+    child its path. `result()` and `cancel()` as `Forked`; `seconds` excludes the wait. Where
+    the platform does not fork or `in_child` is False, everything runs here, in `give`."""
+
+    def __init__(self, fn: Callable, *args: Any, prepare: Callable, in_child: bool = True):
+        self._child = None
+        self._value: Any = None
+        self._error: BaseException | None = None
+        self._done = False
+        self.seconds = 0.0
+        self.in_child = in_child and can_fork()
+        self._job = (fn, args, prepare)
+        self._give = None
+        if self.in_child:
+            ctx = multiprocessing.get_context("fork")
+            self._recv, send = ctx.Pipe(duplex=False)
+            take, self._give = ctx.Pipe(duplex=False)
+            self._child = ctx.Process(
+                target=_run_primed,
+                args=(send, take, self._give, fn, args, prepare, os.getpid()),
+                daemon=True,
+            )
+            gc.freeze()  # see Forked
+            try:
+                self._child.start()
+            finally:
+                gc.unfreeze()
+            send.close()
+            take.close()
+
+    def give(self, folder, *later: Any) -> None:
+        """Hand the child the rest of the arguments (or run the whole job here)."""
+        fn, args, prepare = self._job
+        if not self.in_child:
+            t0 = time.perf_counter()
+            try:
+                self._value = fn(prepare(*args), *args, *later)
+            except Exception as exc:  # raised by result(), where the caller asks for it
+                self._error = exc
+            self.seconds = time.perf_counter() - t0
+            self._done = True
+            return
+        if self._done:  # cancelled
+            return
+        where = os.path.join(os.fspath(folder), f"primed-{self._child.pid}.pickle")
+        with open(where, "wb") as f:
+            pickle.dump(later, f, protocol=pickle.HIGHEST_PROTOCOL)
+        try:
+            self._give.send(where)
+        except OSError:  # the child already ended (its preparation failed): result() says why
+            pass
+        self._give.close()
+
+    def cancel(self) -> None:
+        if self._give is not None and not self._give.closed:
+            self._give.close()
+        super().cancel()
+
+    def result(self) -> Any:
+        """As `Forked.result`; raises RuntimeError if `give` was never called."""
+        if not self._done and (self._give is None or not self._give.closed):
+            self.cancel()
+            self._error = RuntimeError("the rest of the job's arguments were never given")
+            raise self._error
+        return super().result()

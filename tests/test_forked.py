@@ -12,7 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from adapter.forked import Forked, can_fork
+from adapter.forked import Forked, Primed, can_fork
 from tests.conftest import ROOT
 
 pytestmark = pytest.mark.skipif(not can_fork(), reason="this platform does not fork")
@@ -125,3 +125,45 @@ def test_a_cancelled_child_is_stopped_at_once():
     assert time.monotonic() - t0 < 10 and not _alive(job.pid)
     with pytest.raises(RuntimeError, match="cancelled"):
         job.result()
+
+
+def _ready(seed: int) -> tuple[int, np.ndarray]:
+    return os.getpid(), _spectrum(seed)
+
+
+def _primed_job(ready, seed: int, scale: float):
+    pid, spectrum = ready
+    return pid, os.getpid(), spectrum * scale
+
+
+def _prepare_fails(seed: int):
+    raise ValueError(f"no preparation for {seed}")
+
+
+@pytest.mark.parametrize("in_child", [True, False])
+def test_a_primed_job_prepares_first_and_gives_what_the_call_gives(tmp_path, in_child):
+    """`Primed`: prepare(*args) runs in the child forked at once, the rest of the arguments
+    come later through a file, and the value is the one the calls give here."""
+    job = Primed(_primed_job, 3, prepare=_ready, in_child=in_child)
+    job.give(tmp_path, 2.0)
+    prepared_in, ran_in, value = job.result()
+    assert np.array_equal(value, _spectrum(3) * 2.0)
+    assert prepared_in == ran_in == (job.pid if in_child else os.getpid())
+    assert in_child == (job.pid is not None and job.pid != os.getpid())
+
+
+def test_a_primed_job_raises_what_its_preparation_raised(tmp_path):
+    job = Primed(_primed_job, 5, prepare=_prepare_fails, in_child=True)
+    deadline = time.monotonic() + 30
+    while _alive(job.pid) and time.monotonic() < deadline:  # handed over after it ended
+        time.sleep(0.02)
+    job.give(tmp_path, 1.0)
+    with pytest.raises(ValueError, match="no preparation for 5"):
+        job.result()
+
+
+def test_a_primed_job_never_given_its_arguments_is_stopped():
+    job = Primed(_primed_job, 1, prepare=_ready, in_child=True)
+    with pytest.raises(RuntimeError, match="never given"):
+        job.result()
+    assert not _alive(job.pid)

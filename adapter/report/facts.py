@@ -158,10 +158,17 @@ def maker_facts(design: ResolvedDesign, facts: dict, screws: list[dict]) -> dict
 
 
 def collect(
-    loaded: LoadedProfile, design: ResolvedDesign, gate, views, cad: dict, files: dict[str, str]
+    loaded: LoadedProfile,
+    design: ResolvedDesign,
+    gate,
+    views,
+    cad: dict,
+    files: dict[str, str],
+    prediction: dict | None = None,
 ) -> tuple[dict, object]:
     """All facts of one build. `cad` is the CAD's own report (parts, supports); `files` maps
-    each written file to its SHA-256. Returns (facts, predicted stereo pair)."""
+    each written file to its SHA-256; `prediction` is `predicted_errors(design)` where it was
+    already computed (else it is computed here). Returns (facts, predicted stereo pair)."""
     from adapter.cad.print_settings import plate_settings, settings_facts
 
     stereo, pair = stereo_facts(design, views)
@@ -223,7 +230,9 @@ def collect(
         "print_settings": settings_facts(plate_settings(design)),
         "bom": bom(design, volumes),
         "stereo_pair": stereo,
-        "predicted_measurement_error": predicted_errors(design),
+        "predicted_measurement_error": (
+            prediction if prediction is not None else predicted_errors(design)
+        ),
         "files_sha256": files,
         "versions": versions(),
         "build_date": build_date(),

@@ -12,7 +12,7 @@ from adapter.cad import stages
 from adapter.cad.arm import reflecting_plane_pose
 from adapter.cad.assembly import PRINTED_PARTS, BuiltAdapter
 from adapter.design import CAMERA_NAMES
-from adapter.forked import Forked
+from adapter.forked import Forked, Primed
 from adapter.report.document import Figure, Interactive
 from adapter.report.part_pictures import View, render_png
 from adapter.report.scene import (
@@ -215,3 +215,53 @@ class PendingFigures:
     def result(self) -> tuple[dict[str, Figure], Interactive]:
         """The figures and the 3D view; raises what drawing raised (`Forked.result`)."""
         return self._job.result()
+
+
+def _prepare_drawing(design) -> dict:
+    """What the pictures' child does before the parts exist, on a core the CAD leaves idle:
+    import the drawing libraries (matplotlib alone takes about a second) and predict the
+    measurement error (it needs only the design). Returns the prediction."""
+    import matplotlib.backends.backend_agg  # noqa: F401
+    import matplotlib.backends.backend_svg  # noqa: F401
+    import matplotlib.figure  # noqa: F401
+    import matplotlib.patches  # noqa: F401
+
+    import adapter.optics_pictures  # noqa: F401
+    import adapter.report.camera_views  # noqa: F401
+    import adapter.report.simulated_views  # noqa: F401
+    import analysis.plots  # noqa: F401
+    from adapter.measurement_prediction import predicted_errors
+
+    return predicted_errors(design)
+
+
+def _draw(prediction: dict, design, gate, sc: Scenes, scratch: Path):
+    return (*render_all(design, gate, sc, scratch), prediction)
+
+
+class EarlyFigures:
+    """The report's pictures, their child forked before the parts are built (`Primed`): it
+    imports what drawing needs and predicts the measurement error meanwhile, and draws once
+    `draw` hands it the optics as built and the scenes. Where the platform does not fork or
+    `in_child` is False, everything runs in `draw`."""
+
+    def __init__(self, design, in_child: bool):
+        self.screws: list = []
+        self._job = Primed(_draw, design, prepare=_prepare_drawing, in_child=in_child)
+
+    def draw(self, gate, sc: Scenes, scratch: Path) -> None:
+        """Start drawing: `gate` the optics as built, `scratch` a folder of this build's."""
+        self.screws = sc.screws
+        scratch.mkdir(parents=True, exist_ok=True)
+        self._job.give(scratch, gate, sc, scratch / "optics")
+
+    def cancel(self) -> None:
+        self._job.cancel()
+
+    def result(self) -> tuple[dict[str, Figure], Interactive]:
+        figures, view, _ = self._job.result()
+        return figures, view
+
+    def prediction(self) -> dict:
+        """The predicted measurement error (`adapter.measurement_prediction.predicted_errors`)."""
+        return self._job.result()[2]
