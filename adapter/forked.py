@@ -22,11 +22,28 @@ import pickle
 import signal
 import time
 import traceback
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager, suppress
 from typing import Any
 
 PR_SET_PDEATHSIG = 1
 """prctl(2) option: the signal a Linux child gets when its parent dies."""
+
+
+@contextmanager
+def frozen_heap() -> Iterator[None]:
+    """The objects alive on entry are left out of garbage collection until the exit
+    (`gc.freeze`): the collector's full passes walk only what was made since (a build's
+    imports alone are some 300,000 objects), and a child forked meanwhile does not walk, and
+    so copy, the pages it shares with this process. Nested uses freeze more; only the
+    outermost unfreezes (cyclic garbage of frozen objects waits for it)."""
+    outer = gc.get_freeze_count() > 0
+    gc.freeze()
+    try:
+        yield
+    finally:
+        if not outer:
+            gc.unfreeze()
 
 
 def can_fork() -> bool:
@@ -95,13 +112,8 @@ class Forked:
             self._child = ctx.Process(
                 target=_run_in_child, args=(send, fn, args, os.getpid()), daemon=True
             )
-            # The child's garbage collector would walk every object it inherits (a build holds
-            # millions) and so copy each of their pages: frozen at the fork, it skips them.
-            gc.freeze()
-            try:
+            with frozen_heap():  # the child's collector then skips what it inherits
                 self._child.start()
-            finally:
-                gc.unfreeze()
             send.close()
             return
         t0 = time.perf_counter()
@@ -196,11 +208,8 @@ class Primed(Forked):
                 args=(send, take, self._give, fn, args, prepare, os.getpid()),
                 daemon=True,
             )
-            gc.freeze()  # see Forked
-            try:
+            with frozen_heap():  # see Forked
                 self._child.start()
-            finally:
-                gc.unfreeze()
             send.close()
             take.close()
 
@@ -221,10 +230,9 @@ class Primed(Forked):
         where = os.path.join(os.fspath(folder), f"primed-{self._child.pid}.pickle")
         with open(where, "wb") as f:
             pickle.dump(later, f, protocol=pickle.HIGHEST_PROTOCOL)
-        try:
+        # a child that already ended (its preparation failed) takes nothing: result() says why
+        with suppress(OSError):
             self._give.send(where)
-        except OSError:  # the child already ended (its preparation failed): result() says why
-            pass
         self._give.close()
 
     def cancel(self) -> None:

@@ -167,3 +167,18 @@ def test_a_primed_job_never_given_its_arguments_is_stopped():
     with pytest.raises(RuntimeError, match="never given"):
         job.result()
     assert not _alive(job.pid)
+
+
+def test_a_frozen_heap_is_unfrozen_by_its_outermost_use_only():
+    """`frozen_heap`: a fork inside a build's frozen heap leaves it frozen (the build's
+    collections keep skipping its imports); the outermost exit unfreezes everything."""
+    import gc
+
+    from adapter.forked import frozen_heap
+
+    with frozen_heap():
+        inner = gc.get_freeze_count()
+        assert inner > 0
+        assert Forked(_frozen).result() >= inner
+        assert gc.get_freeze_count() >= inner
+    assert gc.get_freeze_count() == 0
