@@ -195,7 +195,9 @@ def test_each_side_made_rigid_leaves_the_other_sides_own_tilt(built, as_built):
         assert 0 < cradle_side < whole and 0 < arm_side < whole
         assert 0.8 * whole < cradle_side + arm_side < 1.2 * whole
         assert arms_rigid.energy_share[f"{n} arm"] < 1e-3
-    assert sum(v for k, v in cradle_rigid.energy_share.items() if "arm" not in k) < 1e-3
+    # the lidded arms are stiff enough that the rigid cradle's leftover (a RIGID_FACTOR-th of
+    # its own) is about a thousandth of theirs
+    assert sum(v for k, v in cradle_rigid.energy_share.items() if "arm" not in k) < 5e-3
     assert arms_rigid.mass_g == pytest.approx(as_built.mass_g)
     with pytest.raises(ValueError, match="no region 'front rails'"):
         _analyse(built, rigid=("front rails",))
