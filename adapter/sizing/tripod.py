@@ -76,9 +76,11 @@ PHONE_DENSITY_G_CM3 = 2.0
 masses of the library phones give 1.9 (Mi A2, 166 g) to 2.2 g/cm^3 (iPhone 13, 174 g)."""
 GLASS_DENSITY_G_CM3 = 2.5
 """Float glass."""
-ARM_FILL_FRACTION = 0.35
+ARM_FILL_FRACTION = 0.40
 """An arm's volume over its outline's prism (profile area x rim width): the pocket, hollow and
-cavity take the rest (0.34-0.36 on the built Mi A2 and iPhone 13 arms)."""
+cavity take the rest, the carriage adds to it (0.40 on the built arms of the 50 mm glass, the
+iPhones', Pixels' and S23's, with the hollow's lid; 0.62 on the Mi A2's, whose carriage is a
+larger share)."""
 CRADLE_FILL_FRACTION = 0.65
 """The cradle's volume over its shell-and-rails estimate: windows and cuts take the rest (0.58
 on the built iPhone 13, 0.71 on the Mi A2)."""
