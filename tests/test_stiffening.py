@@ -20,6 +20,7 @@ from adapter.sizing.stiffening import (
     RAIL_BOX_CLEARANCE_MM,
     RAIL_BOX_MIN_CELL_MM,
     RAIL_FOOT_CLEARANCE_MM,
+    WALL_RIB_END_HEIGHT_MM,
     rail_box,
     rail_foot,
     seat_keep_out,
@@ -219,3 +220,28 @@ def test_a_narrow_cell_is_filled_and_a_keep_out_across_the_web_leaves_no_box(siz
         beside = (lo[0], edge, hi[0], hi[1] + 1)
         narrowed = rail_box(arm, -c.length_mm, centre, d.wall_thickness_mm, [beside])
         assert narrowed and max(b.hi[1] for b in narrowed) == pytest.approx(edge)
+
+
+def test_each_plate_has_a_wall_rib_on_the_bed_face_beside_the_phone(sized):
+    """The rib lies on the bed face (the datum side wall's outer face) a wall thick, outside
+    the phone's width; it runs from the open end to the end wall's outer face, as high as the
+    rail up to the box's end (behind the wedge face), then tapers to its end height."""
+    d, dims = sized
+    c = dims.cradle
+    bed = c.bed_side * (c.inner_half_x_mm + c.wall_mm)
+    for n in CAMERA_NAMES:
+        arm = dims.arms[n]
+        (rib,) = [r for r in c.wall_ribs if r.camera == n]
+        assert bed in rib.x_mm and rib.x_mm[1] - rib.x_mm[0] == pytest.approx(c.wall_mm)
+        assert min(abs(x) for x in rib.x_mm) >= d.body_width_mm / 2
+        b = rib.bounds()
+        assert b.lo[1] == pytest.approx(-c.length_mm) and b.hi[1] == pytest.approx(c.outer_y_max_mm)
+        s, centre = arm.sign, d.cameras[n].centre_mm
+        face = c.plate_z_mm[1] if s > 0 else c.plate_z_mm[0]
+        heights = {round(y, 6): s * (z - face) for y, z in rib.yz_mm}
+        assert max(heights.values()) == pytest.approx(s * (centre[2] + s * arm.rail_z_mm[1] - face))
+        assert min(heights.values()) == pytest.approx(-CUTTER_OVERLAP_MM)
+        tall = [y for y, z in rib.yz_mm if s * (z - face) > WALL_RIB_END_HEIGHT_MM + 1e-6]
+        assert max(tall) <= centre[1] + arm.y_wedge_mm - RAIL_BOX_CLEARANCE_MM + 1e-9
+        at_end = [s * (z - face) for y, z in rib.yz_mm if y == pytest.approx(c.outer_y_max_mm)]
+        assert max(at_end) == pytest.approx(WALL_RIB_END_HEIGHT_MM)

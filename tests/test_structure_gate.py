@@ -12,7 +12,7 @@ import pytest
 
 from adapter.cad.arm import build_arm
 from adapter.cad.assembly import BuiltAdapter, tessellate_all
-from adapter.cad.cradle import build_cradle
+from adapter.cad.cradle import build_cradle, wall_rib_solid
 from adapter.design import CAMERA_NAMES
 from adapter.gate.poses import built_rig
 from adapter.gate.structure import (
@@ -116,7 +116,7 @@ def old_rails(built):
         )
         for n, a in built.dims.arms.items()
     }
-    cradle = dataclasses.replace(built.dims.cradle, rail_feet=(), rail_boxes=())
+    cradle = dataclasses.replace(built.dims.cradle, rail_feet=(), rail_boxes=(), wall_ribs=())
     dims = dataclasses.replace(built.dims, arms=arms, cradle=cradle)
     parts = {f"arm_{n}": build_arm(dims, n) for n in CAMERA_NAMES}
     old = BuiltAdapter(built.design, dims, build_cradle(dims), parts, built.phone)
@@ -126,9 +126,10 @@ def old_rails(built):
 
 @pytest.fixture(scope="module")
 def no_boxes(built):
-    """The same adapter without the rails' boxes (the feet and thick webs kept)."""
+    """The same adapter without the rails' boxes and the wall ribs (the feet and thick webs
+    kept)."""
     dims = dataclasses.replace(
-        built.dims, cradle=dataclasses.replace(built.dims.cradle, rail_boxes=())
+        built.dims, cradle=dataclasses.replace(built.dims.cradle, rail_boxes=(), wall_ribs=())
     )
     out = BuiltAdapter(built.design, dims, build_cradle(dims), built.arms, built.phone)
     tessellate_all(out)
@@ -207,26 +208,31 @@ def test_each_side_made_rigid_leaves_the_other_sides_own_tilt(built, as_built):
         assert 0 < cradle_side < whole and 0 < arm_side < whole
         assert 0.8 * whole < cradle_side + arm_side < 1.2 * whole
         assert arms_rigid.energy_share[f"{n} arm"] < 1e-3
-    assert sum(v for k, v in cradle_rigid.energy_share.items() if "arm" not in k) < 1e-3
+    # the lidded arms are stiff enough that the rigid cradle's leftover (a RIGID_FACTOR-th of
+    # its own) is about a thousandth of theirs
+    assert sum(v for k, v in cradle_rigid.energy_share.items() if "arm" not in k) < 5e-3
     assert arms_rigid.mass_g == pytest.approx(as_built.mass_g)
     with pytest.raises(ValueError, match="no region 'front rails'"):
         _analyse(built, rigid=("front rails",))
 
 
-def test_the_rail_boxes_stiffen_the_cradle_side(built, no_boxes):
-    """With the arms rigid (the cradle side's own tilt), the rails without their boxes tilt
-    both mirrors at least 1.8 times as far; the boxes are in the cradle (its volume grew by
-    most of theirs: they overlap the webs and feet) and the genus is unchanged (their cells
-    open upward as printed)."""
+def test_the_rail_boxes_and_wall_ribs_stiffen_the_cradle_side(built, no_boxes):
+    """With the arms rigid (the cradle side's own tilt), the rails without their boxes and the
+    wall ribs tilt both mirrors at least twice as far; both are in the cradle (its volume grew
+    by most of theirs: they overlap the webs, the feet and each other) and the genus is
+    unchanged (the boxes' cells open upward as printed)."""
     c = built.dims.cradle
     assert {(b.lo[2] + b.hi[2]) > 0 for b in c.rail_boxes} == {True, False}
+    assert sorted(r.camera for r in c.wall_ribs) == sorted(CAMERA_NAMES)
     with_boxes = _analyse(built, rigid=("arms",))
     without = _analyse(no_boxes, rigid=("arms",))
     for n in CAMERA_NAMES:
-        assert without.mirrors[n].tilt_deg > 1.8 * with_boxes.mirrors[n].tilt_deg, n
-    assert with_boxes.energy_share["front rail box"] > 0
+        assert without.mirrors[n].tilt_deg > 2 * with_boxes.mirrors[n].tilt_deg, n
+        assert with_boxes.energy_share[f"{n} rail box"] > 0
+        assert with_boxes.energy_share[f"{n} wall rib"] > 0
     added = built.solid("cradle").volume - no_boxes.cradle.volume
     boxes = sum(float(np.prod(np.subtract(b.hi, b.lo))) for b in c.rail_boxes)
-    assert 0.3 * boxes < added < boxes
+    ribs = sum(wall_rib_solid(r).volume for r in c.wall_ribs)
+    assert 0.3 * (boxes + ribs) < added < boxes + ribs
     genus = {b: 1 - a.meshes["cradle"].euler_number // 2 for b, a in ((1, built), (0, no_boxes))}
     assert genus[1] == genus[0] == c.genus

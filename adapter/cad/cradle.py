@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 from build123d import (
+    Plane,
+    Polygon,
     Pos,
     Solid,
     extrude,
@@ -40,6 +42,7 @@ from adapter.cad.tripod import tripod_adds, tripod_cutters
 from adapter.design import CAMERA_NAMES
 from adapter.sizing.parts import PartDims
 from adapter.sizing.seat import PhoneSeat
+from adapter.sizing.stiffening import WallRib
 
 VIEW_CUT_SIZE_MM = 1000.0
 """Half-size of the boxes that stand for half-spaces in the view cuts: larger than any phone."""
@@ -78,6 +81,7 @@ def build_cradle(dims: PartDims) -> Solid:
     boss, clamp_cut = clamp_solids(c.clamp, clamp2phone)
     adds.append(boss)
     adds += [box(b.lo, b.hi) for b in (*c.rail_feet, *c.rail_boxes)]
+    adds += [wall_rib_solid(r) for r in c.wall_ribs]
     if c.tripod is not None:
         adds += tripod_adds(c.tripod)
         cuts += tripod_cutters(c.tripod)
@@ -118,6 +122,14 @@ def build_cradle(dims: PartDims) -> Solid:
         raise ValueError("cradle: invalid solid")
     solid.label = "cradle"
     return solid
+
+
+def wall_rib_solid(rib: WallRib) -> Solid:
+    """A wall rib (`adapter.sizing.stiffening.wall_rib`): its (y, z) outline extruded over its
+    x range, in the phone frame."""
+    x0, x1 = rib.x_mm
+    outline = Plane.YZ.offset(x0) * Polygon(*rib.yz_mm, align=None)
+    return extrude(outline, amount=x1 - x0, dir=(1, 0, 0))
 
 
 def print2part_cradle(dims: PartDims) -> np.ndarray:

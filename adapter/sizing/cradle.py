@@ -18,6 +18,7 @@ from adapter.sizing.seat import PhoneSeat
 
 if TYPE_CHECKING:
     from adapter.sizing.label import LabelDims
+    from adapter.sizing.stiffening import WallRib
     from adapter.sizing.tripod import TripodDims
 
 KEEP_OUT_MARGIN_MM = 1.0
@@ -70,6 +71,7 @@ class CradleDims:
     seat: PhoneSeat | None = None
     rail_feet: tuple[Box3, ...] = ()  # `adapter.sizing.stiffening`: one per rail that has one
     rail_boxes: tuple[Box3, ...] = ()  # `adapter.sizing.stiffening.rail_box`: each rail's box
+    wall_ribs: tuple[WallRib, ...] = ()  # `adapter.sizing.stiffening.wall_rib`: one per plate
     tripod: TripodDims | None = None  # the tripod mount fused to the bed-side edge
     tripod_refusal: str = ""  # why there is no mount, when there is none
 

@@ -63,7 +63,7 @@ from adapter.sizing.seat import (
     place_tongue,
     seat_avoid,
 )
-from adapter.sizing.stiffening import rail_box, rail_foot, seat_keep_out, thick_web
+from adapter.sizing.stiffening import rail_box, rail_foot, seat_keep_out, thick_web, wall_rib
 from adapter.sizing.tripod import NoRoomForMount, tripod_dims
 
 
@@ -347,6 +347,18 @@ def resolve_dims(
             arms[n], -length, tuple(d.cameras[n].centre_mm), w, seat_keep_out(seat, n)
         )
     ]
+    ribs = tuple(
+        wall_rib(
+            arms[n],
+            tuple(d.cameras[n].centre_mm),
+            -length,
+            outer_y,
+            bed_side * (half_x + w),
+            w,
+            plate_z[n][1] if arms[n].sign > 0 else plate_z[n][0],
+        )
+        for n in CAMERA_NAMES
+    )
     strip_sides = {(s.camera, s.side) for s in seat.strips}
     for key, n, sx in side_links:  # a link strip parts a side notch from its plate's cut-back
         if (n, sx) not in strip_sides:
@@ -379,6 +391,7 @@ def resolve_dims(
         seat=seat,
         rail_feet=tuple(feet),
         rail_boxes=tuple(boxes),
+        wall_ribs=ribs,
     )
     try:
         tripod = tripod_dims(d, cradle, arms)

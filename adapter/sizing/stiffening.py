@@ -18,6 +18,7 @@ starts at the camera, past the rail's wedge face.
 from __future__ import annotations
 
 import dataclasses
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -228,3 +229,63 @@ def rail_box(
         lo, hi = p.min(axis=0), p.max(axis=0)
         out.append(Box3(tuple(float(v) for v in lo), tuple(float(v) for v in hi)))  # type: ignore[arg-type]
     return out
+
+
+WALL_RIB_END_HEIGHT_MM = 4.0
+"""Height of a wall rib above its plate at the end wall, where it has tapered down from the
+rail's top: the moment it spreads along the datum wall comes in at the rail's box, and the
+taper keeps 40-50 % of a full-height rib's mass off for a few per cent of its gain (the gate's
+model, Mi A2 and iPhone 13)."""
+
+
+@dataclass(frozen=True)
+class WallRib:
+    """A rib standing on the datum side wall's top edge outside one plate (phone frame, mm):
+    the prism x in `x_mm` over the outline `yz_mm` (a convex polygon in (y, z))."""
+
+    camera: CameraName
+    x_mm: tuple[float, float]
+    yz_mm: tuple[tuple[float, float], ...]
+
+    def bounds(self) -> Box3:
+        ys = [p[0] for p in self.yz_mm]
+        zs = [p[1] for p in self.yz_mm]
+        return Box3((self.x_mm[0], min(ys), min(zs)), (self.x_mm[1], max(ys), max(zs)))
+
+
+def wall_rib(
+    arm: ArmDims,
+    centre_mm: tuple[float, float, float],
+    open_end_y_mm: float,
+    end_y_mm: float,
+    bed_x_mm: float,
+    wall_mm: float,
+    plate_face_z_mm: float,
+) -> WallRib:
+    """The rib on the datum side wall's top edge outside `arm`'s plate: `wall_mm` thick inward
+    from the bed face `bed_x_mm`, from the cradle's open end to its end wall's outer face
+    `end_y_mm`, as high as the rail up to the end of the rail's box (a clearance short of the
+    carriage's wedge face, phone y), then tapering to `WALL_RIB_END_HEIGHT_MM` at the end wall.
+    The rail's box delivers the rail's moment about the phone's x to the datum wall over its
+    own width only; the rib is a deep beam in the wall's plane that spreads it along the whole
+    wall, which the phone holds. It lies on the bed as the cradle prints (its thickness is the
+    print's height), outside the phone's width and beside the plate (off the screen), and
+    behind the wedge face where it is tall (the bundles start at the camera, past it)."""
+    s = arm.sign
+    top = centre_mm[2] + s * arm.rail_z_mm[1]
+    base = plate_face_z_mm - s * CUTTER_OVERLAP_MM
+    y_box = centre_mm[1] + arm.y_wedge_mm - RAIL_BOX_CLEARANCE_MM
+    end = plate_face_z_mm + s * WALL_RIB_END_HEIGHT_MM
+    xs = sorted((bed_x_mm, bed_x_mm - np.sign(bed_x_mm) * wall_mm))
+    outline = (
+        (open_end_y_mm, base),
+        (open_end_y_mm, top),
+        (y_box, top),
+        (end_y_mm, end),
+        (end_y_mm, base),
+    )
+    return WallRib(
+        arm.camera,
+        (float(xs[0]), float(xs[1])),
+        tuple((float(y), float(z)) for y, z in outline),
+    )

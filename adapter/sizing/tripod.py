@@ -182,8 +182,8 @@ def _arm_mass(d: ResolvedDesign, arm: ArmDims) -> MassPoint:
 
 
 def _cradle_mass(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> MassPoint:
-    """The cradle as plates, side walls, end wall, rails with their webs and the rails'
-    boxes."""
+    """The cradle as plates, side walls, end wall, rails with their webs, the rails' boxes and
+    the wall ribs."""
     w, L = c.wall_mm, c.length_mm
     width = 2 * (c.inner_half_x_mm + w)
     plates = width * L * (c.plate_z_mm[1] - c.plate_z_mm[0] - 2 * c.inner_half_z_mm)
@@ -201,6 +201,9 @@ def _cradle_mass(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> 
     for b in c.rail_boxes:  # overlapping the webs and each other a little: an estimate
         lo, hi = np.array(b.lo), np.array(b.hi)
         parts.append((float(np.prod(hi - lo)), (lo + hi) / 2))
+    for r in c.wall_ribs:
+        area, (cy, cz) = _polygon_area_centroid(r.yz_mm)
+        parts.append((area * (r.x_mm[1] - r.x_mm[0]), np.array([sum(r.x_mm) / 2, cy, cz])))
     vol = sum(v for v, _ in parts) * CRADLE_FILL_FRACTION
     centre = sum(v * p for v, p in parts) / sum(v for v, _ in parts)
     rho = d.printer.filament_density_g_cm3 * 1e-3

@@ -72,6 +72,8 @@ CRADLE_REGIONS = (
     "back rail foot",
     "front rail box",
     "back rail box",
+    "front wall rib",
+    "back wall rib",
     "front plate",
     "back plate",
     "walls",
@@ -379,9 +381,9 @@ def _made_rigid(mesh: fem.VoxelMesh, names: np.ndarray, rigid: frozenset[str]) -
 
 def _energy_regions(centres: np.ndarray, part_of: np.ndarray, dims: PartDims) -> np.ndarray:
     """Each element's region for the strain-energy breakdown: each arm; on the cradle, each
-    rail's foot, each rail's box (`rail_boxes`, less its foot), each rail (the rest beyond its
-    plate's outer face), each plate (between the cavity and its outer face) and the walls (the
-    rest)."""
+    rail's foot, each rail's box (`rail_boxes`, less its foot), each wall rib (less the box's
+    cap), each rail (the rest beyond its plate's outer face), each plate (between the cavity and
+    its outer face) and the walls (the rest)."""
     c = dims.cradle
     z = centres[:, 2]
     out = np.full(len(centres), "walls", dtype=object)
@@ -389,6 +391,9 @@ def _energy_regions(centres: np.ndarray, part_of: np.ndarray, dims: PartDims) ->
     out[z < -c.inner_half_z_mm] = "back plate"
     out[z > c.plate_z_mm[1]] = "front rail"
     out[z < c.plate_z_mm[0]] = "back rail"
+    for r in c.wall_ribs:
+        b = r.bounds()
+        out[Region("rib", b.lo, b.hi).contains(centres)] = f"{r.camera} wall rib"
     for b in c.rail_boxes:
         side = "front" if b.lo[2] + b.hi[2] > 0 else "back"
         out[Region("box", b.lo, b.hi).contains(centres)] = f"{side} rail box"
