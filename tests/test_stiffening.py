@@ -244,4 +244,12 @@ def test_each_plate_has_a_wall_rib_on_the_bed_face_beside_the_phone(sized):
         tall = [y for y, z in rib.yz_mm if s * (z - face) > WALL_RIB_END_HEIGHT_MM + 1e-6]
         assert max(tall) <= centre[1] + arm.y_wedge_mm - RAIL_BOX_CLEARANCE_MM + 1e-9
         at_end = [s * (z - face) for y, z in rib.yz_mm if y == pytest.approx(c.outer_y_max_mm)]
-        assert max(at_end) == pytest.approx(WALL_RIB_END_HEIGHT_MM)
+        # past the wedge face the rib clears the arm's body at its lowest where that overhangs
+        x = d.cameras[n].centre_mm[0]
+        over = x - arm.rim_half_mm < rib.x_mm[1] and rib.x_mm[0] < x + arm.rim_half_mm
+        lowest = s * (centre[2] + s * (arm.min_z_mm - arm.travel_mm) - face)
+        past = [s * (z - face) for y, z in rib.yz_mm if y > max(tall) + 1e-9]
+        if over:
+            assert max(past) <= lowest - RAIL_BOX_CLEARANCE_MM + 1e-9
+        else:
+            assert max(at_end) == pytest.approx(WALL_RIB_END_HEIGHT_MM)

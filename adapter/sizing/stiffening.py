@@ -265,7 +265,9 @@ def wall_rib(
     """The rib on the datum side wall's top edge outside `arm`'s plate: `wall_mm` thick inward
     from the bed face `bed_x_mm`, from the cradle's open end to its end wall's outer face
     `end_y_mm`, as high as the rail up to the end of the rail's box (a clearance short of the
-    carriage's wedge face, phone y), then tapering to `WALL_RIB_END_HEIGHT_MM` at the end wall.
+    carriage's wedge face, phone y), then tapering to `WALL_RIB_END_HEIGHT_MM` at the end wall,
+    or, where the arm's body overhangs the side wall, a step down to a clearance under the arm's
+    lowest reach from there on.
     The rail's box delivers the rail's moment about the phone's x to the datum wall over its
     own width only; the rib is a deep beam in the wall's plane that spreads it along the whole
     wall, which the phone holds. It lies on the bed as the cradle prints (its thickness is the
@@ -275,12 +277,20 @@ def wall_rib(
     top = centre_mm[2] + s * arm.rail_z_mm[1]
     base = plate_face_z_mm - s * CUTTER_OVERLAP_MM
     y_box = centre_mm[1] + arm.y_wedge_mm - RAIL_BOX_CLEARANCE_MM
-    end = plate_face_z_mm + s * WALL_RIB_END_HEIGHT_MM
     xs = sorted((bed_x_mm, bed_x_mm - np.sign(bed_x_mm) * wall_mm))
+    # past the wedge face the arm's body may overhang the side wall: the rib stays a clearance
+    # under its lowest reach (the slider at -travel) where it does
+    height = WALL_RIB_END_HEIGHT_MM
+    arm_x = (centre_mm[0] - arm.rim_half_mm, centre_mm[0] + arm.rim_half_mm)
+    if arm_x[0] < xs[1] and xs[0] < arm_x[1]:
+        lowest = centre_mm[2] + s * (arm.min_z_mm - arm.travel_mm - RAIL_BOX_CLEARANCE_MM)
+        height = min(height, s * (lowest - plate_face_z_mm))
+    end = plate_face_z_mm + s * max(height, 0.0)
     outline = (
         (open_end_y_mm, base),
         (open_end_y_mm, top),
         (y_box, top),
+        *(((y_box, end),) if height < WALL_RIB_END_HEIGHT_MM else ()),
         (end_y_mm, end),
         (end_y_mm, base),
     )
