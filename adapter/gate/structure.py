@@ -31,14 +31,14 @@ is under 6 MPa (bench/RESULTS.md), with the limit at 10."""
 STRUCTURE_BLOCKING = False
 """Whether a failed `structure.mirror_tilt` rejects the build. Off, for the reason in
 `ADVISORY_REASON`: with the rails' boxes and the wall ribs the cradle side alone (arms rigid in
-the model) tilts the library phones' mirrors 0.014-0.038 deg, and the whole rig 0.05-0.10 deg
+the model) tilts the library phones' mirrors 0.019-0.038 deg, and the whole rig 0.05-0.10 deg
 under the 2 N handling load (bench/RESULTS.md); with the arm side's stiffening of branch
-armstiff on top, the Mi A2 and the Pixel 8 pass and the iPhones and the Pixel 7 still tilt
-0.050-0.057 deg (docs/structure.md). Under their own weight they stay under 0.01 deg and every
+armstiff on top, the Mi A2, the Mi A2 optimized and the Pixel 8 pass and the iPhones, the
+Pixel 7 and the S23 still tilt 0.050-0.057 deg (docs/structure.md). Under their own weight they stay under 0.01 deg and every
 phone passes the stress limit. Turn this on once both sides together pass on every phone."""
 ADVISORY_REASON = (
     "advisory until both sides are stiff enough on every phone: with the rails' boxes and wall "
-    "ribs the cradle side alone tilts 0.014-0.038 deg, the whole rig 0.05-0.10 deg under the "
+    "ribs the cradle side alone tilts 0.019-0.038 deg, the whole rig 0.05-0.10 deg under the "
     "2 N tip load (under 0.01 deg under its own weight) (docs/structure.md)"
 )
 """Why the tilt check does not block, shown in its detail while `STRUCTURE_BLOCKING` is off."""
