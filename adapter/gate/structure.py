@@ -34,8 +34,9 @@ STRUCTURE_BLOCKING = False
 the model) tilts the library phones' mirrors 0.019-0.038 deg, and the whole rig 0.05-0.10 deg
 under the 2 N handling load (bench/RESULTS.md); with the arm side's stiffening of branch
 armstiff on top, the Mi A2, the Mi A2 optimized and the Pixel 8 pass and the iPhones, the
-Pixel 7 and the S23 still tilt 0.050-0.057 deg (docs/structure.md). Under their own weight they stay under 0.01 deg and every
-phone passes the stress limit. Turn this on once both sides together pass on every phone."""
+Pixel 7 and the S23 still tilt 0.050-0.057 deg (docs/structure.md). Under their own weight
+they stay under 0.01 deg and every phone passes the stress limit. Turn this on once both sides
+together pass on every phone."""
 ADVISORY_REASON = (
     "advisory until both sides are stiff enough on every phone: with the rails' boxes and wall "
     "ribs the cradle side alone tilts 0.019-0.038 deg, the whole rig 0.05-0.10 deg under the "
