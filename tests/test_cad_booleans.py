@@ -8,12 +8,13 @@ from __future__ import annotations
 import math
 
 import pytest
-from build123d import Cylinder, FontStyle, Plane, Pos, Text
+from build123d import Cylinder, FontStyle, GeomType, Plane, Pos, Rectangle, Text, extrude
 
 from adapter.cad.deboss import glue_all, layered_deboss, plain_cutters
 from adapter.cad.export import tessellate
-from adapter.cad.geom import box, cut_all, fuse_all, native_stderr_silenced
+from adapter.cad.geom import box, cut_all, fuse_all, mouth_chamfer, native_stderr_silenced
 from adapter.cad.phone_seat import dome_solid
+from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.seat import Dome
 
 pytestmark = pytest.mark.cad
@@ -29,7 +30,8 @@ def _same_solid(a, b, rel=1e-6):
     assert tessellate(a).euler_number == tessellate(b).euler_number
     lo_a, hi_a = a.bounding_box().min, a.bounding_box().max
     lo_b, hi_b = b.bounding_box().min, b.bounding_box().max
-    assert (lo_a - lo_b).length < 1e-9 and (hi_a - hi_b).length < 1e-9
+    # OCCT pads a curved face's box by 1e-7 mm
+    assert (lo_a - lo_b).length < 1e-6 and (hi_a - hi_b).length < 1e-6
 
 
 def test_the_batched_booleans_give_build123ds_solids():
@@ -39,6 +41,22 @@ def test_the_batched_booleans_give_build123ds_solids():
     _same_solid(cut_all(base, holes, "holes"), base.cut(*holes).clean(), rel=1e-12)
     _same_solid(fuse_all(base, bosses, "bosses"), base.fuse(*bosses).clean(), rel=1e-12)
     assert cut_all(base, holes, "holes").volume == pytest.approx(base.volume - 5 * math.pi * 4 * 6)
+
+
+@pytest.mark.parametrize("into", [1.0, -1.0])
+def test_the_planar_frustum_is_the_tapered_extrusion(into):
+    """`mouth_chamfer`'s frustum (planar sides) against build123d's 45 deg tapered extrusion
+    (B-spline sides) of the same rectangle: the same solid, cut from a block the same way."""
+    lo, hi, z_face, c = (-3.0, -2.0), (4.0, 5.5), 10.0, 0.45
+    fast = mouth_chamfer(lo, hi, z_face, into, c)
+    g = c + CUTTER_OVERLAP_MM
+    start = Plane.XY.offset(z_face - into * CUTTER_OVERLAP_MM) * Pos(0.5, 1.75)
+    rect = Rectangle(hi[0] - lo[0] + 2 * g, hi[1] - lo[1] + 2 * g)
+    plain = extrude(start * rect, amount=g, dir=(0, 0, into), taper=45)
+    assert {f.geom_type for f in fast.faces()} == {GeomType.PLANE}
+    _same_solid(fast, plain, rel=1e-9)
+    block = box((-10, -10, z_face - 5 * (into > 0)), (10, 10, z_face + 5 * (into < 0)))
+    _same_solid(cut_all(block, [fast], "fast"), cut_all(block, [plain], "plain"), rel=1e-9)
 
 
 def _text_plate():

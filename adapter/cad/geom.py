@@ -13,20 +13,24 @@ from build123d import (
     Box,
     Circle,
     Cylinder,
+    Face,
     Location,
     Plane,
     Pos,
     Rectangle,
     RectangleRounded,
     Shape,
+    Shell,
     Sketch,
     SlotOverall,
     Solid,
-    extrude,
+    Vector,
+    Wire,
 )
 from OCP.BOPAlgo import BOPAlgo_GlueShift
 from OCP.BRepAlgoAPI import BRepAlgoAPI_BooleanOperation, BRepAlgoAPI_Cut, BRepAlgoAPI_Fuse
 from OCP.collections import List_TopoDS_Shape
+from OCP.ShapeFix import ShapeFix_Solid
 from OCP.ShapeUpgrade import ShapeUpgrade_UnifySameDomain
 from OCP.TopoDS import TopoDS_Shape
 
@@ -202,10 +206,35 @@ def mouth_chamfer(
     ov = CUTTER_OVERLAP_MM
     g = c + ov
     w, h = hi_xy[0] - lo_xy[0] + 2 * g, hi_xy[1] - lo_xy[1] + 2 * g
-    start = Plane.XY.offset(z_face - into * ov) * Pos(
-        (lo_xy[0] + hi_xy[0]) / 2, (lo_xy[1] + hi_xy[1]) / 2
-    )
-    return extrude(start * Rectangle(w, h), amount=g, dir=(0, 0, into), taper=45)
+    centre = ((lo_xy[0] + hi_xy[0]) / 2, (lo_xy[1] + hi_xy[1]) / 2, z_face - into * ov)
+    start = Plane(origin=centre, x_dir=(1, 0, 0), z_dir=(0, 0, into))
+    return frustum(start, (w, h), (w - 2 * g, h - 2 * g), g)
+
+
+def frustum(
+    base: Plane, base_size: tuple[float, float], top_size: tuple[float, float], height: float
+) -> Solid:
+    """A rectangular frustum: a `base_size` rectangle (along `base`'s x, y; mm) centred on
+    `base`'s origin, a `top_size` one `height` along its normal, joined by four planar faces.
+    The same solid as a tapered extrusion, whose sides OCCT makes B-spline surfaces: a cutter
+    with them costs a boolean a third more than with planes. Raises ValueError if the faces
+    do not close a solid."""
+
+    def corners(size: tuple[float, float], z: float) -> list[Vector]:
+        w, h = size[0] / 2, size[1] / 2
+        return [base.from_local_coords((x, y, z)) for x, y in ((-w, -h), (w, -h), (w, h), (-w, h))]
+
+    a, b = corners(base_size, 0.0), corners(top_size, height)
+    faces = [Face(Wire.make_polygon(a, close=True)), Face(Wire.make_polygon(b, close=True))]
+    for i in range(4):
+        j = (i + 1) % 4
+        faces.append(Face(Wire.make_polygon([a[i], a[j], b[j], b[i]], close=True)))
+    fix = ShapeFix_Solid(Solid(Shell(faces)).wrapped)  # orients the shell outward
+    fix.Perform()
+    out = Solid(fix.Solid())
+    if not out.volume > 0:
+        raise ValueError(f"frustum {base_size} -> {top_size} over {height} mm is not a solid")
+    return out
 
 
 @contextlib.contextmanager

@@ -4,9 +4,9 @@ and the boxes a link strip keeps out of a view cut-back. Sizes from `adapter.siz
 
 from __future__ import annotations
 
-from build123d import Align, Cylinder, Plane, Pos, Rectangle, Rot, Solid, Sphere, extrude
+from build123d import Align, Cylinder, Plane, Pos, Rot, Solid, Sphere
 
-from adapter.cad.geom import box
+from adapter.cad.geom import box, frustum
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.plate_cuts import LinkStrip, ScreenRelief
 from adapter.sizing.seat import Dome, PhoneSeat, Tongue
@@ -91,5 +91,6 @@ def lead_in_cutter(lead_in_mm: float, half_x: float, half_z: float, y_open: floa
     ov = CUTTER_OVERLAP_MM
     grow = lead_in_mm + ov
     mouth = Plane(origin=(0, y_open - ov, 0), x_dir=(1, 0, 0), z_dir=(0, 1, 0))
-    rect = Rectangle(2 * (half_x + grow), 2 * (half_z + grow))
-    return extrude(mouth * rect, amount=grow, taper=45)
+    return frustum(
+        mouth, (2 * (half_x + grow), 2 * (half_z + grow)), (2 * half_x, 2 * half_z), grow
+    )
