@@ -10,10 +10,12 @@ import math
 import pytest
 from build123d import Cylinder, FontStyle, GeomType, Plane, Pos, Rectangle, Text, extrude
 
-from adapter.cad.deboss import glue_all, layered_deboss, plain_cutters
+from adapter.cad.deboss import Deboss, glue_all, layered_deboss, plain_cutters
 from adapter.cad.export import tessellate
 from adapter.cad.geom import box, cut_all, fuse_all, mouth_chamfer, native_stderr_silenced
+from adapter.cad.label import label_deboss
 from adapter.cad.phone_seat import dome_solid
+from adapter.cad.rail import scale_number_debosses
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.seat import Dome
 
@@ -99,3 +101,15 @@ def test_gluing_a_piece_that_crosses_a_face_is_refused():
     assert glue_all(plate, list(deboss.layers), "layers") is None
     # a dome sunk into the face crosses it
     assert glue_all(plate, [dome_solid(dome)], "dome") is None
+
+
+def test_the_library_phone_takes_the_fast_paths(mi_a2):
+    """The Mi A2's label and every scale number are layered (none falls back to the plain cut,
+    which would cost the build a second), and its parts' volumes are read once and kept."""
+    built = mi_a2.built  # the session's build (tests/conftest.py)
+    assert isinstance(label_deboss(built.dims.cradle.label), Deboss)
+    for n in ("front", "back"):
+        layered, plain = scale_number_debosses(built.dims.arms[n])
+        assert layered and not plain
+    for n in ("cradle", "arm_front", "arm_back"):
+        assert built.volume_mm3(n) == built.solid(n).volume

@@ -66,6 +66,7 @@ class BuiltAdapter:
     phone: Solid
     meshes: dict[str, trimesh.Trimesh] = field(default_factory=dict)
     _assembled_cradle: Solid | None = field(default=None, init=False, repr=False)
+    _volumes: dict[str, float] = field(default_factory=dict, init=False, repr=False)
 
     def solid(self, name: str) -> Solid:
         if name == "cradle":
@@ -73,6 +74,13 @@ class BuiltAdapter:
         if name == "phone_dummy":
             return self.phone
         return self.arms[name].part
+
+    def volume_mm3(self, name: str) -> float:
+        """The B-rep volume of a part (mm^3), computed once per build: the cradle's takes
+        0.05 s and the print checks, the printables and the report each ask for it."""
+        if name not in self._volumes:
+            self._volumes[name] = self.solid(name).volume
+        return self._volumes[name]
 
     def genus(self, name: str) -> int:
         """The designed genus of a printed part."""

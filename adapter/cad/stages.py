@@ -52,7 +52,7 @@ def part_failures(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> li
         out += mesh_failures(
             n,
             meshes[n],
-            built.solid(n).volume,
+            built.volume_mm3(n),
             built.genus(n),
             (p.bed_x_mm, p.bed_y_mm),
             p.max_height_mm,
@@ -84,7 +84,7 @@ def plate(
 
 def printables(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> list[Printable]:
     """The printed parts with their designed volume (the B-rep solid's) and genus."""
-    return [Printable(n, meshes[n], built.solid(n).volume, built.genus(n)) for n in PRINTED_PARTS]
+    return [Printable(n, meshes[n], built.volume_mm3(n), built.genus(n)) for n in PRINTED_PARTS]
 
 
 def file_failures(built: BuiltAdapter, folder: Path) -> list[str]:
@@ -165,7 +165,7 @@ def build_report(built: BuiltAdapter, meshes: dict[str, trimesh.Trimesh]) -> dic
     for n in PRINTED_PARTS:
         m = meshes[n]
         parts[n] = {
-            "volume_mm3": round(built.solid(n).volume, 3),
+            "volume_mm3": round(built.volume_mm3(n), 3),
             "triangles": int(len(m.faces)),
             "genus": built.genus(n),
             "print_size_mm": [round(float(x), 2) for x in m.extents],
