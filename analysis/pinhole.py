@@ -81,26 +81,49 @@ def triangulate(p1: np.ndarray, p2: np.ndarray, uv1: np.ndarray, uv2: np.ndarray
     map from. Vectorised over any leading axes (the Monte Carlo trials and the keypoints); NaN
     in, NaN out."""
     x = linear_triangulation(p1, p2, uv1, uv2)
-    uv1, uv2 = np.asarray(uv1, float), np.asarray(uv2, float)
+    uv = [np.asarray(uv1, float), np.asarray(uv2, float)]
     for _ in range(REFINE_ITERATIONS):
-        jtj = np.zeros((*x.shape[:-1], 3, 3))
-        jtr = np.zeros(x.shape)
-        for p, uv in ((p1, uv1), (p2, uv2)):
-            h = x @ p[:, :3].T + p[:, 3]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                r = uv - h[..., :2] / h[..., 2:3]
-                # d(h_i / h_2)/dX = (P_i - (h_i / h_2) P_2) / h_2, for i = 0, 1
-                jac = (p[None, :2, :3] - (h[..., :2, None] / h[..., 2:3, None]) * p[2, :3]) / (
-                    h[..., 2:3, None]
-                )
-            jtj += np.swapaxes(jac, -1, -2) @ jac
-            jtr += (np.swapaxes(jac, -1, -2) @ r[..., None])[..., 0]
-        ok = np.all(np.isfinite(jtj), axis=(-2, -1)) & (np.abs(np.linalg.det(
-            np.where(np.isfinite(jtj), jtj, 0.0))) > 0)  # fmt: skip
-        safe = np.where(ok[..., None, None], jtj, np.eye(3))
-        step = np.linalg.solve(safe, np.where(ok[..., None], jtr, 0.0)[..., None])[..., 0]
-        x = x + np.where(ok[..., None], step, 0.0)
+        x = x + _gauss_newton_step(x, (p1, p2), uv)
     return x
+
+
+def _gauss_newton_step(x: np.ndarray, projections, pixels) -> np.ndarray:
+    """One Gauss-Newton step (..., 3) of the reprojection error of points x (..., 3) in the
+    images of `projections` (3x4 each) at `pixels` (..., 2 each); 0 where the normal
+    equations are singular or not finite. Written out per component: a batched LAPACK solve
+    of the Monte Carlo's 50 000 3x3 systems cost 5 times as much."""
+    xs = [x[..., k] for k in range(3)]
+    jtj = {(i, j): 0.0 for i in range(3) for j in range(i, 3)}  # the symmetric J^T J
+    jtr = [0.0, 0.0, 0.0]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        for p, uv in zip(projections, pixels, strict=True):
+            h = [p[k, 0] * xs[0] + p[k, 1] * xs[1] + p[k, 2] * xs[2] + p[k, 3] for k in range(3)]
+            inv = 1.0 / h[2]
+            for i in (0, 1):  # the image's x and y: one row of the Jacobian each
+                ratio = h[i] * inv
+                # d(h_i / h_2)/dX = (P_i - (h_i / h_2) P_2) / h_2
+                row = [(p[i, k] - ratio * p[2, k]) * inv for k in range(3)]
+                residual = uv[..., i] - ratio
+                for a, b in jtj:
+                    jtj[a, b] = jtj[a, b] + row[a] * row[b]
+                for k in range(3):
+                    jtr[k] = jtr[k] + row[k] * residual
+        (a00, a01, a02, a11, a12, a22), (b0, b1, b2) = jtj.values(), jtr
+        # the inverse of a symmetric 3x3 is its (symmetric) cofactor matrix over its determinant
+        c00, c01, c02 = a11 * a22 - a12 * a12, a02 * a12 - a01 * a22, a01 * a12 - a02 * a11
+        c11, c12, c22 = a00 * a22 - a02 * a02, a01 * a02 - a00 * a12, a00 * a11 - a01 * a01
+        det = a00 * c00 + a01 * c01 + a02 * c02
+        ok = np.isfinite(det) & (det != 0)
+        det = np.where(ok, det, 1.0)
+        step = np.stack(
+            [
+                (c00 * b0 + c01 * b1 + c02 * b2) / det,
+                (c01 * b0 + c11 * b1 + c12 * b2) / det,
+                (c02 * b0 + c12 * b1 + c22 * b2) / det,
+            ],
+            axis=-1,
+        )
+    return np.where(ok[..., None], step, 0.0)
 
 
 def linear_triangulation(
