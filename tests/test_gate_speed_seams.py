@@ -189,3 +189,47 @@ def test_a_part_volume_is_computed_once_per_solid(mi_a2):
     assert other.volume_mm3("cradle") == built.volume_mm3("cradle")
     other.cradle = Box(10, 10, 10)  # a solid replaced after a first question
     assert other.volume_mm3("cradle") == pytest.approx(1000.0)
+
+
+def _cast_each(solid, starts, ends) -> np.ndarray:
+    return np.array(
+        [bool(solid.ray_cast(a.tolist(), b.tolist())) for a, b in zip(starts, ends, strict=True)]
+    )
+
+
+@pytest.mark.parametrize("spread_mm", [2.0, 30.0])
+def test_segments_clipped_to_their_hull_meet_what_the_whole_solid_meets(spread_mm):
+    """A fan of segments (a camera's rays to an aperture) against a solid of several pieces,
+    one with a hole: clipped to the fan's hull or not, the same segments are blocked."""
+    from adapter.gate.occlusion import CLIP_MIN_SEGMENTS, clipped_to_hull, segments_blocked
+
+    ring = manifold3d.Manifold.cylinder(4.0, 6.0) - manifold3d.Manifold.cylinder(4.0, 3.0)
+    solid = (
+        manifold3d.Manifold.cube([40.0, 3.0, 3.0]).translate([-20.0, 9.0, 20.0])
+        + ring.translate([5.0, -4.0, 28.0])
+        + manifold3d.Manifold.cube([3.0, 3.0, 60.0]).translate([-60.0, 0.0, 0.0])  # off the fan
+    )
+    rng = np.random.default_rng(int(spread_mm))
+    ends = np.column_stack([rng.uniform(-spread_mm, spread_mm, (2, 900)).T, np.full(900, 50.0)])
+    ends = ends * [5.0, 5.0, 1.0] if spread_mm < 10 else ends
+    starts = np.zeros_like(ends) + [0.0, 0.0, 0.5]
+    assert len(starts) >= CLIP_MIN_SEGMENTS
+    plain = _cast_each(solid, starts, ends)
+    assert 0 < plain.sum() < len(plain)
+    assert np.array_equal(segments_blocked(solid, starts, ends), plain)
+    pieces = clipped_to_hull(solid, starts, ends)
+    assert 1 <= len(pieces) <= 2  # the far bar is not in the fan's hull
+    assert sum(p.volume() for p in pieces) < solid.volume()
+
+
+def test_a_fan_that_meets_nothing_clips_the_solid_away():
+    from adapter.gate.occlusion import clipped_to_hull, segments_blocked
+
+    solid = manifold3d.Manifold.cube([10.0, 10.0, 10.0]).translate([30.0, 0.0, 0.0])
+    rng = np.random.default_rng(1)
+    ends = np.column_stack([rng.uniform(-5, 5, (2, 100)).T, np.full(100, 40.0)])
+    starts = np.zeros_like(ends)
+    assert clipped_to_hull(solid, starts, ends) == []
+    assert not segments_blocked(solid, starts, ends).any()
+    flat = np.column_stack([rng.uniform(-5, 5, 100), np.zeros(100), np.full(100, 40.0)])
+    assert len(clipped_to_hull(solid, starts, flat)) == 1  # no volume spanned: the whole solid

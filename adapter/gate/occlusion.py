@@ -143,15 +143,47 @@ BOX_MARGIN_MM = 1e-6
 ray that grazes the box is still cast."""
 
 
+HULL_GROWTH = 0.01
+"""The segments' hull is grown by this fraction about its centroid before it clips the solid,
+so every segment lies strictly inside it (none runs along its faces)."""
+CLIP_MIN_SEGMENTS = 64
+"""Below this many segments in the solid's box, casting them all costs less than the boolean
+that clips the solid to their hull."""
+
+
 def segments_blocked(
     solid: manifold3d.Manifold, starts: np.ndarray, ends: np.ndarray
 ) -> np.ndarray:
-    """Which segments starts[i] -> ends[i] meet the solid: each one that meets the solid's
-    bounding box is cast (a segment missing the box cannot meet the solid; most miss it)."""
+    """Which segments starts[i] -> ends[i] meet the solid: only those that meet the solid's
+    bounding box can (most miss it). When many do, the solid is first clipped to the segments'
+    convex hull (`clipped_to_hull`): a segment inside the hull meets the solid where it meets
+    the clipped piece, and each piece casts only the segments that meet its own box (the
+    views' rays run past their own arm's pads and the cradle's end, without touching them)."""
     out = np.zeros(len(starts), bool)
-    for i in np.flatnonzero(segments_meet_box(starts, ends, solid.bounding_box())):
-        out[i] = bool(solid.ray_cast(starts[i].tolist(), ends[i].tolist()))
+    near = np.flatnonzero(segments_meet_box(starts, ends, solid.bounding_box()))
+    pieces = [solid]
+    if len(near) >= CLIP_MIN_SEGMENTS:
+        pieces = clipped_to_hull(solid, starts[near], ends[near])
+    for piece in pieces:
+        box = piece.bounding_box()
+        for i in near[segments_meet_box(starts[near], ends[near], box)]:
+            if not out[i]:
+                out[i] = bool(piece.ray_cast(starts[i].tolist(), ends[i].tolist()))
     return out
+
+
+def clipped_to_hull(
+    solid: manifold3d.Manifold, starts: np.ndarray, ends: np.ndarray
+) -> list[manifold3d.Manifold]:
+    """The connected pieces of the solid inside the segments' convex hull grown by
+    `HULL_GROWTH` (empty: no segment meets the solid); the whole solid when the segments
+    span no volume."""
+    points = np.vstack([starts, ends])
+    centre = points.mean(axis=0)
+    hull = manifold3d.Manifold.hull_points(centre + (1.0 + HULL_GROWTH) * (points - centre))
+    if hull.is_empty() or hull.volume() <= 0.0:
+        return [solid]
+    return list((solid ^ hull).decompose())
 
 
 def segments_meet_box(starts: np.ndarray, ends: np.ndarray, box: tuple) -> np.ndarray:
