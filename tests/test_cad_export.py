@@ -242,13 +242,14 @@ def test_written_files_check_catches_a_broken_file(out, mi_a2, tmp_path):
     assert "file-arm_back-watertight: open edges vs none" in failures
 
 
-def test_two_step_exports_in_one_process_are_byte_identical(built, tmp_path):
+def test_step_exports_in_one_process_are_byte_identical(built, tmp_path):
     """A parallel build's worker exports several assemblies in one process: OCCT's occurrence
-    counter must not leak into the file."""
+    counter must not leak into the file, nor into its line breaks (the fourth export's
+    counter reaches two digits)."""
     from adapter.cad.export import write_step
 
-    a, b = tmp_path / "a.step", tmp_path / "b.step"
-    write_step(built.assembly_solids(0.0), a)
-    write_step(built.assembly_solids(0.0), b)
-    assert a.read_bytes() == b.read_bytes()
-    assert "NEXT_ASSEMBLY_USAGE_OCCURRENCE('1','cradle'" in a.read_text()
+    paths = [tmp_path / f"{i}.step" for i in range(4)]
+    for path in paths:
+        write_step(built.assembly_solids(0.0), path)
+    assert len({p.read_bytes() for p in paths}) == 1
+    assert "NEXT_ASSEMBLY_USAGE_OCCURRENCE('1','cradle'" in paths[0].read_text()

@@ -8,19 +8,19 @@ from __future__ import annotations
 
 import copy
 import io
-import re
 import zipfile
 from pathlib import Path
 
 import numpy as np
 import trimesh
-from build123d import Compound, Shape, export_step
+from build123d import Compound, Shape
 from OCP.BRep import BRep_Tool
 from OCP.BRepMesh import BRepMesh_IncrementalMesh
 from OCP.BRepTools import BRepTools
 from OCP.TopAbs import TopAbs_REVERSED
 from OCP.TopLoc import TopLoc_Location
 
+from adapter.cad.step_writer import export_assembly_step
 from adapter.sizing.parts import ANGULAR_TOLERANCE_RAD, CHORD_TOLERANCE_MM
 
 STEP_TIMESTAMP = "2000-01-01T00:00:00"
@@ -136,22 +136,12 @@ def shared_handle(shape: Shape) -> Shape:
     return out
 
 
-_NAUO_ID = re.compile(r"(NEXT_ASSEMBLY_USAGE_OCCURRENCE\()'\d+'")
-
-
 def write_step(parts: list[Shape], path: Path) -> None:
     """STEP assembly of the labelled `parts`, which are left as they were: the assembly holds
-    new handles on their B-reps (`shared_handle`), not deep copies."""
+    new handles on their B-reps (`shared_handle`), not deep copies. The same bytes from any
+    export in a process (`adapter.cad.step_writer`)."""
     assembly = Compound(children=[shared_handle(p) for p in parts], label="adapter")
-    export_step(assembly, str(path), timestamp=STEP_TIMESTAMP)
-    # OCCT numbers assembly occurrences with a counter that lives as long as the process, so a
-    # second export in one process (a parallel build's worker) wrote '5'.. instead of '1'..:
-    # renumber them in file order. They are names only; entities refer to each other by #id.
-    text = path.read_text()
-    counter = iter(range(1, 1 << 30))
-    fixed = _NAUO_ID.sub(lambda m: f"{m.group(1)}'{next(counter)}'", text)
-    if fixed != text:
-        path.write_text(fixed)
+    export_assembly_step(assembly, path, STEP_TIMESTAMP)
 
 
 def read_3mf_objects(path: Path) -> dict[str, trimesh.Trimesh]:
