@@ -93,8 +93,11 @@ def _gauss_newton_step(x: np.ndarray, projections, pixels) -> np.ndarray:
     equations are singular or not finite. Written out per component: a batched LAPACK solve
     of the Monte Carlo's 50 000 3x3 systems cost 5 times as much."""
     xs = [x[..., k] for k in range(3)]
-    jtj = {(i, j): 0.0 for i in range(3) for j in range(i, 3)}  # the symmetric J^T J
-    jtr = [0.0, 0.0, 0.0]
+    # the symmetric J^T J (its upper triangle) and J^T r, per component
+    jtj: dict[tuple[int, int], np.ndarray | float] = {
+        (i, j): 0.0 for i in range(3) for j in range(i, 3)
+    }
+    jtr: list[np.ndarray | float] = [0.0, 0.0, 0.0]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for p, uv in zip(projections, pixels, strict=True):
             h = [p[k, 0] * xs[0] + p[k, 1] * xs[1] + p[k, 2] * xs[2] + p[k, 3] for k in range(3)]
