@@ -24,7 +24,6 @@ from adapter.cad import stages
 from adapter.cad.assembly import BuiltAdapter, build_parts, tessellate_all
 from adapter.design import resolve
 from adapter.errors import CheckFailed, printable
-from adapter.forked import frozen_heap
 from adapter.gate.run import GateResult, PendingGate, start_gate
 from adapter.outputs import remove_output, staged_dir
 from adapter.profile.loader import LoadedProfile
@@ -170,10 +169,7 @@ def build_adapter(
             progress(name, seconds[name])
         return out
 
-    # the imports' objects (and the caller's) are not garbage the build makes: left out of
-    # its collections (see `frozen_heap`)
-    with frozen_heap():
-        outcome = _build(loaded, out_dir, force, step, draw_aside, writers, after_exports)
+    outcome = _build(loaded, out_dir, force, step, draw_aside, writers, after_exports)
     seconds.update(outcome.seconds)
     outcome = dataclasses.replace(outcome, seconds=seconds)
     if not outcome.gate.passed:

@@ -83,7 +83,10 @@ def _build_one(
         shown.say(f"{path}: building into {target}/")
         shown.started("loading the CAD kernel")
         t0 = time.perf_counter()
-        from adapter.build import build_adapter  # imports build123d
+        from adapter.cad_import import import_cad
+
+        import_cad()
+        from adapter.build import build_adapter  # imported above (build123d with it)
 
         shown.done("", time.perf_counter() - t0)
         outcome = build_adapter(
@@ -228,7 +231,9 @@ def run(args) -> int:
     # Import the CAD once here: forked workers inherit it instead of each paying the 3 s.
     shown.started("loading the CAD kernel")
     t0 = time.perf_counter()
-    import adapter.build  # noqa: F401
+    from adapter.cad_import import import_cad
+
+    import_cad()
     from adapter.cli import environment_error_line, internal_error_line
     from adapter.errors import printable
 

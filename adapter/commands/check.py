@@ -52,7 +52,10 @@ def run(args) -> int:
     shown.say(f"{args.profile}: checking")
     shown.started("loading the CAD kernel")
     t0 = time.perf_counter()
-    from adapter.build import build_and_gate  # imports build123d
+    from adapter.cad_import import import_cad
+
+    import_cad()
+    from adapter.build import build_and_gate  # imported above (build123d with it)
     from adapter.commands.build import OPTIMIZE_HINT
     from adapter.errors import EXIT_CHECK_FAILED
 

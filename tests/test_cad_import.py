@@ -1,0 +1,42 @@
+"""`adapter.cad_import`: the commands' CAD import pauses the collector and freezes what it made
+(a fresh process), and is a plain import where the CAD is loaded already."""
+
+from __future__ import annotations
+
+import gc
+import subprocess
+import sys
+
+import pytest
+
+from tests.conftest import ROOT
+
+pytestmark = pytest.mark.cad  # a fresh process imports build123d
+
+PROBE = """
+import gc, sys
+from adapter.cad_import import import_cad
+collections = []
+gc.callbacks.append(lambda phase, info: phase == "stop" and collections.append(info))
+import_cad()
+print(gc.get_freeze_count(), gc.isenabled(), len(collections), "adapter.build" in sys.modules)
+"""
+
+
+def test_a_fresh_import_is_made_without_collections_and_frozen():
+    done = subprocess.run(
+        [sys.executable, "-c", PROBE], cwd=ROOT, capture_output=True, text=True, check=True
+    )
+    frozen, enabled, collections, imported = done.stdout.split()
+    assert int(frozen) > 100_000  # the CAD's modules, classes and functions
+    assert (enabled, collections, imported) == ("True", "0", "True")
+
+
+def test_where_the_cad_is_loaded_it_is_a_plain_import():
+    import build123d  # noqa: F401
+
+    from adapter.cad_import import import_cad
+
+    before = gc.get_freeze_count()
+    import_cad()
+    assert gc.get_freeze_count() == before and gc.isenabled()
