@@ -7,7 +7,8 @@ which live as long as the process: the collector's passes over them while they a
 with `gc.disable()` first), and every later full pass would walk them again. So the import
 runs with the collector off and what it made is then frozen out of later collections
 (`gc.freeze`), for good: a forked child (a batch's worker, a build's pictures) inherits them
-frozen and does not copy their pages either.
+frozen and does not copy their pages either. And what build123d imports only for what the
+build never does is deferred (`DEFERRED`).
 """
 
 from __future__ import annotations
@@ -15,6 +16,25 @@ from __future__ import annotations
 import gc
 import importlib
 import sys
+import types
+
+DEFERRED = {"sklearn.cluster": ("DBSCAN",)}
+"""Modules build123d imports at its own import for names the build never calls (DBSCAN: its
+STL-to-B-rep primitive detection), with the names it takes: while build123d is imported they
+stand in as `Deferred` callables, which import the real module at their first call. scikit-learn
+and the scipy.stats it imports are 0.6 s of build123d's 2.5 s import (measured: CPU of `import
+build123d` with and without); the build never loads them."""
+
+
+class Deferred:
+    """A stand-in for `module.name` that imports the module when called and calls the real
+    thing (the one use build123d makes of DBSCAN)."""
+
+    def __init__(self, module: str, name: str):
+        self.module, self.name = module, name
+
+    def __call__(self, *args, **kwargs):
+        return getattr(importlib.import_module(self.module), self.name)(*args, **kwargs)
 
 
 def import_cad() -> None:
@@ -25,9 +45,26 @@ def import_cad() -> None:
         return
     enabled = gc.isenabled()
     gc.disable()
+    stand_ins = _stand_in()
     try:
         importlib.import_module("adapter.build")
     finally:
+        for module in stand_ins:  # from now on an import of it is the real one
+            del sys.modules[module]
         gc.freeze()
         if enabled:
             gc.enable()
+
+
+def _stand_in() -> list[str]:
+    """Put the `DEFERRED` stand-ins in sys.modules (those not imported already)."""
+    placed = []
+    for module, names in DEFERRED.items():
+        if module in sys.modules or module.split(".")[0] in sys.modules:
+            continue
+        stand_in = types.ModuleType(module, "stand-in while build123d is imported")
+        for name in names:
+            setattr(stand_in, name, Deferred(module, name))
+        sys.modules[module] = stand_in
+        placed.append(module)
+    return placed

@@ -1,5 +1,6 @@
 """`adapter.cad_import`: the commands' CAD import pauses the collector and freezes what it made
-(a fresh process), and is a plain import where the CAD is loaded already."""
+(a fresh process), defers scikit-learn (whose one use still works), and is a plain import
+where the CAD is loaded already."""
 
 from __future__ import annotations
 
@@ -20,6 +21,14 @@ collections = []
 gc.callbacks.append(lambda phase, info: phase == "stop" and collections.append(info))
 import_cad()
 print(gc.get_freeze_count(), gc.isenabled(), len(collections), "adapter.build" in sys.modules)
+print("sklearn" in sys.modules, "sklearn.cluster" in sys.modules, "scipy.stats" in sys.modules)
+import numpy as np
+from build123d import brep_from_stl
+points = np.array([[0.0, 0.0], [0.1, 0.0], [5.0, 5.0], [5.1, 5.0]])
+labels = brep_from_stl.DBSCAN(eps=0.5, min_samples=1).fit(points).labels_
+from sklearn.cluster import DBSCAN
+real = DBSCAN(eps=0.5, min_samples=1).fit(points).labels_
+print(list(labels) == list(real), sorted(int(x) for x in set(labels)))
 """
 
 
@@ -27,9 +36,12 @@ def test_a_fresh_import_is_made_without_collections_and_frozen():
     done = subprocess.run(
         [sys.executable, "-c", PROBE], cwd=ROOT, capture_output=True, text=True, check=True
     )
-    frozen, enabled, collections, imported = done.stdout.split()
+    first, deferred, called = done.stdout.splitlines()
+    frozen, enabled, collections, imported = first.split()
     assert int(frozen) > 100_000  # the CAD's modules, classes and functions
     assert (enabled, collections, imported) == ("True", "0", "True")
+    assert deferred == "False False False"  # scikit-learn and scipy.stats are not loaded
+    assert called == "True [0, 1]"  # the stand-in calls the real DBSCAN, once needed
 
 
 def test_where_the_cad_is_loaded_it_is_a_plain_import():
