@@ -5,6 +5,7 @@ where the CAD is loaded already."""
 from __future__ import annotations
 
 import gc
+import os
 import subprocess
 import sys
 
@@ -52,3 +53,14 @@ def test_where_the_cad_is_loaded_it_is_a_plain_import():
     before = gc.get_freeze_count()
     import_cad()
     assert gc.get_freeze_count() == before and gc.isenabled()
+
+
+def test_a_build_sharing_the_cores_asks_for_one_blas_thread_unless_told(monkeypatch):
+    from adapter.commands.build import _one_blas_thread
+
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        monkeypatch.delenv(var, raising=False)
+    monkeypatch.setenv("OMP_NUM_THREADS", "3")  # the user's own setting stays
+    _one_blas_thread()
+    assert [os.environ[v] for v in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS")] == ["1", "3"]
+    assert os.environ["MKL_NUM_THREADS"] == "1"

@@ -193,6 +193,16 @@ def _stop_workers(pool) -> None:
         child.terminate()
 
 
+def _one_blas_thread() -> None:
+    """One BLAS thread per process where the processes fill the cores: a batch's workers, or
+    a single build and its two forked children. OpenBLAS's own threads then only spin against
+    the other processes (measured: a batch 1.49x -> 1.55x on 2 cores; the stiffness model
+    2.0-2.4 s -> 1.5-1.8 s of user CPU). It must be set before numpy is first imported, which
+    is after this (a setting the user made is kept)."""
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
+
+
 def run(args) -> int:
     if args.jobs < 1:
         from adapter.errors import ProfileError
@@ -203,6 +213,9 @@ def run(args) -> int:
     _refuse_shared_folders(args.profiles, args.out)
     show = not args.quiet
     if len(args.profiles) == 1:
+        aside = (os.cpu_count() or 1) > 1
+        if aside:  # the build and its two children share the cores (see _one_blas_thread)
+            _one_blas_thread()
         code, lines = _build_one(
             args.profiles[0],
             args.overrides,
@@ -211,7 +224,7 @@ def run(args) -> int:
             args.quiet,
             show,
             args.debug,
-            aside=(os.cpu_count() or 1) > 1,
+            aside=aside,
         )
         _emit(code, lines, args.quiet)
         return code
@@ -223,11 +236,7 @@ def run(args) -> int:
     shown.say(f"building {n} profiles in {jobs} process{'es' if jobs > 1 else ''}")
     results = {}
     if jobs > 1:
-        # One BLAS thread per worker: with as many workers as cores, OpenBLAS's own threads
-        # only spin against the other worker (measured: 1.49x -> 1.55x on 2 cores). It must
-        # be set before numpy is first imported, which is below.
-        for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
-            os.environ.setdefault(var, "1")
+        _one_blas_thread()
     # Import the CAD once here: forked workers inherit it instead of each paying the 3 s.
     shown.started("loading the CAD kernel")
     t0 = time.perf_counter()
