@@ -1,23 +1,23 @@
 """The fast booleans give the plain ones' solids: the batched cut and fuse without history
-against build123d's own, and the layered deboss (pocket, glued layer, glued domes) against
-cutting the glyphs and fusing sunk domes, on a small plate (volume, faces, genus, box).
-Gluing a piece that crosses a face is caught (the plain booleans then run)."""
+against build123d's own, the planar frusta against tapered extrusions, and the layered
+deboss (flush glyphs, glued cut) against cutting the glyphs out past the face, on a small
+plate (volume, faces, genus, box). Glyphs that cross the face are caught (the plain cut then
+runs)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
 from build123d import Cylinder, FontStyle, GeomType, Plane, Pos, Rectangle, Text, extrude
 
-from adapter.cad.deboss import Deboss, glue_all, layered_deboss, plain_cutters
+from adapter.cad.deboss import debossed, layered_deboss
 from adapter.cad.export import tessellate
 from adapter.cad.geom import box, cut_all, fuse_all, mouth_chamfer, native_stderr_silenced
 from adapter.cad.label import label_deboss
-from adapter.cad.phone_seat import dome_solid
 from adapter.cad.rail import scale_number_debosses
 from adapter.sizing.base import CUTTER_OVERLAP_MM
-from adapter.sizing.seat import Dome
 
 pytestmark = pytest.mark.cad
 
@@ -62,54 +62,47 @@ def test_the_planar_frustum_is_the_tapered_extrusion(into):
 
 
 def _text_plate():
-    """A plate, its top face's deboss plane (at the floor), bold text with islands (A, 8, 0)
-    and a dome on the top face."""
+    """A plate, its top face's deboss plane (at the floor) and bold text with islands."""
     plate = box((-20, -10, 0), (20, 10, PLATE_TOP_MM))
     plane = Plane.XY.offset(PLATE_TOP_MM - DEPTH_MM)
     with native_stderr_silenced():
         text = Text("A8 0d", font_size=6.0, font_style=FontStyle.BOLD)
-    dome = Dome((12.0, 5.0, PLATE_TOP_MM + 0.8), 1.0, 2.5, 0.8)
-    return plate, plane, text.faces(), dome
+    return plate, plane, text.faces()
 
 
 def test_the_layered_deboss_gives_the_plain_cut():
-    plate, plane, glyphs, dome = _text_plate()
+    plate, plane, glyphs = _text_plate()
     deboss = layered_deboss(glyphs, plane, DEPTH_MM, (-15, -8, 15, 8))
-    assert deboss is not None and len(deboss.layers) == 1 + 5  # islands: A, 8 (two), 0, d
-    glued = glue_all(
-        cut_all(plate, [deboss.pocket], "pocket"),
-        [*deboss.layers, dome_solid(dome, sunk_mm=0.0)],
-        "layers",
-    )
-    plain = fuse_all(cut_all(plate, deboss.cutters(), "text"), [dome_solid(dome)], "dome")
-    assert glued is not None
-    _same_solid(glued, plain)
-    assert plate.volume - glued.volume > 10 * DEPTH_MM  # the text is there
+    assert deboss.layered
+    fast = debossed(plate, [deboss], "text")
+    plain = cut_all(plate, deboss.cutters(), "text")
+    _same_solid(fast, plain)
+    assert plate.volume - fast.volume > 10 * DEPTH_MM  # the text is there
 
 
 def test_no_layered_deboss_without_room_for_its_margin():
-    _, plane, glyphs, _ = _text_plate()
-    assert layered_deboss(glyphs, plane, DEPTH_MM, (-15, -8, 15, 8)) is not None
-    assert layered_deboss(glyphs, plane, DEPTH_MM, (-15, -8, 15, 2.0)) is None
-    assert len(plain_cutters(glyphs, plane, DEPTH_MM)) == len(glyphs)
+    _, plane, glyphs = _text_plate()
+    assert layered_deboss(glyphs, plane, DEPTH_MM, (-15, -8, 15, 8)).layered
+    assert not layered_deboss(glyphs, plane, DEPTH_MM, (-15, -8, 15, 2.0)).layered
+    assert len(layered_deboss(glyphs, plane, DEPTH_MM, (0, 0, 1, 1)).cutters()) == len(glyphs)
 
 
-def test_gluing_a_piece_that_crosses_a_face_is_refused():
-    plate, plane, glyphs, dome = _text_plate()
-    deboss = layered_deboss(glyphs, plane, DEPTH_MM, (-15, -8, 15, 8))
-    # no pocket cut: the layer lies inside the plate, its faces crossing none but overlapping
-    assert glue_all(plate, list(deboss.layers), "layers") is None
-    # a dome sunk into the face crosses it
-    assert glue_all(plate, [dome_solid(dome)], "dome") is None
+def test_glyphs_that_cross_the_face_take_the_plain_cut():
+    """A deboss deeper than its floor's plane is below the face: the flush prisms stick out
+    through it, the glued cut's volume check fails and the plain cut runs instead."""
+    plate, plane, glyphs = _text_plate()
+    deep = dataclasses.replace(layered_deboss(glyphs, plane, DEPTH_MM, (-15, -8, 15, 8)))
+    deep = dataclasses.replace(deep, depth_mm=DEPTH_MM + 0.4)
+    assert deep.layered
+    _same_solid(debossed(plate, [deep], "text"), cut_all(plate, deep.cutters(), "text"))
 
 
 def test_the_library_phone_takes_the_fast_paths(mi_a2):
     """The Mi A2's label and every scale number are layered (none falls back to the plain cut,
     which would cost the build a second), and its parts' volumes are read once and kept."""
     built = mi_a2.built  # the session's build (tests/conftest.py)
-    assert isinstance(label_deboss(built.dims.cradle.label), Deboss)
+    assert label_deboss(built.dims.cradle.label).layered
     for n in ("front", "back"):
-        layered, plain = scale_number_debosses(built.dims.arms[n])
-        assert layered and not plain
+        assert all(t.layered for t in scale_number_debosses(built.dims.arms[n]))
     for n in ("cradle", "arm_front", "arm_back"):
         assert built.volume_mm3(n) == built.solid(n).volume

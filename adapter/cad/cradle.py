@@ -25,7 +25,7 @@ from build123d import (
     extrude,
 )
 
-from adapter.cad.deboss import Deboss, glue_all
+from adapter.cad.deboss import debossed
 from adapter.cad.geom import (
     box,
     clamp_solids,
@@ -34,7 +34,7 @@ from adapter.cad.geom import (
     fuse_all,
     rounded_rectangle,
 )
-from adapter.cad.label import label_cutter, label_deboss
+from adapter.cad.label import label_deboss
 from adapter.cad.phone_seat import lead_in_cutter, relief_box, seat_domes, strip_box, tongue_cutters
 from adapter.cad.rail import rail_solids
 from adapter.cad.tripod import tripod_adds, tripod_cutters
@@ -54,9 +54,9 @@ def _rounded_slab(width: float, y0: float, y1: float, radius: float, z0: float, 
 
 
 def build_cradle(dims: PartDims, layered: bool = True) -> Solid:
-    """The cradle with both rails, in the phone frame (mm). `layered` debosses the label and
-    the scale's numbers and seats the domes by gluing (`adapter.cad.deboss`: the same solid
-    for a third of the booleans' time; False runs the plain cuts and fuse). Raises
+    """The cradle with both rails, in the phone frame (mm). `layered` cuts the label and the
+    scale's numbers by a glued cut after the others (`adapter.cad.deboss`: the same solid for
+    half the booleans' time); False cuts them out past the face with the others. Raises
     ValueError if a boolean does not give one valid solid."""
     c = dims.cradle
     seat = c.seat if c.seat is not None else PhoneSeat((), None, (), {})
@@ -70,7 +70,7 @@ def build_cradle(dims: PartDims, layered: bool = True) -> Solid:
     ).solids()[0]
     adds, cuts, debosses = [], [], []
     for n in CAMERA_NAMES:
-        solids, ticks, numbers = rail_solids(dims.arms[n], layered)
+        solids, ticks, numbers = rail_solids(dims.arms[n])
         adds += solids
         cuts += ticks
         debosses += numbers
@@ -115,31 +115,17 @@ def build_cradle(dims: PartDims, layered: bool = True) -> Solid:
     if seat.relief is not None:
         cuts.append(relief_box(seat.relief, -c.length_mm - hidden - 1.0))
     if c.label is not None:
-        label = label_deboss(c.label) if layered else None
-        if label is None:
-            cuts.append(label_cutter(c.label))
-        else:
-            debosses.append(label)
-    solid = _cut_and_seat(solid, cuts, debosses, seat)
+        debosses.append(label_deboss(c.label))
+    if not layered:  # the plain way: the glyphs out past the face, cut with the rest
+        cuts += [k for t in debosses for k in t.cutters()]
+        debosses = []
+    solid = cut_all(solid, cuts, "cradle cuts")
+    solid = debossed(solid, debosses, "cradle text")
+    solid = fuse_all(solid, seat_domes(seat), "cradle seat pads")
     if not solid.is_valid:
         raise ValueError("cradle: invalid solid")
     solid.label = "cradle"
     return solid
-
-
-def _cut_and_seat(body: Solid, cuts: list[Solid], debosses: list[Deboss], seat) -> Solid:
-    """`body` less `cuts` and the `debosses`, with the seat's domes: the debosses' pockets
-    with the cuts, then their layers and the domes (their bases on the plates' faces) glued
-    in; if gluing does not give the pieces' volume, the plain cut of the glyphs and fuse of
-    the sunk domes instead."""
-    if debosses:
-        cut = cut_all(body, [*cuts, *(d.pocket for d in debosses)], "cradle cuts")
-        pieces = [*(s for d in debosses for s in d.layers), *seat_domes(seat, sunk_mm=0.0)]
-        glued = glue_all(cut, pieces, "cradle debosses and seat pads")
-        if glued is not None:
-            return glued
-    solid = cut_all(body, [*cuts, *(s for d in debosses for s in d.cutters())], "cradle cuts")
-    return fuse_all(solid, seat_domes(seat), "cradle seat pads")
 
 
 def print2part_cradle(dims: PartDims) -> np.ndarray:

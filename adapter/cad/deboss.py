@@ -1,13 +1,15 @@
-"""Debossed text made cheaply: the glyphs' pocket as a plain box cut with the part's other
-cutters, and the plastic round the glyphs put back as a layer glued into it.
+"""Debossed text made cheaply: the glyphs extruded from the deboss's floor exactly to the face
+and cut by OCCT's gluing, after the part's other cuts.
 
-Cutting extruded glyphs into a face is the dearest boolean of the build (each glyph's curved
-side face is intersected with the face's plane: 1.5 s of the cradle's 2 s cut). The layer is
-the same material made without that: the room round the glyphs, a rectangle on the face with
-the glyphs' outlines as holes (and their islands, the inside of an "o", as faces of their
-own), extruded from the deboss's floor to the face. Its faces only touch the pocket's (floor,
-walls, the face's plane), so OCCT's gluing fuses it without intersecting faces
-(`adapter.cad.geom.boolean`). The result is the cut of the glyphs (volume, faces, genus).
+Cutting glyphs extruded out past a face is the dearest boolean of the build: each glyph's
+curved side face is intersected with the face's plane (1.5 s of the cradle's 2 s cut). Glyph
+prisms that end on the face cross no face of the part: their tops lie in it and their sides
+meet it along their top edges, so a glued cut (`adapter.cad.geom.boolean`, which skips the
+face/face intersections) removes them exactly. Gluing is wrong if a prism crosses a face, so
+each text takes it only where the caller names the room round it as flat face with nothing
+else there, its glyphs' boxes are apart, and the cut removes exactly the prisms' volume;
+otherwise the plain cutters are cut. The result is the plain cut's solid (volume, faces,
+genus), with the glyphs' own edges in place of computed intersection curves.
 
 Frame: the deboss's plane (`Plane`): z = 0 the floor, +z out of the part, the face at
 z = depth; the glyphs are 2D faces in its x, y (mm).
@@ -17,66 +19,68 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from build123d import Align, Box, Face, Location, Plane, Pos, Solid, Vector, Wire, extrude
-from OCP.BRepAlgoAPI import BRepAlgoAPI_Fuse
+from build123d import Face, Location, Plane, Solid, Vector, extrude
+from OCP.BRepAlgoAPI import BRepAlgoAPI_Cut
 
 from adapter.cad.geom import boolean, one_solid
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 
-LAYER_MARGIN_MM = 0.1
-"""The layer's rectangle reaches this far past the glyphs' bounding box: the pocket's walls
-stay clear of every glyph (a wall touching a glyph would be a coinciding face of another
-kind). Must stay inside the flat face the caller names (`room`)."""
-
-
-GLUE_VOLUME_TOLERANCE = 1e-9
-"""Relative difference allowed between a glued fuse's volume and the sum of its pieces' (the
-pieces only touch, so the sum is exact; OCCT's volumes agree to about 1e-12). More means a
-piece crossed a face, which gluing cannot handle: the plain booleans are run instead."""
+ROOM_MARGIN_MM = 0.1
+"""Flat face the glyphs' box must keep to the edge of the room the caller names."""
+VOLUME_TOLERANCE = 1e-9
+"""Relative difference allowed between the glued cut's removed volume and the prisms' (equal
+by construction; OCCT's volumes agree to about 1e-12). More means a prism crossed a face,
+which gluing cannot handle: the plain cut is run instead."""
 
 
 @dataclass(frozen=True)
 class Deboss:
-    """`pocket` goes with the part's cutters and `layers` are glued in after the cut; or the
-    plain way, `cutters()` (the glyphs extruded from the floor out past the face) are cut.
-    The glyphs are faces in `plane`'s x, y; `place` (if any) moves all of it."""
+    """One text: `glyphs` (faces in `plane`'s x, y), `depth_mm` deep; `place` (if any) moves
+    it. `layered` says whether it may take the glued cut (`flush`) or needs the plain one
+    (`cutters`)."""
 
-    pocket: Solid
-    layers: tuple[Solid, ...]
     glyphs: tuple[Face, ...]
     plane: Plane
     depth_mm: float
+    layered: bool
     place: Location | None = None
 
     def moved(self, place: Location) -> Deboss:
         """The deboss placed by `place` (after its own placement, if any)."""
-        return Deboss(
-            place * self.pocket,
-            tuple(place * s for s in self.layers),
-            self.glyphs,
-            self.plane,
-            self.depth_mm,
-            place if self.place is None else place * self.place,
-        )
+        then = place if self.place is None else place * self.place
+        return Deboss(self.glyphs, self.plane, self.depth_mm, self.layered, then)
 
-    def cutters(self) -> list[Solid]:
-        """The plain cutters (made only when the layered form fails: 0.25 s of extrusions)."""
-        out = plain_cutters(list(self.glyphs), self.plane, self.depth_mm)
+    def _placed(self, amount: float) -> list[Solid]:
+        out = [self.plane * extrude(g, amount=amount) for g in self.glyphs]
         return out if self.place is None else [self.place * c for c in out]
 
+    def flush(self) -> list[Solid]:
+        """The glyph prisms from the floor to the face."""
+        return self._placed(self.depth_mm)
 
-def glue_all(base: Solid, pieces: list[Solid], what: str) -> Solid | None:
-    """`base` and `pieces` that only touch it (faces on its faces, none crossing one) fused by
-    gluing (`adapter.cad.geom.boolean`); None if the result is not one solid of the pieces'
-    summed volume (a piece crossed a face): the caller then runs the plain booleans."""
-    if not pieces:
-        return base
-    try:
-        out = one_solid(boolean(BRepAlgoAPI_Fuse(), base, pieces, glue=True), what)
-    except ValueError:
-        return None
-    total = base.volume + sum(p.volume for p in pieces)
-    return out if abs(out.volume - total) <= GLUE_VOLUME_TOLERANCE * total else None
+    def cutters(self) -> list[Solid]:
+        """The plain cutters: the glyphs from the floor out past the face."""
+        return self._placed(self.depth_mm + CUTTER_OVERLAP_MM)
+
+
+def debossed(solid: Solid, texts: list[Deboss], what: str) -> Solid:
+    """`solid` with `texts` cut in: the layered ones by one glued cut of their flush prisms,
+    checked by volume; the others, and all if that check fails, by the plain cut."""
+    fast = [t for t in texts if t.layered]
+    rest = [c for t in texts if not t.layered for c in t.cutters()]
+    if fast:
+        prisms = [p for t in fast for p in t.flush()]
+        out = boolean(BRepAlgoAPI_Cut(), solid, prisms, glue=True).solids()
+        removed = solid.volume - sum(o.volume for o in out)
+        if len(out) == 1 and abs(removed - sum(p.volume for p in prisms)) <= (
+            VOLUME_TOLERANCE * solid.volume
+        ):
+            solid = out[0]
+        else:
+            rest += [c for t in fast for c in t.cutters()]
+    if not rest:
+        return solid
+    return one_solid(boolean(BRepAlgoAPI_Cut(), solid, rest), what)
 
 
 def _bounds(faces: list[Face]) -> tuple[float, float, float, float]:
@@ -90,8 +94,8 @@ def _bounds(faces: list[Face]) -> tuple[float, float, float, float]:
 
 
 def _apart(faces: list[Face]) -> bool:
-    """No two glyph faces' bounding boxes overlap (so their outlines can be holes of one
-    face). Kerned glyphs whose boxes overlap take the plain cut."""
+    """No two glyph faces' bounding boxes overlap (prisms that touched would meet in faces
+    gluing cannot sort out)."""
     boxes = [_bounds([f]) for f in faces]
     for i, a in enumerate(boxes):
         for b in boxes[i + 1 :]:
@@ -105,28 +109,16 @@ def layered_deboss(
     plane: Plane,
     depth_mm: float,
     room: tuple[float, float, float, float],
-) -> Deboss | None:
-    """The deboss of the 2D `glyphs` (faces in `plane`'s x, y) `depth_mm` deep, as a pocket
-    and its layers; `room` (x0, y0, x1, y1 in the plane) is flat face with nothing else cut
-    or added within it, which the layer's rectangle must stay inside. None where the layered
-    form does not apply (glyph boxes that overlap, no room for the margin): the caller cuts
-    the glyphs plainly (`plain_cutters`)."""
-    if not glyphs or not _apart(glyphs):
-        return None
-    m = LAYER_MARGIN_MM
-    x0, y0, x1, y1 = _bounds(glyphs)
-    x0, y0, x1, y1 = x0 - m, y0 - m, x1 + m, y1 + m
-    if x0 < room[0] or y0 < room[1] or x1 > room[2] or y1 > room[3]:
-        return None
-    rim = Wire.make_polygon([(x0, y0, 0), (x1, y0, 0), (x1, y1, 0), (x0, y1, 0)], close=True)
-    faces = [Face(rim, [g.outer_wire() for g in glyphs])]
-    faces += [Face(w) for g in glyphs for w in g.inner_wires()]  # the islands
-    # build123d's `extrude` would clean and copy each layer (0.2 s): the glue's clean does it
-    layers = tuple(Solid.extrude(plane * f, plane.z_dir * depth_mm) for f in faces)
-    height = depth_mm + CUTTER_OVERLAP_MM
-    block = Box(x1 - x0, y1 - y0, height, align=(Align.CENTER, Align.CENTER, Align.MIN))
-    pocket = plane * Pos((x0 + x1) / 2, (y0 + y1) / 2, 0.0) * block
-    return Deboss(pocket, layers, tuple(glyphs), plane, depth_mm)
+) -> Deboss:
+    """The deboss of the 2D `glyphs` (faces in `plane`'s x, y) `depth_mm` deep; `room` (x0, y0,
+    x1, y1 in the plane) is flat face with nothing else cut or added within it. Layered (the
+    glued cut) when the glyphs' boxes are apart and keep `ROOM_MARGIN_MM` inside the room."""
+    m = ROOM_MARGIN_MM
+    ok = bool(glyphs) and _apart(glyphs)
+    if ok:
+        x0, y0, x1, y1 = _bounds(glyphs)
+        ok = x0 - m >= room[0] and y0 - m >= room[1] and x1 + m <= room[2] and y1 + m <= room[3]
+    return Deboss(tuple(glyphs), plane, depth_mm, ok)
 
 
 def room_in_plane(plane: Plane, corners: list[tuple[float, float, float]]) -> tuple:
@@ -134,8 +126,3 @@ def room_in_plane(plane: Plane, corners: list[tuple[float, float, float]]) -> tu
     local = [plane.to_local_coords(Vector(*c)) for c in corners]
     xs, ys = [p.X for p in local], [p.Y for p in local]
     return (min(xs), min(ys), max(xs), max(ys))
-
-
-def plain_cutters(glyphs: list[Face], plane: Plane, depth_mm: float) -> list[Solid]:
-    """The glyphs extruded from the floor out past the face: the plain deboss cutters."""
-    return [plane * extrude(g, amount=depth_mm + CUTTER_OVERLAP_MM) for g in glyphs]

@@ -3,11 +3,10 @@ web's inner face, the top face of the cradle as it prints."""
 
 from __future__ import annotations
 
-from build123d import Compound, FontStyle, Plane, Pos, Shape, Text, extrude
+from build123d import FontStyle, Plane, Pos, Text
 
 from adapter.cad.deboss import Deboss, layered_deboss, room_in_plane
 from adapter.cad.geom import native_stderr_silenced
-from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.label import LABEL_LINE_PITCH, LabelDims
 
 
@@ -38,18 +37,10 @@ def label_plane(lab: LabelDims) -> Plane:
     )
 
 
-def label_cutter(lab: LabelDims) -> Shape:
-    """The deboss: the text `depth_mm` deep into the face (and out past it)."""
-    plane = label_plane(lab)
-    return plane * Compound(
-        children=[extrude(t, amount=lab.depth_mm + CUTTER_OVERLAP_MM) for t in label_texts(lab)]
-    )
-
-
-def label_deboss(lab: LabelDims) -> Deboss | None:
-    """The deboss as a pocket and the layer glued back round the text (`adapter.cad.deboss`),
-    kept inside the label's box (flat face, clear of the foot, plate and rail web by the
-    sizing's margin); None where that form does not apply (then `label_cutter`)."""
+def label_deboss(lab: LabelDims) -> Deboss:
+    """The label as a deboss (`adapter.cad.deboss`), layered where its glyphs keep inside
+    the label's box (flat face, clear of the foot, plate and rail web by the sizing's
+    margin)."""
     plane = label_plane(lab)
     y0, z0, y1, z1 = lab.box_mm
     x = lab.face_x_mm

@@ -12,16 +12,15 @@ from adapter.sizing.plate_cuts import LinkStrip, ScreenRelief
 from adapter.sizing.seat import Dome, PhoneSeat, Tongue
 
 
-def dome_solid(dome: Dome, sunk_mm: float = CUTTER_OVERLAP_MM) -> Solid:
+def dome_solid(dome: Dome) -> Solid:
     """A shallow spherical cap on a plate face: the sphere through the apex cut to the pad's
-    footprint cylinder, sunk `sunk_mm` into the plate so a plain fuse gives one solid (0: its
-    base on the face, for a glued fuse, `adapter.cad.geom.boolean`)."""
+    footprint cylinder, sunk `CUTTER_OVERLAP_MM` into the plate so the fuse gives one solid."""
     x, y, z = dome.apex_mm
     s, h, r = dome.sign, dome.height_mm, dome.sphere_radius_mm
     ov = CUTTER_OVERLAP_MM
     # the sphere's poles and seam turned off the apex: a pole there tessellates to slivers
     sphere = Pos(x, y, z - s * r) * Rot(90, 0, 0) * Sphere(r)
-    zs = sorted((z - s * (h + sunk_mm), z + s * ov))
+    zs = sorted((z - s * (h + ov), z + s * ov))
     foot = Pos(x, y, zs[0]) * Cylinder(
         dome.base_radius_mm, zs[1] - zs[0], align=(Align.CENTER, Align.CENTER, Align.MIN)
     )
@@ -70,11 +69,11 @@ def strip_box(strip: LinkStrip) -> Solid:
     return box((strip.x_mm[0], strip.y_mm[0], z0 - ov), (strip.x_mm[1], strip.y_mm[1], z1 + ov))
 
 
-def seat_domes(seat: PhoneSeat, sunk_mm: float = CUTTER_OVERLAP_MM) -> list[Solid]:
-    """The datum pads and the tongue's contact dome (`dome_solid`)."""
-    domes = [dome_solid(p, sunk_mm) for p in seat.pads]
+def seat_domes(seat: PhoneSeat) -> list[Solid]:
+    """The datum pads and the tongue's contact dome."""
+    domes = [dome_solid(p) for p in seat.pads]
     if seat.tongue is not None:
-        domes.append(dome_solid(seat.tongue.dome, sunk_mm))
+        domes.append(dome_solid(seat.tongue.dome))
     return domes
 
 

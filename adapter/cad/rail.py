@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from build123d import Compound, FontStyle, Plane, Polygon, Solid, Text, extrude
 
-from adapter.cad.deboss import Deboss, layered_deboss, plain_cutters, room_in_plane
+from adapter.cad.deboss import Deboss, layered_deboss, room_in_plane
 from adapter.cad.geom import box, loc, native_stderr_silenced
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, ArmDims
 from adapter.sizing.slider import SCALE_FONT_MM, SCALE_MAJOR_MM, SCALE_NUMBER_MARGIN_MM
@@ -16,10 +16,9 @@ SCALE_NUMBER_GAP_MM = 0.8
 """Least gap between two numbers along the rail (two 0.4 mm lines of plastic)."""
 
 
-def rail_solids(d: ArmDims, layered: bool = False) -> tuple[list[Solid], list[Solid], list[Deboss]]:
-    """(rail head + web, tick cutters, layered debosses) of one rail, in the phone frame. The
-    scale's numbers are among the cutters, or with `layered` as debosses where that form
-    applies (`adapter.cad.deboss`: the same geometry at less cost)."""
+def rail_solids(d: ArmDims) -> tuple[list[Solid], list[Solid], list[Deboss]]:
+    """(rail head + web, tick and groove cutters, the scale's numbers) of one rail, in the
+    phone frame."""
     hx, (y0, y1), ch = d.rail_half_x_mm, d.rail_y_mm, d.rail_chamfer_mm
     wd = d.web_dir_x
     # head outline in (X, Y), chamfered at 45 deg toward the web so it prints unsupported
@@ -36,14 +35,10 @@ def rail_solids(d: ArmDims, layered: bool = False) -> tuple[list[Solid], list[So
     rail = extrude(Plane.XY.offset(z0) * Polygon(*head, align=None), amount=z1 - z0, dir=(0, 0, 1))
     yc = (y0 + y1) / 2
     web = _web(d, z0, z1, yc)
-    debosses, numbers = scale_number_debosses(d) if layered else ([], scale_number_cutters(d))
-    ticks = [*scale_cutters(d), *numbers, stop_groove_cutter(d)]
+    ticks = [*scale_cutters(d), stop_groove_cutter(d)]
     place = loc(d.k2phone)
-    return (
-        [place * rail, place * web],
-        [place * t for t in ticks],
-        [b.moved(place) for b in debosses],
-    )
+    numbers = [n.moved(place) for n in scale_number_debosses(d)]
+    return [place * rail, place * web], [place * t for t in ticks], numbers
 
 
 def _web(d: ArmDims, z0: float, z1: float, yc: float) -> Solid:
@@ -160,14 +155,10 @@ def scale_number_room(d: ArmDims, face: Plane) -> tuple[float, float, float, flo
     return room_in_plane(face, [(xs[0], y, z0), (xs[1], y, z1)])
 
 
-def scale_number_debosses(d: ArmDims) -> tuple[list[Deboss], list[Solid]]:
-    """(layered debosses, plain cutters) of the scale's numbers in K: each number as a pocket
-    and its glued layer where that form applies (`adapter.cad.deboss`), else cut plainly."""
-    layered, plain = [], []
-    for face, g in scale_number_glyphs(d):
-        deboss = layered_deboss(g.faces(), face, d.tick_depth_mm, scale_number_room(d, face))
-        if deboss is None:
-            plain += plain_cutters(g.faces(), face, d.tick_depth_mm)
-        else:
-            layered.append(deboss)
-    return layered, plain
+def scale_number_debosses(d: ArmDims) -> list[Deboss]:
+    """The scale's numbers as debosses in K (`adapter.cad.deboss`), each layered where its
+    glyphs keep inside the flat face (`scale_number_room`)."""
+    return [
+        layered_deboss(g.faces(), face, d.tick_depth_mm, scale_number_room(d, face))
+        for face, g in scale_number_glyphs(d)
+    ]
