@@ -32,6 +32,8 @@ from adapter.gate.run import start_gate
 from adapter.measurement_prediction import predicted_errors
 from adapter.profile.loader import load_profile
 
+import adapter
+assert Path(adapter.__file__).parents[1] == Path.cwd(), adapter.__file__  # the code timed
 built, meshes, failures = _parts(resolve(load_profile(Path(sys.argv[1]))), lambda n, f, *a: f(*a))
 built.assembled_cradle()  # the STEP's assembled cradle is the parts stage's work
 out = {}
@@ -49,10 +51,16 @@ print(json.dumps(out))
 """
 
 
-def run_once(root: Path, profile: str) -> dict[str, float]:
+def run_once(root: Path, profile: Path) -> dict[str, float]:
+    """The stage times of one fresh process on `root`'s code (run in `root`: `python -c`
+    puts the working folder first on the path)."""
     env = {**os.environ, "PYTHONPATH": str(root)}
     done = subprocess.run(
-        [sys.executable, "-c", CHILD, profile], cwd=ROOT, env=env, capture_output=True, text=True
+        [sys.executable, "-c", CHILD, str(profile)],
+        cwd=root,
+        env=env,
+        capture_output=True,
+        text=True,
     )
     if done.returncode != 0:
         raise SystemExit(f"{root}: failed\n{done.stderr}")
@@ -71,7 +79,7 @@ def main() -> int:
     runs: dict[str, list[dict[str, float]]] = {label: [] for label in roots}
     for _ in range(args.runs):
         for label, root in roots.items():
-            runs[label].append(run_once(root, args.profile))
+            runs[label].append(run_once(root, Path(args.profile).resolve()))
     print(f"{args.profile}: CPU seconds, median of {args.runs} (load {os.getloadavg()[0]:.1f})")
     stages = list(next(iter(runs.values()))[0])
     print(f"{'':28s}" + "".join(f"{s:>16s}" for s in [*stages, "sum"]))
