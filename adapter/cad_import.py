@@ -1,14 +1,15 @@
 """The commands' import of the CAD kernel (build123d, through `adapter.build`), with the garbage
 collector paused.
 
-In a fresh process the import makes some 300,000 objects (modules, classes, functions), all of
-which live as long as the process: the collector's passes over them while they are made take
-0.5 s of the import's 3 s of CPU (measured: `python -c "import build123d"` against the same
-with `gc.disable()` first), and every later full pass would walk them again. So the import
-runs with the collector off and what it made is then frozen out of later collections
-(`gc.freeze`), for good: a forked child (a batch's worker, a build's pictures) inherits them
-frozen and does not copy their pages either. And what build123d imports only for what the
-build never does is deferred (`DEFERRED`).
+In a fresh process the import makes some 300,000 objects (modules, classes, functions), all of which
+live as long as the process: the collector's passes over them while they are made take 0.5 s of the
+import's 3 s of CPU (measured: `python -c "import build123d"` against the same with `gc.disable()`
+first), and every later full pass would walk them again. So the import runs with the collector off,
+its cyclic garbage is collected in one pass (0.2 s; frozen, the tracebacks among it would keep the
+caller's frames and their locals alive for good), and what it made is then frozen out of later
+collections (`gc.freeze`), for good: a forked child (a batch's worker, a build's pictures) inherits
+them frozen and does not copy their pages either. And what build123d imports only for what the build
+never does is deferred (`DEFERRED`).
 """
 
 from __future__ import annotations
@@ -51,6 +52,10 @@ def import_cad() -> None:
     finally:
         for module in stand_ins:  # from now on an import of it is the real one
             del sys.modules[module]
+        # The import's cyclic garbage first (0.2 s): frozen, its tracebacks' frames would
+        # keep the caller's frames, and every local they later hold (the built parts and
+        # their manifold3d handles), alive for good.
+        gc.collect()
         gc.freeze()
         if enabled:
             gc.enable()

@@ -22,28 +22,22 @@ import pickle
 import signal
 import time
 import traceback
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager, suppress
+from collections.abc import Callable
+from contextlib import suppress
 from typing import Any
 
 PR_SET_PDEATHSIG = 1
 """prctl(2) option: the signal a Linux child gets when its parent dies."""
 
 
-@contextmanager
-def frozen_heap() -> Iterator[None]:
-    """The objects alive on entry are left out of garbage collection until the exit
-    (`gc.freeze`): the collector's full passes walk only what was made since (a build's
-    imports alone are some 300,000 objects), and a child forked meanwhile does not walk, and
-    so copy, the pages it shares with this process. Nested uses freeze more; only the
-    outermost unfreezes (cyclic garbage of frozen objects waits for it)."""
-    outer = gc.get_freeze_count() > 0
+def freeze_inherited() -> None:
+    """In a forked child, first thing: the objects it inherits are left out of its garbage
+    collection (`gc.freeze`, a splice of the collector's lists, not a walk), so its collector
+    does not walk, and so copy, the pages it shares with the build. Only the child freezes:
+    a freeze in the build itself would keep the objects alive at the fork (the built parts,
+    their manifold3d handles) out of its collections for good (cyclic garbage never freed,
+    and nanobind's leak report at exit)."""
     gc.freeze()
-    try:
-        yield
-    finally:
-        if not outer:
-            gc.unfreeze()
 
 
 def can_fork() -> bool:
@@ -84,6 +78,7 @@ def _sendable(exc: BaseException, text: str) -> BaseException:
 
 
 def _run_in_child(send, fn: Callable, args: tuple, parent_pid: int) -> None:
+    freeze_inherited()
     die_with_parent(parent_pid)
     try:
         t0 = time.perf_counter()
@@ -112,8 +107,7 @@ class Forked:
             self._child = ctx.Process(
                 target=_run_in_child, args=(send, fn, args, os.getpid()), daemon=True
             )
-            with frozen_heap():  # the child's collector then skips what it inherits
-                self._child.start()
+            self._child.start()
             send.close()
             return
         t0 = time.perf_counter()
@@ -161,6 +155,7 @@ class Forked:
 def _run_primed(
     send, recv, theirs, fn: Callable, args: tuple, prepare: Callable, parent_pid: int
 ) -> None:
+    freeze_inherited()
     die_with_parent(parent_pid)
     theirs.close()  # the parent's end: its closing is how the child learns it was dropped
     try:
@@ -208,8 +203,7 @@ class Primed(Forked):
                 args=(send, take, self._give, fn, args, prepare, os.getpid()),
                 daemon=True,
             )
-            with frozen_heap():  # see Forked
-                self._child.start()
+            self._child.start()
             send.close()
             take.close()
 

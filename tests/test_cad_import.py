@@ -20,7 +20,15 @@ import gc, sys
 from adapter.cad_import import import_cad
 collections = []
 gc.callbacks.append(lambda phase, info: phase == "stop" and collections.append(info))
-import_cad()
+import weakref
+class Held:
+    pass
+def caller():
+    held = Held()  # a local of the frame that imports, as a build's parts are later
+    import_cad()
+    return weakref.ref(held)
+held = caller()
+print(held() is None)
 print(gc.get_freeze_count(), gc.isenabled(), len(collections), "adapter.build" in sys.modules)
 print("sklearn" in sys.modules, "sklearn.cluster" in sys.modules, "scipy.stats" in sys.modules)
 import numpy as np
@@ -37,10 +45,12 @@ def test_a_fresh_import_is_made_without_collections_and_frozen():
     done = subprocess.run(
         [sys.executable, "-c", PROBE], cwd=ROOT, capture_output=True, text=True, check=True
     )
-    first, deferred, called = done.stdout.splitlines()
+    freed, first, deferred, called = done.stdout.splitlines()
+    assert freed == "True"  # the import's frozen garbage keeps no caller's frame alive
     frozen, enabled, collections, imported = first.split()
     assert int(frozen) > 100_000  # the CAD's modules, classes and functions
-    assert (enabled, collections, imported) == ("True", "0", "True")
+    # one pass, after the import, for its cyclic garbage; none while it ran
+    assert (enabled, collections, imported) == ("True", "1", "True")
     assert deferred == "False False False"  # scikit-learn and scipy.stats are not loaded
     assert called == "True [0, 1]"  # the stand-in calls the real DBSCAN, once needed
 

@@ -169,16 +169,24 @@ def test_a_primed_job_never_given_its_arguments_is_stopped():
     assert not _alive(job.pid)
 
 
-def test_a_frozen_heap_is_unfrozen_by_its_outermost_use_only():
-    """`frozen_heap`: a fork inside a build's frozen heap leaves it frozen (the build's
-    collections keep skipping its imports); the outermost exit unfreezes everything."""
+def test_a_fork_freezes_in_the_child_only_and_the_build_can_still_free_its_cycles():
+    """The child's collector skips what it inherits (its freeze count covers at least the
+    objects alive at the fork); the build's own freeze count is what it was, so a cycle made
+    before the fork is still collected here after it (a frozen build never freed its parts,
+    and nanobind reported their manifold3d handles as leaked at exit)."""
     import gc
+    import weakref
 
-    from adapter.forked import frozen_heap
+    class Node:
+        pass
 
-    with frozen_heap():
-        inner = gc.get_freeze_count()
-        assert inner > 0
-        assert Forked(_frozen).result() >= inner
-        assert gc.get_freeze_count() >= inner
-    assert gc.get_freeze_count() == 0
+    cycle = Node()
+    cycle.me = cycle
+    dead = weakref.ref(cycle)
+    before = gc.get_freeze_count()
+    alive_at_fork = len(gc.get_objects())
+    assert Forked(_frozen).result() >= 0.9 * alive_at_fork
+    assert gc.get_freeze_count() == before
+    del cycle
+    gc.collect()
+    assert dead() is None
