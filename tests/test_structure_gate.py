@@ -188,11 +188,13 @@ def test_an_arm_held_by_nothing_is_refused(built):
         _analyse(built, [away])
 
 
-def test_a_rig_too_large_for_the_budget_is_modelled_coarser(built):
+def test_a_rig_too_large_for_the_budget_is_modelled_coarser(built, as_built):
     result = _analyse(built, max_elements=3000)
     assert result.elements <= 3000 and result.pitch_mm > 3.0
     tilt, _ = tilt_and_stress_checks(result, advisory=False)
-    assert f"at {result.pitch_mm:g} mm" in tilt.detail
+    assert f"at {result.pitch_mm:g} mm" in tilt.detail and "reads low" in tilt.detail
+    at_pitch, _ = tilt_and_stress_checks(as_built, advisory=False)
+    assert as_built.pitch_mm == 3.0 and "reads low" not in at_pitch.detail
 
 
 def test_each_side_made_rigid_leaves_the_other_sides_own_tilt(built, as_built):

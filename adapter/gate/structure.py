@@ -15,6 +15,7 @@ from adapter.gate.poses import PoseReading
 from adapter.structure.model import (
     E_PLA_MPA,
     HANDLING_LOAD_N,
+    PITCH_MM,
     StructureResult,
     analyse,
 )
@@ -30,17 +31,16 @@ STRESS_BLOCKING = True
 is under 6 MPa (bench/RESULTS.md), with the limit at 10."""
 STRUCTURE_BLOCKING = False
 """Whether a failed `structure.mirror_tilt` rejects the build. Off, for the reason in
-`ADVISORY_REASON`: with the rails' boxes and the wall ribs the cradle side alone (arms rigid in
-the model) tilts the library phones' mirrors 0.019-0.038 deg, and the whole rig 0.05-0.10 deg
-under the 2 N handling load (bench/RESULTS.md); with the arm side's stiffening of branch
-armstiff on top, the Mi A2, the Mi A2 optimized and the Pixel 8 pass and the iPhones, the
-Pixel 7 and the S23 still tilt 0.050-0.057 deg (docs/structure.md). Under their own weight
-they stay under 0.01 deg and every phone passes the stress limit. Turn this on once both sides
-together pass on every phone."""
+`ADVISORY_REASON`: modelled honestly at the 3 mm pitch (no phone coarser, `MAX_ELEMENTS`), the
+whole rig tilts the library phones' mirrors 0.037-0.081 deg under its weight plus 2 N at each
+tip (Mi A2 0.038 / 0.037 passes; the iPhones, Pixels, S23 and Mi A2 optimized miss, most on the
+back mirror: docs/structure.md); at the coarser pitches the earlier cap forced they read
+0.036-0.057. Under their own weight alone they stay under 0.016 deg and every phone passes the
+stress limit. Turn this on once every library phone passes at `PITCH_MM`."""
 ADVISORY_REASON = (
-    "advisory until both sides are stiff enough on every phone: with the rails' boxes and wall "
-    "ribs the cradle side alone tilts 0.019-0.038 deg, the whole rig 0.05-0.10 deg under the "
-    "2 N tip load (under 0.01 deg under its own weight) (docs/structure.md)"
+    "advisory until every library phone passes at the 3 mm pitch: the whole rig tilts "
+    "0.037-0.081 deg under its weight plus the 2 N tip loads (under 0.016 deg under its own "
+    "weight) (docs/structure.md)"
 )
 """Why the tilt check does not block, shown in its detail while `STRUCTURE_BLOCKING` is off."""
 
@@ -81,6 +81,9 @@ def structure_checks(
     return tilt_and_stress_checks(result, advisory, stress_advisory), result
 
 
+COARSE_NOTE = " (coarser than the gate's pitch: the model converges from below, so it reads low)"
+"""Added to the model's description when a rig too large for `MAX_ELEMENTS` is modelled
+coarser than `PITCH_MM`."""
 ENERGY_SHOWN = 5
 """Regions named in the strain-energy breakdown of the tilt check's detail (the largest)."""
 
@@ -108,6 +111,7 @@ def tilt_and_stress_checks(
     model = (
         f"voxel FE, {result.elements} elements at {result.pitch_mm:g} mm, E = "
         f"{E_PLA_MPA / 1000:g} GPa, {result.mass_g:.0f} g with the glass"
+        + (COARSE_NOTE if result.pitch_mm > PITCH_MM else "")
     )
     tilt = Check(
         "structure.mirror_tilt",

@@ -45,11 +45,13 @@ HANDLING_LOAD_N = 2.0
 GRAVITY_M_S2 = 9.81
 PITCH_MM = 3.0
 """Largest voxel edge: at 3 mm the tilts are 15-21 % below the 1.5 mm figures (converging from
-below, bench/RESULTS.md) for under a third of the CPU time of 2 mm; the gate's budget of about
-3 s per phone allows no finer."""
-MAX_ELEMENTS = 12000
-"""Most elements the gate models (about 60,000 unknowns, a few CPU seconds): a larger rig is
-modelled at a coarser pitch (the pitch used is in the check's detail)."""
+below, bench/RESULTS.md) for under a third of the CPU time of 2 mm; the gate's budget allows no
+finer."""
+MAX_ELEMENTS = 20000
+"""Most elements the gate models (about 90,000 unknowns): every library phone fits at
+`PITCH_MM` (the largest, the Pixel 7, 17,900 elements; 4-8 s CPU with the SuperLU factor, most
+of it, docs/structure.md). A larger rig is modelled at a coarser pitch, which reads LOW (the
+model converges from below), so the pitch used is in the check's detail."""
 PITCH_STEP = 1.25
 """Factor by which the pitch grows until a large rig fits in `MAX_ELEMENTS`."""
 MIN_FILL = 0.02
