@@ -47,10 +47,10 @@ PITCH_MM = 3.0
 """Largest voxel edge: at 3 mm the tilts are 15-21 % below the 1.5 mm figures (converging from
 below, bench/RESULTS.md) for under a third of the CPU time of 2 mm; the gate's budget allows no
 finer."""
-MAX_ELEMENTS = 20000
-"""Most elements the gate models (about 90,000 unknowns): every library phone fits at
-`PITCH_MM` (the largest, the Pixel 7, 17,900 elements; 4-8 s CPU with the SuperLU factor, most
-of it, docs/structure.md). A larger rig is modelled at a coarser pitch, which reads LOW (the
+MAX_ELEMENTS = 24000
+"""Most elements the gate models (about 105,000 unknowns): every library phone fits at
+`PITCH_MM` (the largest, the S23, 19,400 elements; 4-11 s CPU, most of it the SuperLU factor,
+docs/structure.md). A larger rig is modelled at a coarser pitch, which reads LOW (the
 model converges from below), so the pitch used is in the check's detail."""
 PITCH_STEP = 1.25
 """Factor by which the pitch grows until a large rig fits in `MAX_ELEMENTS`."""
