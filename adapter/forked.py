@@ -95,12 +95,7 @@ class Forked:
     run time (in the child, or here) once `result()` has returned."""
 
     def __init__(self, fn: Callable, *args: Any, in_child: bool = True):
-        self._child = None
-        self._value: Any = None
-        self._error: BaseException | None = None
-        self._done = False
-        self.seconds = 0.0
-        self.in_child = in_child and can_fork()
+        self._not_started(in_child)
         if self.in_child:
             ctx = multiprocessing.get_context("fork")
             self._recv, send = ctx.Pipe(duplex=False)
@@ -117,6 +112,15 @@ class Forked:
             self._error = exc
         self.seconds = time.perf_counter() - t0
         self._done = True
+
+    def _not_started(self, in_child: bool) -> None:
+        """The state before the job starts: in a child where asked and the platform forks."""
+        self._child: Any = None
+        self._value: Any = None
+        self._error: BaseException | None = None
+        self._done = False
+        self.seconds = 0.0
+        self.in_child = in_child and can_fork()
 
     def cancel(self) -> None:
         """Stop the child if it still runs (the build failed before it needed the result)."""
@@ -186,12 +190,7 @@ class Primed(Forked):
     the platform does not fork or `in_child` is False, everything runs here, in `give`."""
 
     def __init__(self, fn: Callable, *args: Any, prepare: Callable, in_child: bool = True):
-        self._child = None
-        self._value: Any = None
-        self._error: BaseException | None = None
-        self._done = False
-        self.seconds = 0.0
-        self.in_child = in_child and can_fork()
+        self._not_started(in_child)
         self._job = (fn, args, prepare)
         self._give = None
         if self.in_child:
