@@ -238,10 +238,46 @@ taper keeps 40-50 % of a full-height rib's mass off for a few per cent of its ga
 model, Mi A2 and iPhone 13)."""
 
 
+ArmReach = tuple[tuple[float, float], tuple[float, float], float]
+"""(phone x range, phone y range, Z_K of the lowest reach): one prism of an arm's swept volume."""
+
+
+def arm_envelope(
+    arm: ArmDims, centre_mm: tuple[float, float, float], clearance_mm: float = RAIL_BOX_CLEARANCE_MM
+) -> list[ArmReach]:
+    """Where `arm` reaches over its whole slider travel, as boxes widened by `clearance_mm`
+    (phone x and y, mm) each with its lowest reach in Z_K (the slider at -travel, less the
+    clearance): its carriage, its body (the mirror's wedge, extruded over the rim) and its
+    hood. Each is a prism along X_K whose section lies, at every slider offset, above that
+    reach. The clamp's boss is left out: it stands on the carriage's side away from the web."""
+    pieces = [
+        (arm.carriage_half_x_mm, arm.carriage_y_mm, arm.z_carriage_mm[0]),
+        (arm.rim_half_mm, *_span(arm.profile_yz_mm)),
+    ]
+    if arm.hood is not None:
+        pieces.append((arm.hood.half_x_mm, *_span(arm.hood.profile_yz_mm)))
+    out = []
+    for half_x, (y0, y1), low in pieces:
+        xs = sorted(centre_mm[0] + arm.sign * x for x in (-half_x, half_x))
+        out.append(
+            (
+                (xs[0] - clearance_mm, xs[1] + clearance_mm),
+                (centre_mm[1] + y0 - clearance_mm, centre_mm[1] + y1 + clearance_mm),
+                low - arm.travel_mm - clearance_mm,
+            )
+        )
+    return out
+
+
+def _span(yz: tuple[tuple[float, float], ...]) -> tuple[tuple[float, float], float]:
+    """((min Y, max Y), min Z) of a (Y, Z) outline."""
+    return (min(y for y, _ in yz), max(y for y, _ in yz)), min(z for _, z in yz)
+
+
 @dataclass(frozen=True)
 class WallRib:
     """A rib standing on the datum side wall's top edge outside one plate (phone frame, mm):
-    the prism x in `x_mm` over the outline `yz_mm` (a convex polygon in (y, z))."""
+    the prism x in `x_mm` over the outline `yz_mm` (a simple polygon in (y, z))."""
 
     camera: CameraName
     x_mm: tuple[float, float]
@@ -265,37 +301,66 @@ def wall_rib(
     """The rib on the datum side wall's top edge outside `arm`'s plate: `wall_mm` thick inward
     from the bed face `bed_x_mm`, from the cradle's open end to its end wall's outer face
     `end_y_mm`, as high as the rail up to the end of the rail's box (a clearance short of the
-    carriage's wedge face, phone y), then tapering to `WALL_RIB_END_HEIGHT_MM` at the end wall,
-    or, where the arm's body overhangs the side wall, a step down to a clearance under the arm's
-    lowest reach from there on.
+    carriage's wedge face, phone y), then tapering to `WALL_RIB_END_HEIGHT_MM` at the end wall;
+    over every piece of the arm's swept volume that overhangs the side wall (`arm_envelope`:
+    the carriage, the body, the hood, a `RAIL_BOX_CLEARANCE_MM` round each) it keeps under
+    that piece's lowest reach at -travel, a clearance lower (down to the plate's face).
     The rail's box delivers the rail's moment about the phone's x to the datum wall over its
     own width only; the rib is a deep beam in the wall's plane that spreads it along the whole
     wall, which the phone holds. It lies on the bed as the cradle prints (its thickness is the
     print's height), outside the phone's width and beside the plate (off the screen), and
     behind the wedge face where it is tall (the bundles start at the camera, past it)."""
     s = arm.sign
-    top = centre_mm[2] + s * arm.rail_z_mm[1]
-    base = plate_face_z_mm - s * CUTTER_OVERLAP_MM
+    face = plate_face_z_mm
+    top = s * (centre_mm[2] + s * arm.rail_z_mm[1] - face)  # heights above the plate's face
     y_box = centre_mm[1] + arm.y_wedge_mm - RAIL_BOX_CLEARANCE_MM
     xs = sorted((bed_x_mm, bed_x_mm - np.sign(bed_x_mm) * wall_mm))
-    # past the wedge face the arm's body may overhang the side wall: the rib stays a clearance
-    # under its lowest reach (the slider at -travel) where it does
-    height = WALL_RIB_END_HEIGHT_MM
-    arm_x = (centre_mm[0] - arm.rim_half_mm, centre_mm[0] + arm.rim_half_mm)
-    if arm_x[0] < xs[1] and xs[0] < arm_x[1]:
-        lowest = centre_mm[2] + s * (arm.min_z_mm - arm.travel_mm - RAIL_BOX_CLEARANCE_MM)
-        height = min(height, s * (lowest - plate_face_z_mm))
-    end = plate_face_z_mm + s * max(height, 0.0)
-    outline = (
-        (open_end_y_mm, base),
-        (open_end_y_mm, top),
-        (y_box, top),
-        *(((y_box, end),) if height < WALL_RIB_END_HEIGHT_MM else ()),
-        (end_y_mm, end),
-        (end_y_mm, base),
-    )
+    caps = [
+        (y0, y1, s * (centre_mm[2] + s * low - face))
+        for (x0, x1), (y0, y1), low in arm_envelope(arm, centre_mm)
+        if x0 < xs[1] and xs[0] < x1
+    ]
+
+    def nominal(y: float) -> float:  # full height to the box's end, then the taper
+        if y <= y_box:
+            return top
+        return top + (WALL_RIB_END_HEIGHT_MM - top) * (y - y_box) / (end_y_mm - y_box)
+
+    def capped(y: float, side: float) -> float:  # just past y on `side` (-1 left, +1 right)
+        h = nominal(y)
+        for y0, y1, cap in caps:
+            if y0 < y + side * 1e-9 < y1:
+                h = min(h, cap)
+        return max(h, 0.0)
+
+    # breaks: the ends, the taper's start, each cap's ends and where the taper crosses a cap
+    breaks = {open_end_y_mm, end_y_mm, y_box}
+    for y0, y1, cap in caps:
+        breaks |= {y0, y1}
+        if WALL_RIB_END_HEIGHT_MM < cap < top:
+            breaks.add(y_box + (cap - top) / (WALL_RIB_END_HEIGHT_MM - top) * (end_y_mm - y_box))
+    ys = sorted(y for y in breaks if open_end_y_mm <= y <= end_y_mm)
+    heights = [(y, h) for y in ys for h in (capped(y, -1.0), capped(y, 1.0))]
+    heights = heights[1:-1]  # the outline starts and ends on the base
+    # never rising toward the end wall: no tooth past an arm's piece where the taper is higher
+    heights = [(y, min(h for _, h in heights[: i + 1])) for i, (y, _) in enumerate(heights)]
+    kept: list[tuple[float, float]] = []
+    for y, h in heights:  # no repeated point
+        if not kept or abs(kept[-1][0] - y) > 1e-9 or abs(kept[-1][1] - h) > 1e-9:
+            kept.append((y, h))
+    kept = [  # nor a point on the line through its neighbours (the taper crossing a cap's end)
+        q
+        for i, q in enumerate(kept)
+        if i in (0, len(kept) - 1) or not _collinear(kept[i - 1], q, kept[i + 1])
+    ]
+    base = -CUTTER_OVERLAP_MM
+    outline = ((open_end_y_mm, base), *kept, (end_y_mm, base))
     return WallRib(
         arm.camera,
         (float(xs[0]), float(xs[1])),
-        tuple((float(y), float(z)) for y, z in outline),
+        tuple((float(y), float(face + s * h)) for y, h in outline),
     )
+
+
+def _collinear(a: tuple[float, float], b: tuple[float, float], c: tuple[float, float]) -> bool:
+    return abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])) < 1e-9
