@@ -245,8 +245,9 @@ def test_each_plate_has_a_wall_rib_on_the_bed_face_beside_the_phone(sized):
         assert max(tall) <= centre[1] + arm.y_wedge_mm - RAIL_BOX_CLEARANCE_MM + 1e-9
         at_end = [s * (z - face) for y, z in rib.yz_mm if y == pytest.approx(c.outer_y_max_mm)]
         # past the wedge face the rib clears the arm's body at its lowest where that overhangs
-        x = d.cameras[n].centre_mm[0]
-        over = x - arm.rim_half_mm < rib.x_mm[1] and rib.x_mm[0] < x + arm.rim_half_mm
+        # (or comes within a clearance of) the rib
+        x, reach = d.cameras[n].centre_mm[0], arm.rim_half_mm + RAIL_BOX_CLEARANCE_MM
+        over = x - reach < rib.x_mm[1] and rib.x_mm[0] < x + reach
         lowest = s * (centre[2] + s * (arm.min_z_mm - arm.travel_mm) - face)
         past = [s * (z - face) for y, z in rib.yz_mm if y > max(tall) + 1e-9]
         if over:
