@@ -15,7 +15,6 @@ script, a rebuild from scratch). Keep at least one `run_cli` test per command.
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 from dataclasses import dataclass
@@ -23,6 +22,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+
+from tests.slicer import SLICER
 
 ROOT = Path(__file__).resolve().parents[1]
 MI_A2 = ROOT / "phones" / "mi_a2.yaml"
@@ -211,9 +212,6 @@ def random_phone_search(tmp_path_factory):
         return results[seed]
 
     return search
-
-
-SLICER = shutil.which("prusa-slicer")
 
 
 @dataclass(frozen=True)

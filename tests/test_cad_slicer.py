@@ -4,14 +4,13 @@ reads too."""
 
 from __future__ import annotations
 
-import shutil
 import subprocess
 
 import pytest
 
 from adapter.cad.assembly import PRINTED_PARTS
+from tests.slicer import SLICER
 
-SLICER = shutil.which("prusa-slicer")
 pytestmark = [
     pytest.mark.cad,
     pytest.mark.slicer,

@@ -24,8 +24,8 @@ from adapter.design import resolve
 from adapter.errors import ProfileError
 from adapter.gate.mirror_mount import capture, insertion
 from adapter.profile import load_profile
+from tests.slicer import SLICER
 
-SLICER = shutil.which("prusa-slicer")
 PROBE_MM = 0.05
 PIECES = ("cradle_end", "pocket", "rail", "slider")
 

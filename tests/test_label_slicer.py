@@ -4,27 +4,19 @@ area inside the label's box matches the glyphs' area and each glyph is its own g
 
 from __future__ import annotations
 
-import shutil
-import subprocess
-
 import manifold3d
 import numpy as np
 import pytest
 import trimesh
 from scipy import ndimage
-from test_scale_slicer import _extrusions
 
 from adapter.cad.export import transformed, write_stl
 from adapter.cad.label import label_texts
 from adapter.cad.validity import to_manifold
 from adapter.sizing.label import BOLD_STROKE_PER_EM, LABEL_DEPTH_MM
+from tests.slicer import NEEDS_SLICER, extrusions, slice_at_layers
 
-SLICER = shutil.which("prusa-slicer")
-pytestmark = [
-    pytest.mark.cad,
-    pytest.mark.slicer,
-    pytest.mark.skipif(SLICER is None, reason="prusa-slicer is not installed"),
-]
+pytestmark = [pytest.mark.cad, pytest.mark.slicer, NEEDS_SLICER]
 LAYER_MM = 0.2
 PIXEL_MM = 0.1
 LINE_HALF_PIXELS = 2
@@ -61,16 +53,9 @@ def test_the_labels_glyphs_are_open_in_the_gcode(mi_a2, tmp_path):
     printed = transformed(piece, to_print)
     stl, gcode = tmp_path / "label.stl", tmp_path / "label.gcode"
     write_stl(printed, stl)
-    done = subprocess.run(
-        [SLICER, "--export-gcode", str(stl), "--layer-height", str(LAYER_MM)]
-        + ["--first-layer-height", str(LAYER_MM), "--skirts", "0", "--output", str(gcode)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
-    )
+    done = slice_at_layers(stl, gcode, LAYER_MM)
     assert done.returncode == 0, done.stdout + done.stderr
-    moves = _extrusions(gcode.read_text(errors="replace"))
+    moves = extrusions(gcode.read_text(errors="replace"))
     # the slicer centres the piece: find the shift from its first layer's footprint
     first = np.array([p for z, a, b in moves if z < 1.5 * LAYER_MM for p in (a, b)])
     shift = (first.min(0) + first.max(0)) / 2 - (printed.bounds[0][:2] + printed.bounds[1][:2]) / 2

@@ -4,7 +4,6 @@ them: no support anywhere, a brim round the cradle only, 0.2 mm layers, four per
 from __future__ import annotations
 
 import re
-import shutil
 import xml.etree.ElementTree as ET
 import zipfile
 
@@ -14,8 +13,8 @@ import pytest
 from adapter.cad.assembly import PRINTED_PARTS
 from adapter.cad.export import read_3mf_objects
 from adapter.cad.print_settings import BRIM_MM, ELEPHANT_FOOT_MM, PERIMETERS
+from tests.slicer import SLICER
 
-SLICER = shutil.which("prusa-slicer")
 pytestmark = [pytest.mark.cad, pytest.mark.slicer]
 
 

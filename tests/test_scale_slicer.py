@@ -4,53 +4,18 @@ layers, one per pitch, the majors on both sides of the stop groove."""
 
 from __future__ import annotations
 
-import re
-import shutil
-import subprocess
-
 import numpy as np
 import pytest
 
 from adapter.cad.coupon import coupon_meshes
 from adapter.cad.export import tessellate, write_stl
+from tests.slicer import NEEDS_SLICER, extrusions, slice_at_layers
 
-SLICER = shutil.which("prusa-slicer")
-pytestmark = [
-    pytest.mark.cad,
-    pytest.mark.slicer,
-    pytest.mark.skipif(SLICER is None, reason="prusa-slicer is not installed"),
-]
+pytestmark = [pytest.mark.cad, pytest.mark.slicer, NEEDS_SLICER]
 LAYER_MM = 0.2
 BIN_MM = 0.1
 EDGE_MARGIN_MM = 0.3
 """The strips are read this far from the groove's edge: clear of the perimeter round it."""
-
-
-def _extrusions(gcode: str) -> list[tuple[float, np.ndarray, np.ndarray]]:
-    """(z, start xy, end xy) of every extruding G1 move (absolute or relative E)."""
-    out, x, y, z, e, relative = [], 0.0, 0.0, 0.0, 0.0, False
-    for line in gcode.splitlines():
-        line = line.split(";", 1)[0].strip()
-        if line.startswith("M83"):
-            relative = True
-        elif line.startswith("M82"):
-            relative = False
-        elif line.startswith("G92"):
-            m = re.search(r"E(-?[\d.]+)", line)
-            if m:
-                e = float(m.group(1))
-        elif line.startswith(("G1 ", "G0 ")):
-            words = dict((w[0], float(w[1:])) for w in line.split()[1:] if w[0] in "XYZE")
-            nx, ny, nz = words.get("X", x), words.get("Y", y), words.get("Z", z)
-            extruded = False
-            if "E" in words:
-                de = words["E"] if relative else words["E"] - e
-                e = e + de if relative else words["E"]
-                extruded = de > 0
-            if extruded and (nx, ny) != (x, y):
-                out.append((nz, np.array([x, y]), np.array([nx, ny])))
-            x, y, z = nx, ny, nz
-    return out
 
 
 def _gaps(xs: np.ndarray, lo: float, hi: float) -> list[float]:
@@ -74,27 +39,9 @@ def test_scale_lines_are_separate_extrusions_in_the_gcode(tmp_path, mi_a2):
     stl = tmp_path / "rail.stl"
     write_stl(mesh, stl)
     gcode = tmp_path / "rail.gcode"
-    done = subprocess.run(
-        [
-            SLICER,
-            "--export-gcode",
-            str(stl),
-            "--layer-height",
-            str(LAYER_MM),
-            "--first-layer-height",
-            str(LAYER_MM),
-            "--skirts",
-            "0",
-            "--output",
-            str(gcode),
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
-        check=False,
-    )
+    done = slice_at_layers(stl, gcode, LAYER_MM)
     assert done.returncode == 0, done.stdout + done.stderr
-    moves = _extrusions(gcode.read_text(errors="replace"))
+    moves = extrusions(gcode.read_text(errors="replace"))
     top = max(z for z, _, _ in moves)
     assert top == pytest.approx(mesh.bounds[1][2], abs=LAYER_MM)
     # the layers inside the lines' depth, below the top by less than it
