@@ -24,6 +24,7 @@ from adapter.design import resolve
 from adapter.errors import ProfileError
 from adapter.gate.mirror_mount import capture, insertion
 from adapter.profile import load_profile
+from adapter.sizing import coupon as coupon_sizes
 from tests.slicer import SLICER
 
 PROBE_MM = 0.05
@@ -106,8 +107,8 @@ def test_cradle_end_holds_the_whole_phone_seat_without_its_rails(pieces):
     for dome in domes:  # just inside each dome's apex
         x, y, z = dome.apex_mm
         assert _inside(mesh, (x, y, z - dome.sign * 2 * PROBE_MM)), dome
-    assert coupon.cradle_end_y_mm(built.dims) < coupon.seat_low_y_mm(built.dims)
-    z0, z1 = coupon.cradle_end_z_mm(built.dims)
+    assert coupon_sizes.cradle_end_y_mm(built.dims) < coupon_sizes.seat_low_y_mm(built.dims)
+    z0, z1 = coupon_sizes.cradle_end_z_mm(built.dims)
     eps = 1e-9  # the tessellation's round-off
     assert z0 - eps <= mesh.bounds[0][2] and mesh.bounds[1][2] <= z1 + eps
     assert z1 + 5 < built.cradle.bounding_box().max.Z  # the full cradle's rails stand out
@@ -127,7 +128,7 @@ def test_cradle_end_has_the_cradles_inner_size_and_wall(pieces):
     mesh = got["cradle_end"][1]
     # on the straight stretch just past the corners (clear of the side keep-outs further down)
     y = c.inner_y_max_mm - c.inner_radius_mm - 1.0
-    assert coupon.cradle_end_y_mm(built.dims) < y
+    assert coupon_sizes.cradle_end_y_mm(built.dims) < y
     for s in (-1, 1):
         assert _outside(mesh, (s * (c.inner_half_x_mm - PROBE_MM), y, 0.0))
         assert _inside(mesh, (s * (c.inner_half_x_mm + PROBE_MM), y, 0.0))
@@ -147,7 +148,7 @@ def test_cradle_end_has_the_cradles_inner_size_and_wall(pieces):
         assert _inside(mesh, (x, c.inner_y_max_mm + c.wall_mm / 2, 0.0)), x
     w = max(c.windows.values(), key=lambda b: b.lo[1])
     centre = [(a + b) / 2 for a, b in zip(w.lo, w.hi, strict=True)]
-    assert w.lo[1] > coupon.cradle_end_y_mm(built.dims)
+    assert w.lo[1] > coupon_sizes.cradle_end_y_mm(built.dims)
     assert _outside(mesh, centre)
 
 
@@ -199,7 +200,7 @@ def test_rail_and_slider_have_the_slider_fit(pieces, design):
             phone(0.0, yc, zz)[2]
             for zz in (
                 d.z_carriage_mm[0] - d.travel_mm,
-                d.z_carriage_mm[0] + coupon.short_carriage_mm(d) + d.travel_mm,
+                d.z_carriage_mm[0] + coupon_sizes.short_carriage_mm(d) + d.travel_mm,
             )
         ]
     )
@@ -296,7 +297,7 @@ def test_the_cradle_end_genus_of_the_whole_cradle_is_the_cradles(path):
 
     dims = resolve_dims(resolve(load_profile(path)))
     socket = dims.cradle.tripod.genus
-    assert coupon.cradle_end_genus(dims, -dims.cradle.length_mm) + socket == dims.cradle.genus
+    assert coupon_sizes.cradle_end_genus(dims, -dims.cradle.length_mm) + socket == dims.cradle.genus
     # a slice short of the far window or a keep-out cut holds fewer openings than the whole
     c = dims.cradle
     top_window = max(c.windows.values(), key=lambda b: b.lo[1])
@@ -304,7 +305,7 @@ def test_the_cradle_end_genus_of_the_whole_cradle_is_the_cradles(path):
         top_window.lo[1] - coupon.WINDOW_BELOW_MM_FACTOR * c.wall_mm,
         c.inner_y_max_mm - c.inner_radius_mm - coupon.STRAIGHT_SIDE_MM,
     )
-    assert coupon.cradle_end_genus(dims, short) < dims.cradle.genus
+    assert coupon_sizes.cradle_end_genus(dims, short) < dims.cradle.genus
 
 
 @pytest.mark.parametrize("path", PHONES, ids=lambda p: p.stem)

@@ -100,11 +100,12 @@ def test_the_coupon_of_a_hooded_arm_is_the_mount_alone(hooded, tmp_path):
     """The hood's tip over the rim would bridge the glass's slot in the pocket piece (one more
     hole than the mount's designed genus): the coupon leaves the hood out."""
     from adapter.cad import coupon
+    from adapter.sizing.coupon import pocket_genus
 
     built, _ = hooded
     report = coupon.write_coupon(built, tmp_path / "coupon")
     d = built.arms[f"arm_{coupon.COUPON_CAMERA}"].dims
-    assert report["pieces"]["pocket"]["genus"] == coupon.pocket_genus(d)
+    assert report["pieces"]["pocket"]["genus"] == pocket_genus(d)
 
 
 def test_the_report_says_matte_black_and_locked_exposure_and_why(mi_a2_outputs):

@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 import trimesh
 
-from adapter.cad.coupon import short_carriage_mm
 from adapter.cad.validity import to_manifold
 from adapter.gate.slider import _box, _clamp_frame, shoe_check, shoe_findings
+from adapter.sizing.coupon import short_carriage_mm
 from adapter.sizing.slider import SHOE_ROOT_MARGIN_MM, shoe_strain
 
 pytestmark = pytest.mark.cad
