@@ -86,6 +86,19 @@ def test_analysis_never_imports_the_cad_or_adapter():
     assert not offenders
 
 
+def test_the_export_verifier_imports_nothing_from_the_tool():
+    """bench/verify_*.py check the exported files independently of the tool's code."""
+    offenders = []
+    paths = sorted((ROOT / "bench").glob("verify_*.py"))
+    assert len(paths) >= 3, "the verifier's modules moved"
+    for path in paths:
+        for n, line in enumerate(path.read_text().splitlines(), 1):
+            words = line.strip().split()
+            if words[:1] in (["import"], ["from"]) and words[1].split(".")[0] == "adapter":
+                offenders.append(f"{path.name}:{n}: {line.strip()}")
+    assert not offenders
+
+
 CAD_IMPORT = re.compile(
     r"^\s*(from|import)\s+(build123d|OCP|adapter\.(cad|build|gate|sweep))\b", re.M
 )
