@@ -21,6 +21,8 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import connected_components
 
+from adapter.structure import frontal
+
 CORNERS = np.array(
     [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
 )
@@ -204,23 +206,44 @@ def solve(
     loads: np.ndarray,
     fixed_nodes: np.ndarray | None = None,
     fixed_dofs: np.ndarray | None = None,
+    nodes_mm: np.ndarray | None = None,
 ) -> np.ndarray:
     """Displacements (3 n, cases) for loads (3 n, cases) with every dof of `fixed_nodes` and
-    each of `fixed_dofs` (3 * node + component) held at zero: one sparse LU (SuperLU in its
-    symmetric mode: the matrix is symmetric positive definite, so no pivoting is needed) and a
-    solve per case. Raises ValueError if the free
-    part is singular (a piece held by nothing)."""
-    n = k.shape[0]
+    each of `fixed_dofs` (3 * node + component) held at zero. With the nodes' coordinates
+    `nodes_mm` (n, 3) on a rectilinear grid, a sparse Cholesky factor in nested-dissection
+    order (`adapter.structure.frontal`, about a third of SuperLU's time); without them one
+    sparse LU (`solve_superlu`, the reference). Raises ValueError if the free part is singular
+    (a piece held by nothing)."""
+    free = _free_dofs(k.shape[0], fixed_nodes, fixed_dofs)
+    kff = k[free][:, free]
+    rhs = np.ascontiguousarray(loads[free])
+    if nodes_mm is None:
+        x = _superlu(kff.tocsc()).solve(rhs)
+    else:
+        x = frontal_factor(kff, free, nodes_mm).solve(rhs)
+    u = np.zeros((k.shape[0], loads.shape[1]))
+    u[free] = x
+    if not np.all(np.isfinite(u)):
+        raise ValueError("stiffness matrix is singular: the solve gave non-finite values")
+    return u
+
+
+def _free_dofs(n: int, fixed_nodes: np.ndarray | None, fixed_dofs: np.ndarray | None) -> np.ndarray:
+    """The dofs (of `n`) held by neither `fixed_nodes` (all three) nor `fixed_dofs`."""
     fixed = np.zeros(n, bool)
     if fixed_nodes is not None:
         nodes = np.asarray(fixed_nodes, dtype=np.int64)
         fixed[(3 * nodes[:, None] + np.arange(3)).ravel()] = True
     if fixed_dofs is not None:
         fixed[np.asarray(fixed_dofs, dtype=np.int64)] = True
-    free = np.flatnonzero(~fixed)
-    kff = k[free][:, free].tocsc()
+    return np.flatnonzero(~fixed)
+
+
+def _superlu(kff: sp.csc_matrix) -> spla.SuperLU:
+    """SuperLU in its symmetric mode (the matrix is symmetric positive definite, so no
+    pivoting is needed), minimum-degree ordering. Raises ValueError if it is singular."""
     try:
-        lu = spla.splu(
+        return spla.splu(
             kff,
             permc_spec="MMD_AT_PLUS_A",
             diag_pivot_thresh=0.0,
@@ -228,11 +251,28 @@ def solve(
         )
     except RuntimeError as exc:
         raise ValueError(f"stiffness matrix is singular: {exc}") from exc
-    u = np.zeros((n, loads.shape[1]))
-    u[free] = lu.solve(np.ascontiguousarray(loads[free]))
-    if not np.all(np.isfinite(u)):
-        raise ValueError("stiffness matrix is singular: the solve gave non-finite values")
-    return u
+
+
+def frontal_factor(
+    kff: sp.spmatrix, free: np.ndarray, nodes_mm: np.ndarray
+) -> frontal.FrontalCholesky:
+    """The Cholesky factor of the free part `kff` of the stiffness (rows and columns the dofs
+    `free`, 3 * node + component) in the nested-dissection order of the nodes `nodes_mm`
+    (exactly equal coordinates along a grid plane, as `Grid` gives them): a node's free dofs
+    stay together. Raises ValueError if `kff` is not positive definite."""
+    node = np.asarray(free) // 3
+    used, node_of = np.unique(node, return_inverse=True)
+    tree = frontal.dissect(np.asarray(nodes_mm, float)[used])
+    by_node = np.argsort(node_of, kind="stable")
+    first = np.searchsorted(node_of[by_node], np.arange(len(used) + 1))
+    # the free dofs of each front's nodes, node by node
+    counts = first[1:] - first[:-1]
+    groups = []
+    for g in tree.groups:
+        starts = first[g]
+        take = np.repeat(starts - np.cumsum(counts[g]) + counts[g], counts[g])
+        groups.append(by_node[take + np.arange(counts[g].sum())])
+    return frontal.FrontalCholesky(kff, groups, tree.parent)
 
 
 def von_mises_mpa(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np.ndarray:

@@ -356,7 +356,7 @@ def analyse(
     # nodes of dropped pieces carry no stiffness: hold them so the system stays regular
     fixed = held_axes.copy()
     fixed[~keep] = True
-    u = fem.solve(k, loads, fixed_dofs=np.flatnonzero(fixed.ravel()))
+    u = fem.solve(k, loads, fixed_dofs=np.flatnonzero(fixed.ravel()), nodes_mm=nodes)
 
     mirrors = {}
     for cam in CAMERA_NAMES:

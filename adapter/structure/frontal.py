@@ -1,0 +1,220 @@
+"""A sparse Cholesky factor for the voxel model's stiffness matrix: nested dissection on the
+grid's node coordinates, then a multifrontal factor whose fronts are dense LAPACK blocks.
+
+Why: SuperLU (scipy's only sparse direct solver) factors a symmetric positive definite matrix
+as a general LU, twice the work and the memory of a Cholesky factor, with level-2 BLAS kernels;
+its best ordering (minimum degree) knows nothing of the grid. On a voxel grid a plane of nodes
+normal to an axis is an exact separator (an element spans two adjacent grid planes, so nodes on
+either side of a plane share no element): cutting recursively along the plane with the fewest
+nodes gives the nested-dissection order, near-optimal for 3D grids, and its separators are the
+dense fronts of a multifrontal factor, so the work is level-3 BLAS (potrf, trsm, syrk) on a few
+hundred blocks. Pure numpy/scipy.
+
+Frames and units: none (indices and matrix entries as given). Each front is a node set of the
+dissection tree: its own unknowns (the pivots, contiguous in the order) and the later unknowns
+its columns reach (the update rows, all in its ancestors' separators).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.linalg.blas import dsyrk, dtrsm
+from scipy.linalg.lapack import dpotrf
+
+LEAF_NODES = 64
+"""A node set this small is not cut further (its front is dense: 192 unknowns at most, where a
+cut would save less work than the Python overhead of two more fronts)."""
+MIN_SIDE_SHARE = 0.2
+"""A cut plane leaves at least this share of the nodes on each side: the plane with the fewest
+nodes among those is taken (a lopsided cut saves little work, a large separator costs its cube)."""
+
+
+SLICE_COST_ENTRIES = 400
+"""A slice add's fixed cost in entries of a flat gather-add-scatter (about 2 us against 5 ns):
+blocks of consecutive rows are added slice by slice where that is cheaper."""
+
+
+@dataclass(frozen=True)
+class Dissection:
+    """Nested-dissection tree over nodes: `groups[f]` the node ids of front f (a separator, or a
+    leaf), in postorder (children before parents); `parent[f]` its parent front, -1 at a root."""
+
+    groups: list[np.ndarray]
+    parent: np.ndarray
+
+
+def dissect(points: np.ndarray, leaf_nodes: int = LEAF_NODES) -> Dissection:
+    """Nested dissection of nodes at `points` (n, 3) on a rectilinear grid (coordinates equal
+    along a grid plane: round them before). Each cut is a plane of equal coordinate along one
+    axis, chosen by `_cut`. Raises nothing; points on no grid give a valid but poor tree."""
+    groups: list[np.ndarray] = []
+    parent: list[int] = []
+
+    def visit(idx: np.ndarray) -> int:
+        cut = _cut(points[idx]) if len(idx) > leaf_nodes else None
+        kids = []
+        if cut is not None:
+            axis, value = cut
+            c = points[idx, axis]
+            kids = [visit(idx[c < value]), visit(idx[c > value])]
+            idx = idx[c == value]
+        groups.append(idx)
+        parent.append(-1)
+        for k in kids:
+            parent[k] = len(groups) - 1
+        return len(groups) - 1
+
+    visit(np.arange(len(points)))
+    return Dissection(groups, np.array(parent))
+
+
+def _cut(pts: np.ndarray) -> tuple[int, float] | None:
+    """(axis, coordinate) of the plane with the fewest of `pts` among those leaving at least
+    `MIN_SIDE_SHARE` of them on either side; None if no plane does."""
+    best: tuple[int, int, float] | None = None
+    least = MIN_SIDE_SHARE * len(pts)
+    for axis in range(3):
+        values, count = np.unique(pts[:, axis], return_counts=True)
+        below = np.cumsum(count) - count
+        above = len(pts) - below - count
+        ok = (below >= least) & (above >= least)
+        if not ok.any():
+            continue
+        i = int(np.argmin(np.where(ok, count, len(pts) + 1)))
+        if best is None or count[i] < best[0]:
+            best = (int(count[i]), axis, float(values[i]))
+    return None if best is None else (best[1], best[2])
+
+
+@dataclass
+class _Front:
+    start: int  # its pivots are start:stop of the order
+    stop: int
+    update: np.ndarray  # the later unknowns its columns reach, sorted
+    entries: np.ndarray  # the matrix's lower entries in its columns: flat positions (F order)
+    values: np.ndarray
+    child_rows: list[tuple[int, np.ndarray]]  # (child, where the child's update rows land)
+    l11: np.ndarray | None = None
+    l21: np.ndarray | None = None
+
+
+def _runs(rows: np.ndarray) -> np.ndarray:
+    """(r, 3) the runs of consecutive values of sorted `rows`: start in `rows`, stop, and the
+    first value."""
+    cut = np.flatnonzero(np.diff(rows) != 1) + 1
+    lo = np.concatenate([[0], cut])
+    hi = np.concatenate([cut, [len(rows)]])
+    return np.stack([lo, hi, rows[lo]], axis=1)
+
+
+def _extend_add(full: np.ndarray, update: np.ndarray, rows: np.ndarray) -> None:
+    """full[rows, rows] += update, the lower triangle (and the diagonal blocks) at least: by
+    blocks of consecutive rows where they are few (a slice add runs at memory speed), else one
+    flat gather-add-scatter (a 2D `np.ix_` index is 4-5 times slower than either)."""
+    runs = _runs(rows)
+    if len(runs) * (len(runs) + 1) // 2 * SLICE_COST_ENTRIES < len(rows) ** 2 // 2:
+        for i, (i0, i1, ti) in enumerate(runs):
+            for j0, j1, tj in runs[: i + 1]:
+                full[ti : ti + i1 - i0, tj : tj + j1 - j0] += update[i0:i1, j0:j1]
+        return
+    flat = full.ravel(order="F")  # a view: entry (i, j) at i + j * size
+    flat[(rows[:, None] + rows * len(full)).ravel(order="F")] += update.ravel(order="F")
+
+
+class FrontalCholesky:
+    """The Cholesky factor P' A P = L L' of a symmetric positive definite sparse matrix `a`
+    (its lower triangle is read), with the unknowns ordered front by front: `dof_groups[f]` the
+    unknowns of front f of the tree `parent` (postorder). Raises ValueError if `a` is not
+    positive definite (a piece held by nothing) or if the tree is not an elimination tree of
+    `a` (a front's columns reach an unknown that is in no ancestor)."""
+
+    def __init__(self, a: sp.spmatrix, dof_groups: list[np.ndarray], parent: np.ndarray):
+        self.perm = np.concatenate(dof_groups).astype(np.int64)
+        n = len(self.perm)
+        if a.shape != (n, n):
+            raise ValueError(f"matrix {a.shape} for {n} ordered unknowns")
+        lower = sp.tril(sp.csc_matrix(a)[self.perm][:, self.perm]).tocsc()
+        lower.sort_indices()
+        self.fronts = self._symbolic(lower, [len(g) for g in dof_groups], parent)
+        self._factor()
+
+    @staticmethod
+    def _symbolic(lower: sp.csc_matrix, sizes: list[int], parent: np.ndarray) -> list[_Front]:
+        """Each front's update rows (its columns' rows and its children's update rows, past its
+        pivots) and where the matrix's entries and the children's updates land in it."""
+        stops = np.cumsum(sizes)
+        kids: list[list[int]] = [[] for _ in sizes]
+        for f, p in enumerate(parent):
+            if p >= 0:
+                kids[p].append(f)
+        fronts: list[_Front] = []
+        for f, stop in enumerate(stops):
+            start = int(stop - sizes[f])
+            lo, hi = lower.indptr[start], lower.indptr[stop]
+            rows = lower.indices[lo:hi]
+            cols = np.repeat(np.arange(sizes[f]), np.diff(lower.indptr[start : stop + 1]))
+            reach = [rows[rows >= stop]] + [fronts[c].update for c in kids[f]]
+            for c in kids[f]:
+                if len(fronts[c].update) and fronts[c].update[0] < start:
+                    raise ValueError("the dissection tree is not an elimination tree of the matrix")
+            update = np.unique(np.concatenate(reach))
+            update = update[update >= stop]
+            index = np.concatenate([np.arange(start, stop), update])
+            size = len(index)
+            where = [(c, np.searchsorted(index, fronts[c].update)) for c in kids[f]]
+            entries = np.searchsorted(index, rows) + cols * size
+            fronts.append(
+                _Front(start, int(stop), update, entries, lower.data[lo:hi].copy(), where)
+            )
+        return fronts
+
+    def _factor(self) -> None:
+        """Each front in turn: assemble its columns and its children's updates, factor its
+        pivot block, pass the Schur complement of its update rows up."""
+        pending: dict[int, np.ndarray] = {}
+        for f, fr in enumerate(self.fronts):
+            m = fr.stop - fr.start
+            size = m + len(fr.update)
+            full = np.zeros((size, size), order="F")
+            flat = full.ravel(order="F")  # a view: F order, entry (i, j) at i + j * size
+            flat[fr.entries] = fr.values
+            for c, rows in fr.child_rows:
+                _extend_add(full, pending.pop(c), rows)
+            l11, info = dpotrf(full[:m, :m], lower=1, clean=1, overwrite_a=1)
+            if info != 0:
+                raise ValueError(
+                    f"stiffness matrix is not positive definite (pivot {fr.start + info})"
+                )
+            fr.l11 = l11
+            if size > m:
+                fr.l21 = dtrsm(1.0, l11, full[m:, :m], side=1, lower=1, trans_a=1)
+                pending[f] = dsyrk(-1.0, fr.l21, beta=1.0, c=full[m:, m:], lower=1, overwrite_c=1)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """x with A x = b for b (n,) or (n, cases): a forward and a backward sweep."""
+        x = np.asarray(b, float)[self.perm].reshape(len(self.perm), -1).copy(order="F")
+        for fr in self.fronts:
+            y = dtrsm(1.0, fr.l11, x[fr.start : fr.stop], lower=1)
+            x[fr.start : fr.stop] = y
+            if fr.l21 is not None:
+                x[fr.update] -= fr.l21 @ y
+        for fr in reversed(self.fronts):
+            rhs = x[fr.start : fr.stop]
+            if fr.l21 is not None:
+                rhs = rhs - fr.l21.T @ x[fr.update]
+            x[fr.start : fr.stop] = dtrsm(1.0, fr.l11, rhs, lower=1, trans_a=1)
+        out = np.empty_like(x)
+        out[self.perm] = x
+        return out.reshape(np.shape(b))
+
+    @property
+    def nnz(self) -> int:
+        """Entries of L (the pivot blocks' lower triangles and the update blocks)."""
+        return sum(
+            (fr.stop - fr.start) * (fr.stop - fr.start + 1) // 2
+            + (fr.stop - fr.start) * len(fr.update)
+            for fr in self.fronts
+        )
