@@ -13,8 +13,12 @@ Node order of an element: corners (0,0,0) (1,0,0) (1,1,0) (0,1,0) (0,0,1) (1,0,1
 
 from __future__ import annotations
 
+import contextlib
+import functools
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import ParamSpec, TypeVar
 
 import numpy as np
 import scipy.sparse as sp
@@ -27,6 +31,39 @@ CORNERS = np.array(
     [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
 )
 _GAUSS = np.array([-1.0, 1.0]) / np.sqrt(3.0)
+_P = ParamSpec("_P")
+_R = TypeVar("_R")
+
+
+@contextlib.contextmanager
+def _small_pages() -> Iterator[None]:
+    """numpy's transparent-huge-page advice off for the block, restored after. numpy advises
+    huge pages for every array over 4 MB; where the kernel must compact memory to give one
+    (a busy machine), each first touch stalls: the model's fresh arrays (the factor, its
+    update matrices, the element data) then cost 0.3-1.7 s of system time on top of 0.5 s
+    (the Mi A2, docs/structure.md). The switch is numpy's private `_set_madvise_hugepage`;
+    without it (another numpy) nothing changes."""
+    switch = getattr(getattr(np, "_core", None), "multiarray", None)
+    switch = getattr(switch, "_set_madvise_hugepage", None)
+    if switch is None:
+        yield
+        return
+    before = switch(False)
+    try:
+        yield
+    finally:
+        switch(before)
+
+
+def small_pages(fn: Callable[_P, _R]) -> Callable[_P, _R]:
+    """`fn` run inside `_small_pages`."""
+
+    @functools.wraps(fn)
+    def run(*args: _P.args, **kwargs: _P.kwargs) -> _R:
+        with _small_pages():
+            return fn(*args, **kwargs)
+
+    return run
 
 
 def elasticity_matrix(e_mpa: float, nu: float) -> np.ndarray:
@@ -155,6 +192,7 @@ def _dofs(mesh: VoxelMesh) -> np.ndarray:
     return (3 * mesh.elements[:, :, None] + np.arange(3)).reshape(-1, 24)
 
 
+@small_pages
 def stiffness(mesh: VoxelMesh, e_mpa: float, nu: float) -> sp.csr_matrix:
     """Global stiffness (3 n x 3 n, N/mm), assembled by node pairs: each element adds a 3x3
     block to each of its 64 (node, node) pairs, the blocks of a pair are summed (in element
@@ -201,6 +239,7 @@ def rigid_body_modes(nodes_mm: np.ndarray) -> np.ndarray:
     return b.reshape(3 * n, 6)
 
 
+@small_pages
 def solve(
     k: sp.csr_matrix,
     loads: np.ndarray,
@@ -275,6 +314,7 @@ def frontal_factor(
     return frontal.FrontalCholesky(kff, groups, tree.parent)
 
 
+@small_pages
 def von_mises_mpa(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np.ndarray:
     """Von Mises stress (MPa) per element and load case, (m, cases): the largest of its eight
     corners (a wall one cell thick bends about its centre, where the stress is zero; the
@@ -300,6 +340,7 @@ def _chunks(m: int, size: int = 2048) -> list[slice]:
     return [slice(i, min(i + size, m)) for i in range(0, m, size)]
 
 
+@small_pages
 def strain_energy(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np.ndarray:
     """Strain energy (N mm) per element and load case, (m, cases): u_e' K_e u_e / 2, scaled by
     the fill as the stiffness is. Summed over the elements it is half the work of the loads."""

@@ -101,27 +101,43 @@ class _Front:
     l21: np.ndarray | None = None
 
 
-def _runs(rows: np.ndarray) -> np.ndarray:
-    """(r, 3) the runs of consecutive values of sorted `rows`: start in `rows`, stop, and the
-    first value."""
+def _runs(rows: np.ndarray, split: int) -> np.ndarray:
+    """(r, 3) the runs of consecutive values of sorted `rows`, also cut where the values reach
+    `split`: start in `rows`, stop, and the first value."""
     cut = np.flatnonzero(np.diff(rows) != 1) + 1
-    lo = np.concatenate([[0], cut])
-    hi = np.concatenate([cut, [len(rows)]])
+    at = int(np.searchsorted(rows, split))
+    lo = np.union1d(np.concatenate([[0], cut]), [at] if 0 < at < len(rows) else [])
+    lo = lo.astype(np.int64)
+    hi = np.concatenate([lo[1:], [len(rows)]])
     return np.stack([lo, hi, rows[lo]], axis=1)
 
 
-def _extend_add(full: np.ndarray, update: np.ndarray, rows: np.ndarray) -> None:
-    """full[rows, rows] += update, the lower triangle (and the diagonal blocks) at least: by
-    blocks of consecutive rows where they are few (a slice add runs at memory speed), else one
-    flat gather-add-scatter (a 2D `np.ix_` index is 4-5 times slower than either)."""
-    runs = _runs(rows)
+def _extend_add(panel: np.ndarray, schur: np.ndarray, update: np.ndarray, rows: np.ndarray):
+    """Add a child's update matrix, rows and columns `rows` of the front, to the front: columns
+    before the pivot count m into `panel` (all rows), the rest into `schur` (rows and columns
+    past m); the lower triangle at least. By blocks of consecutive rows where they are few (a
+    slice add runs at memory speed), else by flat gather-add-scatters (a 2D `np.ix_` index is
+    4-5 times slower than either)."""
+    m = panel.shape[1]
+    runs = _runs(rows, m)
     if len(runs) * (len(runs) + 1) // 2 * SLICE_COST_ENTRIES < len(rows) ** 2 // 2:
         for i, (i0, i1, ti) in enumerate(runs):
             for j0, j1, tj in runs[: i + 1]:
-                full[ti : ti + i1 - i0, tj : tj + j1 - j0] += update[i0:i1, j0:j1]
+                if tj < m:
+                    panel[ti : ti + i1 - i0, tj : tj + j1 - j0] += update[i0:i1, j0:j1]
+                else:
+                    schur[ti - m : ti - m + i1 - i0, tj - m : tj - m + j1 - j0] += update[
+                        i0:i1, j0:j1
+                    ]
         return
-    flat = full.ravel(order="F")  # a view: entry (i, j) at i + j * size
-    flat[(rows[:, None] + rows * len(full)).ravel(order="F")] += update.ravel(order="F")
+    k = int(np.searchsorted(rows, m))
+    size = len(panel)
+    # F order: entry (i, j) of a (rows, cols) array at i + j * rows
+    flat = panel.ravel(order="F")
+    flat[(rows[:, None] + rows[:k] * size).ravel(order="F")] += update[:, :k].ravel(order="F")
+    late = rows[k:] - m
+    flat = schur.ravel(order="F")
+    flat[(late[:, None] + late * len(schur)).ravel(order="F")] += update[k:, k:].ravel(order="F")
 
 
 class FrontalCholesky:
@@ -164,7 +180,9 @@ class FrontalCholesky:
             update = update[update >= stop]
             index = np.concatenate([np.arange(start, stop), update])
             size = len(index)
+            # a child reaching none of its ancestors (a piece of its own) passes nothing up
             where = [(c, np.searchsorted(index, fronts[c].update)) for c in kids[f]]
+            where = [(c, rows) for c, rows in where if len(rows)]
             entries = np.searchsorted(index, rows) + cols * size
             fronts.append(
                 _Front(start, int(stop), update, entries, lower.data[lo:hi].copy(), where)
@@ -174,24 +192,52 @@ class FrontalCholesky:
     def _factor(self) -> None:
         """Each front in turn: assemble its columns and its children's updates, factor its
         pivot block, pass the Schur complement of its update rows up."""
-        pending: dict[int, np.ndarray] = {}
+        # the update matrices wait on a stack (postorder: a front's children's are on top when
+        # it is assembled), so the memory is reused: fresh pages cost more than the copies
+        stack = np.empty(self._stack_entries())
+        top = 0
+        pending: dict[int, tuple[int, int]] = {}  # front -> (offset on the stack, its size)
         for f, fr in enumerate(self.fronts):
-            m = fr.stop - fr.start
-            size = m + len(fr.update)
-            full = np.zeros((size, size), order="F")
-            flat = full.ravel(order="F")  # a view: F order, entry (i, j) at i + j * size
-            flat[fr.entries] = fr.values
+            m, u = fr.stop - fr.start, len(fr.update)
+            # the pivots' columns (every row), and the update rows' own block apart, so that
+            # syrk updates it in place (F order, contiguous): above the stack's top
+            panel = np.zeros((m + u, m), order="F")
+            schur = stack[top : top + u * u].reshape((u, u), order="F")
+            schur[...] = 0.0
+            panel.ravel(order="F")[fr.entries] = fr.values
+            base = top
             for c, rows in fr.child_rows:
-                _extend_add(full, pending.pop(c), rows)
-            l11, info = dpotrf(full[:m, :m], lower=1, clean=1, overwrite_a=1)
+                at, uc = pending.pop(c)
+                base = min(base, at)
+                child = stack[at : at + uc * uc].reshape((uc, uc), order="F")
+                _extend_add(panel, schur, child, rows)
+            l11, info = dpotrf(panel[:m], lower=1, clean=1, overwrite_a=1)
             if info != 0:
                 raise ValueError(
                     f"stiffness matrix is not positive definite (pivot {fr.start + info})"
                 )
             fr.l11 = l11
-            if size > m:
-                fr.l21 = dtrsm(1.0, l11, full[m:, :m], side=1, lower=1, trans_a=1)
-                pending[f] = dsyrk(-1.0, fr.l21, beta=1.0, c=full[m:, m:], lower=1, overwrite_c=1)
+            if u:
+                fr.l21 = dtrsm(1.0, l11, panel[m:], side=1, lower=1, trans_a=1)
+                schur = dsyrk(-1.0, fr.l21, beta=1.0, c=schur, lower=1, overwrite_c=1)
+                # down over the children's, which are spent (numpy copes with the overlap)
+                stack[base : base + u * u] = schur.ravel(order="F")
+                pending[f] = (base, u)
+            top = base + u * u
+
+    def _stack_entries(self) -> int:
+        """The most entries the update stack of `_factor` holds at once (a front's own update
+        matrix above its children's)."""
+        top, most = 0, 0
+        held: dict[int, tuple[int, int]] = {}
+        for f, fr in enumerate(self.fronts):
+            u2 = len(fr.update) ** 2
+            most = max(most, top + u2)
+            base = min([top] + [held.pop(c)[0] for c, _ in fr.child_rows])
+            if u2:
+                held[f] = (base, u2)
+            top = base + u2
+        return most
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         """x with A x = b for b (n,) or (n, cases): a forward and a backward sweep."""
