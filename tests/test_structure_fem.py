@@ -9,9 +9,10 @@ import math
 
 import numpy as np
 import pytest
+import scipy.sparse as sp
 import trimesh
 
-from adapter.structure import fem
+from adapter.structure import fem, frontal
 from adapter.structure.model import E_PLA_MPA, NU_PLA
 from adapter.structure.voxels import Grid, face_planes, fill_fractions
 
@@ -179,3 +180,150 @@ def test_grid_planes_follow_the_walls():
     assert np.any(np.isclose(z, -0.45)) and np.any(np.isclose(z, 1.55))
     assert np.isclose(fill[fill > 0].min(), 1.0) or np.allclose(fill[fill > 1e-9], 1.0)
     assert np.diff(z).max() <= 3.0 + 1e-9
+
+
+SOLVE_RTOL = 1e-9
+"""The nested-dissection Cholesky against SuperLU: displacements, stresses and energies within
+this share of their largest value (both are direct solves in float64: they differ by round-off,
+1e-12 on the gate's matrices, docs/structure.md)."""
+
+
+def _voxel_mesh(boxes: list[trimesh.Trimesh], pitch_mm: float) -> fem.VoxelMesh:
+    """Disjoint boxes (touching or apart) voxelised on one grid as one part, every face a grid
+    plane: boxes that touch share nodes, boxes a cell apart share none."""
+    bounds = np.array([b.bounds for b in boxes])
+    box = np.array([bounds[:, 0].min(0), bounds[:, 1].max(0)])
+    planes = [face_planes(b, min_area_mm2=1.0) for b in boxes]
+    grid = Grid.around(
+        box, pitch_mm, tuple(np.concatenate([p[a] for p in planes]) for a in range(3))
+    )
+    fill = sum(fill_fractions(b.vertices, b.faces, grid) for b in boxes)
+    ijk = np.argwhere(fill > 0.02)
+    corners = ijk[:, None, :] + fem.CORNERS
+    ny1, nz1 = grid.shape[1] + 1, grid.shape[2] + 1
+    keys = (corners[..., 0] * ny1 + corners[..., 1]) * nz1 + corners[..., 2]
+    uk, inv = np.unique(keys.ravel(), return_inverse=True)
+    i, rest = np.divmod(uk, ny1 * nz1)
+    j, k = np.divmod(rest, nz1)
+    nodes = np.stack([grid.axes_mm[0][i], grid.axes_mm[1][j], grid.axes_mm[2][k]], axis=1)
+    sizes, kind = np.unique(np.round(grid.sizes_mm(ijk), 9), axis=0, return_inverse=True)
+    return fem.VoxelMesh(nodes, inv.reshape(-1, 8), fill[tuple(ijk.T)], kind.ravel(), sizes)
+
+
+def _box(size, centre) -> trimesh.Trimesh:
+    b = trimesh.creation.box(size)
+    b.apply_translation(centre)
+    return b
+
+
+def _bracket() -> fem.VoxelMesh:
+    """A plate with a wall and a rib, like the cradle's (mm): 1,900 elements at 1.5 mm, slanted
+    cells left out (every face on the grid), so the cuts are planes of the grid."""
+    plate = _box((30.0, 20.0, 2.0), (0.0, 0.0, 1.0))
+    wall = _box((2.0, 20.0, 14.0), (-14.0, 0.0, 9.0))
+    rib = _box((26.0, 2.0, 6.0), (0.0, 3.1, 5.0))
+    return _voxel_mesh([plate, wall, rib], 1.5)
+
+
+def _fixed_and_loads(mesh: fem.VoxelMesh, cases: int = 3) -> tuple[np.ndarray, np.ndarray]:
+    """The wall's outer face held in all three directions, the plate's far edge in z only;
+    seeded random loads."""
+    p = mesh.nodes_mm
+    held = np.flatnonzero(np.isclose(p[:, 0], -15.0))
+    edge = np.flatnonzero(np.isclose(p[:, 0], 15.0) & np.isclose(p[:, 2], 0.0))
+    fixed = np.concatenate([(3 * held[:, None] + np.arange(3)).ravel(), 3 * edge + 2])
+    loads = np.random.default_rng(7).normal(size=(3 * len(p), cases))
+    return fixed, loads
+
+
+def test_the_nested_dissection_solve_equals_superlu():
+    """The gate's solve (Cholesky in nested-dissection order) against the plain SuperLU solve:
+    the same displacements, stresses, energies and seat rotations to round-off."""
+    mesh = _bracket()
+    k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
+    fixed, loads = _fixed_and_loads(mesh)
+    fast = fem.solve(k, loads, fixed_dofs=fixed, nodes_mm=mesh.nodes_mm)
+    plain = fem.solve(k, loads, fixed_dofs=fixed)
+    assert np.abs(fast - plain).max() <= SOLVE_RTOL * np.abs(plain).max()
+    assert np.abs(fast.reshape(-1, 3, 3)[fixed // 3, fixed % 3]).max() == 0.0
+    for figure in (fem.von_mises_mpa, fem.strain_energy):
+        a, b = figure(mesh, fast, E_PLA_MPA, NU_PLA), figure(mesh, plain, E_PLA_MPA, NU_PLA)
+        assert np.abs(a - b).max() <= SOLVE_RTOL * np.abs(b).max()
+    top = np.flatnonzero(np.isclose(mesh.nodes_mm[:, 2], 16.0))
+    w = [fem.rotation_fit(mesh.nodes_mm[top], u.reshape(-1, 3)[top]) for u in (fast.T, plain.T)]
+    assert np.abs(w[0] - w[1]).max() <= SOLVE_RTOL * np.abs(w[1]).max()
+
+
+def test_the_dissection_cuts_along_grid_planes_and_separates():
+    """The tree partitions the nodes; every element's nodes lie on one path to the root (no
+    element joins two subtrees that are not one inside the other: the separators separate);
+    every cut is one grid plane."""
+    mesh = _bracket()
+    tree = frontal.dissect(mesh.nodes_mm, leaf_nodes=16)
+    assert len(tree.groups) > 15
+    order = np.concatenate(tree.groups)
+    assert np.array_equal(np.sort(order), np.arange(len(mesh.nodes_mm)))
+    front = np.empty(len(order), int)
+    for f, g in enumerate(tree.groups):
+        front[g] = f
+    ancestors = []
+    for f, p in enumerate(tree.parent):
+        assert p == -1 or p > f  # postorder
+        chain = {f}
+        while p != -1:
+            chain.add(int(p))
+            p = tree.parent[p]
+        ancestors.append(chain)
+    for el in front[mesh.elements]:
+        low = int(el.min())  # postorder: the earliest front is the deepest
+        assert set(el.tolist()) <= ancestors[low]
+    parents = set(tree.parent[tree.parent >= 0].tolist())
+    for f in parents:
+        pts = mesh.nodes_mm[tree.groups[f]]
+        assert any(np.ptp(pts[:, a]) == 0.0 for a in range(3))
+
+
+def test_pieces_of_their_own_solve_apart():
+    """Two boxes a cell apart, each held: a front whose piece reaches none of its ancestors
+    passes nothing up (a hand-made tree: the first box, then the second in two fronts)."""
+    mesh = _voxel_mesh([_box((6.0, 4.0, 3.0), (0, 0, 0)), _box((6.0, 4.0, 3.0), (10.0, 0, 0))], 1.0)
+    p = mesh.nodes_mm
+    k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
+    held = np.flatnonzero(np.isclose(p[:, 1], -2.0))
+    fixed = (3 * held[:, None] + np.arange(3)).ravel()
+    loads = np.random.default_rng(1).normal(size=(3 * len(p), 2))
+    free = np.setdiff1d(np.arange(3 * len(p)), fixed)
+    dof_x = p[free // 3, 0]
+    groups = [np.flatnonzero(dof_x < 5.0), np.flatnonzero((dof_x > 5) & (dof_x < 10)),
+              np.flatnonzero(dof_x >= 10)]  # fmt: skip
+    chol = frontal.FrontalCholesky(k[free][:, free], groups, np.array([2, 2, -1]))
+    assert len(chol.fronts[0].update) == 0
+    u = chol.solve(loads[free])
+    plain = fem.solve(k, loads, fixed_dofs=fixed)[free]
+    assert np.abs(u - plain).max() <= SOLVE_RTOL * np.abs(plain).max()
+
+
+def test_a_tree_that_is_no_elimination_tree_is_refused():
+    """Two halves of one box made siblings: the first's columns reach the second, which is not
+    its ancestor, so the factor would be wrong: ValueError."""
+    mesh = _voxel_mesh([_box((6.0, 4.0, 3.0), (0, 0, 0))], 1.0)
+    k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA) + sp.identity(3 * len(mesh.nodes_mm))
+    x = mesh.nodes_mm[np.arange(k.shape[0]) // 3, 0]
+    groups = [np.flatnonzero(x < 0), np.flatnonzero(x == 0), np.flatnonzero(x > 0)]
+    frontal.FrontalCholesky(k, [groups[0], groups[2], groups[1]], np.array([2, 2, -1]))
+    with pytest.raises(ValueError, match="not an elimination tree"):
+        frontal.FrontalCholesky(k, groups, np.array([2, 2, -1]))
+
+
+def test_a_free_node_with_no_stiffness_is_singular_for_both_solves():
+    """A node in no element, not held (on the grid's planes, as the dissection needs)."""
+    mesh = _voxel_mesh([_box((6.0, 4.0, 3.0), (0, 0, 0))], 1.0)
+    p = mesh.nodes_mm
+    extra = fem.VoxelMesh(np.vstack([p, [[20.0, 0.0, 0.5]]]), mesh.elements, mesh.scale,
+                          mesh.kind, mesh.sizes_mm)  # fmt: skip
+    k = fem.stiffness(extra, E_PLA_MPA, NU_PLA)
+    held = np.flatnonzero(np.isclose(p[:, 1], -2.0))
+    loads = np.ones((k.shape[0], 1))
+    for nodes_mm in (extra.nodes_mm, None):
+        with pytest.raises(ValueError, match="singular|positive definite"):
+            fem.solve(k, loads, held, nodes_mm=nodes_mm)
