@@ -131,9 +131,29 @@ def element_matrices(
     sizes_mm: np.ndarray, e_mpa: float, nu: float, incompatible: bool = True
 ) -> tuple[np.ndarray, np.ndarray]:
     """For boxes of edges `sizes_mm` (t, 3): stiffness (t, 24, 24) in N/mm and the strain
-    matrices at the eight corners (t, 8, 6, 24). `incompatible=False` gives the plain
-    trilinear element (what scikit-fem's ElementHex1 assembles)."""
-    h = np.asarray(sizes_mm, float)
+    matrices at the eight corners (t, 8, 6, 24), read-only. `incompatible=False` gives the
+    plain trilinear element (what scikit-fem's ElementHex1 assembles). The last sizes' are
+    kept: the stiffness, the stresses and the energies of one model ask for the same."""
+    h = np.ascontiguousarray(sizes_mm, float)
+    return _element_matrices(h.tobytes(), len(h), e_mpa, nu, incompatible)
+
+
+@lru_cache(maxsize=1)
+def _element_matrices(
+    key: bytes, t: int, e_mpa: float, nu: float, incompatible: bool
+) -> tuple[np.ndarray, np.ndarray]:
+    """`element_matrices` for the sizes whose float64 bytes are `key` (t of them)."""
+    k, strain = _compute_element_matrices(
+        np.frombuffer(key, float).reshape(t, 3), e_mpa, nu, incompatible
+    )
+    k.flags.writeable = False
+    strain.flags.writeable = False
+    return k, strain
+
+
+def _compute_element_matrices(
+    h: np.ndarray, e_mpa: float, nu: float, incompatible: bool
+) -> tuple[np.ndarray, np.ndarray]:
     qq, qa, aa = _integrals(e_mpa, nu)
     vol = h.prod(axis=1)
     # Jacobian determinant vol / 8 times (2 / h_a)(2 / h_b)
@@ -251,17 +271,14 @@ def solve(
     each of `fixed_dofs` (3 * node + component) held at zero. With the nodes' coordinates
     `nodes_mm` (n, 3) on a rectilinear grid, a sparse Cholesky factor in nested-dissection
     order (`adapter.structure.frontal`, about a third of SuperLU's time); without them one
-    sparse LU (`solve_superlu`, the reference). Raises ValueError if the free part is singular
+    sparse LU (SuperLU, the reference). Raises ValueError if the free part is singular
     (a piece held by nothing)."""
     free = _free_dofs(k.shape[0], fixed_nodes, fixed_dofs)
-    kff = k[free][:, free]
-    rhs = np.ascontiguousarray(loads[free])
     if nodes_mm is None:
-        x = _superlu(kff.tocsc()).solve(rhs)
+        u = np.zeros((k.shape[0], loads.shape[1]))
+        u[free] = _superlu(k[free][:, free].tocsc()).solve(np.ascontiguousarray(loads[free]))
     else:
-        x = frontal_factor(kff, free, nodes_mm).solve(rhs)
-    u = np.zeros((k.shape[0], loads.shape[1]))
-    u[free] = x
+        u = frontal_factor(k, free, nodes_mm).solve(loads)
     if not np.all(np.isfinite(u)):
         raise ValueError("stiffness matrix is singular: the solve gave non-finite values")
     return u
@@ -293,13 +310,14 @@ def _superlu(kff: sp.csc_matrix) -> spla.SuperLU:
 
 
 def frontal_factor(
-    kff: sp.spmatrix, free: np.ndarray, nodes_mm: np.ndarray
+    k: sp.spmatrix, free: np.ndarray, nodes_mm: np.ndarray
 ) -> frontal.FrontalCholesky:
-    """The Cholesky factor of the free part `kff` of the stiffness (rows and columns the dofs
-    `free`, 3 * node + component) in the nested-dissection order of the nodes `nodes_mm`
-    (exactly equal coordinates along a grid plane, as `Grid` gives them): a node's free dofs
-    stay together. Raises ValueError if `kff` is not positive definite."""
-    node = np.asarray(free) // 3
+    """The Cholesky factor of the stiffness `k` on the dofs `free` (3 * node + component) in
+    the nested-dissection order of the nodes `nodes_mm` (exactly equal coordinates along a grid
+    plane, as `Grid` gives them): a node's free dofs stay together. Raises ValueError if that
+    part of `k` is not positive definite."""
+    free = np.asarray(free, dtype=np.int64)
+    node = free // 3
     used, node_of = np.unique(node, return_inverse=True)
     tree = frontal.dissect(np.asarray(nodes_mm, float)[used])
     by_node = np.argsort(node_of, kind="stable")
@@ -310,8 +328,8 @@ def frontal_factor(
     for g in tree.groups:
         starts = first[g]
         take = np.repeat(starts - np.cumsum(counts[g]) + counts[g], counts[g])
-        groups.append(by_node[take + np.arange(counts[g].sum())])
-    return frontal.FrontalCholesky(kff, groups, tree.parent)
+        groups.append(free[by_node[take + np.arange(counts[g].sum())]])
+    return frontal.FrontalCholesky(k, groups, tree.parent)
 
 
 @small_pages

@@ -141,26 +141,28 @@ def _extend_add(panel: np.ndarray, schur: np.ndarray, update: np.ndarray, rows: 
 
 
 class FrontalCholesky:
-    """The Cholesky factor P' A P = L L' of a symmetric positive definite sparse matrix `a`
-    (its lower triangle is read), with the unknowns ordered front by front: `dof_groups[f]` the
-    unknowns of front f of the tree `parent` (postorder). Raises ValueError if `a` is not
-    positive definite (a piece held by nothing) or if the tree is not an elimination tree of
-    `a` (a front's columns reach an unknown that is in no ancestor)."""
+    """The Cholesky factor P' A_s P = L L' of the symmetric positive definite submatrix A_s of
+    the sparse matrix `a` on the unknowns of `dof_groups` (the others, held, are left out),
+    ordered front by front: `dof_groups[f]` the unknowns of front f of the tree `parent`
+    (postorder). Only entries on or below the diagonal in that order are read. Raises
+    ValueError if A_s is not positive definite (a piece held by nothing) or if the tree is not
+    an elimination tree of it (a front's columns reach an unknown in none of its ancestors)."""
 
     def __init__(self, a: sp.spmatrix, dof_groups: list[np.ndarray], parent: np.ndarray):
         self.perm = np.concatenate(dof_groups).astype(np.int64)
-        n = len(self.perm)
-        if a.shape != (n, n):
-            raise ValueError(f"matrix {a.shape} for {n} ordered unknowns")
-        lower = sp.tril(sp.csc_matrix(a)[self.perm][:, self.perm]).tocsc()
-        lower.sort_indices()
-        self.fronts = self._symbolic(lower, [len(g) for g in dof_groups], parent)
+        self.n = a.shape[0]
+        if a.shape[1] != self.n or len(np.unique(self.perm)) != len(self.perm):
+            raise ValueError(f"matrix {a.shape}: the groups must be distinct unknowns of it")
+        ordered = sp.csr_matrix(a)[self.perm][:, self.perm].tocsc()
+        ordered.sort_indices()
+        self.fronts = self._symbolic(ordered, [len(g) for g in dof_groups], parent)
         self._factor()
 
     @staticmethod
-    def _symbolic(lower: sp.csc_matrix, sizes: list[int], parent: np.ndarray) -> list[_Front]:
+    def _symbolic(a: sp.csc_matrix, sizes: list[int], parent: np.ndarray) -> list[_Front]:
         """Each front's update rows (its columns' rows and its children's update rows, past its
-        pivots) and where the matrix's entries and the children's updates land in it."""
+        pivots) and where the matrix's entries (on or below the diagonal of the pivot block,
+        and below it) and the children's updates land in it."""
         stops = np.cumsum(sizes)
         kids: list[list[int]] = [[] for _ in sizes]
         for f, p in enumerate(parent):
@@ -169,9 +171,12 @@ class FrontalCholesky:
         fronts: list[_Front] = []
         for f, stop in enumerate(stops):
             start = int(stop - sizes[f])
-            lo, hi = lower.indptr[start], lower.indptr[stop]
-            rows = lower.indices[lo:hi]
-            cols = np.repeat(np.arange(sizes[f]), np.diff(lower.indptr[start : stop + 1]))
+            lo, hi = a.indptr[start], a.indptr[stop]
+            rows = a.indices[lo:hi]
+            cols = np.repeat(np.arange(sizes[f]), np.diff(a.indptr[start : stop + 1]))
+            # the upper triangle's entries: the earlier columns' (their fronts had them)
+            low = rows >= start
+            rows, cols, values = rows[low], cols[low], a.data[lo:hi][low]
             reach = [rows[rows >= stop]] + [fronts[c].update for c in kids[f]]
             for c in kids[f]:
                 if len(fronts[c].update) and fronts[c].update[0] < start:
@@ -184,9 +189,7 @@ class FrontalCholesky:
             where = [(c, np.searchsorted(index, fronts[c].update)) for c in kids[f]]
             where = [(c, rows) for c, rows in where if len(rows)]
             entries = np.searchsorted(index, rows) + cols * size
-            fronts.append(
-                _Front(start, int(stop), update, entries, lower.data[lo:hi].copy(), where)
-            )
+            fronts.append(_Front(start, int(stop), update, entries, values, where))
         return fronts
 
     def _factor(self) -> None:
@@ -240,7 +243,8 @@ class FrontalCholesky:
         return most
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        """x with A x = b for b (n,) or (n, cases): a forward and a backward sweep."""
+        """x with A_s x = b for b (n,) or (n, cases) over all of the matrix's n unknowns: a
+        forward and a backward sweep; x is zero on the unknowns left out."""
         x = np.asarray(b, float)[self.perm].reshape(len(self.perm), -1).copy(order="F")
         for fr in self.fronts:
             y = dtrsm(1.0, fr.l11, x[fr.start : fr.stop], lower=1)
@@ -252,9 +256,9 @@ class FrontalCholesky:
             if fr.l21 is not None:
                 rhs = rhs - fr.l21.T @ x[fr.update]
             x[fr.start : fr.stop] = dtrsm(1.0, fr.l11, rhs, lower=1, trans_a=1)
-        out = np.empty_like(x)
+        out = np.zeros((self.n, x.shape[1]))
         out[self.perm] = x
-        return out.reshape(np.shape(b))
+        return out.reshape((self.n, *np.shape(b)[1:]))
 
     @property
     def nnz(self) -> int:
