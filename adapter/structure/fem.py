@@ -266,19 +266,23 @@ def solve(
     fixed_nodes: np.ndarray | None = None,
     fixed_dofs: np.ndarray | None = None,
     nodes_mm: np.ndarray | None = None,
+    single_precision: bool = False,
 ) -> np.ndarray:
     """Displacements (3 n, cases) for loads (3 n, cases) with every dof of `fixed_nodes` and
     each of `fixed_dofs` (3 * node + component) held at zero. With the nodes' coordinates
     `nodes_mm` (n, 3) on a rectilinear grid, a sparse Cholesky factor in nested-dissection
     order (`adapter.structure.frontal`, about a third of SuperLU's time); without them one
-    sparse LU (SuperLU, the reference). Raises ValueError if the free part is singular
-    (a piece held by nothing)."""
+    sparse LU (SuperLU, the reference). `single_precision` factors in float32 and refines the
+    solutions to float64's backward error (a float64 factor where that fails): for a
+    well-conditioned model, 0.1-0.4 s less a phone. Raises ValueError if the free part is
+    singular (a piece held by nothing)."""
     free = _free_dofs(k.shape[0], fixed_nodes, fixed_dofs)
     if nodes_mm is None:
         u = np.zeros((k.shape[0], loads.shape[1]))
         u[free] = _superlu(k[free][:, free].tocsc()).solve(np.ascontiguousarray(loads[free]))
     else:
-        u = frontal_factor(k, free, nodes_mm).solve(loads)
+        dtype = np.float32 if single_precision else np.float64
+        u = frontal_factor(k, free, nodes_mm, dtype).solve(loads)
     if not np.all(np.isfinite(u)):
         raise ValueError("stiffness matrix is singular: the solve gave non-finite values")
     return u
@@ -310,12 +314,15 @@ def _superlu(kff: sp.csc_matrix) -> spla.SuperLU:
 
 
 def frontal_factor(
-    k: sp.spmatrix, free: np.ndarray, nodes_mm: np.ndarray
+    k: sp.spmatrix,
+    free: np.ndarray,
+    nodes_mm: np.ndarray,
+    dtype: type[np.floating] = np.float64,
 ) -> frontal.FrontalCholesky:
     """The Cholesky factor of the stiffness `k` on the dofs `free` (3 * node + component) in
     the nested-dissection order of the nodes `nodes_mm` (exactly equal coordinates along a grid
-    plane, as `Grid` gives them): a node's free dofs stay together. Raises ValueError if that
-    part of `k` is not positive definite."""
+    plane, as `Grid` gives them): a node's free dofs stay together; `dtype` the factor's
+    precision. Raises ValueError if that part of `k` is not positive definite."""
     free = np.asarray(free, dtype=np.int64)
     node = free // 3
     used, node_of = np.unique(node, return_inverse=True)
@@ -329,7 +336,7 @@ def frontal_factor(
         starts = first[g]
         take = np.repeat(starts - np.cumsum(counts[g]) + counts[g], counts[g])
         groups.append(free[by_node[take + np.arange(counts[g].sum())]])
-    return frontal.FrontalCholesky(k, groups, tree.parent)
+    return frontal.FrontalCholesky(k, groups, tree.parent, dtype)
 
 
 @small_pages

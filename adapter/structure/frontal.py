@@ -21,8 +21,10 @@ from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.linalg.blas import dsyrk, dtrsm
-from scipy.linalg.lapack import dpotrf
+from scipy.linalg.blas import dsyrk, dtrsm, ssyrk, strsm
+from scipy.linalg.lapack import dpotrf, spotrf
+
+_KERNELS = {np.float64: (dpotrf, dtrsm, dsyrk), np.float32: (spotrf, strsm, ssyrk)}
 
 LEAF_NODES = 64
 """A node set this small is not cut further (its front is dense: 192 unknowns at most, where a
@@ -35,6 +37,17 @@ nodes among those is taken (a lopsided cut saves little work, a large separator 
 SLICE_COST_ENTRIES = 400
 """A slice add's fixed cost in entries of a flat gather-add-scatter (about 2 us against 5 ns):
 blocks of consecutive rows are added slice by slice where that is cheaper."""
+
+
+REFINE_STEPS = 5
+"""Most refinement steps of a single-precision factor before it is redone in double: each
+step gains about three digits (the Mi A2: residual 3e-2, 4e-5, 5e-8, 9e-11), so double
+precision's backward error takes three or four; more means the float32 factor is too poor."""
+
+
+REFINE_MIN_GAIN = 10.0
+"""A refinement step that shrinks the residual less than this many times means the float32
+factor is too poor for the matrix (ill-conditioned): it is redone in float64 at once."""
 
 
 @dataclass(frozen=True)
@@ -144,19 +157,36 @@ class FrontalCholesky:
     """The Cholesky factor P' A_s P = L L' of the symmetric positive definite submatrix A_s of
     the sparse matrix `a` on the unknowns of `dof_groups` (the others, held, are left out),
     ordered front by front: `dof_groups[f]` the unknowns of front f of the tree `parent`
-    (postorder). Only entries on or below the diagonal in that order are read. Raises
+    (postorder). Only entries on or below the diagonal in that order are read. `dtype`
+    float32 halves the factor's memory and time; `solve` refines its solutions to float64's
+    accuracy, and a float32 factor that fails or does not refine is redone in float64. Raises
     ValueError if A_s is not positive definite (a piece held by nothing) or if the tree is not
     an elimination tree of it (a front's columns reach an unknown in none of its ancestors)."""
 
-    def __init__(self, a: sp.spmatrix, dof_groups: list[np.ndarray], parent: np.ndarray):
+    def __init__(
+        self,
+        a: sp.spmatrix,
+        dof_groups: list[np.ndarray],
+        parent: np.ndarray,
+        dtype: type[np.floating] = np.float64,
+    ):
         self.perm = np.concatenate(dof_groups).astype(np.int64)
         self.n = a.shape[0]
         if a.shape[1] != self.n or len(np.unique(self.perm)) != len(self.perm):
             raise ValueError(f"matrix {a.shape}: the groups must be distinct unknowns of it")
         ordered = sp.csr_matrix(a)[self.perm][:, self.perm].tocsc()
         ordered.sort_indices()
+        self.ordered = ordered  # A_s in the factor's order (its matrix-vector products)
         self.fronts = self._symbolic(ordered, [len(g) for g in dof_groups], parent)
-        self._factor()
+        self.dtype = dtype
+        try:
+            self._factor()
+        except ValueError:
+            if dtype == np.float64:
+                raise
+            # positive definite, but not to float32's precision: factor in double
+            self.dtype = np.float64
+            self._factor()
 
     @staticmethod
     def _symbolic(a: sp.csc_matrix, sizes: list[int], parent: np.ndarray) -> list[_Front]:
@@ -197,14 +227,15 @@ class FrontalCholesky:
         pivot block, pass the Schur complement of its update rows up."""
         # the update matrices wait on a stack (postorder: a front's children's are on top when
         # it is assembled), so the memory is reused: fresh pages cost more than the copies
-        stack = np.empty(self._stack_entries())
+        potrf, trsm, syrk = _KERNELS[self.dtype]
+        stack = np.empty(self._stack_entries(), self.dtype)
         top = 0
         pending: dict[int, tuple[int, int]] = {}  # front -> (offset on the stack, its size)
         for f, fr in enumerate(self.fronts):
             m, u = fr.stop - fr.start, len(fr.update)
             # the pivots' columns (every row), and the update rows' own block apart, so that
             # syrk updates it in place (F order, contiguous): above the stack's top
-            panel = np.zeros((m + u, m), order="F")
+            panel = np.zeros((m + u, m), self.dtype, order="F")
             schur = stack[top : top + u * u].reshape((u, u), order="F")
             schur[...] = 0.0
             panel.ravel(order="F")[fr.entries] = fr.values
@@ -214,15 +245,15 @@ class FrontalCholesky:
                 base = min(base, at)
                 child = stack[at : at + uc * uc].reshape((uc, uc), order="F")
                 _extend_add(panel, schur, child, rows)
-            l11, info = dpotrf(panel[:m], lower=1, clean=1, overwrite_a=1)
+            l11, info = potrf(panel[:m], lower=1, clean=1, overwrite_a=1)
             if info != 0:
                 raise ValueError(
                     f"stiffness matrix is not positive definite (pivot {fr.start + info})"
                 )
             fr.l11 = l11
             if u:
-                fr.l21 = dtrsm(1.0, l11, panel[m:], side=1, lower=1, trans_a=1)
-                schur = dsyrk(-1.0, fr.l21, beta=1.0, c=schur, lower=1, overwrite_c=1)
+                fr.l21 = trsm(1.0, l11, panel[m:], side=1, lower=1, trans_a=1)
+                schur = syrk(-1.0, fr.l21, beta=1.0, c=schur, lower=1, overwrite_c=1)
                 # down over the children's, which are spent (numpy copes with the overlap)
                 stack[base : base + u * u] = schur.ravel(order="F")
                 pending[f] = (base, u)
@@ -243,11 +274,51 @@ class FrontalCholesky:
         return most
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        """x with A_s x = b for b (n,) or (n, cases) over all of the matrix's n unknowns: a
-        forward and a backward sweep; x is zero on the unknowns left out."""
-        x = np.asarray(b, float)[self.perm].reshape(len(self.perm), -1).copy(order="F")
+        """x with A_s x = b for b (n,) or (n, cases) over all of the matrix's n unknowns, in
+        float64 (x is zero on the unknowns left out). A float32 factor's solution is refined
+        (`refine`) to float64's backward error, or the factor redone in float64 if that
+        fails. Raises ValueError if A_s is not positive definite."""
+        rhs = np.asarray(b, float)[self.perm].reshape(len(self.perm), -1)
+        x = self.sweep(rhs)
+        if self.dtype != np.float64:
+            refined = self.refine(rhs, x)
+            if refined is None:
+                self.dtype = np.float64
+                self._factor()
+                refined = self.sweep(rhs)
+            x = refined
+        out = np.zeros((self.n, x.shape[1]))
+        out[self.perm] = x
+        return out.reshape((self.n, *np.shape(b)[1:]))
+
+    def refine(self, b: np.ndarray, x: np.ndarray) -> np.ndarray | None:
+        """Iterative refinement of x for A_s x = b (the factor's order): residuals in float64,
+        corrections by the factor, until each case's residual is within float64's backward
+        error, |r|_inf <= |x|_inf |A_s|_inf eps sqrt(n) (LAPACK's dsposv criterion); None if
+        that takes more than `REFINE_STEPS` steps."""
+        a = self.ordered
+        a_inf = float(abs(a).sum(axis=1).max())
+        bound = a_inf * np.finfo(float).eps * np.sqrt(a.shape[0])
+        last = np.inf
+        for _ in range(REFINE_STEPS + 1):
+            r = b - a @ x
+            size = np.abs(r).max(axis=0)
+            if np.all(size <= bound * np.abs(x).max(axis=0)):
+                return x
+            worst = float((size / np.maximum(np.abs(b).max(axis=0), 1e-300)).max())
+            if worst > last / REFINE_MIN_GAIN:
+                return None  # stalled: the float32 factor is too poor for this matrix
+            last = worst
+            x = x + self.sweep(r)
+        return None
+
+    def sweep(self, b: np.ndarray) -> np.ndarray:
+        """x with A_s x = b for b (n_s, cases) in the factor's order, in the factor's precision
+        (returned as float64): the forward and the backward substitution, front by front."""
+        _, trsm, _ = _KERNELS[self.dtype]
+        x = np.asarray(b, self.dtype).copy(order="F")
         for fr in self.fronts:
-            y = dtrsm(1.0, fr.l11, x[fr.start : fr.stop], lower=1)
+            y = trsm(1.0, fr.l11, x[fr.start : fr.stop], lower=1)
             x[fr.start : fr.stop] = y
             if fr.l21 is not None:
                 x[fr.update] -= fr.l21 @ y
@@ -255,10 +326,8 @@ class FrontalCholesky:
             rhs = x[fr.start : fr.stop]
             if fr.l21 is not None:
                 rhs = rhs - fr.l21.T @ x[fr.update]
-            x[fr.start : fr.stop] = dtrsm(1.0, fr.l11, rhs, lower=1, trans_a=1)
-        out = np.zeros((self.n, x.shape[1]))
-        out[self.perm] = x
-        return out.reshape((self.n, *np.shape(b)[1:]))
+            x[fr.start : fr.stop] = trsm(1.0, fr.l11, rhs, lower=1, trans_a=1)
+        return x.astype(float)
 
     @property
     def nnz(self) -> int:

@@ -356,7 +356,15 @@ def analyse(
     # nodes of dropped pieces carry no stiffness: hold them so the system stays regular
     fixed = held_axes.copy()
     fixed[~keep] = True
-    u = fem.solve(k, loads, fixed_dofs=np.flatnonzero(fixed.ravel()), nodes_mm=nodes)
+    # a rigid region multiplies the condition number by RIGID_FACTOR, past what a float32
+    # factor refines: double precision at once there
+    u = fem.solve(
+        k,
+        loads,
+        fixed_dofs=np.flatnonzero(fixed.ravel()),
+        nodes_mm=nodes,
+        single_precision=not made_rigid,
+    )
 
     mirrors = {}
     for cam in CAMERA_NAMES:
