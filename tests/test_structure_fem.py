@@ -236,13 +236,15 @@ def _fixed_and_loads(mesh: fem.VoxelMesh, cases: int = 3) -> tuple[np.ndarray, n
     return fixed, loads
 
 
-def test_the_nested_dissection_solve_equals_superlu():
-    """The gate's solve (Cholesky in nested-dissection order) against the plain SuperLU solve:
-    the same displacements, stresses, energies and seat rotations to round-off."""
+@pytest.mark.parametrize("single", [False, True])
+def test_the_nested_dissection_solve_equals_superlu(single):
+    """The gate's solve (Cholesky in nested-dissection order, in float64 or in float32 with
+    refinement) against the plain SuperLU solve: the same displacements, stresses, energies
+    and seat rotations to round-off."""
     mesh = _bracket()
     k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
     fixed, loads = _fixed_and_loads(mesh)
-    fast = fem.solve(k, loads, fixed_dofs=fixed, nodes_mm=mesh.nodes_mm)
+    fast = fem.solve(k, loads, fixed_dofs=fixed, nodes_mm=mesh.nodes_mm, single_precision=single)
     plain = fem.solve(k, loads, fixed_dofs=fixed)
     assert np.abs(fast - plain).max() <= SOLVE_RTOL * np.abs(plain).max()
     assert np.abs(fast.reshape(-1, 3, 3)[fixed // 3, fixed % 3]).max() == 0.0
@@ -327,3 +329,23 @@ def test_a_free_node_with_no_stiffness_is_singular_for_both_solves():
     for nodes_mm in (extra.nodes_mm, None):
         with pytest.raises(ValueError, match="singular|positive definite"):
             fem.solve(k, loads, held, nodes_mm=nodes_mm)
+
+
+@pytest.mark.parametrize("spring", [0.0, 3e-8])
+def test_a_float32_factor_refines_or_is_redone_in_double(spring):
+    """A float32 factor of a held model stays float32 (refined to double's accuracy). The
+    bracket held by nothing but a spring to ground at every dof, `spring` times the largest
+    diagonal entry, is positive definite in float64 but singular to float32's precision
+    (6e-8): the factor is redone in float64. Both equal SuperLU to round-off."""
+    mesh = _bracket()
+    k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
+    fixed, loads = _fixed_and_loads(mesh)
+    if spring:
+        k = (k + spring * k.diagonal().max() * sp.identity(k.shape[0])).tocsr()
+        fixed = np.zeros(0, int)
+    free = np.setdiff1d(np.arange(k.shape[0]), fixed)
+    chol = fem.frontal_factor(k, free, mesh.nodes_mm, np.float32)
+    u = chol.solve(loads)
+    assert chol.dtype == (np.float64 if spring else np.float32)
+    plain = fem.solve(k, loads, fixed_dofs=fixed)
+    assert np.abs(u - plain).max() <= SOLVE_RTOL * np.abs(plain).max()
