@@ -4,13 +4,18 @@
     /tmp/v0/bin/python bench/bench_structure.py [--repeats 3] [--phones mi_a2,...]
     /tmp/v0/bin/python bench/bench_structure.py --convergence mi_a2 [--pitches 4,3,2.5,2,1.5]
     /tmp/v0/bin/python bench/bench_structure.py --rigid none --rigid arms --rigid cradle
+    /tmp/v0/bin/python bench/bench_structure.py --reference [--repeats 3]
 
 `--rigid` (repeatable; "none", or a comma list of the model's regions or groups, e.g. "arms",
 "cradle", "front rail,back rail") makes those regions rigid in the model (`analyse(rigid=...)`):
 with the arms rigid the tilt is the cradle side's own, with the cradle rigid the arms'. Each
 phone is built once and modelled once per `--rigid` value (one row each).
 
-Target: under about 3 s per phone at the gate's pitch (on a 2-core machine). Wall and CPU
+`--reference` also times the model with SuperLU's plain LU (`analyse(reference_solve=True)`,
+the solve before the nested-dissection Cholesky), the two alternating in the same run, and
+prints the largest relative difference of the figures (tilts, stress, energy shares).
+
+Target: under about 2.5 s per phone at the gate's pitch (on a 2-core machine). Wall and CPU
 time are both printed: on a shared machine the wall time is mostly waiting for a core. The
 phones are built first (not timed); the print mass is the printed parts' volume at the
 profile's filament density (report.json's `filament_total_g`). No assertions: this is a
@@ -25,6 +30,8 @@ import statistics
 import sys
 import time
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -72,6 +79,36 @@ def _row(
     )
 
 
+def _figures(result) -> np.ndarray:
+    m = result.mirrors
+    tilts = [v for c in CAMERA_NAMES for v in (m[c].tilt_deg, m[c].gravity_tilt_deg)]
+    return np.array([*tilts, result.peak_stress_mpa, *result.energy_share.values()])
+
+
+def _reference_row(name: str, repeats: int, inputs) -> str:
+    """Both solves alternating `repeats` times: CPU medians and the figures' largest relative
+    difference."""
+    meshes, dims, design, poses, _ = inputs
+    cpu: dict[bool, list[float]] = {False: [], True: []}
+    out = {}
+    for _ in range(repeats):
+        for ref in (True, False):
+            c = time.process_time()
+            out[ref] = analyse(meshes, dims, design, poses, reference_solve=ref)
+            cpu[ref].append(time.process_time() - c)
+    a, b = _figures(out[False]), _figures(out[True])
+    if list(out[False].energy_share) != list(out[True].energy_share):
+        raise SystemExit(f"{name}: the energy regions differ in order between the solves")
+    diff = float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-300)))
+    r = out[False]
+    return (
+        f"| {name} | {r.elements} | {r.dofs} | "
+        f"{r.mirrors['front'].tilt_deg:.3f} / {r.mirrors['back'].tilt_deg:.3f} | "
+        f"{r.peak_stress_mpa:.2f} | {statistics.median(cpu[True]):.2f} s | "
+        f"{statistics.median(cpu[False]):.2f} s | {diff:.1e} |"
+    )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--repeats", type=int, default=3)
@@ -79,9 +116,25 @@ def main() -> None:
     ap.add_argument("--convergence", default="")
     ap.add_argument("--pitches", default="4,3,2.5,2,1.5")
     ap.add_argument("--rigid", action="append", default=[])
+    ap.add_argument("--reference", action="store_true")
     args = ap.parse_args()
     variants = [tuple(x for x in v.split(",") if x and x != "none") for v in args.rigid or ["none"]]
     print(f"load average before: {os.getloadavg()[0]:.1f}")
+    names = (
+        args.phones.split(",")
+        if args.phones
+        else sorted(p.stem for p in (ROOT / "phones").glob("*.yaml"))
+    )
+    if args.reference:
+        print(
+            "| phone | elements | unknowns | tilt front / back deg | peak stress MPa "
+            "| FE CPU SuperLU | FE CPU Cholesky | largest figure difference |"
+        )
+        print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+        for name in names:
+            print(_reference_row(name, args.repeats, _inputs(name)), flush=True)
+        print(f"load average after: {os.getloadavg()[0]:.1f}")
+        return
     print(
         "| phone | rigid | pitch mm | elements | unknowns | tilt front / back deg (weight + 2 N) "
         "| weight alone deg | peak stress MPa | print mass g | FEA wall time | FEA CPU time "
@@ -93,11 +146,6 @@ def main() -> None:
             # no size cap: the study is about the pitch
             print(_row(args.convergence, p, 1, max_elements=10**9, rigid=variants[0]), flush=True)
         return
-    names = (
-        args.phones.split(",")
-        if args.phones
-        else sorted(p.stem for p in (ROOT / "phones").glob("*.yaml"))
-    )
     for name in names:
         inputs = _inputs(name)
         for rigid in variants:

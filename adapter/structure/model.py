@@ -245,6 +245,7 @@ def analyse(
     handling_load_n: float = HANDLING_LOAD_N,
     max_elements: int = MAX_ELEMENTS,
     rigid: tuple[str, ...] = (),
+    reference_solve: bool = False,
 ) -> StructureResult:
     """The structural model of the cradle and both arms placed by `meshes` (phone frame, at the
     slider offset the carriages are bonded at: 0). `mirror2phone` is each reflecting plane's
@@ -253,8 +254,9 @@ def analyse(
     `rigid` names regions of the strain-energy breakdown ("front arm", "back rail foot", ...;
     or a group of `REGION_GROUPS`: "arms", "cradle") made `RIGID_FACTOR` times stiffer, a
     diagnostic: with the arms rigid the tilt is the cradle side's own, and the other way round.
-    Their mass is unchanged. Raises ValueError if an arm is not joined to the phone at all, or
-    for a name in `rigid` that is no region."""
+    Their mass is unchanged. `reference_solve` solves with SuperLU's plain LU instead of the
+    nested-dissection Cholesky (`fem.solve`; the bench compares the two). Raises ValueError if
+    an arm is not joined to the phone at all, or for a name in `rigid` that is no region."""
     import time
 
     t0 = time.perf_counter()
@@ -362,7 +364,7 @@ def analyse(
         k,
         loads,
         fixed_dofs=np.flatnonzero(fixed.ravel()),
-        nodes_mm=nodes,
+        nodes_mm=None if reference_solve else nodes,
         single_precision=not made_rigid,
     )
 
