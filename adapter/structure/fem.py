@@ -1,5 +1,7 @@
 """Linear elasticity on a rectilinear voxel mesh: element matrices per distinct cell size,
-scattered with numpy, a sparse direct solve, element stresses. Pure numpy/scipy (no CAD).
+scattered with numpy, a sparse direct solve (a Cholesky factor in nested-dissection order,
+`adapter.structure.frontal`; SuperLU as the reference), element stresses. Pure numpy/scipy
+(no CAD).
 
 Element: the 8-node box with Wilson-Taylor incompatible modes (three bubble modes 1 - xi^2 per
 displacement component, condensed out). Plain trilinear boxes lock in bending (a wall one or two
@@ -215,22 +217,42 @@ def _dofs(mesh: VoxelMesh) -> np.ndarray:
 @small_pages
 def stiffness(mesh: VoxelMesh, e_mpa: float, nu: float) -> sp.csr_matrix:
     """Global stiffness (3 n x 3 n, N/mm), assembled by node pairs: each element adds a 3x3
-    block to each of its 64 (node, node) pairs, the blocks of a pair are summed (in element
-    order) and laid out as a block-sparse matrix (64 keys per element to sort instead of
-    576 entries: `stiffness_by_entries` is the plain scatter it equals)."""
+    block to each of its 64 (node, node) pairs, summed per pair and laid out as a
+    block-sparse matrix (`stiffness_by_entries` is the plain scatter it equals). The sums run
+    per corner a: elements with distinct nodes at corner a share none of their pairs from it,
+    so each corner is one fancy-indexed add of (elements x 8, 9), 10 MB reused, where one
+    scatter of all 576 entries an element would write 200 MB of fresh memory
+    (`_distinct_layers`: the elements of one cell, where parts overlap and are bonded, in
+    turn)."""
     ke, _ = element_matrices(mesh.sizes_mm, e_mpa, nu)
     n = len(mesh.nodes_mm)
     el = mesh.elements.astype(np.int64)
     pairs, where = np.unique((el[:, :, None] * n + el[:, None, :]).ravel(), return_inverse=True)
-    # (kind, 24, 24) -> (kind, node a, node b, 3 x 3): dof 3 * node + component
+    where = where.reshape(-1, 8, 8)
+    # (kind, 24, 24) -> (kind, corner a, corner b, 3 x 3): dof 3 * node + component
     blocks = np.ascontiguousarray(ke.reshape(-1, 8, 3, 8, 3).transpose(0, 1, 3, 2, 4))
-    data = mesh.scale[:, None, None, None, None] * blocks[mesh.kind]
-    slot = where.reshape(-1, 8, 8, 1) * 9 + np.arange(9).reshape(3, 3).ravel()
-    summed = np.bincount(slot.ravel(), data.ravel(), 9 * len(pairs))
+    blocks = blocks.reshape(len(ke), 8, 8, 9)
+    summed = np.zeros((len(pairs), 9))
+    for a in range(8):
+        for layer in _distinct_layers(el[:, a]):
+            # distinct nodes at corner a, and an element's eight nodes are distinct: the
+            # layer's 8 pairs an element from corner a are all distinct pairs
+            add = mesh.scale[layer, None, None] * blocks[mesh.kind[layer], a]  # (m, 8, 9)
+            summed[where[layer, a].ravel()] += add.reshape(-1, 9)
     row, col = np.divmod(pairs, n)
     indptr = np.searchsorted(row, np.arange(n + 1))
     k = sp.bsr_matrix((summed.reshape(-1, 3, 3), col, indptr), shape=(3 * n, 3 * n))
     return k.tocsr()
+
+
+def _distinct_layers(ids: np.ndarray) -> list[np.ndarray]:
+    """Element indices in groups within each of which `ids` (one node per element) are
+    distinct: the first element of each id, then the second, ..."""
+    order = np.argsort(ids, kind="stable")
+    sorted_ids = ids[order]
+    start = np.flatnonzero(np.r_[True, sorted_ids[1:] != sorted_ids[:-1]])
+    rank = np.arange(len(ids)) - np.repeat(start, np.diff(np.r_[start, len(ids)]))
+    return [order[rank == r] for r in range(int(rank.max(initial=-1)) + 1)]
 
 
 def stiffness_by_entries(mesh: VoxelMesh, e_mpa: float, nu: float) -> sp.csr_matrix:
