@@ -28,22 +28,22 @@ _KERNELS = {np.float64: (dpotrf, dtrsm, dsyrk), np.float32: (spotrf, strsm, ssyr
 
 LEAF_NODES = 64
 """A node set this small is not cut further (its front is dense: 192 unknowns at most, where a
-cut would save less work than the Python overhead of two more fronts)."""
+cut would save less work than the Python overhead of two more fronts). The Mi A2's factor:
+16, 32, 64, 128 nodes give 1799, 1081, 649, 377 fronts and 27, 28, 31, 37 M entries."""
 MIN_SIDE_SHARE = 0.2
 """A cut plane leaves at least this share of the nodes on each side: the plane with the fewest
-nodes among those is taken (a lopsided cut saves little work, a large separator costs its cube)."""
-
+nodes among those is taken (a lopsided cut saves little work, a large separator costs its
+cube). The Mi A2's factor: 0.1, 0.15, 0.2, 0.25, 0.3, 0.4 give 37, 34, 31, 33, 32, 44 M
+entries (SuperLU's minimum-degree LU: 47.5 M in L and U)."""
 
 SLICE_COST_ENTRIES = 400
 """A slice add's fixed cost in entries of a flat gather-add-scatter (about 2 us against 5 ns):
 blocks of consecutive rows are added slice by slice where that is cheaper."""
 
-
 REFINE_STEPS = 5
 """Most refinement steps of a single-precision factor before it is redone in double: each
 step gains about three digits (the Mi A2: residual 3e-2, 4e-5, 5e-8, 9e-11), so double
 precision's backward error takes three or four; more means the float32 factor is too poor."""
-
 
 REFINE_MIN_GAIN = 10.0
 """A refinement step that shrinks the residual less than this many times means the float32
@@ -160,8 +160,9 @@ class FrontalCholesky:
     (postorder). Only entries on or below the diagonal in that order are read. `dtype`
     float32 halves the factor's memory and time; `solve` refines its solutions to float64's
     accuracy, and a float32 factor that fails or does not refine is redone in float64. Raises
-    ValueError if A_s is not positive definite (a piece held by nothing) or if the tree is not
-    an elimination tree of it (a front's columns reach an unknown in none of its ancestors)."""
+    ValueError if A_s is not positive definite (a piece held by nothing), if the tree is not
+    an elimination tree of it (a front's columns reach an unknown in none of its ancestors) or
+    if a group is empty or repeats an unknown."""
 
     def __init__(
         self,
@@ -174,6 +175,8 @@ class FrontalCholesky:
         self.n = a.shape[0]
         if a.shape[1] != self.n or len(np.unique(self.perm)) != len(self.perm):
             raise ValueError(f"matrix {a.shape}: the groups must be distinct unknowns of it")
+        if min(len(g) for g in dof_groups) == 0:
+            raise ValueError("a front with no unknowns (an empty group)")
         ordered = sp.csr_matrix(a)[self.perm][:, self.perm].tocsc()
         ordered.sort_indices()
         self.ordered = ordered  # A_s in the factor's order (its matrix-vector products)
