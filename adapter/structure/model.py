@@ -49,9 +49,9 @@ below, bench/RESULTS.md) for under a third of the CPU time of 2 mm; the gate's b
 finer."""
 MAX_ELEMENTS = 24000
 """Most elements the gate models (about 105,000 unknowns): every library phone fits at
-`PITCH_MM` (the largest, the S23, 19,400 elements; 4-11 s CPU, most of it the SuperLU factor,
-docs/structure.md). A larger rig is modelled at a coarser pitch, which reads LOW (the
-model converges from below), so the pitch used is in the check's detail."""
+`PITCH_MM` (the largest, the S23, 19,400 elements; 1.9-2.9 s CPU, about half of it the
+Cholesky factor, docs/structure.md). A larger rig is modelled at a coarser pitch, which reads
+LOW (the model converges from below), so the pitch used is in the check's detail."""
 PITCH_STEP = 1.25
 """Factor by which the pitch grows until a large rig fits in `MAX_ELEMENTS`."""
 MIN_FILL = 0.02
