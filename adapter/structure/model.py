@@ -45,8 +45,9 @@ HANDLING_LOAD_N = 2.0
 GRAVITY_M_S2 = 9.81
 PITCH_MM = 3.0
 """Largest voxel edge: at 3 mm the tilts are 15-21 % below the 1.5 mm figures (converging from
-below, bench/RESULTS.md) for under a third of the CPU time of 2 mm; the gate's budget allows no
-finer."""
+below, bench/RESULTS.md) for under a third of the CPU time of 2 mm. 2.5 mm would cost 3.2-3.4 s
+CPU a phone against 2.4-3.0 s at 3 mm (the Mi A2 and the S23, 21,000-23,000 elements, within
+`MAX_ELEMENTS`; bench/RESULTS.md): the gate keeps 3 mm for the build's time (issue 13)."""
 MAX_ELEMENTS = 24000
 """Most elements the gate models (about 105,000 unknowns): every library phone fits at
 `PITCH_MM` (the largest, the S23, 19,400 elements; 1.9-2.9 s CPU, about half of it the
