@@ -12,7 +12,7 @@ import pytest
 import scipy.sparse as sp
 import trimesh
 
-from adapter.structure import fem, frontal
+from adapter.structure import fem, frontal, memory
 from adapter.structure.model import E_PLA_MPA, NU_PLA
 from adapter.structure.voxels import Grid, face_planes, fill_fractions
 
@@ -355,3 +355,29 @@ def test_a_float32_factor_refines_or_is_redone_in_double(spring):
     assert chol.dtype == (np.float64 if spring else np.float32)
     plain = fem.solve(k, loads, fixed_dofs=fixed)
     assert np.abs(u - plain).max() <= SOLVE_RTOL * np.abs(plain).max()
+
+
+def test_the_model_turns_numpy_huge_page_advice_off_and_back():
+    """Inside a `small_pages` function numpy advises no huge pages; after it, as before (also
+    when it raises)."""
+    switch = getattr(getattr(np, "_core", None), "multiarray", None)
+    switch = getattr(switch, "_set_madvise_hugepage", None)
+    if switch is None:
+        pytest.skip("this numpy has no huge-page switch")
+    seen = []
+
+    @memory.small_pages
+    def probe(fail: bool) -> None:
+        seen.append(switch(False))  # returns the setting it replaces
+        if fail:
+            raise RuntimeError
+
+    before = switch(True)
+    try:
+        probe(False)
+        with pytest.raises(RuntimeError):
+            probe(True)
+        assert seen == [False, False]
+        assert switch(True) is True
+    finally:
+        switch(before)

@@ -50,7 +50,7 @@ CPU a phone against 2.4-3.0 s at 3 mm (the Mi A2 and the S23, 21,000-23,000 elem
 `MAX_ELEMENTS`; bench/RESULTS.md): the gate keeps 3 mm for the build's time (issue 13)."""
 MAX_ELEMENTS = 24000
 """Most elements the gate models (about 105,000 unknowns): every library phone fits at
-`PITCH_MM` (the largest, the S23, 19,400 elements; 1.9-2.9 s CPU, about half of it the
+`PITCH_MM` (the largest, the S23, 19,400 elements; 1.9-2.8 s CPU, about half of it the
 Cholesky factor, docs/structure.md). A larger rig is modelled at a coarser pitch, which reads
 LOW (the model converges from below), so the pitch used is in the check's detail."""
 PITCH_STEP = 1.25
