@@ -26,16 +26,16 @@ ROOT_STRESS_TOLERANCE = 0.10
 """The root stress sits on the clamp's corner (a stress singularity): within 10 %."""
 
 
-def _beam(
-    pitch_mm: float, rotated_deg: float = 0.0
-) -> tuple[fem.VoxelMesh, np.ndarray, np.ndarray]:
-    """The beam along +x from the wall at x = 0, voxelised from its triangle mesh; (mesh,
-    clamped nodes, tip nodes)."""
-    box = trimesh.creation.box((BEAM_L_MM, BEAM_B_MM, BEAM_T_MM))
-    box.apply_translation((BEAM_L_MM / 2, 0.3, 0.1))
-    # every face a grid plane (the end faces are below the default area): nodes on the wall
-    grid = Grid.around(box.bounds, pitch_mm, tuple(face_planes(box, min_area_mm2=1.0)))
-    fill = fill_fractions(box.vertices, box.faces, grid)
+def _voxel_mesh(boxes: list[trimesh.Trimesh], pitch_mm: float) -> fem.VoxelMesh:
+    """Disjoint boxes (touching or apart) voxelised on one grid as one part, every face a grid
+    plane: boxes that touch share nodes, boxes a cell apart share none."""
+    bounds = np.array([b.bounds for b in boxes])
+    box = np.array([bounds[:, 0].min(0), bounds[:, 1].max(0)])
+    planes = [face_planes(b, min_area_mm2=1.0) for b in boxes]
+    grid = Grid.around(
+        box, pitch_mm, tuple(np.concatenate([p[a] for p in planes]) for a in range(3))
+    )
+    fill = sum(fill_fractions(b.vertices, b.faces, grid) for b in boxes)
     ijk = np.argwhere(fill > 0.02)
     corners = ijk[:, None, :] + fem.CORNERS
     ny1, nz1 = grid.shape[1] + 1, grid.shape[2] + 1
@@ -45,7 +45,24 @@ def _beam(
     j, k = np.divmod(rest, nz1)
     nodes = np.stack([grid.axes_mm[0][i], grid.axes_mm[1][j], grid.axes_mm[2][k]], axis=1)
     sizes, kind = np.unique(np.round(grid.sizes_mm(ijk), 9), axis=0, return_inverse=True)
-    mesh = fem.VoxelMesh(nodes, inv.reshape(-1, 8), fill[tuple(ijk.T)], kind.ravel(), sizes)
+    return fem.VoxelMesh(nodes, inv.reshape(-1, 8), fill[tuple(ijk.T)], kind.ravel(), sizes)
+
+
+def _box(size, centre) -> trimesh.Trimesh:
+    b = trimesh.creation.box(size)
+    b.apply_translation(centre)
+    return b
+
+
+def _beam(
+    pitch_mm: float, rotated_deg: float = 0.0
+) -> tuple[fem.VoxelMesh, np.ndarray, np.ndarray]:
+    """The beam along +x from the wall at x = 0, voxelised from its triangle mesh; (mesh,
+    clamped nodes, tip nodes)."""
+    box = _box((BEAM_L_MM, BEAM_B_MM, BEAM_T_MM), (BEAM_L_MM / 2, 0.3, 0.1))
+    # every face a grid plane (the end faces are below the default area): nodes on the wall
+    mesh = _voxel_mesh([box], pitch_mm)
+    nodes = mesh.nodes_mm
     clamped = np.flatnonzero(np.abs(nodes[:, 0]) < 1e-9)
     assert len(clamped) >= 4
     tip = np.flatnonzero(np.abs(nodes[:, 0] - BEAM_L_MM) < 1e-9)
@@ -192,34 +209,6 @@ SOLVE_RTOL = 1e-9
 """The nested-dissection Cholesky against SuperLU: displacements, stresses and energies within
 this share of their largest value (both are direct solves in float64: they differ by round-off,
 1e-12 on the gate's matrices, docs/structure.md)."""
-
-
-def _voxel_mesh(boxes: list[trimesh.Trimesh], pitch_mm: float) -> fem.VoxelMesh:
-    """Disjoint boxes (touching or apart) voxelised on one grid as one part, every face a grid
-    plane: boxes that touch share nodes, boxes a cell apart share none."""
-    bounds = np.array([b.bounds for b in boxes])
-    box = np.array([bounds[:, 0].min(0), bounds[:, 1].max(0)])
-    planes = [face_planes(b, min_area_mm2=1.0) for b in boxes]
-    grid = Grid.around(
-        box, pitch_mm, tuple(np.concatenate([p[a] for p in planes]) for a in range(3))
-    )
-    fill = sum(fill_fractions(b.vertices, b.faces, grid) for b in boxes)
-    ijk = np.argwhere(fill > 0.02)
-    corners = ijk[:, None, :] + fem.CORNERS
-    ny1, nz1 = grid.shape[1] + 1, grid.shape[2] + 1
-    keys = (corners[..., 0] * ny1 + corners[..., 1]) * nz1 + corners[..., 2]
-    uk, inv = np.unique(keys.ravel(), return_inverse=True)
-    i, rest = np.divmod(uk, ny1 * nz1)
-    j, k = np.divmod(rest, nz1)
-    nodes = np.stack([grid.axes_mm[0][i], grid.axes_mm[1][j], grid.axes_mm[2][k]], axis=1)
-    sizes, kind = np.unique(np.round(grid.sizes_mm(ijk), 9), axis=0, return_inverse=True)
-    return fem.VoxelMesh(nodes, inv.reshape(-1, 8), fill[tuple(ijk.T)], kind.ravel(), sizes)
-
-
-def _box(size, centre) -> trimesh.Trimesh:
-    b = trimesh.creation.box(size)
-    b.apply_translation(centre)
-    return b
 
 
 def _bracket() -> fem.VoxelMesh:
