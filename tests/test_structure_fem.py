@@ -139,9 +139,9 @@ def test_the_fast_assembly_and_element_loops_equal_the_plain_ones():
     ref = fem.stiffness_by_entries(mesh, E_PLA_MPA, NU_PLA)
     assert abs(k - ref).max() <= 1e-12 * abs(ref).max()
     # elements sharing nodes in one cell (overlapping parts, bonded): summed, not overwritten
-    twice = fem.VoxelMesh(mesh.nodes_mm, np.vstack([mesh.elements, mesh.elements[::3]]),
-                          np.r_[mesh.scale, mesh.scale[::3]], np.r_[mesh.kind, mesh.kind[::3]],
-                          sizes)  # fmt: skip
+    again = np.r_[np.arange(500), np.arange(0, 500, 3)]  # a few hundred, some twice
+    twice = fem.VoxelMesh(mesh.nodes_mm, mesh.elements[again], mesh.scale[again],
+                          mesh.kind[again], sizes)  # fmt: skip
     ref = fem.stiffness_by_entries(twice, E_PLA_MPA, NU_PLA)
     assert abs(fem.stiffness(twice, E_PLA_MPA, NU_PLA) - ref).max() <= 1e-12 * abs(ref).max()
     u = rng.normal(size=(k.shape[0], 2)) * 1e-3
