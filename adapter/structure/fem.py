@@ -1,5 +1,7 @@
 """Linear elasticity on a rectilinear voxel mesh: element matrices per distinct cell size,
-scattered with numpy, a sparse direct solve, element stresses. Pure numpy/scipy (no CAD).
+scattered with numpy, a sparse direct solve (a Cholesky factor in nested-dissection order,
+`adapter.structure.frontal`; SuperLU as the reference), element stresses. Pure numpy/scipy
+(no CAD).
 
 Element: the 8-node box with Wilson-Taylor incompatible modes (three bubble modes 1 - xi^2 per
 displacement component, condensed out). Plain trilinear boxes lock in bending (a wall one or two
@@ -20,6 +22,9 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import connected_components
+
+from adapter.structure import frontal
+from adapter.structure.memory import small_pages
 
 CORNERS = np.array(
     [[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1]]
@@ -92,9 +97,29 @@ def element_matrices(
     sizes_mm: np.ndarray, e_mpa: float, nu: float, incompatible: bool = True
 ) -> tuple[np.ndarray, np.ndarray]:
     """For boxes of edges `sizes_mm` (t, 3): stiffness (t, 24, 24) in N/mm and the strain
-    matrices at the eight corners (t, 8, 6, 24). `incompatible=False` gives the plain
-    trilinear element (what scikit-fem's ElementHex1 assembles)."""
-    h = np.asarray(sizes_mm, float)
+    matrices at the eight corners (t, 8, 6, 24), read-only. `incompatible=False` gives the
+    plain trilinear element (what scikit-fem's ElementHex1 assembles). The last sizes' are
+    kept: the stiffness, the stresses and the energies of one model ask for the same."""
+    h = np.ascontiguousarray(sizes_mm, float)
+    return _element_matrices(h.tobytes(), len(h), e_mpa, nu, incompatible)
+
+
+@lru_cache(maxsize=1)
+def _element_matrices(
+    key: bytes, t: int, e_mpa: float, nu: float, incompatible: bool
+) -> tuple[np.ndarray, np.ndarray]:
+    """`element_matrices` for the sizes whose float64 bytes are `key` (t of them)."""
+    k, strain = _compute_element_matrices(
+        np.frombuffer(key, float).reshape(t, 3), e_mpa, nu, incompatible
+    )
+    k.flags.writeable = False
+    strain.flags.writeable = False
+    return k, strain
+
+
+def _compute_element_matrices(
+    h: np.ndarray, e_mpa: float, nu: float, incompatible: bool
+) -> tuple[np.ndarray, np.ndarray]:
     qq, qa, aa = _integrals(e_mpa, nu)
     vol = h.prod(axis=1)
     # Jacobian determinant vol / 8 times (2 / h_a)(2 / h_b)
@@ -153,24 +178,45 @@ def _dofs(mesh: VoxelMesh) -> np.ndarray:
     return (3 * mesh.elements[:, :, None] + np.arange(3)).reshape(-1, 24)
 
 
+@small_pages
 def stiffness(mesh: VoxelMesh, e_mpa: float, nu: float) -> sp.csr_matrix:
     """Global stiffness (3 n x 3 n, N/mm), assembled by node pairs: each element adds a 3x3
-    block to each of its 64 (node, node) pairs, the blocks of a pair are summed (in element
-    order) and laid out as a block-sparse matrix (64 keys per element to sort instead of
-    576 entries: `stiffness_by_entries` is the plain scatter it equals)."""
+    block to each of its 64 (node, node) pairs, summed per pair and laid out as a
+    block-sparse matrix (`stiffness_by_entries` is the plain scatter it equals). The sums run
+    per corner a: elements with distinct nodes at corner a share none of their pairs from it,
+    so each corner is one fancy-indexed add of (elements x 8, 9), 10 MB reused, where one
+    scatter of all 576 entries an element would write 200 MB of fresh memory
+    (`_distinct_layers`: the elements of one cell, where parts overlap and are bonded, in
+    turn)."""
     ke, _ = element_matrices(mesh.sizes_mm, e_mpa, nu)
     n = len(mesh.nodes_mm)
     el = mesh.elements.astype(np.int64)
     pairs, where = np.unique((el[:, :, None] * n + el[:, None, :]).ravel(), return_inverse=True)
-    # (kind, 24, 24) -> (kind, node a, node b, 3 x 3): dof 3 * node + component
+    where = where.reshape(-1, 8, 8)
+    # (kind, 24, 24) -> (kind, corner a, corner b, 3 x 3): dof 3 * node + component
     blocks = np.ascontiguousarray(ke.reshape(-1, 8, 3, 8, 3).transpose(0, 1, 3, 2, 4))
-    data = mesh.scale[:, None, None, None, None] * blocks[mesh.kind]
-    slot = where.reshape(-1, 8, 8, 1) * 9 + np.arange(9).reshape(3, 3).ravel()
-    summed = np.bincount(slot.ravel(), data.ravel(), 9 * len(pairs))
+    blocks = blocks.reshape(len(ke), 8, 8, 9)
+    summed = np.zeros((len(pairs), 9))
+    for a in range(8):
+        for layer in _distinct_layers(el[:, a]):
+            # distinct nodes at corner a, and an element's eight nodes are distinct: the
+            # layer's 8 pairs an element from corner a are all distinct pairs
+            add = mesh.scale[layer, None, None] * blocks[mesh.kind[layer], a]  # (m, 8, 9)
+            summed[where[layer, a].ravel()] += add.reshape(-1, 9)
     row, col = np.divmod(pairs, n)
     indptr = np.searchsorted(row, np.arange(n + 1))
     k = sp.bsr_matrix((summed.reshape(-1, 3, 3), col, indptr), shape=(3 * n, 3 * n))
     return k.tocsr()
+
+
+def _distinct_layers(ids: np.ndarray) -> list[np.ndarray]:
+    """Element indices in groups within each of which `ids` (one node per element) are
+    distinct: the first element of each id, then the second, ..."""
+    order = np.argsort(ids, kind="stable")
+    sorted_ids = ids[order]
+    start = np.flatnonzero(np.r_[True, sorted_ids[1:] != sorted_ids[:-1]])
+    rank = np.arange(len(ids)) - np.repeat(start, np.diff(np.r_[start, len(ids)]))
+    return [order[rank == r] for r in range(int(rank.max(initial=-1)) + 1)]
 
 
 def stiffness_by_entries(mesh: VoxelMesh, e_mpa: float, nu: float) -> sp.csr_matrix:
@@ -199,28 +245,51 @@ def rigid_body_modes(nodes_mm: np.ndarray) -> np.ndarray:
     return b.reshape(3 * n, 6)
 
 
+@small_pages
 def solve(
     k: sp.csr_matrix,
     loads: np.ndarray,
     fixed_nodes: np.ndarray | None = None,
     fixed_dofs: np.ndarray | None = None,
+    nodes_mm: np.ndarray | None = None,
+    single_precision: bool = False,
 ) -> np.ndarray:
     """Displacements (3 n, cases) for loads (3 n, cases) with every dof of `fixed_nodes` and
-    each of `fixed_dofs` (3 * node + component) held at zero: one sparse LU (SuperLU in its
-    symmetric mode: the matrix is symmetric positive definite, so no pivoting is needed) and a
-    solve per case. Raises ValueError if the free
-    part is singular (a piece held by nothing)."""
-    n = k.shape[0]
+    each of `fixed_dofs` (3 * node + component) held at zero. With the nodes' coordinates
+    `nodes_mm` (n, 3) on a rectilinear grid, a sparse Cholesky factor in nested-dissection
+    order (`adapter.structure.frontal`, about a third of SuperLU's time); without them one
+    sparse LU (SuperLU, the reference). `single_precision` factors in float32 and refines the
+    solutions to float64's backward error (a float64 factor where that fails): for a
+    well-conditioned model, 0.1-0.4 s less a phone. Raises ValueError if the free part is
+    singular (a piece held by nothing)."""
+    free = _free_dofs(k.shape[0], fixed_nodes, fixed_dofs)
+    if nodes_mm is None:
+        u = np.zeros((k.shape[0], loads.shape[1]))
+        u[free] = _superlu(k[free][:, free].tocsc()).solve(np.ascontiguousarray(loads[free]))
+    else:
+        dtype = np.float32 if single_precision else np.float64
+        u = frontal_factor(k, free, nodes_mm, dtype).solve(loads)
+    if not np.all(np.isfinite(u)):
+        raise ValueError("stiffness matrix is singular: the solve gave non-finite values")
+    return u
+
+
+def _free_dofs(n: int, fixed_nodes: np.ndarray | None, fixed_dofs: np.ndarray | None) -> np.ndarray:
+    """The dofs (of `n`) held by neither `fixed_nodes` (all three) nor `fixed_dofs`."""
     fixed = np.zeros(n, bool)
     if fixed_nodes is not None:
         nodes = np.asarray(fixed_nodes, dtype=np.int64)
         fixed[(3 * nodes[:, None] + np.arange(3)).ravel()] = True
     if fixed_dofs is not None:
         fixed[np.asarray(fixed_dofs, dtype=np.int64)] = True
-    free = np.flatnonzero(~fixed)
-    kff = k[free][:, free].tocsc()
+    return np.flatnonzero(~fixed)
+
+
+def _superlu(kff: sp.csc_matrix) -> spla.SuperLU:
+    """SuperLU in its symmetric mode (the matrix is symmetric positive definite, so no
+    pivoting is needed), minimum-degree ordering. Raises ValueError if it is singular."""
     try:
-        lu = spla.splu(
+        return spla.splu(
             kff,
             permc_spec="MMD_AT_PLUS_A",
             diag_pivot_thresh=0.0,
@@ -228,13 +297,35 @@ def solve(
         )
     except RuntimeError as exc:
         raise ValueError(f"stiffness matrix is singular: {exc}") from exc
-    u = np.zeros((n, loads.shape[1]))
-    u[free] = lu.solve(np.ascontiguousarray(loads[free]))
-    if not np.all(np.isfinite(u)):
-        raise ValueError("stiffness matrix is singular: the solve gave non-finite values")
-    return u
 
 
+def frontal_factor(
+    k: sp.spmatrix,
+    free: np.ndarray,
+    nodes_mm: np.ndarray,
+    dtype: type[np.floating] = np.float64,
+) -> frontal.FrontalCholesky:
+    """The Cholesky factor of the stiffness `k` on the dofs `free` (3 * node + component) in
+    the nested-dissection order of the nodes `nodes_mm` (exactly equal coordinates along a grid
+    plane, as `Grid` gives them): a node's free dofs stay together; `dtype` the factor's
+    precision. Raises ValueError if that part of `k` is not positive definite."""
+    free = np.asarray(free, dtype=np.int64)
+    node = free // 3
+    used, node_of = np.unique(node, return_inverse=True)
+    tree = frontal.dissect(np.asarray(nodes_mm, float)[used])
+    by_node = np.argsort(node_of, kind="stable")
+    first = np.searchsorted(node_of[by_node], np.arange(len(used) + 1))
+    # the free dofs of each front's nodes, node by node
+    counts = first[1:] - first[:-1]
+    groups = []
+    for g in tree.groups:
+        starts = first[g]
+        take = np.repeat(starts - np.cumsum(counts[g]) + counts[g], counts[g])
+        groups.append(free[by_node[take + np.arange(counts[g].sum())]])
+    return frontal.FrontalCholesky(k, groups, tree.parent, dtype)
+
+
+@small_pages
 def von_mises_mpa(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np.ndarray:
     """Von Mises stress (MPa) per element and load case, (m, cases): the largest of its eight
     corners (a wall one cell thick bends about its centre, where the stress is zero; the
@@ -260,6 +351,7 @@ def _chunks(m: int, size: int = 2048) -> list[slice]:
     return [slice(i, min(i + size, m)) for i in range(0, m, size)]
 
 
+@small_pages
 def strain_energy(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np.ndarray:
     """Strain energy (N mm) per element and load case, (m, cases): u_e' K_e u_e / 2, scaled by
     the fill as the stiffness is. Summed over the elements it is half the work of the loads."""

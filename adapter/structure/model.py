@@ -45,13 +45,14 @@ HANDLING_LOAD_N = 2.0
 GRAVITY_M_S2 = 9.81
 PITCH_MM = 3.0
 """Largest voxel edge: at 3 mm the tilts are 15-21 % below the 1.5 mm figures (converging from
-below, bench/RESULTS.md) for under a third of the CPU time of 2 mm; the gate's budget allows no
-finer."""
+below, bench/RESULTS.md) for under a third of the CPU time of 2 mm. 2.5 mm would cost 3.2-3.4 s
+CPU a phone against 2.4-3.0 s at 3 mm (the Mi A2 and the S23, 21,000-23,000 elements, within
+`MAX_ELEMENTS`; bench/RESULTS.md): the gate keeps 3 mm for the build's time (issue 13)."""
 MAX_ELEMENTS = 24000
 """Most elements the gate models (about 105,000 unknowns): every library phone fits at
-`PITCH_MM` (the largest, the S23, 19,400 elements; 4-11 s CPU, most of it the SuperLU factor,
-docs/structure.md). A larger rig is modelled at a coarser pitch, which reads LOW (the
-model converges from below), so the pitch used is in the check's detail."""
+`PITCH_MM` (the largest, the S23, 19,400 elements; 1.9-2.8 s CPU, about half of it the
+Cholesky factor, docs/structure.md). A larger rig is modelled at a coarser pitch, which reads
+LOW (the model converges from below), so the pitch used is in the check's detail."""
 PITCH_STEP = 1.25
 """Factor by which the pitch grows until a large rig fits in `MAX_ELEMENTS`."""
 MIN_FILL = 0.02
@@ -245,6 +246,7 @@ def analyse(
     handling_load_n: float = HANDLING_LOAD_N,
     max_elements: int = MAX_ELEMENTS,
     rigid: tuple[str, ...] = (),
+    reference_solve: bool = False,
 ) -> StructureResult:
     """The structural model of the cradle and both arms placed by `meshes` (phone frame, at the
     slider offset the carriages are bonded at: 0). `mirror2phone` is each reflecting plane's
@@ -253,8 +255,9 @@ def analyse(
     `rigid` names regions of the strain-energy breakdown ("front arm", "back rail foot", ...;
     or a group of `REGION_GROUPS`: "arms", "cradle") made `RIGID_FACTOR` times stiffer, a
     diagnostic: with the arms rigid the tilt is the cradle side's own, and the other way round.
-    Their mass is unchanged. Raises ValueError if an arm is not joined to the phone at all, or
-    for a name in `rigid` that is no region."""
+    Their mass is unchanged. `reference_solve` solves with SuperLU's plain LU instead of the
+    nested-dissection Cholesky (`fem.solve`; the bench compares the two). Raises ValueError if
+    an arm is not joined to the phone at all, or for a name in `rigid` that is no region."""
     import time
 
     t0 = time.perf_counter()
@@ -356,7 +359,15 @@ def analyse(
     # nodes of dropped pieces carry no stiffness: hold them so the system stays regular
     fixed = held_axes.copy()
     fixed[~keep] = True
-    u = fem.solve(k, loads, fixed_dofs=np.flatnonzero(fixed.ravel()))
+    # a rigid region multiplies the condition number by RIGID_FACTOR, past what a float32
+    # factor refines: double precision at once there
+    u = fem.solve(
+        k,
+        loads,
+        fixed_dofs=np.flatnonzero(fixed.ravel()),
+        nodes_mm=None if reference_solve else nodes,
+        single_precision=not made_rigid,
+    )
 
     mirrors = {}
     for cam in CAMERA_NAMES:
