@@ -52,16 +52,21 @@ def _row(
     max_elements: int = MAX_ELEMENTS,
     rigid: tuple[str, ...] = (),
     inputs=None,
+    fine: bool = False,
 ) -> str:
     meshes, dims, design, poses, print_g = inputs or _inputs(name)
     times, cpu, result = [], [], None
     for _ in range(repeats):
         t, c = time.perf_counter(), time.process_time()
-        result = analyse(meshes, dims, design, poses, pitch, max_elements=max_elements, rigid=rigid)
+        result = analyse(
+            meshes, dims, design, poses, pitch, max_elements=max_elements, rigid=rigid, fine=fine
+        )
         times.append(time.perf_counter() - t)
         cpu.append(time.process_time() - c)
     m = result.mirrors
-    energy = ", ".join(f"{k} {100 * v:.0f} %" for k, v in list(result.energy_share.items())[:3])
+    energy = ", ".join(
+        f"{k} {100 * v:.0f} %" for k, v in list(result.energy_share.items())[: 8 if fine else 3]
+    )
     return (
         f"| {name} | {'+'.join(rigid) or 'none'} | {result.pitch_mm:g} | "
         f"{result.elements} | {result.dofs} | "
@@ -79,6 +84,7 @@ def main() -> None:
     ap.add_argument("--convergence", default="")
     ap.add_argument("--pitches", default="4,3,2.5,2,1.5")
     ap.add_argument("--rigid", action="append", default=[])
+    ap.add_argument("--fine", action="store_true", help="split the rails and arms' energy")
     args = ap.parse_args()
     variants = [tuple(x for x in v.split(",") if x and x != "none") for v in args.rigid or ["none"]]
     print(f"load average before: {os.getloadavg()[0]:.1f}")
@@ -101,7 +107,10 @@ def main() -> None:
     for name in names:
         inputs = _inputs(name)
         for rigid in variants:
-            print(_row(name, PITCH_MM, args.repeats, rigid=rigid, inputs=inputs), flush=True)
+            print(
+                _row(name, PITCH_MM, args.repeats, rigid=rigid, inputs=inputs, fine=args.fine),
+                flush=True,
+            )
     print(f"load average after: {os.getloadavg()[0]:.1f}")
 
 

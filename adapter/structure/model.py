@@ -31,6 +31,7 @@ import trimesh
 from adapter.design import CAMERA_NAMES, ResolvedDesign
 from adapter.sizing.parts import ArmDims, PartDims
 from adapter.structure import fem
+from adapter.structure.fine_regions import fine_energy_regions
 from adapter.structure.voxels import MIN_CELL_MM, Grid, face_planes, fill_fractions
 
 E_PLA_MPA = 2500.0
@@ -245,6 +246,7 @@ def analyse(
     handling_load_n: float = HANDLING_LOAD_N,
     max_elements: int = MAX_ELEMENTS,
     rigid: tuple[str, ...] = (),
+    fine: bool = False,
 ) -> StructureResult:
     """The structural model of the cradle and both arms placed by `meshes` (phone frame, at the
     slider offset the carriages are bonded at: 0). `mirror2phone` is each reflecting plane's
@@ -253,7 +255,8 @@ def analyse(
     `rigid` names regions of the strain-energy breakdown ("front arm", "back rail foot", ...;
     or a group of `REGION_GROUPS`: "arms", "cradle") made `RIGID_FACTOR` times stiffer, a
     diagnostic: with the arms rigid the tilt is the cradle side's own, and the other way round.
-    Their mass is unchanged. Raises ValueError if an arm is not joined to the phone at all, or
+    Their mass is unchanged. `fine` splits the rails and arms of the strain-energy breakdown
+    into their pieces (`adapter.structure.fine_regions`), a diagnostic. Raises ValueError if an arm is not joined to the phone at all, or
     for a name in `rigid` that is no region."""
     import time
 
@@ -378,6 +381,8 @@ def analyse(
     energy = per_case[:, 3:].sum(axis=1)
     if not energy.any():  # no handling load: the weight's
         energy = per_case[:, :3].sum(axis=1)
+    if fine:
+        names = fine_energy_regions(mesh.element_centres_mm(), names, dims)
     share = {}
     for name in dict.fromkeys(names):
         share[name] = float(energy[names == name].sum() / max(energy.sum(), 1e-300))
