@@ -64,9 +64,10 @@ def _row(
         times.append(time.perf_counter() - t)
         cpu.append(time.process_time() - c)
     m = result.mirrors
-    energy = ", ".join(
-        f"{k} {100 * v:.0f} %" for k, v in list(result.energy_share.items())[: 8 if fine else 3]
-    )
+    shares = list(result.energy_share.items())
+    # --fine: every piece with at least 1 % of the work; else the largest three regions
+    shown = [kv for kv in shares if kv[1] >= 0.01] if fine else shares[:3]
+    energy = ", ".join(f"{k} {100 * v:.0f} %" for k, v in shown)
     return (
         f"| {name} | {'+'.join(rigid) or 'none'} | {result.pitch_mm:g} | "
         f"{result.elements} | {result.dofs} | "

@@ -12,7 +12,12 @@ import pytest
 
 from adapter.design import CAMERA_NAMES, resolve
 from adapter.profile import load_profile
-from adapter.sizing.arm import RAIL_SHOULDER_MM, RAIL_WEB_COLLAR_MM, rail_web_mm
+from adapter.sizing.arm import (
+    RAIL_SHOULDER_SPARE_MM,
+    RAIL_WEB_COLLAR_MM,
+    rail_shoulder_mm,
+    rail_web_mm,
+)
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.parts import rail_rects, resolve_dims
 from adapter.sizing.slider import clamped_play_deg
@@ -110,9 +115,15 @@ def test_the_web_is_the_head_less_its_shoulders_and_the_slot_still_seats(sized):
         head = 2 * arm.rail_half_x_mm
         assert 2 * arm.web_half_y_mm == pytest.approx(rail_web_mm(d))
         assert 2 * arm.web_half_y_mm == pytest.approx(
-            max(d.wall_thickness_mm, head - 2 * RAIL_SHOULDER_MM)
+            max(d.wall_thickness_mm, head - 2 * rail_shoulder_mm(d))
         )
         assert arm.rail_chamfer_mm == pytest.approx(arm.rail_half_x_mm - arm.web_half_y_mm)
+        # with the head anywhere its clearance lets it sit across the slot, each edge lands on
+        # its chamfer (between the web's face and the chamfer's outer end, less the spare)
+        c = d.fits.slider_clearance_mm
+        for offset in (-c, 0.0, c):
+            landing = arm.slot_half_y_mm + offset - arm.web_half_y_mm
+            assert 0.0 <= landing <= arm.rail_chamfer_mm - RAIL_SHOULDER_SPARE_MM + 1e-9
         half_y = (arm.rail_y_mm[1] - arm.rail_y_mm[0]) / 2
         clamped, _ = clamped_play_deg(
             arm.z_carriage_mm[1] - arm.z_carriage_mm[0],

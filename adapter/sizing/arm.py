@@ -31,11 +31,11 @@ INSERT_WALL_MM = 1.6
 HOLLOW_MIN_BETA_DEG = 45.0
 """The wedge behind the seat is hollowed only when beta >= this: the hollow's ceiling (the seat
 plate's rear) then overhangs at most 45 deg and prints without support."""
-RAIL_SHOULDER_MM = 1.2
-"""Width of the rail head's 45 deg chamfer each side of its web: the head prints over the web
-without support, and the carriage's web slot (the web's width and the slider clearance each
-side) lands its edges on the chamfers (the V seat `slider.play` checks) with nearly a 0.4 mm
-nozzle's line of chamfer to spare past the clearance."""
+RAIL_SHOULDER_SPARE_MM = 0.3
+"""Chamfer kept past the farthest place a web slot's edge can land on it: the rail head's 45 deg
+chamfer each side of its web is `2 x design.fits.slider_clearance_mm` plus this
+(`rail_shoulder_mm`), so a printed edge off by up to about 0.15 mm still lands on the chamfer,
+whichever way the clearance has let the head sit across the slot."""
 RAIL_WEB_COLLAR_MM = 3.0
 """How far past the carriage's side the web stays `rail_web_mm` thick before it narrows at 45 deg
 to a wall's thickness on its way to the bed face: the rail's root is stiff across the web where
@@ -209,12 +209,24 @@ def rail_width_mm(d: ResolvedDesign) -> float:
     return d.fasteners.screw_clearance_hole_mm + 2 * d.wall_thickness_mm
 
 
+def rail_shoulder_mm(d: ResolvedDesign) -> float:
+    """Width of the rail head's 45 deg chamfer each side of its web (along Y_K): the head prints
+    over the web without support, and the carriage's web slot (the web's width and the slider
+    clearance c each side) lands its edges on the chamfers, the V seat `slider.play` checks.
+    Before the screw is tight the head may sit up to c off the slot's centre, so an edge lands
+    between the web's face and 2 c out along the chamfer; the chamfer is that and
+    `RAIL_SHOULDER_SPARE_MM` wide, no wider: the rest of the head's width is the web's."""
+    return 2 * d.fits.slider_clearance_mm + RAIL_SHOULDER_SPARE_MM
+
+
 def rail_web_mm(d: ResolvedDesign) -> float:
     """Thickness (along Y_K) of the web next to a rail's head, through the carriage's slot: the
-    head less its chamfered shoulders (`RAIL_SHOULDER_MM` each side), and never thinner than a
-    wall. The web carries the rail's bending across it and its twist (the gate's stiffness
-    model found the rail's share of the strain energy there with a wall-thin web)."""
-    return max(d.wall_thickness_mm, rail_width_mm(d) - 2 * RAIL_SHOULDER_MM)
+    head less its chamfered shoulders (`rail_shoulder_mm` each side), and never thinner than a
+    wall. The web carries the rail's bending across it and its twist between the head and the
+    rail's box (the gate's stiffness model found the rail's share of the strain energy there:
+    5.0 mm of web with 1.2 mm shoulders gave the Pixel 7 0.047 / 0.070 deg, 6.2 mm 0.042 / 0.062
+    deg for 1.4 g)."""
+    return max(d.wall_thickness_mm, rail_width_mm(d) - 2 * rail_shoulder_mm(d))
 
 
 def rail_low_y_mm(d: ResolvedDesign, name: CameraName) -> float:

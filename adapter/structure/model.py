@@ -256,8 +256,8 @@ def analyse(
     or a group of `REGION_GROUPS`: "arms", "cradle") made `RIGID_FACTOR` times stiffer, a
     diagnostic: with the arms rigid the tilt is the cradle side's own, and the other way round.
     Their mass is unchanged. `fine` splits the rails and arms of the strain-energy breakdown
-    into their pieces (`adapter.structure.fine_regions`), a diagnostic. Raises ValueError if an arm is not joined to the phone at all, or
-    for a name in `rigid` that is no region."""
+    into their pieces (`adapter.structure.fine_regions`), a diagnostic. Raises ValueError if an
+    arm is not joined to the phone at all, or for a name in `rigid` that is no region."""
     import time
 
     t0 = time.perf_counter()
