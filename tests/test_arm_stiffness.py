@@ -20,6 +20,7 @@ from adapter.gate.poses import built_rig
 from adapter.gate.structure import MAX_MIRROR_TILT_DEG
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.structure.model import BOND_MARGIN_MM, analyse, carriage_bonds
+from tests.conftest import ROOT
 
 pytestmark = pytest.mark.cad
 
@@ -131,3 +132,25 @@ def test_the_arms_alone_keep_inside_their_share_and_the_open_hollow_does_not(bui
         assert opened.mirrors[n].tilt_deg > 3 * closed.mirrors[n].tilt_deg, n
         lid_mm3 = built.arms[f"arm_{n}"].volume_mm3 - open_hollow.arms[f"arm_{n}"].volume_mm3
         assert 0 < lid_mm3 < 0.2 * built.arms[f"arm_{n}"].volume_mm3, n
+
+
+def test_the_ribs_split_the_hollow_and_the_arm_keeps_its_genus(builds):
+    """The Pixel 7's 50 mm arms: plastic through each rib between the seat plate and the lid,
+    a void in each cell beside it; the arm is one body of its designed genus (each cell opens to
+    the pocket through a flexure's cut)."""
+    built = builds.get(ROOT / "phones" / "google_pixel_7.yaml").built
+    for cam in CAMERA_NAMES:
+        d = built.dims.arms[cam]
+        cells = d.hollow_cells_x_mm
+        assert len(cells) == 3, cam
+        ys = [y for y, _ in d.hollow_yz_mm]
+        zs = [z for _, z in d.hollow_yz_mm]
+        # a point well inside the hollow's triangle (its centroid), in each rib and each cell
+        y, z = sum(ys) / len(ys), sum(zs) / len(zs)
+        part = to_manifold(built.meshes[f"arm_{cam}"])
+        for a, b in zip(cells, cells[1:], strict=False):
+            assert _filled(part, ((a[1] + b[0]) / 2, y, z)) == pytest.approx(1.0), cam
+        for x0, x1 in cells:
+            assert _filled(part, ((x0 + x1) / 2, y, z)) == 0.0, cam
+        mesh = built.meshes[f"arm_{cam}"]
+        assert mesh.body_count == 1 and genus(mesh) == d.genus, cam

@@ -118,14 +118,11 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
         (sx[0], rail_yc - d.slot_half_y_mm, z0 - ov), (sx[1], rail_yc + d.slot_half_y_mm, z1 + ov)
     )
     cuts = [*mount_cuts(d), cavity, slot, *clamp_cut, *hood_cuts(d), *bed_chamfers(d)]
-    if d.hollow_yz_mm is not None:
-        cuts.append(
-            extrude(
-                Plane.YZ * Polygon(*d.hollow_yz_mm, align=None),
-                amount=d.hollow_half_x_mm,
-                both=True,
-            )
-        )
+    if d.hollow_yz_mm is not None:  # one cut per cell: the ribs between them stay
+        outline = Polygon(*d.hollow_yz_mm, align=None)
+        cuts += [
+            extrude(Plane.YZ.offset(x0) * outline, amount=x1 - x0) for x0, x1 in d.hollow_cells_x_mm
+        ]
     solid = cut_all(solid, cuts, f"{camera} arm cuts")
     nub = [] if shoe is None else [shoe_nub(shoe, clamp2k)]
     solid = fuse_all(solid, [*mount_adds(d), *nub], f"{camera} arm mount")

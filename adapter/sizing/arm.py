@@ -12,6 +12,7 @@ from adapter.design import CameraName, ResolvedDesign
 from adapter.optics import mirror_openings
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.base import fail as _fail
+from adapter.sizing.hollow import cut_reaches, cut_top_z, hollow_cells, hollow_genus
 from adapter.sizing.hood import HoodDims, hood_dims, hood_line, hood_top_z_mm
 from adapter.sizing.mount import MountDims, mount_dims
 from adapter.sizing.slider import (
@@ -92,6 +93,7 @@ class ArmDims:
     profile_yz_mm: tuple[tuple[float, float], ...]  # arm body outline in (Y, Z), extruded on X
     hollow_yz_mm: tuple[tuple[float, float], ...] | None  # the wedge's hollow, closed by a lid
     hollow_half_x_mm: float
+    hollow_cells_x_mm: tuple[tuple[float, float], ...]  # X ranges of its cells, between ribs
     z_top_mm: float  # the print bed face of the arm
     y_wedge_mm: float  # the vertical face the carriage sits on
     z_carriage_mm: tuple[float, float]
@@ -292,7 +294,7 @@ def arm_dims(
     # the reflecting plane shades its edges. Only the three datum pads rise above it.
     p1, f1, f2, p2 = yz(-rim, rear), yz(-rim, datum), yz(rim, datum), yz(rim, rear)
     # the flexures' cuts must stay inside the arm: below its bed face by a wall
-    cut_z = max(_cut_top_z(f, yz) for f in mount.flexures)
+    cut_z = max(cut_top_z(f, yz) for f in mount.flexures)
 
     c_s = fits.slider_clearance_mm
     rail = rail_width_mm(d)
@@ -316,11 +318,11 @@ def arm_dims(
     if (
         hollow is None
         or cut_z > z_top + w
-        or any(abs(_cut_top_z(f, yz) - z_top) < MIN_BED_OPENING_MM for f in mount.flexures)
+        or any(abs(cut_top_z(f, yz) - z_top) < MIN_BED_OPENING_MM for f in mount.flexures)
     ):
         z_top = max(z_top, cut_z + w)
         hollow = _closed_hollow(d, y_w, rear, b_m, z_top, f2[0], line is not None)
-    if hollow is not None and not any(_cut_reaches(f, hollow, yz) for f in mount.flexures):
+    if hollow is not None and not any(cut_reaches(f, hollow, yz) for f in mount.flexures):
         hollow = None  # sealed, it would be a second shell inside the arm: solid instead
         z_top = max(z_top, cut_z + w)
     profile = (p1, f1, f2, (f2[0], z_top), (y_w, z_top))
@@ -390,7 +392,8 @@ def arm_dims(
         c_s,
         clamp.kind,
     )
-    genus = clamp.genus + shoe.genus_delta + _hollow_genus(mount, hollow, yz, z_top)
+    cells = hollow_cells(mount, hollow, yz, rim - w, w)
+    genus = clamp.genus + shoe.genus_delta + hollow_genus(mount, hollow, yz, z_top, cells)
     genus += 0 if hood is None else 1  # the glass's slot through the hood
     return ArmDims(
         camera=name,
@@ -413,6 +416,7 @@ def arm_dims(
         profile_yz_mm=profile,
         hollow_yz_mm=hollow,
         hollow_half_x_mm=rim - w,
+        hollow_cells_x_mm=cells,
         z_top_mm=z_top,
         y_wedge_mm=y_w,
         z_carriage_mm=(z_lo, z_top),
@@ -476,43 +480,6 @@ def _closed_hollow(
     if hooded and zb - zc > CUTTER_OVERLAP_MM and yc - ya > 2 * w:
         return ((ya, za), (yc, zc), (yc, zb), (ya, zb))
     return None
-
-
-def _cut_top_z(f, yz) -> float:
-    """Z in K of a flexure's cut's corner nearest the bed face (its room's far, deep corner)."""
-    return max(yz(v, f.relief_n_mm)[1] for v in (f.v_root_mm, f.v_tip_mm + f.slot_mm))
-
-
-def _hollow_genus(mount: MountDims, hollow, yz, z_top_mm: float) -> int:
-    """The handles the flexures' cuts and the closed hollow give the arm. Each cut opens to the
-    pocket, and to the bed face too where it reaches past it (through the lid); a void with m
-    mouths is m - 1 handles. The hollow and the cuts that reach it are one void; a cut that
-    does not is its own."""
-    joined, alone = [], 0
-    for f in mount.flexures:
-        mouths = 1 + int(_cut_top_z(f, yz) > z_top_mm)
-        if hollow is not None and _cut_reaches(f, hollow, yz):
-            joined.append(mouths)
-        else:
-            alone += mouths - 1
-    return (sum(joined) - 1 if joined else 0) + alone
-
-
-def _cut_reaches(f, hollow, yz) -> bool:
-    """Whether a flexure's cut (a box in the mirror frame, seen in (Y, Z)) overlaps the hollow
-    (a triangle in (Y, Z)): separating-axis test of two convex polygons, with a margin so that
-    a touch does not count."""
-    (_, v0, n0), (_, v1, n1) = f.slot_box()
-    box = [yz(v0, n0), yz(v1, n0), yz(v1, n1), yz(v0, n1)]
-    for poly in (box, list(hollow)):
-        for i in range(len(poly)):
-            (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % len(poly)]
-            ax = np.array((y1 - y0, x0 - x1))
-            pa = [float(np.dot(ax, p)) for p in box]
-            pb = [float(np.dot(ax, p)) for p in hollow]
-            if max(pa) <= min(pb) + 1e-6 or max(pb) <= min(pa) + 1e-6:
-                return False
-    return True
 
 
 @dataclass(frozen=True)
