@@ -13,6 +13,7 @@ from adapter.design import CAMERA_NAMES, resolve
 from adapter.profile import load_profile
 from adapter.sizing.hollow import (
     HOLLOW_RIB_MARGIN_MM,
+    HOLLOW_RIB_THICKNESS_MM,
     cut_reaches,
     cut_top_z,
     hollow_cells,
@@ -49,7 +50,7 @@ def test_ribs_stand_clear_of_every_cut_and_leave_no_cell_sealed(sized):
         assert cells[0][0] == pytest.approx(-half) and cells[-1][1] == pytest.approx(half)
         ribs = [(a[1], b[0]) for a, b in zip(cells, cells[1:], strict=False)]
         for x0, x1 in ribs:
-            assert x1 - x0 == pytest.approx(d.wall_thickness_mm)
+            assert x1 - x0 == pytest.approx(HOLLOW_RIB_THICKNESS_MM)
             for f in arm.mount.flexures:
                 c0, c1 = _cut_x(f)
                 assert c1 <= x0 - HOLLOW_RIB_MARGIN_MM + 1e-9 or c0 >= x1 + HOLLOW_RIB_MARGIN_MM

@@ -392,7 +392,7 @@ def arm_dims(
         c_s,
         clamp.kind,
     )
-    cells = hollow_cells(mount, hollow, yz, rim - w, w)
+    cells = hollow_cells(mount, hollow, yz, rim - w)
     genus = clamp.genus + shoe.genus_delta + hollow_genus(mount, hollow, yz, z_top, cells)
     genus += 0 if hood is None else 1  # the glass's slot through the hood
     return ArmDims(

@@ -7,9 +7,9 @@ through the flexures' cuts that reach it. Under a load at the arm's tip the seat
 through along its middle by the latch's slot and beside it by the springs', takes most of the
 arm's strain energy (the gate's model: 5-8 % of the whole rig's on the iPhone 13 and Pixel 7,
 more than the arm's side walls, lid and carriage). A rib across the hollow beside the latch's
-cut, from the lid to the seat plate, holds the plate where it is cut: each rib a wall thick, in
-a plane of constant X_K (along the mirror's slope), standing on the lid as the arm prints (bed
-face down), so it prints without support.
+cut, from the lid to the seat plate, holds the plate where it is cut: each rib
+`HOLLOW_RIB_THICKNESS_MM` thick, in a plane of constant X_K (along the mirror's slope), standing
+on the lid as the arm prints (bed face down), so it prints without support.
 """
 
 from __future__ import annotations
@@ -18,6 +18,10 @@ import numpy as np
 
 from adapter.sizing.mount import Flexure, MountDims
 
+HOLLOW_RIB_THICKNESS_MM = 1.2
+"""Thickness of a hollow's rib: three 0.4 mm lines. The gate's model (Pixel 7, whole rig):
+no ribs 0.043 / 0.064 deg, 1.2 mm ribs 0.039 / 0.062 deg for 3.5 g, a wall's 2 mm 0.038 / 0.062
+deg for 5.9 g: a rib works in its own plane, where a thin one is nearly as stiff."""
 HOLLOW_RIB_MARGIN_MM = 0.4
 """Least plastic between a hollow's rib and a flexure's cut beside it (one 0.4 mm line): the
 rib never thins a cut's wall to a film, and never enters the room a flexure bends into."""
@@ -52,10 +56,10 @@ def _cut_x(f: Flexure) -> tuple[float, float]:
 
 
 def hollow_cells(
-    mount: MountDims, hollow, yz, half_x_mm: float, wall_mm: float
+    mount: MountDims, hollow, yz, half_x_mm: float, rib_mm: float = HOLLOW_RIB_THICKNESS_MM
 ) -> tuple[tuple[float, float], ...]:
     """The X_K ranges of the hollow's cells: the hollow (X within +-`half_x_mm`) less a rib
-    `wall_mm` thick beside the latch's cut on each side, in the middle of the gap to the next
+    `rib_mm` thick beside the latch's cut on each side, in the middle of the gap to the next
     cut where it leaves `HOLLOW_RIB_MARGIN_MM` each side. One cell (no rib) when there is no
     room, no latch, or a cell no cut reaches (it would be sealed: a second shell)."""
     whole = ((-half_x_mm, half_x_mm),)
@@ -68,10 +72,10 @@ def hollow_cells(
         if latch[0] not in (a, b):
             continue
         gap = b[0] - a[1]
-        if gap < wall_mm + 2 * HOLLOW_RIB_MARGIN_MM:
+        if gap < rib_mm + 2 * HOLLOW_RIB_MARGIN_MM:
             continue
         mid = (a[1] + b[0]) / 2
-        ribs.append((mid - wall_mm / 2, mid + wall_mm / 2))
+        ribs.append((mid - rib_mm / 2, mid + rib_mm / 2))
     if not ribs:
         return whole
     edges = [-half_x_mm, *(x for r in ribs for x in r), half_x_mm]
