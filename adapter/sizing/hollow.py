@@ -94,7 +94,7 @@ def hollow_genus(
     pocket, and to the bed face too where it reaches past it (through the lid); a void with m
     mouths is m - 1 handles. Each cell of the hollow (`hollow_cells`) and the cuts that reach
     it are one void; a cut that reaches none is its own."""
-    joined = {cell: [] for cell in cells}
+    joined: dict[tuple[float, float], list[int]] = {cell: [] for cell in cells}
     alone = 0
     for f in mount.flexures:
         mouths = 1 + int(cut_top_z(f, yz) > z_top_mm)
