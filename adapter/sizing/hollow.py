@@ -59,9 +59,9 @@ def hollow_cells(
     mount: MountDims, hollow, yz, half_x_mm: float, rib_mm: float = HOLLOW_RIB_THICKNESS_MM
 ) -> tuple[tuple[float, float], ...]:
     """The X_K ranges of the hollow's cells: the hollow (X within +-`half_x_mm`) less a rib
-    `rib_mm` thick beside the latch's cut on each side, in the middle of the gap to the next
-    cut where it leaves `HOLLOW_RIB_MARGIN_MM` each side. One cell (no rib) when there is no
-    room, no latch, or a cell no cut reaches (it would be sealed: a second shell)."""
+    `rib_mm` thick beside the latch's cut on each side, `HOLLOW_RIB_MARGIN_MM` from it, where
+    the gap to the next cut leaves that margin on its other side too. One cell (no rib) when
+    there is no room, no latch, or a cell no cut reaches (it would be sealed: a second shell)."""
     whole = ((-half_x_mm, half_x_mm),)
     spans = sorted(_cut_x(f) for f in mount.flexures)
     latch = [_cut_x(f) for f in mount.flexures if f.role == "latch"]
@@ -74,8 +74,10 @@ def hollow_cells(
         gap = b[0] - a[1]
         if gap < rib_mm + 2 * HOLLOW_RIB_MARGIN_MM:
             continue
-        mid = (a[1] + b[0]) / 2
-        ribs.append((mid - rib_mm / 2, mid + rib_mm / 2))
+        # beside the latch's cut, where the seat plate is cut along the glass's middle (the
+        # model: Pixel 7 0.037 / 0.061 deg there, 0.039 / 0.062 in the middle of the gap)
+        x0 = a[1] + HOLLOW_RIB_MARGIN_MM if a == latch[0] else b[0] - HOLLOW_RIB_MARGIN_MM - rib_mm
+        ribs.append((x0, x0 + rib_mm))
     if not ribs:
         return whole
     edges = [-half_x_mm, *(x for r in ribs for x in r), half_x_mm]
