@@ -31,6 +31,7 @@ import trimesh
 from adapter.design import CAMERA_NAMES, ResolvedDesign
 from adapter.sizing.parts import ArmDims, PartDims
 from adapter.structure import fem
+from adapter.structure.fine_regions import fine_energy_regions
 from adapter.structure.voxels import MIN_CELL_MM, Grid, face_planes, fill_fractions
 
 E_PLA_MPA = 2500.0
@@ -247,6 +248,7 @@ def analyse(
     max_elements: int = MAX_ELEMENTS,
     rigid: tuple[str, ...] = (),
     reference_solve: bool = False,
+    fine: bool = False,
 ) -> StructureResult:
     """The structural model of the cradle and both arms placed by `meshes` (phone frame, at the
     slider offset the carriages are bonded at: 0). `mirror2phone` is each reflecting plane's
@@ -256,8 +258,10 @@ def analyse(
     or a group of `REGION_GROUPS`: "arms", "cradle") made `RIGID_FACTOR` times stiffer, a
     diagnostic: with the arms rigid the tilt is the cradle side's own, and the other way round.
     Their mass is unchanged. `reference_solve` solves with SuperLU's plain LU instead of the
-    nested-dissection Cholesky (`fem.solve`; the bench compares the two). Raises ValueError if
-    an arm is not joined to the phone at all, or for a name in `rigid` that is no region."""
+    nested-dissection Cholesky (`fem.solve`; the bench compares the two). `fine` splits the
+    rails and arms of the strain-energy breakdown into their pieces
+    (`adapter.structure.fine_regions`), a diagnostic. Raises ValueError if an arm is not
+    joined to the phone at all, or for a name in `rigid` that is no region."""
     import time
 
     t0 = time.perf_counter()
@@ -389,6 +393,8 @@ def analyse(
     energy = per_case[:, 3:].sum(axis=1)
     if not energy.any():  # no handling load: the weight's
         energy = per_case[:, :3].sum(axis=1)
+    if fine:
+        names = fine_energy_regions(mesh.element_centres_mm(), names, dims)
     share = {}
     for name in dict.fromkeys(names):
         share[name] = float(energy[names == name].sum() / max(energy.sum(), 1e-300))
