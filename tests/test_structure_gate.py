@@ -238,3 +238,28 @@ def test_the_rail_boxes_and_wall_ribs_stiffen_the_cradle_side(built, no_boxes):
     assert 0.3 * (boxes + ribs) < added < boxes + ribs
     genus = {b: 1 - a.meshes["cradle"].euler_number // 2 for b, a in ((1, built), (0, no_boxes))}
     assert genus[1] == genus[0] == c.genus
+
+
+def test_a_weak_cradle_fails_the_tilt_check_and_blocks_when_the_check_blocks(mi_a2, no_boxes):
+    """The Mi A2 without its rails' boxes and wall ribs (the feet and webs kept), the rest as
+    built: its mirrors tilt past the limit, so `structure.mirror_tilt` fails. Asked to block
+    (`tilt_blocking`, whatever `STRUCTURE_BLOCKING` says) it rejects the gate, named in the
+    failure lines the build exits 1 with; advisory it is reported failed and the gate passes.
+    The gate's own setting is one of the two."""
+    _, poses = built_rig(no_boxes, 0.0)
+    checks, result = structure_checks(no_boxes, poses, tilt_blocking=True)
+    tilt = checks[0]
+    assert tilt.name == "structure.mirror_tilt"
+    assert tilt.number > MAX_MIRROR_TILT_DEG and not tilt.passed and tilt.blocks
+    assert "advisory" not in tilt.detail
+    others = [c for c in mi_a2.gate.checks if not c.name.startswith("structure.")]
+    assert not any(c.blocks for c in others)  # the Mi A2 as built passes the rest
+    blocked = dataclasses.replace(mi_a2.gate, checks=(*others, *checks), structure=result)
+    assert not blocked.passed
+    assert [line.split(":")[0] for line in blocked.failures()] == ["structure.mirror_tilt"]
+    advisory = tilt_and_stress_checks(result, advisory=True, stress_advisory=not STRESS_BLOCKING)
+    assert not advisory[0].passed and not advisory[0].blocks
+    waved = dataclasses.replace(mi_a2.gate, checks=(*others, *advisory), structure=result)
+    assert waved.passed and waved.failures() == []
+    gate = tilt_and_stress_checks(result, not STRUCTURE_BLOCKING, not STRESS_BLOCKING)[0]
+    assert gate.blocks == STRUCTURE_BLOCKING  # the switch alone decides the gate's

@@ -46,13 +46,15 @@ ADVISORY_REASON = (
 
 
 def structure_checks(
-    built: BuiltAdapter, poses: dict[str, PoseReading]
+    built: BuiltAdapter, poses: dict[str, PoseReading], tilt_blocking: bool | None = None
 ) -> tuple[list[Check], StructureResult | None]:
     """`structure.mirror_tilt` and `structure.stress` of the built adapter, with the mirror
-    poses read back at the design slider position."""
+    poses read back at the design slider position. `tilt_blocking` says whether a failed tilt
+    rejects the build; None (the gate's) reads `STRUCTURE_BLOCKING` (a seam: a test asks for
+    either behaviour whatever the switch's setting)."""
     meshes = built.placed_meshes(0.0, with_phone=False)
     mirror2phone = {n: poses[n].mirror2phone for n in CAMERA_NAMES}
-    advisory = not STRUCTURE_BLOCKING
+    advisory = not (STRUCTURE_BLOCKING if tilt_blocking is None else tilt_blocking)
     stress_advisory = not STRESS_BLOCKING
     try:
         result = analyse(meshes, built.dims, built.design, mirror2phone)
