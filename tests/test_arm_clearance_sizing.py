@@ -1,7 +1,7 @@
 """The cradle's stiffening keeps clear of the arms over the whole slider travel, as sized (no
-CAD): on every library phone and every schema extreme, each rail foot, rail box and wall rib
-lies a `RAIL_BOX_CLEARANCE_MM` (or `RAIL_FOOT_CLEARANCE_MM`) short of where the arm's carriage,
-body and hood reach at -travel. The arm's reach is read off its own outlines (not
+CAD): on every library phone and every schema extreme, each rail foot, rail box, wall rib and
+plate doubler lies a `RAIL_BOX_CLEARANCE_MM` (or `RAIL_FOOT_CLEARANCE_MM`) short of where the
+arm's carriage, body and hood reach at -travel. The arm's reach is read off its own outlines (not
 `arm_envelope`'s boxes), so the sizing's simplification is checked too."""
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from cad_profiles import EXTREMES, PHONES, write_extreme
 
 from adapter.design import CAMERA_NAMES, resolve
 from adapter.profile import load_profile
+from adapter.sizing.doubler import PLATE_DOUBLER_HEIGHT_MM
 from adapter.sizing.parts import resolve_dims
 from adapter.sizing.stiffening import (
     RAIL_BOX_CLEARANCE_MM,
@@ -123,3 +124,33 @@ def test_a_full_height_rib_over_an_overhanging_arm_fails_the_clearance(name, tmp
     old = ((y0, base), (y0, top), (y_box, top), (y1, end), (y1, base))
     assert _rib_failures(dataclasses.replace(rib, yz_mm=old), arm, centre)
     assert not _rib_failures(rib, arm, centre)
+
+
+def test_the_plate_doublers_keep_clear_of_the_arm_over_its_travel(sized):
+    """Every edge of each doubler's outline (its top, its chamfer along the view's lower face)
+    against the reach of its plate's arm."""
+    d, dims = sized
+    for doubler in dims.cradle.plate_doublers:
+        n = doubler.camera
+        arm, centre = dims.arms[n], d.cameras[n].centre_mm
+        pts = doubler.yz_mm
+        out = []
+        for (ya, za), (yb, zb) in zip(pts, (*pts[1:], pts[0]), strict=True):
+            top_k = max(arm.sign * (z - centre[2]) for z in (za, zb))
+            out += _reach_failures(arm, centre, doubler.x_mm, sorted((ya, yb)), top_k)
+        assert not out, (n, out)
+
+
+def test_a_doubler_as_high_as_allowed_over_the_arm_fails_the_clearance():
+    """The check is not empty: the Pixel 8's back doubler raised to `PLATE_DOUBLER_HEIGHT_MM`
+    (the arm's reach caps it near half that) meets the back arm at -travel."""
+    path = next(p for p in PHONES if p.stem == "google_pixel_8")
+    d = resolve(load_profile(path))
+    dims = resolve_dims(d)
+    arm, centre = dims.arms["back"], d.cameras["back"].centre_mm
+    (doubler,) = [b for b in dims.cradle.plate_doublers if b.camera == "back"]
+    face = dims.cradle.plate_z_mm[0]
+    high = face - PLATE_DOUBLER_HEIGHT_MM
+    assert doubler.bounds().lo[2] > high + 1.0
+    y = (doubler.bounds().lo[1], doubler.bounds().hi[1])
+    assert _reach_failures(arm, centre, doubler.x_mm, y, arm.sign * (high - centre[2]))

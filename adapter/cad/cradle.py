@@ -41,6 +41,7 @@ from adapter.cad.phone_seat import lead_in_cutter, relief_box, seat_domes, strip
 from adapter.cad.rail import rail_solids
 from adapter.cad.tripod import tripod_adds, tripod_cutters
 from adapter.design import CAMERA_NAMES
+from adapter.sizing.doubler import PlateDoubler
 from adapter.sizing.parts import PartDims
 from adapter.sizing.seat import PhoneSeat
 from adapter.sizing.stiffening import WallRib
@@ -85,7 +86,7 @@ def build_cradle(dims: PartDims, layered: bool = True) -> Solid:
     boss, clamp_cut = clamp_solids(c.clamp, clamp2phone)
     adds.append(boss)
     adds += [box(b.lo, b.hi) for b in (*c.rail_feet, *c.rail_boxes)]
-    adds += [wall_rib_solid(r) for r in c.wall_ribs]
+    adds += [wall_rib_solid(r) for r in (*c.wall_ribs, *c.plate_doublers)]
     if c.tripod is not None:
         adds += tripod_adds(c.tripod)
         cuts += tripod_cutters(c.tripod)
@@ -132,9 +133,10 @@ def build_cradle(dims: PartDims, layered: bool = True) -> Solid:
     return solid
 
 
-def wall_rib_solid(rib: WallRib) -> Solid:
-    """A wall rib (`adapter.sizing.stiffening.wall_rib`): its (y, z) outline extruded over its
-    x range, in the phone frame."""
+def wall_rib_solid(rib: WallRib | PlateDoubler) -> Solid:
+    """A wall rib (`adapter.sizing.stiffening.wall_rib`) or a plate doubler
+    (`adapter.sizing.doubler`): its (y, z) outline extruded over its x range, in the phone
+    frame."""
     x0, x1 = rib.x_mm
     outline = Plane.YZ.offset(x0) * Polygon(*rib.yz_mm, align=None)
     return extrude(outline, amount=x1 - x0, dir=(1, 0, 0))

@@ -17,6 +17,7 @@ from adapter.sizing.base import fail as _fail
 from adapter.sizing.seat import PhoneSeat
 
 if TYPE_CHECKING:
+    from adapter.sizing.doubler import PlateDoubler
     from adapter.sizing.label import LabelDims
     from adapter.sizing.stiffening import WallRib
     from adapter.sizing.tripod import TripodDims
@@ -72,6 +73,7 @@ class CradleDims:
     rail_feet: tuple[Box3, ...] = ()  # `adapter.sizing.stiffening`: one per rail that has one
     rail_boxes: tuple[Box3, ...] = ()  # `adapter.sizing.stiffening.rail_box`: each rail's box
     wall_ribs: tuple[WallRib, ...] = ()  # `adapter.sizing.stiffening.wall_rib`: one per plate
+    plate_doublers: tuple[PlateDoubler, ...] = ()  # `adapter.sizing.doubler`: where there is room
     tripod: TripodDims | None = None  # the tripod mount fused to the bed-side edge
     tripod_refusal: str = ""  # why there is no mount, when there is none
 

@@ -52,6 +52,7 @@ from adapter.sizing.cradle import (  # noqa: F401  (re-exported)
     place_phone_clamp,
     view_cut_start,
 )
+from adapter.sizing.doubler import plate_doublers
 from adapter.sizing.label import label_dims
 from adapter.sizing.mount import check_mount
 from adapter.sizing.plate_cuts import link_strips, screen_relief
@@ -359,6 +360,14 @@ def resolve_dims(
         )
         for n in CAMERA_NAMES
     )
+    doublers = plate_doublers(
+        d,
+        arms,
+        {n: cut.y_start_mm for n, cut in steps.items()},
+        bed_side * (half_x + w),
+        {n: plate_z[n][1] if arms[n].sign > 0 else plate_z[n][0] for n in CAMERA_NAMES},
+        {n: box_rects([windows[n]]) + seat_keep_out(seat, n) for n in CAMERA_NAMES},
+    )
     strip_sides = {(s.camera, s.side) for s in seat.strips}
     for key, n, sx in side_links:  # a link strip parts a side notch from its plate's cut-back
         if (n, sx) not in strip_sides:
@@ -392,6 +401,7 @@ def resolve_dims(
         rail_feet=tuple(feet),
         rail_boxes=tuple(boxes),
         wall_ribs=ribs,
+        plate_doublers=doublers,
     )
     try:
         tripod = tripod_dims(d, cradle, arms)

@@ -203,7 +203,7 @@ def _cradle_mass(d: ResolvedDesign, c: CradleDims, arms: dict[str, ArmDims]) -> 
     for b in c.rail_boxes:  # overlapping the webs and each other a little: an estimate
         lo, hi = np.array(b.lo), np.array(b.hi)
         parts.append((float(np.prod(hi - lo)), (lo + hi) / 2))
-    for r in c.wall_ribs:
+    for r in (*c.wall_ribs, *c.plate_doublers):
         area, (cy, cz) = _polygon_area_centroid(r.yz_mm)
         parts.append((area * (r.x_mm[1] - r.x_mm[0]), np.array([sum(r.x_mm) / 2, cy, cz])))
     vol = sum(v for v, _ in parts) * CRADLE_FILL_FRACTION

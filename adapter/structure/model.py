@@ -427,7 +427,7 @@ def _energy_regions(centres: np.ndarray, part_of: np.ndarray, dims: PartDims) ->
     """Each element's region for the strain-energy breakdown: each arm; on the cradle, each
     rail's foot, each rail's box (`rail_boxes`, less its foot), each wall rib (less the box's
     cap), each rail (the rest beyond its plate's outer face), each plate (between the cavity and
-    its outer face) and the walls (the rest)."""
+    its outer face, and its doubler) and the walls (the rest)."""
     c = dims.cradle
     z = centres[:, 2]
     out = np.full(len(centres), "walls", dtype=object)
@@ -435,6 +435,9 @@ def _energy_regions(centres: np.ndarray, part_of: np.ndarray, dims: PartDims) ->
     out[z < -c.inner_half_z_mm] = "back plate"
     out[z > c.plate_z_mm[1]] = "front rail"
     out[z < c.plate_z_mm[0]] = "back rail"
+    for doubler in c.plate_doublers:  # part of its plate
+        b = doubler.bounds()
+        out[Region("doubler", b.lo, b.hi).contains(centres)] = f"{doubler.camera} plate"
     for r in c.wall_ribs:
         b = r.bounds()
         out[Region("rib", b.lo, b.hi).contains(centres)] = f"{r.camera} wall rib"
