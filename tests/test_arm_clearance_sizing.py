@@ -126,24 +126,45 @@ def test_a_full_height_rib_over_an_overhanging_arm_fails_the_clearance(name, tmp
     assert not _rib_failures(rib, arm, centre)
 
 
+def _doubler_failures(doubler, arm, centre) -> list[str]:
+    """The doubler's top, a polyline (its outline less the two base corners), against the
+    arm's reach (the lowest of each piece within a clearance along y, at -travel, less the
+    clearance): both are piecewise linear, so comparing them at every corner of either (each
+    piece's corners a clearance either side) is exact."""
+    top = sorted(doubler.yz_mm[2:])
+    ys_top = np.array([y for y, _ in top])
+    z_top = np.array([arm.sign * (z - centre[2]) for _, z in top])  # along Z_K
+    out = []
+    for half_x, outline in _pieces(arm):
+        xs = sorted(centre[0] + arm.sign * x for x in (-half_x, half_x))
+        x_mm = doubler.x_mm
+        if x_mm[1] <= xs[0] - CLEARANCE_MM + TOL_MM or x_mm[0] >= xs[1] + CLEARANCE_MM - TOL_MM:
+            continue
+        corners = [centre[1] + y + e for y, _ in outline for e in (-CLEARANCE_MM, CLEARANCE_MM)]
+        for y in sorted({*ys_top, *corners}):
+            if not ys_top[0] <= y <= ys_top[-1]:
+                continue
+            k = y - centre[1]
+            low = _lowest_z(outline, k - CLEARANCE_MM, k + CLEARANCE_MM) - arm.travel_mm
+            z = float(np.interp(y, ys_top, z_top))
+            if z > low - CLEARANCE_MM + TOL_MM:
+                out.append(f"y {y:.2f}: {z:.2f} > {low:.2f} - clearance")
+    return out
+
+
 def test_the_plate_doublers_keep_clear_of_the_arm_over_its_travel(sized):
-    """Every edge of each doubler's outline (its top, its chamfer along the view's lower face)
-    against the reach of its plate's arm."""
+    """Each doubler's top (stepped and sloped under the arm's lower face, chamfered along the
+    view's lower face) against the reach of its plate's arm."""
     d, dims = sized
     for doubler in dims.cradle.plate_doublers:
         n = doubler.camera
-        arm, centre = dims.arms[n], d.cameras[n].centre_mm
-        pts = doubler.yz_mm
-        out = []
-        for (ya, za), (yb, zb) in zip(pts, (*pts[1:], pts[0]), strict=True):
-            top_k = max(arm.sign * (z - centre[2]) for z in (za, zb))
-            out += _reach_failures(arm, centre, doubler.x_mm, sorted((ya, yb)), top_k)
-        assert not out, (n, out)
+        assert not _doubler_failures(doubler, dims.arms[n], d.cameras[n].centre_mm), n
 
 
-def test_a_doubler_as_high_as_allowed_over_the_arm_fails_the_clearance():
-    """The check is not empty: the Pixel 8's back doubler raised to `PLATE_DOUBLER_HEIGHT_MM`
-    (the arm's reach caps it near half that) meets the back arm at -travel."""
+def test_a_doubler_flat_at_its_greatest_height_fails_the_clearance():
+    """The check is not empty: the Pixel 8's back doubler is `PLATE_DOUBLER_HEIGHT_MM` high
+    only behind the arm's lower face; made that high over its whole length (a flat top) it
+    meets the back arm at -travel."""
     path = next(p for p in PHONES if p.stem == "google_pixel_8")
     d = resolve(load_profile(path))
     dims = resolve_dims(d)
@@ -151,6 +172,7 @@ def test_a_doubler_as_high_as_allowed_over_the_arm_fails_the_clearance():
     (doubler,) = [b for b in dims.cradle.plate_doublers if b.camera == "back"]
     face = dims.cradle.plate_z_mm[0]
     high = face - PLATE_DOUBLER_HEIGHT_MM
-    assert doubler.bounds().lo[2] > high + 1.0
-    y = (doubler.bounds().lo[1], doubler.bounds().hi[1])
-    assert _reach_failures(arm, centre, doubler.x_mm, y, arm.sign * (high - centre[2]))
+    assert doubler.bounds().lo[2] == pytest.approx(high)
+    flat = (*doubler.yz_mm[:2], *((y, high) for y, _ in doubler.yz_mm[2:]))
+    assert _doubler_failures(dataclasses.replace(doubler, yz_mm=flat), arm, centre)
+    assert not _doubler_failures(doubler, arm, centre)

@@ -78,11 +78,13 @@ class CradleDims:
     tripod_refusal: str = ""  # why there is no mount, when there is none
 
 
-def view_cut_start(d: ResolvedDesign, name: CameraName, z_out: float) -> float:
-    """y from which the reflected view of `name`'s mirror (either slider end) passes below the
-    plate's outer face z = `z_out` (phone frame), with the window margin; +inf if never."""
+def view_floor_lines(d: ResolvedDesign, name: CameraName) -> list[tuple[float, ...]]:
+    """The lower face of the reflected view of `name`'s mirror at each slider end, as a line in
+    (y, z) (phone frame; the face holds the x axis): (y, z) of its mirror's near edge lowered
+    by the window margin away from the bundle, and the face's direction (dy, dz) from there,
+    away from the virtual camera."""
     cam, mirror = d.cameras[name], d.mirrors[name]
-    out = math.inf
+    out = []
     for off in (-d.slider_travel_mm, d.slider_travel_mm):
         m = mirror.mirror2phone(off, cam.axis)
         v, nrm, centre = m[:3, 1], m[:3, 2], m[:3, 3]
@@ -94,13 +96,25 @@ def view_cut_start(d: ResolvedDesign, name: CameraName, z_out: float) -> float:
         normal /= np.linalg.norm(normal)
         if np.dot(normal, (m[1, 1], m[2, 1])) < 0:
             normal = -normal  # toward the bundle
-        qy, qz = (
-            q[1] - d.camera_window_margin_mm * normal[0],
-            q[2] - d.camera_window_margin_mm * normal[1],
+        out.append(
+            (
+                float(q[1] - d.camera_window_margin_mm * normal[0]),
+                float(q[2] - d.camera_window_margin_mm * normal[1]),
+                float(ray[1]),
+                float(ray[2]),
+            )
         )
-        if abs(ray[2]) < 1e-12 or (z_out - qz) / ray[2] < 0:
+    return out
+
+
+def view_cut_start(d: ResolvedDesign, name: CameraName, z_out: float) -> float:
+    """y from which the reflected view of `name`'s mirror (either slider end) passes below the
+    plate's outer face z = `z_out` (phone frame), with the window margin; +inf if never."""
+    out = math.inf
+    for qy, qz, ry, rz in view_floor_lines(d, name):
+        if abs(rz) < 1e-12 or (z_out - qz) / rz < 0:
             continue  # never comes down to the plate
-        out = min(out, qy + (z_out - qz) / ray[2] * ray[1])
+        out = min(out, qy + (z_out - qz) / rz * ry)
     return out
 
 

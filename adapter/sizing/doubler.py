@@ -27,8 +27,8 @@ from dataclasses import dataclass
 from adapter.design import CameraName, ResolvedDesign
 from adapter.sizing.arm import ArmDims, bundle_section_bbox
 from adapter.sizing.base import CUTTER_OVERLAP_MM
-from adapter.sizing.cradle import Box3, view_cut_start
-from adapter.sizing.stiffening import RAIL_BOX_CLEARANCE_MM, Rect, arm_envelope
+from adapter.sizing.cradle import Box3, view_cut_start, view_floor_lines
+from adapter.sizing.stiffening import RAIL_BOX_CLEARANCE_MM, Rect
 
 PLATE_DOUBLER_HEIGHT_MM = 6.0
 """Most a doubler stands above its plate's outer face: a 2 mm plate with 6 mm on it is about
@@ -96,34 +96,113 @@ def plate_doubler(
             return None  # on the bed face itself
         far = x1 if inward < 0 else x0  # its edge toward the bed face
     xs = (min(bed_x_mm, far), max(bed_x_mm, far))
-    h = PLATE_DOUBLER_HEIGHT_MM
-    for (ex0, ex1), (ey0, ey1), low in arm_envelope(arm, centre):
-        if _overlaps((ex0, ex1), xs) and _overlaps((ey0, ey1), (y0, y1)):
-            h = min(h, s * (centre[2] + s * low - face))
-    if h < PLATE_DOUBLER_MIN_HEIGHT_MM:
-        return None
-    # the camera's bundle over the doubler's height (the window is sized at the plate only)
+    # the camera's bundle (apex at the camera, so its edge is a line in (Y, Z) through it;
+    # the window is sized at the plate only) and the reflected view's lower face, from the
+    # plate's face up to the doubler's greatest height
+    hmax = PLATE_DOUBLER_HEIGHT_MM
     face_k = s * (face - centre[2])
-    bb = bundle_section_bbox(arm, d.mirrors[n].side_mm, [face_k, face_k + h])
     m = d.camera_window_margin_mm
-    bx = sorted(centre[0] + s * x for x in (bb[0], bb[2]))
-    if _overlaps((bx[0] - m, bx[1] + m), xs):
-        y_cone = centre[1] + bb[1] - m
-        y1 = min(y1, y_cone)
-        top = min(y_end(h), y_cone)
-    else:
-        top = y_end(h)
-    top = min(top, y1)
-    if y1 - y0 < PLATE_DOUBLER_MIN_LENGTH_MM or top - y0 < PLATE_DOUBLER_MIN_LENGTH_MM:
+    near, far_level = (
+        bundle_section_bbox(arm, d.mirrors[n].side_mm, [z]) for z in (face_k, face_k + hmax)
+    )
+    bx = sorted(centre[0] + s * x for x in (far_level[0], far_level[2]))
+    cone = _overlaps((bx[0] - m, bx[1] + m), xs)
+    if cone:
+        y1 = min(y1, centre[1] + near[1] - m)
+    if y1 - y0 < PLATE_DOUBLER_MIN_LENGTH_MM:
+        return None
+    # each slider end's lower face of the reflected view, where it comes down to the plate:
+    # (y where it meets the plate's face, dy per mm of height above it, < 0)
+    floors = []
+    for qy, qz, ry, rz in view_floor_lines(d, n):
+        rh = s * rz  # along the height above the face
+        if rh < -1e-12 and (s * (qz - face)) / -rh >= 0:
+            floors.append((qy + s * (qz - face) / -rh * ry, ry / rh))
+    cone_low, cone_high = centre[1] + near[1] - m, centre[1] + far_level[1] - m
+
+    def height(y: float) -> float:
+        h = min([hmax, *(cap(y) for cap in _arm_caps(arm, centre, xs, face_k))])
+        for y_face, slope in floors:  # under the view's lower face
+            if slope < 0:
+                h = min(h, (y - y_face) / slope)
+        if cone and cone_high < cone_low:
+            h = min(h, hmax * (cone_low - y) / (cone_low - cone_high))
+        return max(h, 0.0)
+
+    ys = {y0, y1, cone_high, *(y_f + hmax * k for y_f, k in floors)} | {
+        centre[1] + v + e
+        for _, outline in _arm_pieces(arm, centre, xs)
+        for v, _ in outline
+        for e in (-RAIL_BOX_CLEARANCE_MM, RAIL_BOX_CLEARANCE_MM)
+    }
+    tops = [(y, height(y)) for y in sorted(y for y in ys if y0 <= y <= y1)]
+    if max(h for _, h in tops) < PLATE_DOUBLER_MIN_HEIGHT_MM:
         return None
     base = face - s * CUTTER_OVERLAP_MM
-    chamfer = [(y1, face)] if top < y1 - 1e-9 else []  # along the view's lower face
-    outline = ((y0, base), (y1, base), *chamfer, (top, face + s * h), (y0, face + s * h))
+    outline = [(y0, base), (y1, base)] + [(y, face + s * h) for y, h in reversed(tops)]
+    kept: list[tuple[float, float]] = []
+    for q in outline:  # no repeated point, nor one on the line through its neighbours
+        if kept and abs(kept[-1][0] - q[0]) < 1e-9 and abs(kept[-1][1] - q[1]) < 1e-9:
+            continue
+        while len(kept) >= 2 and _collinear(kept[-2], kept[-1], q):
+            kept.pop()
+        kept.append(q)
+    while len(kept) >= 3 and _collinear(kept[-2], kept[-1], kept[0]):
+        kept.pop()
     return PlateDoubler(
         n,
         (float(xs[0]), float(xs[1])),
-        tuple((float(y), float(z)) for y, z in outline),
+        tuple((float(y), float(z)) for y, z in kept),
     )
+
+
+def _arm_pieces(
+    arm: ArmDims, centre: tuple[float, ...], xs: tuple[float, float]
+) -> list[tuple[float, tuple[tuple[float, float], ...]]]:
+    """(half width in X_K, (Y, Z) outline in K) of each prism of the arm's swept volume (the
+    carriage, the body, the hood) that comes within `RAIL_BOX_CLEARANCE_MM` of phone x `xs`."""
+    y0, y1 = arm.carriage_y_mm
+    z0, z1 = arm.z_carriage_mm
+    pieces = [(arm.carriage_half_x_mm, ((y0, z0), (y1, z0), (y1, z1), (y0, z1)))]
+    pieces.append((arm.rim_half_mm, arm.profile_yz_mm))
+    if arm.hood is not None:
+        pieces.append((arm.hood.half_x_mm, arm.hood.profile_yz_mm))
+    out = []
+    for half_x, outline in pieces:
+        px = sorted(centre[0] + arm.sign * x for x in (-half_x, half_x))
+        if _overlaps((px[0] - RAIL_BOX_CLEARANCE_MM, px[1] + RAIL_BOX_CLEARANCE_MM), xs):
+            out.append((half_x, tuple(outline)))
+    return out
+
+
+def _arm_caps(
+    arm: ArmDims, centre: tuple[float, ...], xs: tuple[float, float], face_k: float
+) -> list:
+    """For each piece of `_arm_pieces`: phone y -> the most height above the plate's face
+    (Z_K `face_k`) that keeps `RAIL_BOX_CLEARANCE_MM` under the piece at -travel, within the
+    same clearance along y."""
+    c = RAIL_BOX_CLEARANCE_MM
+
+    def cap_of(outline):
+        return lambda y: (
+            _lowest_z(outline, y - centre[1] - c, y - centre[1] + c) - (arm.travel_mm + c + face_k)
+        )
+
+    return [cap_of(outline) for _, outline in _arm_pieces(arm, centre, xs)]
+
+
+def _lowest_z(outline: tuple[tuple[float, float], ...], y0: float, y1: float) -> float:
+    """The least Z of a closed (Y, Z) outline over Y in [y0, y1] (inf where it is not there)."""
+    zs = [z for y, z in outline if y0 <= y <= y1]
+    for (ya, za), (yb, zb) in zip(outline, (*outline[1:], outline[0]), strict=True):
+        for y in (y0, y1):
+            if min(ya, yb) <= y <= max(ya, yb) and ya != yb:
+                zs.append(za + (zb - za) * (y - ya) / (yb - ya))
+    return min(zs, default=math.inf)
+
+
+def _collinear(a: tuple[float, float], b: tuple[float, float], c: tuple[float, float]) -> bool:
+    return abs((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])) < 1e-9
 
 
 def plate_doublers(
