@@ -8,10 +8,11 @@ tongue's slot or a keep-out notch in the datum wall leave a strip of it) its ben
 of the strain energy (the Pixel 8's back plate: 43 %, most of it in the strip between the
 tongue's slot and the cut-back, by the datum wall). The doubler thickens that strip: from the
 box's end (a `RAIL_BOX_CLEARANCE_MM` short of the wedge face) toward the camera up to the view
-cut-back, the reflected view's lower face (the cut-back's line, at every height) and the camera's
+cut-back, the reflected view's lower face (each slider end's, at every height) and the camera's
 ray bundle; from the bed face across the plate up to the first keep-out (the spring tongue, the
-screen relief, a window) or the far wall; as high as `PLATE_DOUBLER_HEIGHT_MM` and a clearance
-under every piece of the arm's swept volume over it (`arm_envelope`).
+screen relief, a window), `PLATE_DOUBLER_REACH_MM` past the rail's head or the far wall; as high
+as `PLATE_DOUBLER_HEIGHT_MM` and a clearance under every piece of the arm's swept volume over
+it (the carriage, the body, the hood, each read off its outline at -travel).
 
 It is a prism along the phone's x standing on the bed face (the cradle prints on that side
 wall): every layer rests on the one below, so it prints without supports; it lies on solid
@@ -34,6 +35,12 @@ PLATE_DOUBLER_HEIGHT_MM = 6.0
 """Most a doubler stands above its plate's outer face: a 2 mm plate with 6 mm on it is about
 60 times as stiff in bending; higher gains little there (the gate's model, Pixel 8), and the
 arm's reach caps it lower on every library phone."""
+PLATE_DOUBLER_REACH_MM = 20.0
+"""How far past its rail's head (its face away from the bed face) a doubler reaches across the
+plate at most: beyond it the plate carries little of the rail's moment (the gate's model:
+the iPhone 13's front doubler beyond its head, 3.4 g, changed nothing; the Pixel 8's back one
+needs 17.5 mm past its head, to the spring tongue's slot, where the tongue's dome holds the
+plate)."""
 PLATE_DOUBLER_MIN_HEIGHT_MM = 1.0
 """A doubler lower than this (the arm passes just over the plate) is not made."""
 PLATE_DOUBLER_MIN_LENGTH_MM = 2.0
@@ -95,6 +102,10 @@ def plate_doubler(
         if x0 <= bed_x_mm <= x1:
             return None  # on the bed face itself
         far = x1 if inward < 0 else x0  # its edge toward the bed face
+    head = centre[0] + s * -arm.web_dir_x * arm.rail_half_x_mm  # the head's face away from the bed
+    reach = head + inward * PLATE_DOUBLER_REACH_MM
+    if (reach - far) * inward < 0:
+        far = reach
     xs = (min(bed_x_mm, far), max(bed_x_mm, far))
     # the camera's bundle (apex at the camera, so its edge is a line in (Y, Z) through it;
     # the window is sized at the plate only) and the reflected view's lower face, from the
