@@ -158,6 +158,7 @@ def test_the_plate_doublers_keep_clear_of_the_arm_over_its_travel(sized):
     d, dims = sized
     for doubler in dims.cradle.plate_doublers:
         n = doubler.camera
+        assert np.isfinite([*doubler.x_mm, *np.ravel(doubler.yz_mm)]).all(), doubler
         assert not _doubler_failures(doubler, dims.arms[n], d.cameras[n].centre_mm), n
 
 

@@ -72,12 +72,14 @@ def plate_doubler(
     d: ResolvedDesign,
     arm: ArmDims,
     cut_y_mm: float,
+    end_y_mm: float,
     bed_x_mm: float,
     plate_face_z_mm: float,
     keep_out: list[Rect],
 ) -> PlateDoubler | None:
     """The doubler on `arm`'s plate (None where there is no room for one). `cut_y_mm` is where
-    the plate's view cut-back starts (phone y; inf without one), `bed_x_mm` the bed face's x
+    the plate's view cut-back starts (phone y; inf without one), `end_y_mm` the end wall's outer
+    face (where a plate without a cut-back ends), `bed_x_mm` the bed face's x
     (the doubler runs from it across the plate), `plate_face_z_mm` the plate's outer face and
     `keep_out` the rectangles (phone x0, y0, x1, y1, margins included) it keeps off: the
     windows, the spring tongue, the screen relief."""
@@ -87,7 +89,7 @@ def plate_doubler(
     y0 = centre[1] + arm.y_wedge_mm - RAIL_BOX_CLEARANCE_MM
 
     def y_end(height: float) -> float:  # the cut-back and the reflected view's lower face
-        return min(cut_y_mm, view_cut_start(d, n, face + s * height))
+        return min(cut_y_mm, end_y_mm, view_cut_start(d, n, face + s * height))
 
     y1 = y_end(0.0)
     if y1 - y0 < PLATE_DOUBLER_MIN_LENGTH_MM:
@@ -220,16 +222,17 @@ def plate_doublers(
     d: ResolvedDesign,
     arms: dict[CameraName, ArmDims],
     cut_y_mm: dict[CameraName, float],
+    end_y_mm: float,
     bed_x_mm: float,
     plate_face_z_mm: dict[CameraName, float],
     keep_out: dict[CameraName, list[Rect]],
 ) -> tuple[PlateDoubler, ...]:
     """Each plate's doubler (`plate_doubler`), for the plates that have room for one; the
-    arguments per camera as there (`cut_y_mm` inf for a plate without a cut-back)."""
+    arguments per camera as there (a plate without a cut-back has no `cut_y_mm`)."""
     out = []
     for n, arm in arms.items():
         doubler = plate_doubler(
-            d, arm, cut_y_mm.get(n, math.inf), bed_x_mm, plate_face_z_mm[n], keep_out[n]
+            d, arm, cut_y_mm.get(n, math.inf), end_y_mm, bed_x_mm, plate_face_z_mm[n], keep_out[n]
         )
         if doubler is not None:
             out.append(doubler)

@@ -364,6 +364,7 @@ def resolve_dims(
         d,
         arms,
         {n: cut.y_start_mm for n, cut in steps.items()},
+        outer_y,
         bed_side * (half_x + w),
         {n: plate_z[n][1] if arms[n].sign > 0 else plate_z[n][0] for n in CAMERA_NAMES},
         {n: box_rects([windows[n]]) + seat_keep_out(seat, n) for n in CAMERA_NAMES},
