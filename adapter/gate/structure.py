@@ -32,14 +32,16 @@ is under 6 MPa (bench/RESULTS.md), with the limit at 10."""
 STRUCTURE_BLOCKING = False
 """Whether a failed `structure.mirror_tilt` rejects the build. Off, for the reason in
 `ADVISORY_REASON`: modelled honestly at the 3 mm pitch (no phone coarser, `MAX_ELEMENTS`), the
-whole rig tilts the library phones' mirrors 0.037-0.081 deg under its weight plus 2 N at each
-tip (Mi A2 0.038 / 0.037 passes; the iPhones, Pixels, S23 and Mi A2 optimized miss, most on the
-back mirror: docs/structure.md); at the coarser pitches the earlier cap forced they read
-0.036-0.057. Under their own weight alone they stay under 0.016 deg and every phone passes the
-stress limit. Turn this on once every library phone passes at `PITCH_MM`."""
+whole rig tilts the library phones' mirrors 0.035-0.066 deg under its weight plus 2 N at each
+tip (the Mi A2 passes; with the plate doublers the Pixel 8 and the S23 are at 0.050-0.051, the
+Mi A2 optimized's front 0.051; the iPhones' and the Pixel 7's backs, 0.059-0.066, are their
+back rail, its box and the back arm: docs/structure.md). Under their own weight alone they stay
+under 0.01 deg and every phone passes the stress limit. Turn this on (this line alone: the
+weak-cradle test in tests/test_structure_gate.py holds either way) once every library phone
+passes at `PITCH_MM`."""
 ADVISORY_REASON = (
     "advisory until every library phone passes at the 3 mm pitch: the whole rig tilts "
-    "0.037-0.081 deg under its weight plus the 2 N tip loads (under 0.016 deg under its own "
+    "0.035-0.066 deg under its weight plus the 2 N tip loads (under 0.01 deg under its own "
     "weight) (docs/structure.md)"
 )
 """Why the tilt check does not block, shown in its detail while `STRUCTURE_BLOCKING` is off."""
