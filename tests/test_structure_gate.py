@@ -24,6 +24,7 @@ from adapter.gate.structure import (
     tilt_and_stress_checks,
 )
 from adapter.structure.model import analyse, phone_contacts
+from tests.conftest import ROOT
 
 pytestmark = pytest.mark.cad
 
@@ -263,3 +264,28 @@ def test_a_weak_cradle_fails_the_tilt_check_and_blocks_when_the_check_blocks(mi_
     assert waved.passed and waved.failures() == []
     gate = tilt_and_stress_checks(result, not STRUCTURE_BLOCKING, not STRESS_BLOCKING)[0]
     assert gate.blocks == STRUCTURE_BLOCKING  # the switch alone decides the gate's
+
+
+def test_the_plate_doublers_stiffen_the_pixel_8s_back_plate(builds):
+    """The Pixel 8's back plate is a strip between its open end and the view cut-back that the
+    spring tongue's slot narrows (43 % of the strain energy before the doublers): without its
+    doublers (the cradle rebuilt, the rest as built) the back mirror tilts at least 1.3 times
+    as far and the back plate holds more of the energy; the doublers are in the cradle (its
+    volume grew by most of theirs: they overlap the wall rib) and the genus is unchanged."""
+    b = builds.get(ROOT / "phones" / "google_pixel_8.yaml")
+    built, with_doublers = b.built, b.gate.structure
+    c = built.dims.cradle
+    assert sorted(x.camera for x in c.plate_doublers) == sorted(CAMERA_NAMES)
+    dims = dataclasses.replace(built.dims, cradle=dataclasses.replace(c, plate_doublers=()))
+    bare = BuiltAdapter(built.design, dims, build_cradle(dims), built.arms, built.phone)
+    tessellate_all(bare)
+    without = _analyse(bare)
+    assert without.pitch_mm == with_doublers.pitch_mm
+    back = with_doublers.mirrors["back"].tilt_deg
+    assert without.mirrors["back"].tilt_deg > 1.3 * back
+    assert without.energy_share["back plate"] > with_doublers.energy_share["back plate"]
+    added = built.solid("cradle").volume - bare.cradle.volume
+    doublers = sum(wall_rib_solid(x).volume for x in c.plate_doublers)
+    assert 0.5 * doublers < added <= doublers + 1e-6
+    genus = [1 - a.meshes["cradle"].euler_number // 2 for a in (built, bare)]
+    assert genus == [c.genus, c.genus]
