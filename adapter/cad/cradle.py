@@ -86,7 +86,8 @@ def build_cradle(dims: PartDims, layered: bool = True) -> Solid:
     boss, clamp_cut = clamp_solids(c.clamp, clamp2phone)
     adds.append(boss)
     adds += [box(b.lo, b.hi) for b in (*c.rail_feet, *c.rail_boxes)]
-    adds += [wall_rib_solid(r) for r in (*c.wall_ribs, *c.plate_doublers)]
+    adds += [wall_rib_solid(r) for r in c.wall_ribs]
+    adds += [wall_rib_solid(r) for r in c.plate_doublers]
     if c.tripod is not None:
         adds += tripod_adds(c.tripod)
         cuts += tripod_cutters(c.tripod)
