@@ -176,7 +176,9 @@ def _arm_pieces(
     carriage, the body, the hood) that comes within `RAIL_BOX_CLEARANCE_MM` of phone x `xs`."""
     y0, y1 = arm.carriage_y_mm
     z0, z1 = arm.z_carriage_mm
-    pieces = [(arm.carriage_half_x_mm, ((y0, z0), (y1, z0), (y1, z1), (y0, z1)))]
+    pieces: list[tuple[float, tuple[tuple[float, float], ...]]] = [
+        (arm.carriage_half_x_mm, ((y0, z0), (y1, z0), (y1, z1), (y0, z1)))
+    ]
     pieces.append((arm.rim_half_mm, arm.profile_yz_mm))
     if arm.hood is not None:
         pieces.append((arm.hood.half_x_mm, arm.hood.profile_yz_mm))
