@@ -1,7 +1,7 @@
 """The cradle's stiffening keeps clear of the arms over the whole slider travel, as sized (no
-CAD): on every library phone and every schema extreme, each rail foot, rail box and wall rib
-lies a `RAIL_BOX_CLEARANCE_MM` (or `RAIL_FOOT_CLEARANCE_MM`) short of where the arm's carriage,
-body and hood reach at -travel. The arm's reach is read off its own outlines (not
+CAD): on every library phone and every schema extreme, each rail foot, rail box, wall rib and
+plate doubler lies a `RAIL_BOX_CLEARANCE_MM` (or `RAIL_FOOT_CLEARANCE_MM`) short of where the
+arm's carriage, body and hood reach at -travel. The arm's reach is read off its own outlines (not
 `arm_envelope`'s boxes), so the sizing's simplification is checked too."""
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ from cad_profiles import EXTREMES, PHONES, write_extreme
 
 from adapter.design import CAMERA_NAMES, resolve
 from adapter.profile import load_profile
+from adapter.sizing.doubler import PLATE_DOUBLER_HEIGHT_MM
 from adapter.sizing.parts import resolve_dims
 from adapter.sizing.stiffening import (
     RAIL_BOX_CLEARANCE_MM,
@@ -123,3 +124,56 @@ def test_a_full_height_rib_over_an_overhanging_arm_fails_the_clearance(name, tmp
     old = ((y0, base), (y0, top), (y_box, top), (y1, end), (y1, base))
     assert _rib_failures(dataclasses.replace(rib, yz_mm=old), arm, centre)
     assert not _rib_failures(rib, arm, centre)
+
+
+def _doubler_failures(doubler, arm, centre) -> list[str]:
+    """The doubler's top, a polyline (its outline less the two base corners), against the
+    arm's reach (the lowest of each piece within a clearance along y, at -travel, less the
+    clearance): both are piecewise linear, so comparing them at every corner of either (each
+    piece's corners a clearance either side) is exact."""
+    top = sorted(doubler.yz_mm[2:])
+    ys_top = np.array([y for y, _ in top])
+    z_top = np.array([arm.sign * (z - centre[2]) for _, z in top])  # along Z_K
+    out = []
+    for half_x, outline in _pieces(arm):
+        xs = sorted(centre[0] + arm.sign * x for x in (-half_x, half_x))
+        x_mm = doubler.x_mm
+        if x_mm[1] <= xs[0] - CLEARANCE_MM + TOL_MM or x_mm[0] >= xs[1] + CLEARANCE_MM - TOL_MM:
+            continue
+        corners = [centre[1] + y + e for y, _ in outline for e in (-CLEARANCE_MM, CLEARANCE_MM)]
+        for y in sorted({*ys_top, *corners}):
+            if not ys_top[0] <= y <= ys_top[-1]:
+                continue
+            k = y - centre[1]
+            low = _lowest_z(outline, k - CLEARANCE_MM, k + CLEARANCE_MM) - arm.travel_mm
+            z = float(np.interp(y, ys_top, z_top))
+            if z > low - CLEARANCE_MM + TOL_MM:
+                out.append(f"y {y:.2f}: {z:.2f} > {low:.2f} - clearance")
+    return out
+
+
+def test_the_plate_doublers_keep_clear_of_the_arm_over_its_travel(sized):
+    """Each doubler's top (stepped and sloped under the arm's lower face, chamfered along the
+    view's lower face) against the reach of its plate's arm."""
+    d, dims = sized
+    for doubler in dims.cradle.plate_doublers:
+        n = doubler.camera
+        assert np.isfinite([*doubler.x_mm, *np.ravel(doubler.yz_mm)]).all(), doubler
+        assert not _doubler_failures(doubler, dims.arms[n], d.cameras[n].centre_mm), n
+
+
+def test_a_doubler_flat_at_its_greatest_height_fails_the_clearance():
+    """The check is not empty: the Pixel 8's back doubler is `PLATE_DOUBLER_HEIGHT_MM` high
+    only behind the arm's lower face; made that high over its whole length (a flat top) it
+    meets the back arm at -travel."""
+    path = next(p for p in PHONES if p.stem == "google_pixel_8")
+    d = resolve(load_profile(path))
+    dims = resolve_dims(d)
+    arm, centre = dims.arms["back"], d.cameras["back"].centre_mm
+    (doubler,) = [b for b in dims.cradle.plate_doublers if b.camera == "back"]
+    face = dims.cradle.plate_z_mm[0]
+    high = face - PLATE_DOUBLER_HEIGHT_MM
+    assert doubler.bounds().lo[2] == pytest.approx(high)
+    flat = (*doubler.yz_mm[:2], *((y, high) for y, _ in doubler.yz_mm[2:]))
+    assert _doubler_failures(dataclasses.replace(doubler, yz_mm=flat), arm, centre)
+    assert not _doubler_failures(doubler, arm, centre)
