@@ -161,8 +161,9 @@ class FrontalCholesky:
     float32 halves the factor's memory and time; `solve` refines its solutions to float64's
     accuracy, and a float32 factor that fails or does not refine is redone in float64. Raises
     ValueError if A_s is not positive definite (a piece held by nothing), if the tree is not
-    an elimination tree of it (a front's columns reach an unknown in none of its ancestors) or
-    if a group is empty or repeats an unknown."""
+    an elimination tree of it (a front's columns reach an unknown in none of its ancestors: a
+    root's reach none at all) or not in postorder, or if a group is empty or repeats an
+    unknown."""
 
     def __init__(
         self,
@@ -197,6 +198,13 @@ class FrontalCholesky:
         pivots) and where the matrix's entries (on or below the diagonal of the pivot block,
         and below it) and the children's updates land in it."""
         stops = np.cumsum(sizes)
+        parent = np.asarray(parent, dtype=np.int64)
+        if parent.shape != (len(sizes),) or np.any(
+            (parent >= 0) & (parent <= np.arange(len(sizes)))
+        ):
+            raise ValueError("the dissection tree is not in postorder (a parent before its child)")
+        if np.any(parent < -1) or np.any(parent >= len(sizes)):
+            raise ValueError("the dissection tree names a parent front that does not exist")
         kids: list[list[int]] = [[] for _ in sizes]
         for f, p in enumerate(parent):
             if p >= 0:
@@ -216,6 +224,9 @@ class FrontalCholesky:
                     raise ValueError("the dissection tree is not an elimination tree of the matrix")
             update = np.unique(np.concatenate(reach))
             update = update[update >= stop]
+            if parent[f] < 0 and len(update):
+                # a root's Schur complement would go nowhere: the later front would miss it
+                raise ValueError("the dissection tree is not an elimination tree of the matrix")
             index = np.concatenate([np.arange(start, stop), update])
             size = len(index)
             # a child reaching none of its ancestors (a piece of its own) passes nothing up

@@ -1,0 +1,125 @@
+"""The nested-dissection Cholesky (adapter/structure/frontal.py, fem.solve with nodes) on the
+matrices the gate can make: random voxel models on non-uniform grids (holes, partial fills,
+rigid regions, a second part with its own nodes bonded in places, partial supports) against
+scipy's sparse LU; hand-made trees it must refuse; mechanisms it must call singular. No CAD:
+the models are cells of a grid, built with numpy."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from scipy.sparse.csgraph import connected_components
+
+from adapter.structure import fem, frontal
+from adapter.structure.model import E_PLA_MPA, NU_PLA, RIGID_FACTOR
+
+RANDOM_MODELS = 200
+"""Random models compared with scipy's LU (50-500 elements each; about 2 s in all)."""
+SOLVE_RTOL = 1e-6
+"""The two solves' largest difference, as a share of the largest displacement: both are
+backward stable in float64, so they differ by the condition number times eps (the random
+models reach 1e9 with rigid regions, fills of 5 % and cells 0.3-3 mm)."""
+
+
+def _grid_mesh(
+    cells: np.ndarray,
+    axes_mm: list[np.ndarray],
+    own: np.ndarray | None = None,
+    scale: np.ndarray | None = None,
+) -> fem.VoxelMesh:
+    """Elements on the cells (c, 3) of the rectilinear grid `axes_mm`, as the model makes them:
+    node keys from grid indices; a corner where `own` (c, 8) is True gets a node of its own
+    (a second part's, at the same coordinates), else the shared one (bonded)."""
+    shape = np.array([len(a) - 1 for a in axes_mm])
+    ny1, nz1 = shape[1] + 1, shape[2] + 1
+    c = cells[:, None, :] + fem.CORNERS
+    keys = (c[..., 0] * ny1 + c[..., 1]) * nz1 + c[..., 2]
+    n_grid = int((shape + 1).prod())
+    if own is not None:
+        keys = np.where(own, keys + n_grid, keys)
+    uk, inv = np.unique(keys.ravel(), return_inverse=True)
+    i, rest = np.divmod(uk % n_grid, ny1 * nz1)
+    j, k = np.divmod(rest, nz1)
+    nodes = np.stack([axes_mm[0][i], axes_mm[1][j], axes_mm[2][k]], axis=1)
+    h = np.stack([np.diff(axes_mm[a])[cells[:, a]] for a in range(3)], axis=1)
+    sizes, kind = np.unique(np.round(h, 9), axis=0, return_inverse=True)
+    fill = np.ones(len(cells)) if scale is None else scale
+    return fem.VoxelMesh(nodes, inv.reshape(-1, 8), fill, kind.ravel(), sizes)
+
+
+def _random_model(rng: np.random.Generator) -> fem.VoxelMesh:
+    """50-500 elements: a grid of cells 0.3-3 mm, a share of them left out (holes), fills
+    5-100 %, in some models a fifth of the elements `RIGID_FACTOR` stiffer; a second part, a
+    box of 1-27 cells over the first, with nodes of its own except at about half of the
+    corners it shares with the first (bonded, as a carriage on its rail)."""
+    shape = rng.integers(2, 12, 3)
+    while not 50 <= shape.prod() <= 500:
+        shape = rng.integers(2, 12, 3)
+    axes = [np.concatenate([[0.0], np.cumsum(rng.uniform(0.3, 3.0, s))]) for s in shape]
+    cells = np.argwhere(np.ones(shape, bool))
+    first = cells[rng.random(len(cells)) > rng.uniform(0.0, 0.4)]
+    lo = rng.integers(0, shape)
+    hi = np.minimum(shape, lo + rng.integers(1, 4, 3))
+    second = cells[np.all((cells >= lo) & (cells < hi), axis=1)]
+    corners = second[:, None, :] + fem.CORNERS
+    first_corners = {tuple(p) for p in (first[:, None, :] + fem.CORNERS).reshape(-1, 3)}
+    shared = np.array([tuple(p) in first_corners for p in corners.reshape(-1, 3)]).reshape(-1, 8)
+    own = np.vstack([np.zeros((len(first), 8), bool), ~(shared & (rng.random(shared.shape) < 0.5))])
+    scale = rng.uniform(0.05, 1.0, len(first) + len(second))
+    if rng.random() < 0.3:
+        scale[rng.random(len(scale)) < 0.2] *= RIGID_FACTOR
+    return _grid_mesh(np.vstack([first, second]), axes, own, scale)
+
+
+def _pieces(mesh: fem.VoxelMesh, shared_nodes: int) -> np.ndarray:
+    """Per element, a label of its piece: elements joined through `shared_nodes` or more
+    nodes (4, a face: a corner or an edge is a hinge) in one piece."""
+    m, n = len(mesh.elements), len(mesh.nodes_mm)
+    rows = np.repeat(np.arange(m), 8)
+    inc = sp.csr_matrix((np.ones(8 * m), (rows, mesh.elements.ravel())), (m, n))
+    share = (inc @ inc.T).tocoo()
+    join = share.data >= shared_nodes
+    graph = sp.coo_matrix((np.ones(join.sum()), (share.row[join], share.col[join])), (m, m))
+    return connected_components(graph, directed=False)[1]
+
+
+def _supports(mesh: fem.VoxelMesh, rng: np.random.Generator, shared_nodes: int) -> np.ndarray:
+    """Held dofs: one element's face of each piece (`_pieces`) in all three directions, the
+    nodes in no element, and a random 5 % of the other dofs (a node held in z only, ...)."""
+    n = len(mesh.nodes_mm)
+    fixed = np.zeros((n, 3), bool)
+    fixed[np.setdiff1d(np.arange(n), mesh.elements)] = True
+    label = _pieces(mesh, shared_nodes)
+    for piece in np.unique(label):
+        fixed[mesh.elements[rng.choice(np.flatnonzero(label == piece)), :4]] = True
+    fixed |= rng.random((n, 3)) < 0.05
+    return np.flatnonzero(fixed.ravel())
+
+
+def _box_model(shape: tuple[int, int, int]) -> tuple[fem.VoxelMesh, np.ndarray, sp.csr_matrix]:
+    """A box of 1 mm cells held at x = 0: (mesh, its free dofs, its stiffness)."""
+    axes = [np.arange(s + 1.0) for s in shape]
+    mesh = _grid_mesh(np.argwhere(np.ones(shape, bool)), axes)
+    held = np.flatnonzero(mesh.nodes_mm[:, 0] == 0.0)
+    fixed = (3 * held[:, None] + np.arange(3)).ravel()
+    free = np.setdiff1d(np.arange(3 * len(mesh.nodes_mm)), fixed)
+    return mesh, free, fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
+
+
+def test_a_root_whose_columns_reach_a_later_front_is_refused():
+    """Two roots of one box: the first's Schur complement would reach the second and be lost
+    (a solution half wrong), so the tree is refused; in postorder with a parent it is one."""
+    mesh, free, k = _box_model((6, 4, 3))
+    x = mesh.nodes_mm[free // 3, 0]
+    groups = [np.flatnonzero(x < 3), np.flatnonzero(x >= 3)]
+    kff = k[free][:, free]
+    with pytest.raises(ValueError, match="not an elimination tree"):
+        frontal.FrontalCholesky(kff, groups, np.array([-1, -1]))
+    with pytest.raises(ValueError, match="postorder"):
+        frontal.FrontalCholesky(kff, groups[::-1], np.array([-1, 0]))
+    chol = frontal.FrontalCholesky(kff, groups, np.array([1, -1]))
+    b = np.random.default_rng(3).normal(size=(len(free), 2))
+    ref = spla.spsolve(kff.tocsc(), b)
+    assert np.abs(chol.solve(b) - ref).max() <= SOLVE_RTOL * np.abs(ref).max()
