@@ -85,16 +85,19 @@ def _pieces(mesh: fem.VoxelMesh, shared_nodes: int) -> np.ndarray:
     return connected_components(graph, directed=False)[1]
 
 
-def _supports(mesh: fem.VoxelMesh, rng: np.random.Generator, shared_nodes: int) -> np.ndarray:
+def _supports(
+    mesh: fem.VoxelMesh, rng: np.random.Generator, shared_nodes: int, partial: float = 0.05
+) -> np.ndarray:
     """Held dofs: one element's face of each piece (`_pieces`) in all three directions, the
-    nodes in no element, and a random 5 % of the other dofs (a node held in z only, ...)."""
+    nodes in no element, and a random share `partial` of the other dofs (a node held in z
+    only, ...)."""
     n = len(mesh.nodes_mm)
     fixed = np.zeros((n, 3), bool)
     fixed[np.setdiff1d(np.arange(n), mesh.elements)] = True
     label = _pieces(mesh, shared_nodes)
     for piece in np.unique(label):
         fixed[mesh.elements[rng.choice(np.flatnonzero(label == piece)), :4]] = True
-    fixed |= rng.random((n, 3)) < 0.05
+    fixed |= rng.random((n, 3)) < partial
     return np.flatnonzero(fixed.ravel())
 
 
@@ -123,3 +126,72 @@ def test_a_root_whose_columns_reach_a_later_front_is_refused():
     b = np.random.default_rng(3).normal(size=(len(free), 2))
     ref = spla.spsolve(kff.tocsc(), b)
     assert np.abs(chol.solve(b) - ref).max() <= SOLVE_RTOL * np.abs(ref).max()
+
+
+def _mechanisms() -> dict[str, tuple[fem.VoxelMesh, np.ndarray]]:
+    """Singular models the voxel grid can make, each with a held set (dofs): a block hinged
+    to a held block along one edge line, one joined by a single corner node, and a piece of
+    its own held in z only (a datum pad's contact); everything else held at x = 0."""
+    axes = [np.arange(8.0), np.arange(5.0), np.arange(4.0)]
+    cells = np.argwhere(np.ones((7, 4, 3), bool))
+    x, y, z = cells.T
+    base = (x < 3) & (z < 1)
+    shapes = {
+        "edge hinge": base | ((x >= 3) & (x < 5) & (z >= 1)),
+        "corner hinge": base | ((x >= 3) & (x < 5) & (y >= 1) & (z >= 1)),
+        "piece held in z only": (x < 2) | (x > 3),
+    }
+    out = {}
+    for name, keep in shapes.items():
+        mesh = _grid_mesh(cells[keep], axes)
+        p = mesh.nodes_mm
+        fixed = np.zeros((len(p), 3), bool)
+        fixed[p[:, 0] == 0.0] = True
+        fixed[np.setdiff1d(np.arange(len(p)), mesh.elements)] = True
+        if name == "piece held in z only":
+            fixed[(p[:, 0] >= 4.0) & (p[:, 2] == 0.0), 2] = True
+        out[name] = (mesh, np.flatnonzero(fixed.ravel()))
+    return out
+
+
+@pytest.mark.parametrize("single", [False, True])
+def test_a_mechanism_is_singular_not_a_huge_displacement(single):
+    """Every mechanism is refused with ValueError (which the gate reports as the structure
+    check's failure, "no model"), in both precisions; SuperLU, for comparison, returns
+    displacements of 1e12 mm or more on them."""
+    for name, (mesh, fixed) in _mechanisms().items():
+        k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
+        loads = np.random.default_rng(2).normal(size=(k.shape[0], 3))
+        with pytest.raises(ValueError, match="singular|positive definite"):
+            fem.solve(k, loads, fixed_dofs=fixed, nodes_mm=mesh.nodes_mm, single_precision=single)
+        assert np.abs(fem.solve(k, loads, fixed_dofs=fixed)).max() > 1e6, name
+
+
+HINGED_SEEDS = (38, 52, 62, 103, 134)
+"""Seeds of `_random_model` whose pieces held through one face each (`_supports` by shared
+nodes, no partial supports) leave a piece hinged by an edge or a corner: singular (smallest
+eigenvalue 1e-18 of the largest or less). Without `frontal.PIVOT_FLOOR` the Cholesky returned
+3e12-5e13 mm on 38, 62, 103 and 134 (a tiny positive pivot) and refused 52 (a negative one)."""
+
+
+def _eigen_share(kff: sp.spmatrix) -> float:
+    """Smallest over largest eigenvalue of the symmetric `kff` (shift-invert, shifted by 1e-9
+    of the largest so that the shifted matrix is regular)."""
+    top = spla.eigsh(kff, k=1, which="LA", return_eigenvectors=False)[0]
+    shift = 1e-9 * top
+    low = spla.eigsh(kff + shift * sp.identity(kff.shape[0]), k=1, sigma=0, which="LM")[0][0]
+    return float((low - shift) / top)
+
+
+@pytest.mark.parametrize("seed", HINGED_SEEDS)
+def test_a_random_hinged_model_is_singular_in_both_precisions(seed):
+    rng = np.random.default_rng(seed)
+    mesh = _random_model(rng)
+    k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
+    fixed = _supports(mesh, rng, shared_nodes=1, partial=0.0)
+    loads = rng.normal(size=(k.shape[0], 3))
+    free = np.setdiff1d(np.arange(k.shape[0]), fixed)
+    assert _eigen_share(k[free][:, free]) < 1e-15
+    for single in (False, True):
+        with pytest.raises(ValueError, match="singular|positive definite"):
+            fem.solve(k, loads, fixed_dofs=fixed, nodes_mm=mesh.nodes_mm, single_precision=single)

@@ -261,7 +261,8 @@ def solve(
     sparse LU (SuperLU, the reference). `single_precision` factors in float32 and refines the
     solutions to float64's backward error (a float64 factor where that fails): for a
     well-conditioned model, 0.1-0.4 s less a phone. Raises ValueError if the free part is
-    singular (a piece held by nothing)."""
+    singular (a piece held by nothing; with the nodes also a mechanism, a piece hinged by an
+    edge or a corner or held in some directions only: `frontal.PIVOT_FLOOR`)."""
     free = _free_dofs(k.shape[0], fixed_nodes, fixed_dofs)
     if nodes_mm is None:
         u = np.zeros((k.shape[0], loads.shape[1]))

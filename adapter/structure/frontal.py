@@ -50,6 +50,16 @@ REFINE_MIN_GAIN = 10.0
 factor is too poor for the matrix (ill-conditioned): it is redone in float64 at once."""
 
 
+PIVOT_FLOOR = 1e-12
+"""A float64 pivot below this share of its unknown's diagonal entry means the matrix is
+singular (a mechanism: a piece joined to the rest by an edge or a corner, or held in some
+directions only): the Schur complement has lost all but round-off of the stiffness there.
+A pivot's share is at least 1 / cond(A_s), so only a matrix whose solutions lost 12 of their
+16 digits is refused (random voxel models with rigid regions and 5 % fills: 2e-7 at least;
+hinged ones: 1e-14 at most). Without it a hinge comes out as a tiny positive pivot about
+half the time: displacements of 1e8-1e13 mm, and no error."""
+
+
 @dataclass(frozen=True)
 class Dissection:
     """Nested-dissection tree over nodes: `groups[f]` the node ids of front f (a separator, or a
@@ -153,6 +163,19 @@ def _extend_add(panel: np.ndarray, schur: np.ndarray, update: np.ndarray, rows: 
     flat[(late[:, None] + late * len(schur)).ravel(order="F")] += update[k:, k:].ravel(order="F")
 
 
+def _check_pivots(l11: np.ndarray, diagonal: np.ndarray, start: int) -> None:
+    """Raises ValueError if a pivot of the float64 factor `l11` (its unknowns' diagonal
+    entries `diagonal`, the first the order's `start`) is below `PIVOT_FLOOR` of its entry."""
+    share = np.diag(l11) ** 2 / diagonal
+    low = int(np.argmin(share))
+    if share[low] < PIVOT_FLOOR:
+        raise ValueError(
+            f"stiffness matrix is singular (pivot {start + low} keeps {share[low]:.1e} of its "
+            "diagonal entry: a mechanism, a piece joined by an edge or a corner or held in some "
+            "directions only)"
+        )
+
+
 class FrontalCholesky:
     """The Cholesky factor P' A_s P = L L' of the symmetric positive definite submatrix A_s of
     the sparse matrix `a` on the unknowns of `dof_groups` (the others, held, are left out),
@@ -181,6 +204,7 @@ class FrontalCholesky:
         ordered = sp.csr_matrix(a)[self.perm][:, self.perm].tocsc()
         ordered.sort_indices()
         self.ordered = ordered  # A_s in the factor's order (its matrix-vector products)
+        self.diagonal = ordered.diagonal()  # the pivots' scale (`PIVOT_FLOOR`)
         self.fronts = self._symbolic(ordered, [len(g) for g in dof_groups], parent)
         self.dtype = dtype
         try:
@@ -264,6 +288,8 @@ class FrontalCholesky:
                 raise ValueError(
                     f"stiffness matrix is not positive definite (pivot {fr.start + info})"
                 )
+            if self.dtype == np.float64:
+                _check_pivots(l11, self.diagonal[fr.start : fr.stop], fr.start)
             fr.l11 = l11
             if u:
                 fr.l21 = trsm(1.0, l11, panel[m:], side=1, lower=1, trans_a=1)
