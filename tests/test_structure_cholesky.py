@@ -11,16 +11,26 @@ import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import connected_components
+from threadpoolctl import threadpool_info, threadpool_limits
 
-from adapter.structure import fem, frontal
+from adapter.structure import fem, frontal, threads
 from adapter.structure.model import E_PLA_MPA, NU_PLA, RIGID_FACTOR
 
-RANDOM_MODELS = 200
-"""Random models compared with scipy's LU (50-500 elements each; about 2 s in all)."""
+RANDOM_MODELS = 120
+"""Random models compared with scipy's sparse LU (5 s in all on 2 cores at a load of 4, 8 s
+at 9; 200 took 8.5-12 s)."""
+MODEL_CELLS = (50, 400)
+"""Fewest and most cells of a random model's grid (its holes leave 60-100 % of them)."""
 SOLVE_RTOL = 1e-6
 """The two solves' largest difference, as a share of the largest displacement: both are
 backward stable in float64, so they differ by the condition number times eps (the random
 models reach 1e9 with rigid regions, fills of 5 % and cells 0.3-3 mm)."""
+
+
+CELL_EDGES_MM = np.array([0.3, 0.5, 1.2, 2.5, 3.0])
+"""The random grids' cell edges: non-uniform grids (a grid plane merged 0.3 mm from a face,
+the 2.5 mm pitch, a 3 mm cell), few enough distinct cells that the element matrices of a
+model are computed for a few dozen sizes, not hundreds."""
 
 
 def _grid_mesh(
@@ -49,15 +59,21 @@ def _grid_mesh(
     return fem.VoxelMesh(nodes, inv.reshape(-1, 8), fill, kind.ravel(), sizes)
 
 
-def _random_model(rng: np.random.Generator) -> fem.VoxelMesh:
-    """50-500 elements: a grid of cells 0.3-3 mm, a share of them left out (holes), fills
-    5-100 %, in some models a fifth of the elements `RIGID_FACTOR` stiffer; a second part, a
-    box of 1-27 cells over the first, with nodes of its own except at about half of the
-    corners it shares with the first (bonded, as a carriage on its rail)."""
+def _random_model(
+    rng: np.random.Generator, edges_mm: np.ndarray | None = CELL_EDGES_MM
+) -> fem.VoxelMesh:
+    """A grid of `MODEL_CELLS` cells of `edges_mm` (None: any of 0.3-3 mm), a share of them
+    left out (holes), fills 5-100 %, in some models a fifth of the elements `RIGID_FACTOR`
+    stiffer; a second part, a box of 1-27 cells over the first, with nodes of its own except
+    at about half of the corners it shares with the first (bonded, as a carriage on its
+    rail)."""
     shape = rng.integers(2, 12, 3)
-    while not 50 <= shape.prod() <= 500:
+    while not MODEL_CELLS[0] <= shape.prod() <= MODEL_CELLS[1]:
         shape = rng.integers(2, 12, 3)
-    axes = [np.concatenate([[0.0], np.cumsum(rng.uniform(0.3, 3.0, s))]) for s in shape]
+    steps = [
+        rng.uniform(0.3, 3.0, s) if edges_mm is None else rng.choice(edges_mm, s) for s in shape
+    ]
+    axes = [np.concatenate([[0.0], np.cumsum(step)]) for step in steps]
     cells = np.argwhere(np.ones(shape, bool))
     first = cells[rng.random(len(cells)) > rng.uniform(0.0, 0.4)]
     lo = rng.integers(0, shape)
@@ -168,7 +184,8 @@ def test_a_mechanism_is_singular_not_a_huge_displacement(single):
 
 
 HINGED_SEEDS = (38, 52, 62, 103, 134)
-"""Seeds of `_random_model` whose pieces held through one face each (`_supports` by shared
+"""Seeds of `_random_model` (cells of any size: with `CELL_EDGES_MM`'s few sizes every
+hinged model met a negative pivot) whose pieces held through one face each (`_supports` by shared
 nodes, no partial supports) leave a piece hinged by an edge or a corner: singular (smallest
 eigenvalue 1e-18 of the largest or less). Without `frontal.PIVOT_FLOOR` the Cholesky returned
 3e12-5e13 mm on 38, 62, 103 and 134 (a tiny positive pivot) and refused 52 (a negative one)."""
@@ -186,7 +203,7 @@ def _eigen_share(kff: sp.spmatrix) -> float:
 @pytest.mark.parametrize("seed", HINGED_SEEDS)
 def test_a_random_hinged_model_is_singular_in_both_precisions(seed):
     rng = np.random.default_rng(seed)
-    mesh = _random_model(rng)
+    mesh = _random_model(rng, edges_mm=None)
     k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
     fixed = _supports(mesh, rng, shared_nodes=1, partial=0.0)
     loads = rng.normal(size=(k.shape[0], 3))
@@ -195,3 +212,63 @@ def test_a_random_hinged_model_is_singular_in_both_precisions(seed):
     for single in (False, True):
         with pytest.raises(ValueError, match="singular|positive definite"):
             fem.solve(k, loads, fixed_dofs=fixed, nodes_mm=mesh.nodes_mm, single_precision=single)
+
+
+def test_random_voxel_models_solve_as_scipys_lu():
+    """`RANDOM_MODELS` seeded random models (`_random_model`: holes, fills, rigid regions, a
+    bonded second part with nodes of its own at the first's coordinates; `_supports`: a face
+    of each piece held, 5 % of the dofs held alone), half of them factored in float32: the
+    displacements equal scipy's sparse LU to `SOLVE_RTOL`, the held dofs are exactly zero,
+    and each case's residual is within float64's backward error (LAPACK dsposv's test, as
+    `refine` stops on)."""
+    rng = np.random.default_rng(20261216)
+    eps = np.finfo(float).eps
+    for t in range(RANDOM_MODELS):
+        mesh = _random_model(rng)
+        k = fem.stiffness(mesh, E_PLA_MPA, NU_PLA)
+        fixed = _supports(mesh, rng, shared_nodes=4)
+        loads = rng.normal(size=(k.shape[0], 2))
+        u = fem.solve(k, loads, fixed_dofs=fixed, nodes_mm=mesh.nodes_mm, single_precision=t % 2)
+        free = np.setdiff1d(np.arange(k.shape[0]), fixed)
+        kff = k[free][:, free].tocsc()
+        lu = spla.splu(kff, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                       options={"SymmetricMode": True})  # fmt: skip
+        ref = lu.solve(loads[free])
+        assert np.abs(u[free] - ref).max() <= SOLVE_RTOL * np.abs(ref).max(), t
+        assert not u[fixed].any(), t
+        residual = np.abs(loads[free] - kff @ u[free]).max(axis=0)
+        bound = abs(kff).sum(axis=1).max() * eps * np.sqrt(len(free))
+        assert np.all(residual <= bound * np.abs(u[free]).max(axis=0)), t
+
+
+class _ThreadProbe:
+    """Loads that note the BLAS libraries' thread counts when the solve reads them."""
+
+    def __init__(self, values: np.ndarray):
+        self.values, self.seen = values, []
+
+    def __array__(self, dtype=None, copy=None):
+        self.seen.append(
+            {lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"}
+        )
+        return np.asarray(self.values, dtype)
+
+
+def test_the_factor_and_its_solve_run_one_blas_thread_and_restore_the_count():
+    """Inside the solve the loaded BLAS libraries run `BLAS_THREADS` thread (OpenBLAS's own
+    threads only wait on a busy machine: `adapter.structure.threads`); after it, and after a
+    refused factor, as many as before."""
+    mesh, free, k = _box_model((4, 3, 2))
+    kff = k[free][:, free]
+    x = mesh.nodes_mm[free // 3, 0]
+    groups = [np.flatnonzero(x < 2), np.flatnonzero(x > 2), np.flatnonzero(x == 2)]
+    with threadpool_limits(2, user_api="blas"):
+        before = {lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"}
+        chol = frontal.FrontalCholesky(kff, groups, np.array([2, 2, -1]))
+        probe = _ThreadProbe(np.ones(len(free)))
+        chol.solve(probe)
+        assert probe.seen and all(s == {threads.BLAS_THREADS} for s in probe.seen)
+        with pytest.raises(ValueError):
+            frontal.FrontalCholesky(kff, groups, np.array([-1, -1, -1]))
+        after = {lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"}
+    assert before == after == {2}

@@ -8,7 +8,7 @@ normal to an axis is an exact separator (an element spans two adjacent grid plan
 either side of a plane share no element): cutting recursively along the plane with the fewest
 nodes gives the nested-dissection order, near-optimal for 3D grids, and its separators are the
 dense fronts of a multifrontal factor, so the work is level-3 BLAS (potrf, trsm, syrk) on a few
-hundred blocks. Pure numpy/scipy.
+hundred blocks. Pure numpy/scipy (threadpoolctl keeps their BLAS to one thread: `threads`).
 
 Frames and units: none (indices and matrix entries as given). Each front is a node set of the
 dissection tree: its own unknowns (the pivots, contiguous in the order) and the later unknowns
@@ -23,6 +23,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg.blas import dsyrk, dtrsm, ssyrk, strsm
 from scipy.linalg.lapack import dpotrf, spotrf
+
+from adapter.structure.threads import one_blas_thread
 
 _KERNELS = {np.float64: (dpotrf, dtrsm, dsyrk), np.float32: (spotrf, strsm, ssyrk)}
 
@@ -188,6 +190,7 @@ class FrontalCholesky:
     root's reach none at all) or not in postorder, or if a group is empty or repeats an
     unknown."""
 
+    @one_blas_thread
     def __init__(
         self,
         a: sp.spmatrix,
@@ -313,6 +316,7 @@ class FrontalCholesky:
             top = base + u2
         return most
 
+    @one_blas_thread
     def solve(self, b: np.ndarray) -> np.ndarray:
         """x with A_s x = b for b (n,) or (n, cases) over all of the matrix's n unknowns, in
         float64 (x is zero on the unknowns left out). A float32 factor's solution is refined
