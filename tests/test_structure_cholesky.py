@@ -272,3 +272,12 @@ def test_the_factor_and_its_solve_run_one_blas_thread_and_restore_the_count():
             frontal.FrontalCholesky(kff, groups, np.array([-1, -1, -1]))
         after = {lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"}
     assert before == after == {2}
+
+
+def test_a_dissection_of_points_off_the_grid_is_refused_not_wrong():
+    """Nodes moved off their grid planes (coordinates not rounded): the cuts no longer
+    separate, and the factor refuses the tree rather than factor the wrong matrix."""
+    mesh, free, k = _box_model((8, 6, 4))
+    moved = mesh.nodes_mm + np.random.default_rng(4).normal(scale=1e-6, size=mesh.nodes_mm.shape)
+    with pytest.raises(ValueError, match="not an elimination tree"):
+        fem.frontal_factor(k, free, moved)

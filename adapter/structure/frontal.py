@@ -74,7 +74,8 @@ class Dissection:
 def dissect(points: np.ndarray, leaf_nodes: int = LEAF_NODES) -> Dissection:
     """Nested dissection of nodes at `points` (n, 3) on a rectilinear grid (coordinates equal
     along a grid plane: round them before). Each cut is a plane of equal coordinate along one
-    axis, chosen by `_cut`. Raises nothing; points on no grid give a valid but poor tree."""
+    axis, chosen by `_cut`. Raises nothing; for points off a grid the cuts need not separate
+    (an element across a cut), and `FrontalCholesky` then refuses the tree (ValueError)."""
     groups: list[np.ndarray] = []
     parent: list[int] = []
 
