@@ -6,6 +6,8 @@ the models are cells of a grid, built with numpy."""
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 import pytest
 import scipy.sparse as sp
@@ -13,7 +15,7 @@ import scipy.sparse.linalg as spla
 from scipy.sparse.csgraph import connected_components
 from threadpoolctl import threadpool_info, threadpool_limits
 
-from adapter.structure import fem, frontal, threads
+from adapter.structure import fem, frontal, memory, threads
 from adapter.structure.model import E_PLA_MPA, NU_PLA, RIGID_FACTOR
 
 RANDOM_MODELS = 120
@@ -281,3 +283,22 @@ def test_a_dissection_of_points_off_the_grid_is_refused_not_wrong():
     moved = mesh.nodes_mm + np.random.default_rng(4).normal(scale=1e-6, size=mesh.nodes_mm.shape)
     with pytest.raises(ValueError, match="not an elimination tree"):
         fem.frontal_factor(k, free, moved)
+
+
+def test_the_huge_page_switch_is_found_in_numpy_1_and_2_and_missing_is_none():
+    """numpy 2 keeps it in `_core.multiarray`, numpy 1.26 (pyproject allows it) in
+    `core.multiarray`; a numpy without it gives None (the FE then runs unchanged)."""
+
+    def switch(on: bool) -> bool:
+        return not on
+
+    def module(**parts) -> SimpleNamespace:
+        return SimpleNamespace(**parts)
+
+    two = module(_core=module(multiarray=module(_set_madvise_hugepage=switch)))
+    one = module(core=module(multiarray=module(_set_madvise_hugepage=switch)))
+    assert memory.hugepage_switch(two) is switch
+    assert memory.hugepage_switch(one) is switch
+    assert memory.hugepage_switch(module(_core=module(multiarray=module()))) is None
+    assert memory.hugepage_switch(module()) is None
+    assert memory.hugepage_switch(np) is not None  # this numpy has it
