@@ -302,3 +302,20 @@ def test_the_huge_page_switch_is_found_in_numpy_1_and_2_and_missing_is_none():
     assert memory.hugepage_switch(module(_core=module(multiarray=module()))) is None
     assert memory.hugepage_switch(module()) is None
     assert memory.hugepage_switch(np) is not None  # this numpy has it
+
+
+@pytest.mark.parametrize("shape", [(1, 1, 1), (2, 2, 2), (1, 1, 60), (30, 1, 1)])
+@pytest.mark.parametrize("single", [False, True])
+def test_tiny_single_front_and_elongated_models_solve_as_scipys_lu(shape, single):
+    """One element (12 free unknowns), a box of one front (under `LEAF_NODES`), and a bar one
+    cell across (a cut every few cells, its fronts a chain; slender, so float32 may not
+    refine): the factor equals scipy's LU."""
+    mesh, free, k = _box_model(shape)
+    loads = np.random.default_rng(6).normal(size=(k.shape[0], 2))
+    chol = fem.frontal_factor(k, free, mesh.nodes_mm, np.float32 if single else np.float64)
+    if len(mesh.nodes_mm) <= frontal.LEAF_NODES:
+        assert len(chol.fronts) == 1
+    u = chol.solve(loads)
+    kff = k[free][:, free].tocsc()
+    ref = spla.splu(kff).solve(loads[free])
+    assert np.abs(u[free] - ref).max() <= SOLVE_RTOL * np.abs(ref).max()
