@@ -8,7 +8,7 @@ normal to an axis is an exact separator (an element spans two adjacent grid plan
 either side of a plane share no element): cutting recursively along the plane with the fewest
 nodes gives the nested-dissection order, near-optimal for 3D grids, and its separators are the
 dense fronts of a multifrontal factor, so the work is level-3 BLAS (potrf, trsm, syrk) on a few
-hundred blocks. Pure numpy/scipy.
+hundred blocks. Pure numpy/scipy (threadpoolctl keeps their BLAS to one thread: `threads`).
 
 Frames and units: none (indices and matrix entries as given). Each front is a node set of the
 dissection tree: its own unknowns (the pivots, contiguous in the order) and the later unknowns
@@ -23,6 +23,8 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg.blas import dsyrk, dtrsm, ssyrk, strsm
 from scipy.linalg.lapack import dpotrf, spotrf
+
+from adapter.structure.threads import one_blas_thread
 
 _KERNELS = {np.float64: (dpotrf, dtrsm, dsyrk), np.float32: (spotrf, strsm, ssyrk)}
 
@@ -50,6 +52,16 @@ REFINE_MIN_GAIN = 10.0
 factor is too poor for the matrix (ill-conditioned): it is redone in float64 at once."""
 
 
+PIVOT_FLOOR = 1e-12
+"""A float64 pivot below this share of its unknown's diagonal entry means the matrix is
+singular (a mechanism: a piece joined to the rest by an edge or a corner, or held in some
+directions only): the Schur complement has lost all but round-off of the stiffness there.
+A pivot's share is at least 1 / cond(A_s), so only a matrix whose solutions lost 12 of their
+16 digits is refused (random voxel models with rigid regions and 5 % fills: 2e-7 at least;
+hinged ones: 1e-14 at most). Without it a hinge comes out as a tiny positive pivot about
+half the time: displacements of 1e8-1e13 mm, and no error."""
+
+
 @dataclass(frozen=True)
 class Dissection:
     """Nested-dissection tree over nodes: `groups[f]` the node ids of front f (a separator, or a
@@ -62,7 +74,8 @@ class Dissection:
 def dissect(points: np.ndarray, leaf_nodes: int = LEAF_NODES) -> Dissection:
     """Nested dissection of nodes at `points` (n, 3) on a rectilinear grid (coordinates equal
     along a grid plane: round them before). Each cut is a plane of equal coordinate along one
-    axis, chosen by `_cut`. Raises nothing; points on no grid give a valid but poor tree."""
+    axis, chosen by `_cut`. Raises nothing; for points off a grid the cuts need not separate
+    (an element across a cut), and `FrontalCholesky` then refuses the tree (ValueError)."""
     groups: list[np.ndarray] = []
     parent: list[int] = []
 
@@ -153,6 +166,19 @@ def _extend_add(panel: np.ndarray, schur: np.ndarray, update: np.ndarray, rows: 
     flat[(late[:, None] + late * len(schur)).ravel(order="F")] += update[k:, k:].ravel(order="F")
 
 
+def _check_pivots(l11: np.ndarray, diagonal: np.ndarray, start: int) -> None:
+    """Raises ValueError if a pivot of the float64 factor `l11` (its unknowns' diagonal
+    entries `diagonal`, the first the order's `start`) is below `PIVOT_FLOOR` of its entry."""
+    share = np.diag(l11) ** 2 / diagonal
+    low = int(np.argmin(share))
+    if share[low] < PIVOT_FLOOR:
+        raise ValueError(
+            f"stiffness matrix is singular (pivot {start + low} keeps {share[low]:.1e} of its "
+            "diagonal entry: a mechanism, a piece joined by an edge or a corner or held in some "
+            "directions only)"
+        )
+
+
 class FrontalCholesky:
     """The Cholesky factor P' A_s P = L L' of the symmetric positive definite submatrix A_s of
     the sparse matrix `a` on the unknowns of `dof_groups` (the others, held, are left out),
@@ -161,9 +187,11 @@ class FrontalCholesky:
     float32 halves the factor's memory and time; `solve` refines its solutions to float64's
     accuracy, and a float32 factor that fails or does not refine is redone in float64. Raises
     ValueError if A_s is not positive definite (a piece held by nothing), if the tree is not
-    an elimination tree of it (a front's columns reach an unknown in none of its ancestors) or
-    if a group is empty or repeats an unknown."""
+    an elimination tree of it (a front's columns reach an unknown in none of its ancestors: a
+    root's reach none at all) or not in postorder, or if a group is empty or repeats an
+    unknown."""
 
+    @one_blas_thread
     def __init__(
         self,
         a: sp.spmatrix,
@@ -180,6 +208,7 @@ class FrontalCholesky:
         ordered = sp.csr_matrix(a)[self.perm][:, self.perm].tocsc()
         ordered.sort_indices()
         self.ordered = ordered  # A_s in the factor's order (its matrix-vector products)
+        self.diagonal = ordered.diagonal()  # the pivots' scale (`PIVOT_FLOOR`)
         self.fronts = self._symbolic(ordered, [len(g) for g in dof_groups], parent)
         self.dtype = dtype
         try:
@@ -197,6 +226,13 @@ class FrontalCholesky:
         pivots) and where the matrix's entries (on or below the diagonal of the pivot block,
         and below it) and the children's updates land in it."""
         stops = np.cumsum(sizes)
+        parent = np.asarray(parent, dtype=np.int64)
+        if parent.shape != (len(sizes),) or np.any(
+            (parent >= 0) & (parent <= np.arange(len(sizes)))
+        ):
+            raise ValueError("the dissection tree is not in postorder (a parent before its child)")
+        if np.any(parent < -1) or np.any(parent >= len(sizes)):
+            raise ValueError("the dissection tree names a parent front that does not exist")
         kids: list[list[int]] = [[] for _ in sizes]
         for f, p in enumerate(parent):
             if p >= 0:
@@ -216,6 +252,9 @@ class FrontalCholesky:
                     raise ValueError("the dissection tree is not an elimination tree of the matrix")
             update = np.unique(np.concatenate(reach))
             update = update[update >= stop]
+            if parent[f] < 0 and len(update):
+                # a root's Schur complement would go nowhere: the later front would miss it
+                raise ValueError("the dissection tree is not an elimination tree of the matrix")
             index = np.concatenate([np.arange(start, stop), update])
             size = len(index)
             # a child reaching none of its ancestors (a piece of its own) passes nothing up
@@ -253,6 +292,8 @@ class FrontalCholesky:
                 raise ValueError(
                     f"stiffness matrix is not positive definite (pivot {fr.start + info})"
                 )
+            if self.dtype == np.float64:
+                _check_pivots(l11, self.diagonal[fr.start : fr.stop], fr.start)
             fr.l11 = l11
             if u:
                 fr.l21 = trsm(1.0, l11, panel[m:], side=1, lower=1, trans_a=1)
@@ -276,6 +317,7 @@ class FrontalCholesky:
             top = base + u2
         return most
 
+    @one_blas_thread
     def solve(self, b: np.ndarray) -> np.ndarray:
         """x with A_s x = b for b (n,) or (n, cases) over all of the matrix's n unknowns, in
         float64 (x is zero on the unknowns left out). A float32 factor's solution is refined
