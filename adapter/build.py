@@ -22,13 +22,19 @@ import trimesh
 
 from adapter.cad import stages
 from adapter.cad.assembly import BuiltAdapter, build_parts, tessellate_all
+from adapter.cad.parts_aside import PartsAside
+from adapter.cad_import import KernelImport
 from adapter.design import resolve
 from adapter.errors import CheckFailed, printable
+from adapter.forked import can_fork
 from adapter.gate.run import GateResult, PendingGate, start_gate
 from adapter.outputs import remove_output, staged_dir
 from adapter.profile.loader import LoadedProfile
 
 FIGURE_DIR = "report_files"
+PARTS_ASIDE_STAGE = "parts-aside"
+"""The name, in `BuildOutcome.seconds`, of the time the arms and the phone dummy took in their
+child (`parts_aside`), when they were built there."""
 
 
 @dataclass(frozen=True)
@@ -105,12 +111,14 @@ def _gated(built, print_failures, aside: bool) -> GateResult:
     return start_gate(built, print_failures, aside).result()
 
 
-def build_and_gate(design, step=_untimed, aside: bool = False):
+def build_and_gate(design, step=_untimed, aside: bool = False, kernel: KernelImport | None = None):
     """Parts, their print meshes and validity, then the design gate; `step(name, fn, *args)`
     runs (and may time) each stage; `aside` runs the stiffness model in a forked child
-    alongside the other checks. Returns (built, print meshes, gate). Raises CheckFailed
+    alongside the other checks, and, where `kernel` (the CAD import of this process) says a
+    child may still run OCCT, builds the arms and the phone dummy in another while the cradle
+    is built here (`parts_aside`). Returns (built, print meshes, gate). Raises CheckFailed
     when a boolean does not give one valid solid, ProfileError for a size that cannot be met."""
-    built, meshes, print_failures = _parts(design, step)
+    built, meshes, print_failures = _parts(design, step, parts_aside(design, aside, kernel))
     return built, meshes, step("gate", _gated, built, print_failures, aside)
 
 
@@ -121,12 +129,24 @@ def start_build(design, step=_untimed, aside: bool = False):
     return built, meshes, step("gate", start_gate, built, print_failures, aside)
 
 
-def _parts(design, step):
+def parts_aside(design, aside: bool, kernel: KernelImport | None) -> PartsAside | None:
+    """The child building the arms and the phone dummy (`adapter.cad.parts_aside`), started
+    when `aside` (a core to spare) and `kernel` says OCCT's thread pool is still unstarted
+    here, else None (every part is built here)."""
+    if aside and kernel is not None and can_fork() and kernel.pool_unused():
+        return PartsAside(design)
+    return None
+
+
+def _parts(design, step, aside: PartsAside | None = None):
     try:
-        built = step("parts", build_parts, design)
+        built = step("parts", build_parts, design, aside)
     except ValueError as exc:  # a boolean that did not give one valid solid
         raise CheckFailed([f"print.solid: {exc} (target one valid solid per part)"]) from exc
-    step("tessellate", tessellate_all, built)
+    finally:
+        if aside is not None:  # nothing once its result is in; else the child is stopped
+            aside.cancel()
+    step("tessellate", tessellate_all, built, tuple(built.meshes))  # those not made aside
     meshes = stages.print_meshes(built)
     return built, meshes, step("print-checks", stages.part_failures, built, meshes)
 
@@ -141,13 +161,16 @@ def build_adapter(
     draw_aside: bool = False,
     writers: stages.FileWriters | None = None,
     after_exports: Callable[[Path], None] | None = None,
+    kernel: KernelImport | None = None,
 ) -> BuildOutcome:
     """Build, gate, export and report one profile into `out_dir` (see the module docstring).
     `draw_aside` runs the gate's stiffness model and draws the report's pictures in forked
     processes while the other checks run and the files are exported (a single build on a
-    machine with a core to spare; a batch already keeps every core busy). `started(stage)`
-    is called as each stage starts and `progress(stage, seconds)` as it ends (seconds None if
-    it raised). `writers` are the file
+    machine with a core to spare; a batch already keeps every core busy), and with `kernel`
+    (what `import_cad` returned) builds the arms and the phone dummy in a third while the
+    cradle is built here, if OCCT's thread pool has not started yet (`parts_aside`).
+    `started(stage)` is called as each stage starts and `progress(stage, seconds)` as it ends
+    (seconds None if it raised). `writers` are the file
     writers and the written files' check; `after_exports(stage)` runs once the printable files
     are in the staging folder (seams for tests: their own writers, a full disk, a kill).
     Raises CheckFailed (exit 1) for a failed check, ProfileError (exit 2) for bad input,
@@ -169,7 +192,7 @@ def build_adapter(
             progress(name, seconds[name])
         return out
 
-    outcome = _build(loaded, out_dir, force, step, draw_aside, writers, after_exports)
+    outcome = _build(loaded, out_dir, force, step, draw_aside, writers, after_exports, kernel)
     seconds.update(outcome.seconds)
     outcome = dataclasses.replace(outcome, seconds=seconds)
     if not outcome.gate.passed:
@@ -177,7 +200,9 @@ def build_adapter(
     return outcome
 
 
-def _build(loaded, out_dir, force, step, draw_aside, writers, after_exports) -> BuildOutcome:
+def _build(
+    loaded, out_dir, force, step, draw_aside, writers, after_exports, kernel=None
+) -> BuildOutcome:
     design = resolve(loaded)
     jobs: list = []  # what runs in forked children, stopped if the build fails
     pictures = None
@@ -192,7 +217,8 @@ def _build(loaded, out_dir, force, step, draw_aside, writers, after_exports) -> 
             # exports
             pictures = EarlyFigures(design, in_child=True)
             jobs.append(pictures)
-        built, meshes, print_failures = _parts(design, step)
+        aside = parts_aside(design, draw_aside, kernel)
+        built, meshes, print_failures = _parts(design, step, aside)
         if draw_aside:
             # the scenes need the CAD kernel: taken here
             scenes = step("scenes", _scenes, built)
@@ -223,6 +249,10 @@ def _build(loaded, out_dir, force, step, draw_aside, writers, after_exports) -> 
         raise
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
+    if aside is not None:  # the child's own time (it ran beside the cradle's)
+        outcome = dataclasses.replace(
+            outcome, seconds={**outcome.seconds, f"  {PARTS_ASIDE_STAGE}": aside.seconds}
+        )
     return outcome
 
 

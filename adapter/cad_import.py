@@ -10,14 +10,19 @@ caller's frames and their locals alive for good), and what it made is then froze
 collections (`gc.freeze`), for good: a forked child (a batch's worker, a build's pictures) inherits
 them frozen and does not copy their pages either. And what build123d imports only for what the build
 never does is deferred (`DEFERRED`).
+
+`import_cad` returns a `KernelImport`: whether OCCT's thread pool is still unstarted, which a
+forked child that runs OCCT needs (`adapter.cad.parts_aside`).
 """
 
 from __future__ import annotations
 
 import gc
 import importlib
+import os
 import sys
 import types
+from dataclasses import dataclass
 
 DEFERRED = {"sklearn.cluster": ("DBSCAN",)}
 """Modules build123d imports at its own import for names the build never calls (DBSCAN: its
@@ -38,12 +43,41 @@ class Deferred:
         return getattr(importlib.import_module(self.module), self.name)(*args, **kwargs)
 
 
-def import_cad() -> None:
+THREADS_DIR = "/proc/self/task"
+"""Linux: one entry per thread of this process, named by its id."""
+
+
+def thread_ids() -> frozenset[str] | None:
+    """The ids of this process's threads (None where the platform does not list them)."""
+    try:
+        return frozenset(os.listdir(THREADS_DIR))
+    except OSError:
+        return None
+
+
+@dataclass(frozen=True)
+class KernelImport:
+    """What `import_cad` knows of the CAD kernel it loaded: `threads`, the ids of this
+    process's threads right after a fresh import (None when build123d was loaded before, or
+    the platform does not list threads)."""
+
+    threads: frozenset[str] | None
+
+    def pool_unused(self) -> bool:
+        """Whether OCCT's thread pool has not started in this process: no thread is newer than
+        the import. The pool starts its threads at the first parallel operation (any boolean,
+        validity check or mesh of build123d) and keeps them; a child forked after that waits
+        forever for them in its own first parallel operation (only the parent has them)."""
+        now = thread_ids()
+        return self.threads is not None and now is not None and now <= self.threads
+
+
+def import_cad() -> KernelImport:
     """Import `adapter.build` as the module docstring says; where build123d is imported
     already (a test session, a second call) it is a plain import."""
     if "build123d" in sys.modules:
         importlib.import_module("adapter.build")
-        return
+        return KernelImport(None)
     enabled = gc.isenabled()
     gc.disable()
     stand_ins = _stand_in()
@@ -59,6 +93,7 @@ def import_cad() -> None:
         gc.freeze()
         if enabled:
             gc.enable()
+    return KernelImport(thread_ids())
 
 
 def _stand_in() -> list[str]:

@@ -132,9 +132,16 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
     if not solid.is_valid:
         raise ValueError(f"{camera} arm: invalid solid")
 
+    solid.label = f"arm_{camera}"
+    return BuiltArm(f"arm_{camera}", d, solid, reflecting_joint(solid, d), solid.volume)
+
+
+def reflecting_joint(solid: Solid, d: ArmDims) -> tuple[Face, ...]:
+    """Find the datum faces on the finished arm and put the "reflecting_plane" `RigidJoint` on
+    the plane through them (see the module docstring); returns the datum faces. Raises
+    ValueError if there is not one per pad or they are not coplanar."""
     datums = find_datum_faces(solid, d)
     origin, normal = datum_plane(datums, d.mirror_in_k, d.reflect_offset_mm)
-    solid.label = f"arm_{camera}"
     RigidJoint(
         JOINT_LABEL,
         to_part=solid,
@@ -142,7 +149,7 @@ def build_arm(dims: PartDims, camera: CameraName) -> BuiltArm:
             Plane(origin=tuple(origin), x_dir=tuple(d.mirror_in_k[:3, 0]), z_dir=tuple(normal))
         ),
     )
-    return BuiltArm(f"arm_{camera}", d, solid, tuple(datums), solid.volume)
+    return tuple(datums)
 
 
 def bed_chamfers(d: ArmDims) -> list[Solid]:

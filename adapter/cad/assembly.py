@@ -8,6 +8,7 @@ their camera frame K); `part2phone(name, offset)` places it in the phone frame a
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass, field
 
 import manifold3d
@@ -20,6 +21,7 @@ from adapter.cad.assembled_seat import with_tongue_deflected
 from adapter.cad.cradle import build_cradle, print2part_cradle
 from adapter.cad.export import tessellate, transformed
 from adapter.cad.geom import loc
+from adapter.cad.parts_aside import PartsAside, read_back, read_back_arm
 from adapter.cad.phone_dummy import build_phone_dummy
 from adapter.cad.validity import to_manifold
 from adapter.design import CAMERA_NAMES, ResolvedDesign
@@ -168,18 +170,28 @@ class BuiltAdapter:
         return self._assembled_cradle
 
 
-def build_parts(design: ResolvedDesign) -> BuiltAdapter:
-    """Build (not yet tessellate) every part. Raises ProfileError for sizes that cannot be met
-    and ValueError for a failed boolean."""
+def build_parts(design: ResolvedDesign, aside: PartsAside | None = None) -> BuiltAdapter:
+    """Build (not yet tessellate) every part; with `aside` (a child started on the same
+    design) the cradle is built here while the child builds and tessellates the others, whose
+    meshes come with them (`adapter.cad.parts_aside`). Raises ProfileError for sizes that
+    cannot be met and ValueError for a failed boolean."""
     dims = resolve_dims(design)
-    arms = {f"arm_{n}": build_arm(dims, n) for n in CAMERA_NAMES}
-    return BuiltAdapter(design, dims, build_cradle(dims), arms, build_phone_dummy(design))
+    if aside is not None:
+        cradle = build_cradle(dims)
+        arms, phone, meshes = aside.result(dims)
+        return BuiltAdapter(design, dims, cradle, arms, phone, meshes)
+    # read back from their binary B-rep as the child's are, so both ways give the same bytes
+    arms = {f"arm_{n}": read_back_arm(build_arm(dims, n)) for n in CAMERA_NAMES}
+    phone = read_back(build_phone_dummy(design))
+    return BuiltAdapter(design, dims, build_cradle(dims), arms, phone)
 
 
-def tessellate_all(built: BuiltAdapter) -> None:
-    """Tessellate every part once, in its build frame."""
+def tessellate_all(built: BuiltAdapter, skip: Collection[str] = ()) -> None:
+    """Tessellate every part once, in its build frame; those in `skip` are tessellated
+    already (their meshes made with them, `build_parts` with `aside`)."""
     for n in (*PRINTED_PARTS, "phone_dummy"):
-        built.meshes[n] = tessellate(built.solid(n))
+        if n not in skip:
+            built.meshes[n] = tessellate(built.solid(n))
 
 
 def bed_layout(

@@ -85,7 +85,7 @@ def _build_one(
         t0 = time.perf_counter()
         from adapter.cad_import import import_cad
 
-        import_cad()
+        kernel = import_cad()
         from adapter.build import build_adapter  # imported above (build123d with it)
 
         shown.done("", time.perf_counter() - t0)
@@ -96,6 +96,7 @@ def _build_one(
             progress=shown.done,
             started=shown.started,
             draw_aside=aside,
+            kernel=kernel,
         )
     except ProfileError as exc:
         if debug:

@@ -54,7 +54,7 @@ def run(args) -> int:
     t0 = time.perf_counter()
     from adapter.cad_import import import_cad
 
-    import_cad()
+    kernel = import_cad()
     from adapter.build import build_and_gate  # imported above (build123d with it)
     from adapter.commands.build import OPTIMIZE_HINT
     from adapter.errors import EXIT_CHECK_FAILED
@@ -63,8 +63,10 @@ def run(args) -> int:
     from adapter.errors import ProfileError
 
     try:
-        # a second core runs the stiffness model alongside the other checks
-        _, _, gate = build_and_gate(design, shown.step, aside=(os.cpu_count() or 1) > 1)
+        # a second core builds the arms while the cradle is built here, then runs the
+        # stiffness model alongside the other checks
+        aside = (os.cpu_count() or 1) > 1
+        _, _, gate = build_and_gate(design, shown.step, aside=aside, kernel=kernel)
     except ProfileError as exc:
         raise located(exc, loaded) from exc
     from adapter import check_status
