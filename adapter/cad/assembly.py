@@ -15,6 +15,7 @@ import manifold3d
 import numpy as np
 import trimesh
 from build123d import Solid
+from OCP.TopoDS import TopoDS_Shape
 
 from adapter.cad.arm import BuiltArm, build_arm, print2part_arm
 from adapter.cad.assembled_seat import with_tongue_deflected
@@ -141,13 +142,13 @@ class BuiltAdapter:
     def assembly_solids(self, slider_offset_mm: float = 0.0) -> list[Solid]:
         """Labelled solids in the phone frame as assembled, the phone dummy included: the
         cradle's spring tongue bent back by the phone (`assembled_cradle`)."""
-        out = [self.assembled_cradle().moved(loc(np.eye(4)))]
-        out[0].label = "cradle"
+        same = loc(np.eye(4)).wrapped
+        out = [handle(self.assembled_cradle().wrapped.Moved(same), "cradle")]
         for n in CAMERA_NAMES:
-            out.append(self.arms[f"arm_{n}"].placed(slider_offset_mm))
-        phone = self.phone.moved(loc(np.eye(4)))
-        phone.label = "phone_dummy"
-        out.append(phone)
+            arm = self.arms[f"arm_{n}"]
+            place = loc(arm.dims.arm2phone(slider_offset_mm)).wrapped
+            out.append(handle(arm.part.wrapped.Located(place), arm.name))
+        out.append(handle(self.phone.wrapped.Moved(same), "phone_dummy"))
         return out
 
     def assembled_cradle(self) -> Solid:
@@ -168,6 +169,15 @@ class BuiltAdapter:
                     [f"print.solid: {exc} (target one valid solid per part, as assembled)"]
                 ) from exc
         return self._assembled_cradle
+
+
+def handle(shape: TopoDS_Shape, label: str) -> Solid:
+    """A labelled build123d handle on `shape`, a located view of a built part's B-rep (what
+    `moved` and `BuiltArm.placed` give, without their deep copy of the whole B-rep, which
+    `moved` then throws away: 0.3-0.4 s a build for the cradle and the phone)."""
+    out = Solid.cast(shape)
+    out.label = label
+    return out
 
 
 def build_parts(design: ResolvedDesign, aside: PartsAside | None = None) -> BuiltAdapter:

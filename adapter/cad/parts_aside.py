@@ -9,7 +9,7 @@ surface's frame from its axis and x direction (`gp_Ax3`), which can flip the sig
 (`(-0.,1.,0.)` in the STEP text) or move a last bit. So the parts are always used as read
 back from their B-rep (`read_back`), wherever they were built: in the child (its mesh made
 from the read-back solid there) or here (`build_parts` without a child), and a build writes
-the same bytes either way (tests/test_parts_aside.py, tests/test_cad_export.py). Each arm's
+the same bytes either way (tests/test_build_fast_paths.py, tests/test_cad_export.py). Each arm's
 datum faces and reflecting-plane joint are made again on the read-back B-rep by the builder's
 own rule (`reflecting_joint`), its dims are this process's own.
 

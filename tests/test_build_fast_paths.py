@@ -1,9 +1,12 @@
-"""`adapter.cad.parts_aside`: the arms and the phone dummy built in a forked child while the cradle
+"""The build's fast paths against the plain ones.
+
+`adapter.cad.parts_aside`: the arms and the phone dummy built in a forked child while the cradle
 is built here give the very parts (B-rep bytes, joints, datum faces, volumes, meshes) the plain
 path gives; the child is forked only while OCCT's thread pool is unstarted (a child forked after
 the pool started hangs in its first boolean). The files a build with the child writes are
 compared byte for byte with the session's plain build in tests/test_cad_export.py
-(`test_rebuild_in_another_process_is_byte_identical_and_quiet`)."""
+(`test_rebuild_in_another_process_is_byte_identical_and_quiet`). The STEP assembly's solids
+are handles on the built B-reps, not deep copies: the same bytes."""
 
 from __future__ import annotations
 
@@ -110,3 +113,26 @@ def test_reading_back_is_stable(mi_a2):
         assert brep_bytes(again) == brep_bytes(part)
         assert again.label == part.label
         assert np.isclose(again.volume, part.volume, rtol=1e-12)
+
+
+def test_the_step_assembly_of_handles_is_the_one_of_deep_copies(mi_a2, tmp_path):
+    """`assembly_solids` places handles on the built B-reps; build123d's `moved` and
+    `BuiltArm.placed` deep-copy them first: the same STEP bytes."""
+    from adapter.cad.export import write_step
+    from adapter.cad.geom import loc
+
+    built = mi_a2.built
+    copies = [built.assembled_cradle().moved(loc(np.eye(4)))]
+    copies[0].label = "cradle"
+    copies += [built.arms[f"arm_{n}"].placed(0.0) for n in ("front", "back")]
+    copies.append(built.phone.moved(loc(np.eye(4))))
+    copies[-1].label = "phone_dummy"
+    handles = built.assembly_solids(0.0)
+    assert [h.label for h in handles] == [c.label for c in copies]
+    for handle, name in zip(handles[1:3], ("arm_front", "arm_back"), strict=True):
+        part = built.arms[name].part.wrapped
+        assert handle.wrapped.IsPartner(part)  # the built B-rep itself, placed
+        assert not copies[1 if name == "arm_front" else 2].wrapped.IsPartner(part)  # a copy
+    write_step(copies, tmp_path / "copies.step")
+    write_step(handles, tmp_path / "handles.step")
+    assert (tmp_path / "copies.step").read_bytes() == (tmp_path / "handles.step").read_bytes()
