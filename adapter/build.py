@@ -16,6 +16,7 @@ import tempfile
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 import trimesh
@@ -27,7 +28,7 @@ from adapter.cad_import import KernelImport
 from adapter.design import resolve
 from adapter.errors import CheckFailed, printable
 from adapter.forked import can_fork
-from adapter.gate.run import GateResult, PendingGate, start_gate
+from adapter.gate.run import GateResult, PendingGate, start_gate, start_structure
 from adapter.outputs import remove_output, staged_dir
 from adapter.profile.loader import LoadedProfile
 
@@ -107,8 +108,8 @@ def _untimed(name: str, fn, *args):
     return fn(*args)
 
 
-def _gated(built, print_failures, aside: bool) -> GateResult:
-    return start_gate(built, print_failures, aside).result()
+def _gated(built, print_failures, aside: bool, model) -> GateResult:
+    return start_gate(built, print_failures, aside, structure=model).result()
 
 
 def build_and_gate(design, step=_untimed, aside: bool = False, kernel: KernelImport | None = None):
@@ -118,15 +119,20 @@ def build_and_gate(design, step=_untimed, aside: bool = False, kernel: KernelImp
     child may still run OCCT, builds the arms and the phone dummy in another while the cradle
     is built here (`parts_aside`). Returns (built, print meshes, gate). Raises CheckFailed
     when a boolean does not give one valid solid, ProfileError for a size that cannot be met."""
-    built, meshes, print_failures = _parts(design, step, parts_aside(design, aside, kernel))
-    return built, meshes, step("gate", _gated, built, print_failures, aside)
+    aside_parts = parts_aside(design, aside, kernel)
+    built, meshes, print_failures, model = _parts(design, step, aside_parts, aside)
+    return built, meshes, step("gate", _gated, built, print_failures, aside, model)
 
 
 def start_build(design, step=_untimed, aside: bool = False):
     """`build_and_gate` up to the gate's stiffness model, which with `aside` may still be
     running in a forked child: returns (built, print meshes, `PendingGate`)."""
-    built, meshes, print_failures = _parts(design, step)
-    return built, meshes, step("gate", start_gate, built, print_failures, aside)
+    built, meshes, print_failures, model = _parts(design, step, None, aside)
+    return (
+        built,
+        meshes,
+        step("gate", partial(start_gate, structure=model), built, print_failures, aside),
+    )
 
 
 def parts_aside(design, aside: bool, kernel: KernelImport | None) -> PartsAside | None:
@@ -138,7 +144,17 @@ def parts_aside(design, aside: bool, kernel: KernelImport | None) -> PartsAside 
     return None
 
 
-def _parts(design, step, aside: PartsAside | None = None):
+def _tessellated(built: BuiltAdapter, model_aside: bool):
+    """Tessellate the parts not made aside, then start the stiffness model on their meshes in
+    a forked child with `model_aside` (None else: the gate runs it)."""
+    tessellate_all(built, tuple(built.meshes))  # those made aside come with their meshes
+    return start_structure(built, True) if model_aside else None
+
+
+def _parts(design, step, aside: PartsAside | None = None, model_aside: bool = False):
+    """Parts, tessellation, print meshes and their checks: (built, print meshes, failures,
+    the stiffness model started in a forked child as soon as the meshes exist, with
+    `model_aside`, else None: `start_structure`)."""
     try:
         built = step("parts", build_parts, design, aside)
     except ValueError as exc:  # a boolean that did not give one valid solid
@@ -146,9 +162,14 @@ def _parts(design, step, aside: PartsAside | None = None):
     finally:
         if aside is not None:  # nothing once its result is in; else the child is stopped
             aside.cancel()
-    step("tessellate", tessellate_all, built, tuple(built.meshes))  # those not made aside
-    meshes = stages.print_meshes(built)
-    return built, meshes, step("print-checks", stages.part_failures, built, meshes)
+    model = step("tessellate", _tessellated, built, model_aside)
+    try:
+        meshes = stages.print_meshes(built)
+        return built, meshes, step("print-checks", stages.part_failures, built, meshes), model
+    except BaseException:
+        if model is not None:
+            model.cancel()
+        raise
 
 
 def build_adapter(
@@ -218,7 +239,9 @@ def _build(
             pictures = EarlyFigures(design, in_child=True)
             jobs.append(pictures)
         aside = parts_aside(design, draw_aside, kernel)
-        built, meshes, print_failures = _parts(design, step, aside)
+        built, meshes, print_failures, model = _parts(design, step, aside, draw_aside)
+        if model is not None:
+            jobs.append(model)
         if draw_aside:
             # the scenes need the CAD kernel: taken here
             scenes = step("scenes", _scenes, built)
@@ -227,7 +250,12 @@ def _build(
                 pictures.draw(optics, scenes, scratch / "figures")
 
         gate = step(
-            "gate", start_gate, built, print_failures, draw_aside, draw if draw_aside else None
+            "gate",
+            partial(start_gate, structure=model),
+            built,
+            print_failures,
+            draw_aside,
+            draw if draw_aside else None,
         )
         jobs.append(gate)
         outcome = write_outputs(

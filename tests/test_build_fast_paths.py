@@ -136,3 +136,33 @@ def test_the_step_assembly_of_handles_is_the_one_of_deep_copies(mi_a2, tmp_path)
     write_step(copies, tmp_path / "copies.step")
     write_step(handles, tmp_path / "handles.step")
     assert (tmp_path / "copies.step").read_bytes() == (tmp_path / "handles.step").read_bytes()
+
+
+def _model_of_poses(built, poses):
+    """A stiffness model that reports what it was given: a digest of the mirrors' poses."""
+    import hashlib
+    import pickle
+
+    from adapter.checks import Check
+
+    digest = hashlib.sha256(pickle.dumps(poses)).hexdigest()
+    return [Check("structure.poses", True, digest, "the gate's poses at the design b_m")], None
+
+
+def test_the_model_started_before_the_gate_gets_the_gates_poses(mi_a2):
+    """`start_structure` (forked as soon as the parts are tessellated) hands the model the
+    poses the gate reads at the design b_m, and its checks land where the gate's own would."""
+    import hashlib
+    import pickle
+
+    from adapter.gate.run import start_gate, start_structure
+
+    model = start_structure(mi_a2.built, True, _model_of_poses)
+    assert model.in_child or not model.pid  # forked where the platform forks
+    gate = start_gate(mi_a2.built, [], structure=model).result()
+    names = [c.name for c in gate.checks]
+    plain = [c.name for c in mi_a2.gate.checks if not c.name.startswith("structure.")]
+    assert names == [*plain[:-1], "structure.poses", plain[-1]]  # before print.parts
+    (check,) = [c for c in gate.checks if c.name == "structure.poses"]
+    assert check.value == hashlib.sha256(pickle.dumps(gate.poses[0.0])).hexdigest()
+    assert gate.seconds["structure"] > 0

@@ -302,19 +302,34 @@ class OpticsAsBuilt:
     views: tuple[View, View]
 
 
+def start_structure(
+    built: BuiltAdapter,
+    aside: bool,
+    structure_model: Callable[..., tuple[list[Check], StructureResult | None]] = structure_checks,
+) -> Forked:
+    """The stiffness model started before the rest of the gate, as soon as the parts are
+    tessellated (it needs only their meshes and the mirrors' poses at the design b_m): in a
+    forked child with `aside`, so the print checks, the scenes and the other checks run
+    beside it. `start_gate(structure=...)` takes it; `structure_model` as there."""
+    _, poses = built_rig(built, 0.0)
+    return Forked(structure_model, built, poses, in_child=aside)
+
+
 def start_gate(
     built: BuiltAdapter,
     print_failures: list[str],
     aside: bool = False,
     on_optics: Callable[[OpticsAsBuilt], None] | None = None,
     structure_model: Callable[..., tuple[list[Check], StructureResult | None]] = structure_checks,
+    structure: Forked | None = None,
 ) -> PendingGate:
     """Run the gate on a built (and tessellated) adapter (see `run_gate`); with `aside` the
     stiffness model runs in a forked child while the other checks run here, and may still be
     running when this returns (a single build with a core to spare). `on_optics` is called
     with the optics as built as soon as they are read, before the other checks (the build
     starts drawing the report's pictures then). `structure_model(built, poses)` gives the
-    stiffness checks (a seam: a test gives a model that rejects)."""
+    stiffness checks (a seam: a test gives a model that rejects); `structure`, the model
+    started already (`start_structure`), replaces both."""
     seconds: dict[str, float] = {}
     t0 = time.perf_counter()
     design = built.design
@@ -332,7 +347,8 @@ def start_gate(
         on_optics(OpticsAsBuilt(rigs[0.0], result, views_at[0.0]))
     # the slowest check and independent of the others: started first, so a child runs it
     # alongside them (numpy and scipy only: no CAD kernel call in the child)
-    structure = Forked(structure_model, built, poses[0.0], in_child=aside)
+    if structure is None:
+        structure = Forked(structure_model, built, poses[0.0], in_child=aside)
     t0 = time.perf_counter()
     interference = []
     for off in offsets(built):
