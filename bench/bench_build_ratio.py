@@ -6,7 +6,8 @@ Run: python bench/bench_build_ratio.py [--runs 5] [--also OTHER_CHECKOUT]. Print
 wall time and of CPU time, user and system apart (of the process and of the children it
 waited for: the build's forked children, which run on a second core while it goes on; the CPU
 time is what a shared machine disturbs least; the wall time is what a user waits), and the
-median of each stage's time as the build prints it on stderr. `--also` times the same build
+median of each stage's time as the build prints it on stderr, their sum and the sum without
+the wait for the stiffness model (`WAIT_STAGE`). `--also` times the same build
 from another checkout of the project (e.g. before a change) in the same run.
 
 Both commands run as a user's Python does, reading compiled bytecode: with
@@ -34,6 +35,11 @@ ROOT = Path(__file__).resolve().parents[1]
 
 STAGE = re.compile(r"^\s+(.+?)\.\.\. ([0-9.]+) s$")
 """A stage line of the build's progress: `  parts... 1.89 s`."""
+
+
+WAIT_STAGE = "stiffness"
+"""The stage in which the build only waits for its stiffness model's child (forked after the
+tessellation): the stage sum without it is the build with a model that ends in time."""
 
 
 def stage_seconds(stderr: str) -> dict[str, float]:
@@ -95,12 +101,17 @@ def _run(runs: int, roots: dict[str, Path], bare: list[str], cmd: list[str]) -> 
             timed([*cmd, tmp], root)
     results: dict[str, list[tuple[float, float, float]]] = {"import": []}
     stages: dict[str, dict[str, list[float]]] = {label: {} for label in roots}
+    unwaited: dict[str, list[float]] = {}  # each build's wall less its stiffness wait
     for _ in range(runs):
         results["import"].append(timed(bare, ROOT))
         for label, root in roots.items():
             with tempfile.TemporaryDirectory() as tmp:
                 # progress on (it is what a user sees; printing it costs nothing measurable)
                 results.setdefault(label, []).append(timed([*cmd, tmp], root, stages[label]))
+                waits = stages[label].get(WAIT_STAGE, [])
+                unwaited.setdefault(label, []).append(
+                    results[label][-1][0] - (waits[-1] if waits else 0.0)
+                )
     med = {
         label: tuple(statistics.median(x[i] for x in xs) for i in range(3))
         for label, xs in results.items()
@@ -119,6 +130,14 @@ def _run(runs: int, roots: dict[str, Path], bare: list[str], cmd: list[str]) -> 
         print(f"stages, median seconds ({label}):")
         for name, xs in by_stage.items():
             print(f"  {name:28s} {statistics.median(xs):6.2f}")
+        total = sum(statistics.median(xs) for xs in by_stage.values())
+        waiting = statistics.median(by_stage.get(WAIT_STAGE, [0.0]))
+        print(
+            f"  {'sum':28s} {total:6.2f}  ({total / wall0:.2f}x the import); without the "
+            f"{WAIT_STAGE} wait {total - waiting:.2f} ({(total - waiting) / wall0:.2f}x)"
+        )
+        rest = statistics.median(unwaited[label])
+        print(f"  {'wall less the wait':28s} {rest:6.2f}  ({rest / wall0:.2f}x the import)")
     return 0
 
 
