@@ -8,8 +8,10 @@ The child is tied to the build: on Linux it gets SIGKILL when the build dies, ev
 so a killed build leaves no process behind (nor one writing into its staging folder); it
 ignores Ctrl-C (the build handles it and the child dies with it) and holds none of the
 caller's standard streams. Where the platform does not fork, or `in_child` is False, `fn`
-runs at once, here. No CAD kernel is needed in the child: what it runs must not call OCCT
-(the parent may hold its locks from its own threads when it forks).
+runs at once, here. What a child runs must not call OCCT (the parent may hold its locks from
+its own threads when it forks, and a child forked after the parent's first parallel boolean
+waits forever for the pool threads only the parent has), except in a child forked before the
+parent started OCCT's thread pool (`adapter.cad.parts_aside`, `KernelImport.pool_unused`).
 """
 
 from __future__ import annotations
