@@ -8,18 +8,21 @@ their camera frame K); `part2phone(name, offset)` places it in the phone frame a
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass, field
 
 import manifold3d
 import numpy as np
 import trimesh
 from build123d import Solid
+from OCP.TopoDS import TopoDS_Shape
 
 from adapter.cad.arm import BuiltArm, build_arm, print2part_arm
 from adapter.cad.assembled_seat import with_tongue_deflected
 from adapter.cad.cradle import build_cradle, print2part_cradle
 from adapter.cad.export import tessellate, transformed
 from adapter.cad.geom import loc
+from adapter.cad.parts_aside import PartsAside, read_back, read_back_arm
 from adapter.cad.phone_dummy import build_phone_dummy
 from adapter.cad.validity import to_manifold
 from adapter.design import CAMERA_NAMES, ResolvedDesign
@@ -139,13 +142,13 @@ class BuiltAdapter:
     def assembly_solids(self, slider_offset_mm: float = 0.0) -> list[Solid]:
         """Labelled solids in the phone frame as assembled, the phone dummy included: the
         cradle's spring tongue bent back by the phone (`assembled_cradle`)."""
-        out = [self.assembled_cradle().moved(loc(np.eye(4)))]
-        out[0].label = "cradle"
+        same = loc(np.eye(4)).wrapped
+        out = [handle(self.assembled_cradle().wrapped.Moved(same), "cradle")]
         for n in CAMERA_NAMES:
-            out.append(self.arms[f"arm_{n}"].placed(slider_offset_mm))
-        phone = self.phone.moved(loc(np.eye(4)))
-        phone.label = "phone_dummy"
-        out.append(phone)
+            arm = self.arms[f"arm_{n}"]
+            place = loc(arm.dims.arm2phone(slider_offset_mm)).wrapped
+            out.append(handle(arm.part.wrapped.Located(place), arm.name))
+        out.append(handle(self.phone.wrapped.Moved(same), "phone_dummy"))
         return out
 
     def assembled_cradle(self) -> Solid:
@@ -168,18 +171,37 @@ class BuiltAdapter:
         return self._assembled_cradle
 
 
-def build_parts(design: ResolvedDesign) -> BuiltAdapter:
-    """Build (not yet tessellate) every part. Raises ProfileError for sizes that cannot be met
-    and ValueError for a failed boolean."""
+def handle(shape: TopoDS_Shape, label: str) -> Solid:
+    """A labelled build123d handle on `shape`, a located view of a built part's B-rep (what
+    `moved` and `BuiltArm.placed` give, without their deep copy of the whole B-rep, which
+    `moved` then throws away: 0.3-0.4 s a build for the cradle and the phone)."""
+    out = Solid.cast(shape)
+    out.label = label
+    return out
+
+
+def build_parts(design: ResolvedDesign, aside: PartsAside | None = None) -> BuiltAdapter:
+    """Build (not yet tessellate) every part; with `aside` (a child started on the same
+    design) the cradle is built here while the child builds and tessellates the others, whose
+    meshes come with them (`adapter.cad.parts_aside`). Raises ProfileError for sizes that
+    cannot be met and ValueError for a failed boolean."""
     dims = resolve_dims(design)
-    arms = {f"arm_{n}": build_arm(dims, n) for n in CAMERA_NAMES}
-    return BuiltAdapter(design, dims, build_cradle(dims), arms, build_phone_dummy(design))
+    if aside is not None:
+        cradle = build_cradle(dims)
+        arms, phone, meshes = aside.result(dims)
+        return BuiltAdapter(design, dims, cradle, arms, phone, meshes)
+    # read back from their binary B-rep as the child's are, so both ways give the same bytes
+    arms = {f"arm_{n}": read_back_arm(build_arm(dims, n)) for n in CAMERA_NAMES}
+    phone = read_back(build_phone_dummy(design))
+    return BuiltAdapter(design, dims, build_cradle(dims), arms, phone)
 
 
-def tessellate_all(built: BuiltAdapter) -> None:
-    """Tessellate every part once, in its build frame."""
+def tessellate_all(built: BuiltAdapter, skip: Collection[str] = ()) -> None:
+    """Tessellate every part once, in its build frame; those in `skip` are tessellated
+    already (their meshes made with them, `build_parts` with `aside`)."""
     for n in (*PRINTED_PARTS, "phone_dummy"):
-        built.meshes[n] = tessellate(built.solid(n))
+        if n not in skip:
+            built.meshes[n] = tessellate(built.solid(n))
 
 
 def bed_layout(
