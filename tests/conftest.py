@@ -192,6 +192,39 @@ def mi_a2_outputs(builds) -> OutputsBuild:
 
 
 @pytest.fixture(scope="session")
+def mi_a2_structure(mi_a2):
+    """`mi_a2_structure(**options)`: the stiffness model (`adapter.structure.model.analyse`)
+    of the session's Mi A2 at the design slider position, its mirrors where the gate reads
+    them, with `options` (`rigid=("arms",)`, `handling_load_n=...`), run once per session per
+    options (one analysis is several seconds): the stiffness tests of several modules read the
+    same ones. With no options it is the gate's own analysis of that build."""
+    results: dict[tuple, Any] = {}
+
+    def structure(**options):
+        key = tuple(sorted(options.items()))
+        if key not in results:
+            if not options and mi_a2.gate.structure is not None:
+                results[key] = mi_a2.gate.structure
+            else:
+                from adapter.design import CAMERA_NAMES
+                from adapter.gate.poses import built_rig
+                from adapter.structure.model import analyse
+
+                built = mi_a2.built
+                _, poses = built_rig(built, 0.0)
+                results[key] = analyse(
+                    built.placed_meshes(0.0, with_phone=False),
+                    built.dims,
+                    built.design,
+                    {n: poses[n].mirror2phone for n in CAMERA_NAMES},
+                    **options,
+                )
+        return results[key]
+
+    return structure
+
+
+@pytest.fixture(scope="session")
 def random_phone_search(tmp_path_factory):
     """`random_phone_search(seed)`: the optimizer's search (`run_search`, top 3) on the seeded
     random phone `random_profile(np.random.default_rng(seed))`, run once per session (the

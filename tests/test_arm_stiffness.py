@@ -120,11 +120,13 @@ def test_the_carriage_is_bonded_where_the_clamp_makes_it_bear(built):
             assert not any(r.contains(at(*gap))[0] for r in bonds.values())
 
 
-def test_the_arms_alone_keep_inside_their_share_and_the_open_hollow_does_not(built, open_hollow):
+def test_the_arms_alone_keep_inside_their_share_and_the_open_hollow_does_not(
+    built, open_hollow, mi_a2_structure
+):
     """With the cradle rigid the lidded arms tilt their mirrors under half the budget; the open
     hollow of before (an open section, weak in torsion) tilts them at least three times as far
     for little less plastic."""
-    closed = _arm_side(built)
+    closed = mi_a2_structure(rigid=("cradle",))  # _arm_side(built), read by test_structure_gate
     opened = _arm_side(open_hollow)
     for n in CAMERA_NAMES:
         assert closed.mirrors[n].tilt_deg < ARM_SIDE_SHARE * MAX_MIRROR_TILT_DEG, n

@@ -20,7 +20,6 @@ from adapter.gate.structure import (
     MAX_STRESS_MPA,
     STRESS_BLOCKING,
     STRUCTURE_BLOCKING,
-    structure_checks,
     tilt_and_stress_checks,
 )
 from adapter.structure.model import analyse, phone_contacts
@@ -48,13 +47,15 @@ def built(mi_a2):
 
 
 @pytest.fixture(scope="module")
-def as_built(built):
-    return _analyse(built)
+def as_built(mi_a2_structure):
+    """The model of the Mi A2 as built: the session build's gate's own (`mi_a2_structure`)."""
+    return mi_a2_structure()
 
 
-def test_the_gate_reports_tilt_and_stress_with_their_targets(built):
-    _, poses = built_rig(built, 0.0)
-    checks, result = structure_checks(built, poses)
+def test_the_gate_reports_tilt_and_stress_with_their_targets(mi_a2, built):
+    """The session build's gate ran `structure_checks` on these parts (one model, not two)."""
+    checks = [c for c in mi_a2.gate.checks if c.name.startswith("structure.")]
+    result = mi_a2.gate.structure
     assert [c.name for c in checks] == ["structure.mirror_tilt", "structure.stress"]
     tilt, stress = checks
     assert tilt.limit == MAX_MIRROR_TILT_DEG and stress.limit == MAX_STRESS_MPA
@@ -197,13 +198,13 @@ def test_a_rig_too_large_for_the_budget_is_modelled_coarser(built, as_built):
     assert as_built.pitch_mm == 3.0 and "reads low" not in at_pitch.detail
 
 
-def test_each_side_made_rigid_leaves_the_other_sides_own_tilt(built, as_built):
+def test_each_side_made_rigid_leaves_the_other_sides_own_tilt(built, as_built, mi_a2_structure):
     """The diagnostic seam: with the arms rigid the tilt is the cradle side's own, with the
     cradle rigid the arms'. Each is below the whole, the two add up to about the whole (the
     figures are bounds over the load directions, so not exactly), the rigid side holds no
     strain energy, and the mass is the same. A name that is no region is refused up front."""
-    arms_rigid = _analyse(built, rigid=("arms",))
-    cradle_rigid = _analyse(built, rigid=("cradle",))
+    arms_rigid = mi_a2_structure(rigid=("arms",))
+    cradle_rigid = mi_a2_structure(rigid=("cradle",))
     for n in CAMERA_NAMES:
         whole = as_built.mirrors[n].tilt_deg
         cradle_side, arm_side = arms_rigid.mirrors[n].tilt_deg, cradle_rigid.mirrors[n].tilt_deg
@@ -218,7 +219,7 @@ def test_each_side_made_rigid_leaves_the_other_sides_own_tilt(built, as_built):
         _analyse(built, rigid=("front rails",))
 
 
-def test_the_rail_boxes_and_wall_ribs_stiffen_the_cradle_side(built, no_boxes):
+def test_the_rail_boxes_and_wall_ribs_stiffen_the_cradle_side(built, no_boxes, mi_a2_structure):
     """With the arms rigid (the cradle side's own tilt), the rails without their boxes and the
     wall ribs tilt both mirrors at least twice as far; both are in the cradle (its volume grew
     by most of theirs: they overlap the webs, the feet and each other) and the genus is
@@ -226,7 +227,7 @@ def test_the_rail_boxes_and_wall_ribs_stiffen_the_cradle_side(built, no_boxes):
     c = built.dims.cradle
     assert {(b.lo[2] + b.hi[2]) > 0 for b in c.rail_boxes} == {True, False}
     assert sorted(r.camera for r in c.wall_ribs) == sorted(CAMERA_NAMES)
-    with_boxes = _analyse(built, rigid=("arms",))
+    with_boxes = mi_a2_structure(rigid=("arms",))
     without = _analyse(no_boxes, rigid=("arms",))
     for n in CAMERA_NAMES:
         assert without.mirrors[n].tilt_deg > 2 * with_boxes.mirrors[n].tilt_deg, n
