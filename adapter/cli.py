@@ -81,6 +81,19 @@ def _stop(signum, _frame):
     raise Stopped(signum)
 
 
+def raise_if_stopped(received: list[int] = SIGNALS_RECEIVED) -> None:
+    """Raise the stop a signal in `received` asked for (KeyboardInterrupt for SIGINT, else
+    `Stopped`), if any: called where a stop may have been swallowed. A handler's exception
+    raised inside an import can be caught there and lost (measured: trimesh's optional
+    imports catch BaseException, so Ctrl-C landing in them let the build run to its end), but
+    the signal is recorded in `received` all the same."""
+    if received:
+        signum = received[0]
+        if signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        raise Stopped(signum)
+
+
 def install_signal_handlers() -> None:
     """SIGTERM and SIGHUP stop the command the way Ctrl-C does (see `Stopped`); all three are
     recorded in SIGNALS_RECEIVED."""
@@ -152,6 +165,7 @@ def main(argv: list[str] | None = None) -> int:
         # importing the commands takes a second or more on a busy machine: a stop signal
         # may land here, before the command's own handling below
         parser = build_parser()
+        raise_if_stopped()  # one an import swallowed
     except (KeyboardInterrupt, Stopped) as exc:
         return _stopped(exc)
     args = parser.parse_args(argv)

@@ -124,6 +124,20 @@ def test_ctrl_c_while_the_cad_is_imported_is_an_interrupt_not_an_error(tmp_path)
     assert "internal error" not in err and "Traceback" not in err
 
 
+def test_a_stop_an_import_swallowed_is_raised_at_the_next_checkpoint():
+    """trimesh's optional imports catch BaseException: a Ctrl-C landing in one is lost (the
+    build went on to its end, exit 0) but recorded; the command raises it once the imports
+    are done (`raise_if_stopped`, after the commands' and the CAD kernel's imports)."""
+    from adapter.cli import Stopped, raise_if_stopped
+
+    raise_if_stopped([])  # nothing received: nothing raised
+    with pytest.raises(KeyboardInterrupt):
+        raise_if_stopped([signal.SIGINT])
+    with pytest.raises(Stopped) as info:
+        raise_if_stopped([signal.SIGTERM, signal.SIGINT])
+    assert info.value.signum == signal.SIGTERM  # the first one received
+
+
 def _parts_and_gate(build) -> tuple:
     """A session build as `write_outputs` takes it: (loaded, built, meshes, gate)."""
     return build.loaded, build.built, build.meshes, build.gate

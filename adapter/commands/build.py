@@ -84,8 +84,10 @@ def _build_one(
         shown.started("loading the CAD kernel")
         t0 = time.perf_counter()
         from adapter.cad_import import import_cad
+        from adapter.cli import raise_if_stopped
 
         import_cad()
+        raise_if_stopped()  # a Ctrl-C the imports swallowed
         from adapter.build import build_adapter  # imported above (build123d with it)
 
         shown.done("", time.perf_counter() - t0)
@@ -243,7 +245,9 @@ def run(args) -> int:
     from adapter.cad_import import import_cad
 
     import_cad()
-    from adapter.cli import environment_error_line, internal_error_line
+    from adapter.cli import environment_error_line, internal_error_line, raise_if_stopped
+
+    raise_if_stopped()  # a Ctrl-C the imports swallowed
     from adapter.errors import printable
 
     shown.done("", time.perf_counter() - t0)

@@ -53,8 +53,10 @@ def run(args) -> int:
     shown.started("loading the CAD kernel")
     t0 = time.perf_counter()
     from adapter.cad_import import import_cad
+    from adapter.cli import raise_if_stopped
 
     import_cad()
+    raise_if_stopped()  # a Ctrl-C the imports swallowed
     from adapter.build import build_and_gate  # imported above (build123d with it)
     from adapter.commands.build import OPTIMIZE_HINT
     from adapter.errors import EXIT_CHECK_FAILED
