@@ -28,8 +28,10 @@ class SweepOutcome:
     reasons: tuple[str, ...] = field(default_factory=tuple)
 
 
-def run_one(index: int, data: dict, folder: Path) -> SweepOutcome:
-    """Build one sweep profile under `folder`; never raises."""
+def run_one(index: int, data: dict, folder: Path, aside: bool = False) -> SweepOutcome:
+    """Build one sweep profile under `folder`; never raises. `aside`: the stiffness model and
+    the report's pictures run in forked children alongside the rest (`build_adapter`'s
+    `draw_aside`, as `build` runs a single profile with a core to spare)."""
     from adapter.build import build_adapter
     from adapter.profile import load_profile
 
@@ -37,7 +39,7 @@ def run_one(index: int, data: dict, folder: Path) -> SweepOutcome:
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     try:
         loaded = load_profile(path)
-        outcome = build_adapter(loaded, folder / "out" / loaded.name)
+        outcome = build_adapter(loaded, folder / "out" / loaded.name, draw_aside=aside)
     except CheckFailed as exc:
         bad = [f for f in exc.failures if not f.startswith(CHECK_PREFIXES)]
         if bad or not exc.failures:
@@ -57,9 +59,11 @@ def run_one(index: int, data: dict, folder: Path) -> SweepOutcome:
     return SweepOutcome(index, "pass")
 
 
-def sweep(count: int, seed: int, folder: Path, start: int = 0) -> list[SweepOutcome]:
+def sweep(
+    count: int, seed: int, folder: Path, start: int = 0, aside: bool = False
+) -> list[SweepOutcome]:
     """`count` seeded random profiles built one after another (profile i is the same for a
-    given seed whatever `count` is)."""
+    given seed whatever `count` is), each with `aside` (see `run_one`)."""
     rng = np.random.default_rng(seed)
     drawn = [random_profile(rng).data for _ in range(start + count)]
-    return [run_one(i, drawn[i], folder) for i in range(start, start + count)]
+    return [run_one(i, drawn[i], folder, aside) for i in range(start, start + count)]

@@ -3,6 +3,8 @@ bench/bench_sweep.py, or here with `-m slow`): never an exception, never an inva
 
 from __future__ import annotations
 
+import os
+
 import pytest
 
 from adapter.sweep import sweep
@@ -10,6 +12,8 @@ from adapter.sweep import sweep
 pytestmark = pytest.mark.cad  # every sweep profile is built, gated and exported
 
 SEED = 2026
+ASIDE = (os.cpu_count() or 1) > 1
+"""Each build's stiffness model and pictures on the second core, as `build` runs one profile."""
 
 
 def _assert_sound(outcomes):
@@ -22,7 +26,7 @@ def _assert_sound(outcomes):
 
 
 def test_sweep_sample(tmp_path):
-    _assert_sound(sweep(4, SEED, tmp_path))
+    _assert_sound(sweep(4, SEED, tmp_path, aside=ASIDE))
 
 
 @pytest.mark.slow
