@@ -57,7 +57,9 @@ def test_several_profiles_one_failing(tmp_path):
 
 def test_sigint_during_a_real_build_keeps_the_previous_build(tmp_path):
     """A real SIGINT while a build is exporting (held there by a slow STEP writer) leaves the
-    previous out/mi_a2/ exactly as it was and no temporary folder."""
+    previous out/mi_a2/ exactly as it was and no temporary folder. The build runs its
+    stiffness model and pictures aside, as `build` does with a core to spare (its exports
+    start without waiting for the model, and its children are stopped too)."""
     import os
     import signal
     import subprocess
@@ -83,6 +85,7 @@ def test_sigint_during_a_real_build_keeps_the_previous_build(tmp_path):
                 load_profile("phones/mi_a2.yaml"),
                 __import__("pathlib").Path({str(out / "mi_a2")!r}),
                 writers=FileWriters(step=slow_step),
+                draw_aside=True,
             )
         except KeyboardInterrupt:
             sys.exit(130)
