@@ -53,6 +53,20 @@ def run_cli(
     )
 
 
+def _no_stiffness_model(built, poses) -> tuple[list, None]:
+    return [], None
+
+
+def gate_without_stiffness(built, print_failures: list[str] | None = None):
+    """The design gate of a built (tessellated) adapter without its stiffness model
+    (`start_gate`'s `structure_model` seam: no `structure.*` check, `structure` None), for a
+    test of a modified layout that reads none of the model's figures (one model is several
+    seconds; the model's own tests are test_structure_gate and test_arm_stiffness)."""
+    from adapter.gate.run import start_gate
+
+    return start_gate(built, print_failures or [], structure_model=_no_stiffness_model).result()
+
+
 @dataclass(frozen=True)
 class CliResult:
     """What a command run in this process returned and printed (as `run_cli`'s result)."""

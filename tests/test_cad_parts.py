@@ -16,9 +16,9 @@ from adapter.cad.geom import rounded_rectangle
 from adapter.cad.stages import part_failures
 from adapter.cad.validity import genus, intersection_volume
 from adapter.design import CAMERA_NAMES, resolve
-from adapter.gate.run import run_gate
 from adapter.profile import load_profile
 from adapter.sizing.parts import CLAMP_MAX_OFFSET_FRACTION, KEEP_OUT_MARGIN_MM
+from tests.conftest import gate_without_stiffness
 
 CASES = [p.stem for p in PHONES] + sorted(EXTREMES)
 PROBE_MM = 0.05
@@ -285,7 +285,7 @@ def test_views_crossing_over_the_other_arm_fail_the_bundle_check():
     design = resolve(load_profile(PHONES[0].parent / "mi_a2.yaml", ["design.mirror.angle_deg=30"]))
     b = build_parts(design)
     tessellate_all(b)
-    checks = {c.name: c for c in run_gate(b, []).checks}
+    checks = {c.name: c for c in gate_without_stiffness(b).checks}  # its occlusion is read
     assert not checks["occlusion.back"].passed
     assert checks["occlusion.back"].number > 0  # a share of the common view, named
     assert checks["occlusion.back"].detail.startswith("blocked by ")

@@ -13,10 +13,10 @@ from adapter.cad.arm import build_arm
 from adapter.cad.export import tessellate
 from adapter.design import resolve
 from adapter.gate.poses import read_pose
-from adapter.gate.run import POSE_TOLERANCE_DEG, POSE_TOLERANCE_MM, run_gate
+from adapter.gate.run import POSE_TOLERANCE_DEG, POSE_TOLERANCE_MM
 from adapter.optics import clear_aperture
 from adapter.profile import load_profile
-from tests.conftest import MI_A2
+from tests.conftest import MI_A2, gate_without_stiffness
 
 pytestmark = pytest.mark.cad
 
@@ -85,7 +85,8 @@ def wrong_front_gate(built):
     def gate_of(rotate_deg: float, shift_mm: float = 0.0):
         key = (rotate_deg, shift_mm)
         if key not in gates:
-            gates[key] = run_gate(_wrong_arm(built, "front", rotate_deg, shift_mm), [])
+            wrong = _wrong_arm(built, "front", rotate_deg, shift_mm)
+            gates[key] = gate_without_stiffness(wrong)  # its poses and optics are read
         return gates[key]
 
     return gate_of
