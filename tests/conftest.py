@@ -53,6 +53,20 @@ def run_cli(
     )
 
 
+def _no_stiffness_model(built, poses) -> tuple[list, None]:
+    return [], None
+
+
+def gate_without_stiffness(built, print_failures: list[str] | None = None):
+    """The design gate of a built (tessellated) adapter without its stiffness model
+    (`start_gate`'s `structure_model` seam: no `structure.*` check, `structure` None), for a
+    test of a modified layout that reads none of the model's figures (one model is several
+    seconds; the model's own tests are test_structure_gate and test_arm_stiffness)."""
+    from adapter.gate.run import start_gate
+
+    return start_gate(built, print_failures or [], structure_model=_no_stiffness_model).result()
+
+
 @dataclass(frozen=True)
 class CliResult:
     """What a command run in this process returned and printed (as `run_cli`'s result)."""
@@ -138,23 +152,43 @@ class BuildCache:
     def __init__(self, tmp_path_factory: pytest.TempPathFactory) -> None:
         self._tmp = tmp_path_factory
         self._builds: dict[Path, PhoneBuild] = {}
+        self._partial: dict[Path, PhoneBuild] = {}  # gated without the stiffness model
         self._outputs: OutputsBuild | None = None
 
-    def get(self, path: Path) -> PhoneBuild:
-        """The build of the profile at `path` (built on first use)."""
+    def get(self, path: Path, stiffness: bool = True) -> PhoneBuild:
+        """The build of the profile at `path` (built on first use). `stiffness=False`: its
+        gate without the stiffness model (`gate_without_stiffness`), for profiles whose tests
+        read none of its figures (the schema-range extremes); kept apart from the whole one."""
         key = Path(path).resolve()
         if key == MI_A2.resolve():
             self.outputs()  # the Mi A2's parts come from its real build
-        if key not in self._builds:
-            from adapter.build import build_and_gate
-            from adapter.design import resolve
-            from adapter.profile import load_profile
-
-            loaded = load_profile(key)
-            design = resolve(loaded)
-            built, meshes, gate = build_and_gate(design)
-            self._builds[key] = PhoneBuild(loaded, design, built, meshes, gate)
+        if stiffness and key in self._builds:
+            return self._builds[key]
+        if not stiffness:
+            if key not in self._builds and key not in self._partial:
+                self._partial[key] = self._build(key, stiffness=False)
+            return self._builds.get(key) or self._partial[key]
+        self._builds[key] = self._build(key, stiffness=True)
         return self._builds[key]
+
+    @staticmethod
+    def _build(path: Path, stiffness: bool) -> PhoneBuild:
+        from adapter.build import build_and_gate
+        from adapter.cad.assembly import build_parts, tessellate_all
+        from adapter.cad.stages import part_failures, print_meshes
+        from adapter.design import resolve
+        from adapter.profile import load_profile
+
+        loaded = load_profile(path)
+        design = resolve(loaded)
+        if stiffness:
+            built, meshes, gate = build_and_gate(design)
+        else:
+            built = build_parts(design)
+            tessellate_all(built)
+            meshes = print_meshes(built)
+            gate = gate_without_stiffness(built, part_failures(built, meshes))
+        return PhoneBuild(loaded, design, built, meshes, gate)
 
     def outputs(self) -> OutputsBuild:
         """`build phones/mi_a2.yaml` run once (in this process) into a session folder."""
@@ -189,6 +223,39 @@ def mi_a2(builds) -> PhoneBuild:
 def mi_a2_outputs(builds) -> OutputsBuild:
     """The Mi A2's written build folder (STL, 3MF, STEP, report), made once per session."""
     return builds.outputs()
+
+
+@pytest.fixture(scope="session")
+def mi_a2_structure(mi_a2):
+    """`mi_a2_structure(**options)`: the stiffness model (`adapter.structure.model.analyse`)
+    of the session's Mi A2 at the design slider position, its mirrors where the gate reads
+    them, with `options` (`rigid=("arms",)`, `handling_load_n=...`), run once per session per
+    options (one analysis is several seconds): the stiffness tests of several modules read the
+    same ones. With no options it is the gate's own analysis of that build."""
+    results: dict[tuple, Any] = {}
+
+    def structure(**options):
+        key = tuple(sorted(options.items()))
+        if key not in results:
+            if not options and mi_a2.gate.structure is not None:
+                results[key] = mi_a2.gate.structure
+            else:
+                from adapter.design import CAMERA_NAMES
+                from adapter.gate.poses import built_rig
+                from adapter.structure.model import analyse
+
+                built = mi_a2.built
+                _, poses = built_rig(built, 0.0)
+                results[key] = analyse(
+                    built.placed_meshes(0.0, with_phone=False),
+                    built.dims,
+                    built.design,
+                    {n: poses[n].mirror2phone for n in CAMERA_NAMES},
+                    **options,
+                )
+        return results[key]
+
+    return structure
 
 
 @pytest.fixture(scope="session")

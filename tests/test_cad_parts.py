@@ -16,9 +16,9 @@ from adapter.cad.geom import rounded_rectangle
 from adapter.cad.stages import part_failures
 from adapter.cad.validity import genus, intersection_volume
 from adapter.design import CAMERA_NAMES, resolve
-from adapter.gate.run import run_gate
 from adapter.profile import load_profile
 from adapter.sizing.parts import CLAMP_MAX_OFFSET_FRACTION, KEEP_OUT_MARGIN_MM
+from tests.conftest import gate_without_stiffness
 
 CASES = [p.stem for p in PHONES] + sorted(EXTREMES)
 PROBE_MM = 0.05
@@ -51,14 +51,16 @@ def extremes_dir(tmp_path_factory):
 
 @pytest.fixture(scope="module", params=CASES)
 def phone_build(request, builds, extremes_dir):
-    """The case's build and gate, made once per session (tests.conftest.BuildCache)."""
+    """The case's build and gate, made once per session (tests.conftest.BuildCache); a
+    schema-range extreme's gate without the stiffness model (no test here reads its figures:
+    the library phones' whole gates and test_structure_gate do)."""
     name = request.param
     path = (
         next(p for p in PHONES if p.stem == name)
         if name not in EXTREMES
         else write_extreme(name, extremes_dir)
     )
-    return builds.get(path)
+    return builds.get(path, stiffness=name not in EXTREMES)
 
 
 @pytest.fixture(scope="module")
@@ -285,7 +287,7 @@ def test_views_crossing_over_the_other_arm_fail_the_bundle_check():
     design = resolve(load_profile(PHONES[0].parent / "mi_a2.yaml", ["design.mirror.angle_deg=30"]))
     b = build_parts(design)
     tessellate_all(b)
-    checks = {c.name: c for c in run_gate(b, []).checks}
+    checks = {c.name: c for c in gate_without_stiffness(b).checks}  # its occlusion is read
     assert not checks["occlusion.back"].passed
     assert checks["occlusion.back"].number > 0  # a share of the common view, named
     assert checks["occlusion.back"].detail.startswith("blocked by ")
