@@ -152,43 +152,23 @@ class BuildCache:
     def __init__(self, tmp_path_factory: pytest.TempPathFactory) -> None:
         self._tmp = tmp_path_factory
         self._builds: dict[Path, PhoneBuild] = {}
-        self._partial: dict[Path, PhoneBuild] = {}  # gated without the stiffness model
         self._outputs: OutputsBuild | None = None
 
-    def get(self, path: Path, stiffness: bool = True) -> PhoneBuild:
-        """The build of the profile at `path` (built on first use). `stiffness=False`: its
-        gate without the stiffness model (`gate_without_stiffness`), for profiles whose tests
-        read none of its figures (the schema-range extremes); kept apart from the whole one."""
+    def get(self, path: Path) -> PhoneBuild:
+        """The build of the profile at `path` (built on first use)."""
         key = Path(path).resolve()
         if key == MI_A2.resolve():
             self.outputs()  # the Mi A2's parts come from its real build
-        if stiffness and key in self._builds:
-            return self._builds[key]
-        if not stiffness:
-            if key not in self._builds and key not in self._partial:
-                self._partial[key] = self._build(key, stiffness=False)
-            return self._builds.get(key) or self._partial[key]
-        self._builds[key] = self._build(key, stiffness=True)
-        return self._builds[key]
+        if key not in self._builds:
+            from adapter.build import build_and_gate
+            from adapter.design import resolve
+            from adapter.profile import load_profile
 
-    @staticmethod
-    def _build(path: Path, stiffness: bool) -> PhoneBuild:
-        from adapter.build import build_and_gate
-        from adapter.cad.assembly import build_parts, tessellate_all
-        from adapter.cad.stages import part_failures, print_meshes
-        from adapter.design import resolve
-        from adapter.profile import load_profile
-
-        loaded = load_profile(path)
-        design = resolve(loaded)
-        if stiffness:
+            loaded = load_profile(key)
+            design = resolve(loaded)
             built, meshes, gate = build_and_gate(design)
-        else:
-            built = build_parts(design)
-            tessellate_all(built)
-            meshes = print_meshes(built)
-            gate = gate_without_stiffness(built, part_failures(built, meshes))
-        return PhoneBuild(loaded, design, built, meshes, gate)
+            self._builds[key] = PhoneBuild(loaded, design, built, meshes, gate)
+        return self._builds[key]
 
     def outputs(self) -> OutputsBuild:
         """`build phones/mi_a2.yaml` run once (in this process) into a session folder."""

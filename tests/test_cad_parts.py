@@ -51,16 +51,14 @@ def extremes_dir(tmp_path_factory):
 
 @pytest.fixture(scope="module", params=CASES)
 def phone_build(request, builds, extremes_dir):
-    """The case's build and gate, made once per session (tests.conftest.BuildCache); a
-    schema-range extreme's gate without the stiffness model (no test here reads its figures:
-    the library phones' whole gates and test_structure_gate do)."""
+    """The case's build and gate, made once per session (tests.conftest.BuildCache)."""
     name = request.param
     path = (
         next(p for p in PHONES if p.stem == name)
         if name not in EXTREMES
         else write_extreme(name, extremes_dir)
     )
-    return builds.get(path, stiffness=name not in EXTREMES)
+    return builds.get(path)
 
 
 @pytest.fixture(scope="module")
