@@ -20,6 +20,7 @@ from adapter.gate.structure import (
     MAX_STRESS_MPA,
     STRESS_BLOCKING,
     STRUCTURE_BLOCKING,
+    structure_checks,
     tilt_and_stress_checks,
 )
 from adapter.structure.model import analyse, phone_contacts
