@@ -25,11 +25,30 @@ import signal
 import time
 import traceback
 from collections.abc import Callable
-from contextlib import suppress
+from contextlib import contextmanager, suppress
 from typing import Any
 
 PR_SET_PDEATHSIG = 1
 """prctl(2) option: the signal a Linux child gets when its parent dies."""
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+"""Held back while a child is forked (`signals_held`): one landing inside the fork would be
+raised in an at-fork hook (logging's), where Python prints "Exception ignored" and the build
+goes on as if it had not been stopped."""
+
+
+@contextmanager
+def signals_held():
+    """Block `STOP_SIGNALS` in this thread for the block's duration: one sent meanwhile stays
+    pending and is delivered (so raised here, as KeyboardInterrupt for SIGINT) when the block
+    ends. A no-op where the platform has no pthread_sigmask. Raises nothing itself."""
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
 
 
 def freeze_inherited() -> None:
@@ -60,6 +79,8 @@ def die_with_parent(parent_pid: int) -> None:
     if os.getppid() != parent_pid:
         os._exit(1)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if hasattr(signal, "pthread_sigmask"):  # forked under `signals_held`: take them again
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
     devnull = os.open(os.devnull, os.O_RDWR)
     for fd in (0, 1, 2):
         os.dup2(devnull, fd)
@@ -104,7 +125,8 @@ class Forked:
             self._child = ctx.Process(
                 target=_run_in_child, args=(send, fn, args, os.getpid()), daemon=True
             )
-            self._child.start()
+            with signals_held():
+                self._child.start()
             send.close()
             return
         t0 = time.perf_counter()
@@ -204,7 +226,8 @@ class Primed(Forked):
                 args=(send, take, self._give, fn, args, prepare, os.getpid()),
                 daemon=True,
             )
-            self._child.start()
+            with signals_held():
+                self._child.start()
             send.close()
             take.close()
 

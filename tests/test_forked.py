@@ -12,7 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from adapter.forked import Forked, Primed, can_fork
+from adapter.forked import STOP_SIGNALS, Forked, Primed, can_fork, signals_held
 from tests.conftest import ROOT
 
 pytestmark = pytest.mark.skipif(not can_fork(), reason="this platform does not fork")
@@ -190,3 +190,30 @@ def test_a_fork_freezes_in_the_child_only_and_the_build_can_still_free_its_cycle
     del cycle
     gc.collect()
     assert dead() is None
+
+
+def test_a_stop_signal_during_a_fork_waits_for_its_end_and_is_raised_here():
+    """A Ctrl-C landing while a child is forked is held back, then raised in the caller (not in
+    an at-fork hook, where Python would print it and go on)."""
+    if not hasattr(signal, "pthread_sigmask"):
+        pytest.skip("no pthread_sigmask on this platform")
+    raised_inside = False
+    with pytest.raises(KeyboardInterrupt), signals_held():
+        try:
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.05)
+        except KeyboardInterrupt:
+            raised_inside = True
+    assert not raised_inside
+    assert not set(STOP_SIGNALS) & signal.pthread_sigmask(signal.SIG_BLOCK, [])
+
+
+def _blocked_stop_signals() -> list[int]:
+    return sorted(int(s) for s in set(STOP_SIGNALS) & signal.pthread_sigmask(signal.SIG_BLOCK, []))
+
+
+@pytest.mark.skipif(not can_fork(), reason="the platform does not fork")
+def test_a_forked_child_takes_the_stop_signals_again():
+    """The child is forked with the stop signals held: it must not keep them blocked (a
+    SIGTERM would never end it)."""
+    assert Forked(_blocked_stop_signals, in_child=True).result() == []
