@@ -302,8 +302,8 @@ def test_the_cradle_end_genus_of_the_whole_cradle_is_the_cradles(path):
     c = dims.cradle
     top_window = max(c.windows.values(), key=lambda b: b.lo[1])
     short = min(
-        top_window.lo[1] - coupon.WINDOW_BELOW_MM_FACTOR * c.wall_mm,
-        c.inner_y_max_mm - c.inner_radius_mm - coupon.STRAIGHT_SIDE_MM,
+        top_window.lo[1] - coupon_sizes.WINDOW_BELOW_MM_FACTOR * c.wall_mm,
+        c.inner_y_max_mm - c.inner_radius_mm - coupon_sizes.STRAIGHT_SIDE_MM,
     )
     assert coupon_sizes.cradle_end_genus(dims, short) < dims.cradle.genus
 
