@@ -24,6 +24,7 @@ from adapter.sizing.slider import clamped_play_deg
 from adapter.sizing.stiffening import (
     RAIL_BOX_CLEARANCE_MM,
     RAIL_BOX_MIN_CELL_MM,
+    KEEP_OUT_LIFT_MM,
     RAIL_FOOT_CLEARANCE_MM,
     WALL_RIB_END_HEIGHT_MM,
     rail_box,
@@ -31,6 +32,7 @@ from adapter.sizing.stiffening import (
     seat_keep_out,
     thick_web,
 )
+from tests.cad_profiles import EXTREMES, write_extreme
 from tests.conftest import ROOT
 
 PHONES = sorted((ROOT / "phones").glob("*.yaml"))
@@ -65,8 +67,9 @@ def test_every_rail_has_a_foot_on_its_plate_under_the_carriage(sized):
             k = _k(arm, [b.lo, b.hi])
             z0, z1 = sorted(k[:, 2])
             y0, y1 = sorted(k[:, 1])
-            # from the plate's outer face (sunk the overlap into it) ...
-            assert z0 == pytest.approx(arm.rail_z_mm[0])
+            # from the plate's outer face (sunk the overlap into it; a lift off it over a
+            # keep-out) ...
+            assert z0 == pytest.approx(arm.rail_z_mm[0] + KEEP_OUT_LIFT_MM * _lifted(arm, b))
             far, plate = (b.hi[2], c.plate_z_mm[1]) if s > 0 else (b.lo[2], c.plate_z_mm[0])
             assert s * far > s * plate + CUTTER_OVERLAP_MM
             # ... up to a clearance under the carriage at -travel, and short of its wedge face
@@ -90,9 +93,45 @@ def test_the_feet_keep_off_the_windows_the_tongue_and_the_relief(sized):
             rect = (b.lo[0], b.lo[1], b.hi[0], b.hi[1])
             assert not _overlap(rect, (win.lo[0], win.lo[1], win.hi[0], win.hi[1]))
             for r in keep:
-                assert not _overlap(rect, r), (n, rect, r)
+                assert not _overlap(rect, r) or _lifted(dims.arms[n], b), (n, rect, r)
     assert seat.tongue is not None and len(seat_keep_out(seat, "back")) == 1
     assert len(seat_keep_out(seat, "front")) == (seat.relief is not None)
+
+
+def _lifted(arm, b) -> bool:
+    """Does box `b` (phone frame) stand `KEEP_OUT_LIFT_MM` or more off `arm`'s plate?"""
+    z0 = min(_k(arm, [b.lo, b.hi])[:, 2])
+    return z0 >= arm.rail_z_mm[0] + KEEP_OUT_LIFT_MM - 1e-9
+
+
+def test_over_the_tongue_the_box_and_foot_run_on_lifted_off_the_plate():
+    """On the iPhone 13 the tongue's keep-out lies on the camera's side of the back web: the
+    back box and foot stand on the plate up to it and run on to the wedge line a lift off the
+    plate over its strip (the tongue bends out into that gap); from the bed face to the
+    keep-out the box stands on the plate to the wedge line too."""
+    d = resolve(load_profile(ROOT / "phones" / "apple_iphone_13.yaml"))
+    dims = resolve_dims(d)
+    c, arm = dims.cradle, dims.arms["back"]
+    centre = d.cameras["back"].centre_mm
+    (keep,) = seat_keep_out(c.seat, "back")
+    wedge = centre[1] + arm.y_wedge_mm - RAIL_BOX_CLEARANCE_MM
+    for parts, filled in ((_mine(c.rail_boxes, arm), True), (_mine(c.rail_feet, arm), False)):
+        over = [b for b in parts if _overlap((b.lo[0], b.lo[1], b.hi[0], b.hi[1]), keep)]
+        assert over and all(_lifted(arm, b) for b in over)
+        assert max(b.hi[1] for b in over) == pytest.approx(wedge)
+        on_plate = [b for b in parts if not _lifted(arm, b)]
+        assert min(b.hi[1] for b in on_plate) == pytest.approx(keep[1])
+        full = [b for b in on_plate if b.hi[1] == pytest.approx(wedge)]
+        # the box from the bed face up to the keep-out's strip (printed before it)
+        assert bool(full) == filled
+        assert all(min(abs(b.lo[0] - keep[0]), abs(b.hi[0] - keep[0])) < 1e-9 for b in full)
+    # without the lift the keep-out cut both short (7.2 of 10.7 mm along y)
+    plain = [b for b in _mine(c.rail_boxes, arm) if not _overlap_y(b, keep[1], wedge)]
+    assert len(plain) == 3
+
+
+def _overlap_y(b, y0: float, y1: float) -> bool:
+    return b.lo[1] < y1 - 1e-9 and y0 < b.hi[1] - 1e-9
 
 
 def test_a_keep_out_moves_the_foot_to_the_side_that_keeps_the_rail_root(sized):
@@ -105,8 +144,9 @@ def test_a_keep_out_moves_the_foot_to_the_side_that_keeps_the_rail_root(sized):
     root_y1 = centre[1] + arm.rail_y_mm[1]
     band = (lo[0] - 1, root_y1 + 0.5, hi[0] + 1, hi[1] + 1)
     clipped = rail_foot(arm, -dims.cradle.length_mm, centre, [band])
-    assert clipped and all(b.hi[1] <= band[1] + 1e-9 for b in clipped)
-    assert all(b.lo[1] == pytest.approx(lo[1]) for b in clipped)
+    on_plate = [b for b in clipped if not _lifted(arm, b)]
+    assert on_plate and all(b.hi[1] <= band[1] + 1e-9 for b in on_plate)
+    assert all(b.lo[1] == pytest.approx(lo[1]) for b in on_plate)
 
 
 def test_the_web_is_the_head_less_its_shoulders_and_the_slot_still_seats(sized):
@@ -187,7 +227,9 @@ def test_every_rail_has_a_box_beside_the_carriage_behind_its_wedge(sized):
     for n in CAMERA_NAMES:
         arm = dims.arms[n]
         mine = _mine(c.rail_boxes, arm)
-        assert len(mine) in (3, 4), n  # lid, cap, and a solid or a skin and a thick web
+        # lid, cap, and a solid or a skin and a thick web; over a keep-out on the camera's
+        # side of the web the thick web lifted and, from the bed face to it, on the plate
+        assert len(mine) in (3, 4, 5, 6), n
         k = np.array([_k(arm, [b.lo, b.hi]) for b in mine])  # (boxes, 2, 3) in K
         xk = np.sort(k[:, :, 0] * arm.web_dir_x, axis=1)  # toward the bed face
         yk, zk = np.sort(k[:, :, 1], axis=1), np.sort(k[:, :, 2], axis=1)
@@ -206,7 +248,7 @@ def test_every_rail_has_a_box_beside_the_carriage_behind_its_wedge(sized):
             rect = (b.lo[0], b.lo[1], b.hi[0], b.hi[1])
             assert not _overlap(rect, (win.lo[0], win.lo[1], win.hi[0], win.hi[1]))
             for r in seat_keep_out(c.seat, n):
-                assert not _overlap(rect, r), (n, rect, r)
+                assert not _overlap(rect, r) or _lifted(arm, b), (n, rect, r)
 
 
 def test_a_narrow_cell_is_filled_and_a_keep_out_across_the_web_leaves_no_box(sized):
@@ -230,7 +272,30 @@ def test_a_narrow_cell_is_filled_and_a_keep_out_across_the_web_leaves_no_box(siz
         edge = web_y + arm.web_half_y_mm + 0.3
         beside = (lo[0], edge, hi[0], hi[1] + 1)
         narrowed = rail_box(arm, -c.length_mm, centre, d.wall_thickness_mm, [beside])
-        assert narrowed and max(b.hi[1] for b in narrowed) == pytest.approx(edge)
+        on_plate = [b for b in narrowed if not _lifted(arm, b)]
+        assert on_plate and max(b.hi[1] for b in on_plate) == pytest.approx(edge)
+        assert max(b.hi[1] for b in narrowed) == pytest.approx(max(b.hi[1] for b in free))
+
+
+BOXLESS = {("thick_walls_bottom_clamp", "back")}
+"""Rails whose carriage comes within two walls of the bed face: no room for a box beside it
+(the 6 mm walls' layout: the back carriage's side lies 1.35 mm from the bed face)."""
+
+
+@pytest.mark.parametrize("name", [p.stem for p in PHONES] + sorted(EXTREMES))
+def test_every_rail_has_its_box_on_every_phone_and_extreme(name, tmp_path):
+    """A keep-out on the web's strip beside the web (the screen relief on the small phone's
+    thin front web, the tongue) narrows the box, never removes it: each rail of every library
+    phone and extreme layout has a box, except where the carriage leaves no room beside it."""
+    path = ROOT / "phones" / f"{name}.yaml" if name not in EXTREMES else write_extreme(name, tmp_path)
+    d = resolve(load_profile(path))
+    dims = resolve_dims(d)
+    for n in CAMERA_NAMES:
+        arm = dims.arms[n]
+        room = abs(arm.web_x_end_mm) - arm.carriage_half_x_mm - RAIL_BOX_CLEARANCE_MM
+        mine = _mine(dims.cradle.rail_boxes, arm)
+        assert bool(mine) == ((name, n) not in BOXLESS), (name, n)
+        assert (room >= 2 * d.wall_thickness_mm) == ((name, n) not in BOXLESS), (name, n, room)
 
 
 def test_each_plate_has_a_wall_rib_on_the_bed_face_beside_the_phone(sized):

@@ -27,7 +27,12 @@ from adapter.sizing.arm import ArmDims
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.cradle import Box3
 from adapter.sizing.plate_cuts import RELIEF_MARGIN_MM
-from adapter.sizing.seat import TONGUE_EDGE_MARGIN_MM, PhoneSeat
+from adapter.sizing.seat import (
+    PRELOAD_INTERFERENCE_MM,
+    THICKNESS_TOLERANCE_MM,
+    TONGUE_EDGE_MARGIN_MM,
+    PhoneSeat,
+)
 from adapter.sizing.slider import SCALE_FONT_MM, SCALE_MAJOR_MM
 
 SCALE_GLYPH_ADVANCE_PER_HEIGHT = 1.0
@@ -43,6 +48,12 @@ face and its wedge face): the scale's lowest line, read against the carriage's l
 in sight, and a clearance-sized gap would fuse when printed (fabrication notes)."""
 RAIL_FOOT_MIN_HEIGHT_MM = 1.0
 """A foot lower than this above the plate adds nothing worth a feature: none is made."""
+KEEP_OUT_LIFT_MM = PRELOAD_INTERFERENCE_MM + THICKNESS_TOLERANCE_MM + RAIL_FOOT_CLEARANCE_MM
+"""Height above the plate's outer face at which a rail's box and foot run on over a keep-out
+on the camera's side of the web (the spring tongue and its slot): the tongue's largest outward
+deflection (interference + tolerance) plus a clearance a printed gap keeps open. On the iPhone
+13 the tongue's keep-out cut the back box and foot to 7.2 of 10.7 mm along y; made rigid in the
+model the box alone took the back mirror 0.054 -> 0.034 deg."""
 
 
 def seat_keep_out(seat: PhoneSeat, name: CameraName) -> list[Rect]:
@@ -133,6 +144,7 @@ def rail_foot(
     if z1 - (z0 + CUTTER_OVERLAP_MM) < RAIL_FOOT_MIN_HEIGHT_MM:
         return []
     y_k = [open_end_y_mm - centre_mm[1], arm.y_wedge_mm - RAIL_FOOT_CLEARANCE_MM]
+    full = tuple(y_k)
     root = (arm.rail_y_mm[0], arm.rail_y_mm[1])
     for x0, y0, x1, y1 in keep_out:
         xs = sorted(centre_mm[0] + arm.sign * x for x in (arm.web_x_end_mm, -wd * hx))
@@ -157,13 +169,23 @@ def rail_foot(
         low = numbers[0] - RAIL_FOOT_CLEARANCE_MM
         if low - (z0 + CUTTER_OVERLAP_MM) >= RAIL_FOOT_MIN_HEIGHT_MM:
             spans.append(((edge, -wd * hx), low))
-    out = []
-    for x_k, top in spans:
-        corners = np.array([(x, y, z, 1.0) for x in x_k for y in y_k for z in (z0, top)])
-        p = (arm.k2phone @ corners.T).T[:, :3]
-        lo, hi = p.min(axis=0), p.max(axis=0)
-        out.append(Box3(tuple(float(v) for v in lo), tuple(float(v) for v in hi)))  # type: ignore[arg-type]
-    return out
+    pieces = [(x_k, tuple(y_k), (z0, top)) for x_k, top in spans]
+    if y_k[0] == full[0] and y_k[1] < full[1] - 1e-9:  # cut short on the camera's side
+        lift = z0 + KEEP_OUT_LIFT_MM  # over the keep-out, off the plate (module docstring)
+        pieces += [
+            (x_k, (y_k[1], full[1]), (lift, top))
+            for x_k, top in spans
+            if top - lift >= RAIL_FOOT_MIN_HEIGHT_MM
+        ]
+    return [_k_box(arm, *piece) for piece in pieces]
+
+
+def _k_box(arm: ArmDims, xr, yr, zr) -> Box3:
+    """The phone-frame box round the K box `xr` x `yr` x `zr` (each a pair, mm)."""
+    corners = np.array([(x, y, z, 1.0) for x in xr for y in yr for z in zr])
+    p = (arm.k2phone @ corners.T).T[:, :3]
+    lo, hi = p.min(axis=0), p.max(axis=0)
+    return Box3(tuple(float(v) for v in lo), tuple(float(v) for v in hi))  # type: ignore[arg-type]
 
 
 RAIL_BOX_CLEARANCE_MM = 1.0
@@ -202,17 +224,22 @@ def rail_box(
     yc = (arm.rail_y_mm[0] + arm.rail_y_mm[1]) / 2
     web_y0 = yc - arm.web_half_y_mm
     xs = sorted(centre_mm[0] + arm.sign * x for x in x_k)
+    y1_full, far = y1, 0.0  # far: |X_K| of the bed side of the keep-outs the box runs over
     for r in keep_out:  # the box keeps to the web's side of a keep-out on its footprint
         if r[2] <= xs[0] or r[0] >= xs[1] or r[3] <= centre_mm[1] + y0:
             continue
         if r[1] >= centre_mm[1] + y1:
             continue
-        if r[3] <= centre_mm[1] + web_y0:  # on the open end's side of the web
-            y0 = r[3] - centre_mm[1]
+        if r[3] <= centre_mm[1] + web_y0 or (
+            arm.web_thin_half_y_mm > 0 and r[3] <= centre_mm[1] + yc - arm.web_thin_half_y_mm
+        ):  # on the open end's side of the web (of its thin part: `thick_web` keeps the thick
+            # part by the head short of a keep-out on the web's strip)
+            y0 = max(y0, r[3] - centre_mm[1])
         elif r[1] >= centre_mm[1] + yc + arm.web_half_y_mm or (
             arm.web_thin_half_y_mm > 0 and r[1] >= centre_mm[1] + yc + arm.web_thin_half_y_mm
-        ):  # on the camera's side of the web
-            y1 = r[1] - centre_mm[1]
+        ):  # on the camera's side of the web: lifted over it (below)
+            y1 = min(y1, r[1] - centre_mm[1])
+            far = max([far] + [wd * arm.sign * (x - centre_mm[0]) for x in (r[0], r[2])])
         else:
             return []
     if abs(x_k[1] - x_k[0]) < 2 * t or y1 - y0 < 2 * t or y1 <= web_y0:
@@ -222,13 +249,14 @@ def rail_box(
         pieces.append((x_k, (y0, y1), z_k))
     else:
         pieces += [(x_k, (y0, y0 + t), z_k), (x_k, (web_y0, y1), z_k)]
-    out = []
-    for xr, yr, zr in pieces:
-        corners = np.array([(x, y, z, 1.0) for x in xr for y in yr for z in zr])
-        p = (arm.k2phone @ corners.T).T[:, :3]
-        lo, hi = p.min(axis=0), p.max(axis=0)
-        out.append(Box3(tuple(float(v) for v in lo), tuple(float(v) for v in hi)))  # type: ignore[arg-type]
-    return out
+    if y1 < y1_full - 1e-9:
+        # over the keep-out the web's thickening runs on to the wedge line a lift off the plate;
+        # from the bed face to the keep-out it stands on the plate (printed before the
+        # keep-out's strip, so the lifted part above it rests on it: no bridge)
+        pieces.append((x_k, (y1, y1_full), (z_k[0] + KEEP_OUT_LIFT_MM, z_k[1])))
+        if abs(x_k[1]) - far >= t:
+            pieces.append(((wd * far, x_k[1]), (y1, y1_full), z_k))
+    return [_k_box(arm, *piece) for piece in pieces]
 
 
 WALL_RIB_END_HEIGHT_MM = 4.0
