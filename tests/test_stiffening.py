@@ -22,9 +22,9 @@ from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.parts import rail_rects, resolve_dims
 from adapter.sizing.slider import clamped_play_deg
 from adapter.sizing.stiffening import (
+    KEEP_OUT_LIFT_MM,
     RAIL_BOX_CLEARANCE_MM,
     RAIL_BOX_MIN_CELL_MM,
-    KEEP_OUT_LIFT_MM,
     RAIL_FOOT_CLEARANCE_MM,
     WALL_RIB_END_HEIGHT_MM,
     rail_box,
@@ -287,7 +287,7 @@ def test_every_rail_has_its_box_on_every_phone_and_extreme(name, tmp_path):
     """A keep-out on the web's strip beside the web (the screen relief on the small phone's
     thin front web, the tongue) narrows the box, never removes it: each rail of every library
     phone and extreme layout has a box, except where the carriage leaves no room beside it."""
-    path = ROOT / "phones" / f"{name}.yaml" if name not in EXTREMES else write_extreme(name, tmp_path)
+    path = write_extreme(name, tmp_path) if name in EXTREMES else ROOT / "phones" / f"{name}.yaml"
     d = resolve(load_profile(path))
     dims = resolve_dims(d)
     for n in CAMERA_NAMES:

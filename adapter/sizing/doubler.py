@@ -23,13 +23,14 @@ unchanged.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from adapter.design import CameraName, ResolvedDesign
 from adapter.sizing.arm import ArmDims, bundle_section_bbox
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.cradle import Box3, view_cut_start, view_floor_lines
-from adapter.sizing.stiffening import RAIL_BOX_CLEARANCE_MM, Rect
+from adapter.sizing.stiffening import KEEP_OUT_LIFT_MM, RAIL_BOX_CLEARANCE_MM, Rect
 
 PLATE_DOUBLER_HEIGHT_MM = 6.0
 """Most a doubler stands above its plate's outer face: a 2 mm plate with 6 mm on it is about
@@ -76,39 +77,85 @@ def plate_doubler(
     bed_x_mm: float,
     plate_face_z_mm: float,
     keep_out: list[Rect],
-) -> PlateDoubler | None:
-    """The doubler on `arm`'s plate (None where there is no room for one). `cut_y_mm` is where
-    the plate's view cut-back starts (phone y; inf without one), `end_y_mm` the end wall's outer
-    face (where a plate without a cut-back ends), `bed_x_mm` the bed face's x
-    (the doubler runs from it across the plate), `plate_face_z_mm` the plate's outer face and
-    `keep_out` the rectangles (phone x0, y0, x1, y1, margins included) it keeps off: the
-    windows, the spring tongue, the screen relief."""
+    lift_over: Sequence[Rect] = (),
+) -> list[PlateDoubler]:
+    """The doubler on `arm`'s plate, as one to three prisms along x (none where there is no
+    room for one). `cut_y_mm` is where the plate's view cut-back starts (phone y; inf without
+    one), `end_y_mm` the end wall's outer face (where a plate without a cut-back ends),
+    `bed_x_mm` the bed face's x (the doubler runs from it across the plate), `plate_face_z_mm`
+    the plate's outer face and `keep_out` the rectangles (phone x0, y0, x1, y1, margins
+    included) it keeps off: the windows, the spring tongue, the screen relief. Where the first
+    keep-out across its strip is one of `lift_over` (the tongue's: it bends out of the plate,
+    nothing is cut there) and the rail's head lies past it, it runs on over it
+    `KEEP_OUT_LIFT_MM` off the plate and down onto the plate past it, up to the next keep-out
+    or the head's far face (the Pixel 7's back tongue lies across the strip between the bed
+    face and the rail: the rail's moment had no doubler to reach the bed face along)."""
     n, s = arm.camera, arm.sign
     centre = tuple(float(v) for v in d.cameras[n].centre_mm)
     face = plate_face_z_mm
     y0 = centre[1] + arm.y_wedge_mm - RAIL_BOX_CLEARANCE_MM
-
-    def y_end(height: float) -> float:  # the cut-back and the reflected view's lower face
-        return min(cut_y_mm, end_y_mm, view_cut_start(d, n, face + s * height))
-
-    y1 = y_end(0.0)
+    y1 = min(cut_y_mm, end_y_mm, view_cut_start(d, n, face))
     if y1 - y0 < PLATE_DOUBLER_MIN_LENGTH_MM:
-        return None
+        return []
     inward = -math.copysign(1.0, bed_x_mm)
-    far = -bed_x_mm
-    for x0, ry0, x1, ry1 in keep_out:  # the first keep-out across the strip stops it
-        if not _overlaps((ry0, ry1), (y0, y1)):
-            continue
-        if not _overlaps((x0, x1), (min(bed_x_mm, far), max(bed_x_mm, far))):
-            continue
-        if x0 <= bed_x_mm <= x1:
-            return None  # on the bed face itself
-        far = x1 if inward < 0 else x0  # its edge toward the bed face
     head = centre[0] + s * -arm.web_dir_x * arm.rail_half_x_mm  # the head's face away from the bed
     reach = head + inward * PLATE_DOUBLER_REACH_MM
-    if (reach - far) * inward < 0:
-        far = reach
-    xs = (min(bed_x_mm, far), max(bed_x_mm, far))
+    limit = -bed_x_mm if (reach + bed_x_mm) * inward > 0 else reach  # the far wall or the reach
+    strip = [r for r in keep_out if _overlaps((r[1], r[3]), (y0, y1))]
+
+    def ahead(r: Rect) -> float:  # its edge away from the bed face
+        return r[2] if inward > 0 else r[0]
+
+    def first(start: float) -> Rect | None:  # the first keep-out across the strip from `start`
+        hits = [
+            r
+            for r in strip
+            if _overlaps((r[0], r[2]), (min(start, limit), max(start, limit)))
+            and (ahead(r) - start) * inward > 0
+        ]
+        return min(hits, key=lambda r: r[0] if inward > 0 else -r[2], default=None)
+
+    pieces: list[PlateDoubler] = []
+    start = bed_x_mm
+    while True:
+        r = first(start)
+        if r is not None and r[0] <= start <= r[2]:
+            return pieces  # on the bed face itself
+        near = limit if r is None else (r[0] if inward > 0 else r[2])  # its edge toward the bed
+        if (near - start) * inward > 0:
+            piece = _doubler(d, arm, centre, face, (start, near), y0, y1, 0.0)
+            if piece is not None:
+                pieces.append(piece)
+        if r is None or r not in lift_over:
+            return pieces
+        limit = head if (limit - head) * inward > 0 else limit  # past it: to the rail's head
+        if (limit - ahead(r)) * inward <= 0:
+            return pieces  # the head (or the reach) ends on it: no plate past it to link to
+        lifted = _doubler(d, arm, centre, face, (near, ahead(r)), y0, y1, KEEP_OUT_LIFT_MM)
+        if lifted is None:
+            return pieces
+        pieces.append(lifted)
+        start = ahead(r)
+
+
+def _doubler(
+    d: ResolvedDesign,
+    arm: ArmDims,
+    centre: tuple[float, ...],
+    face: float,
+    x_span: tuple[float, float],
+    y0: float,
+    y1: float,
+    lift: float,
+) -> PlateDoubler | None:
+    """One prism of `plate_doubler` over phone x `x_span`, along y from `y0` toward the camera
+    up to `y1` and the bundle, under the arm and the view's lower face; its base `lift` off
+    the plate (a `CUTTER_OVERLAP_MM` inside it when 0). None where it would be lower than
+    `PLATE_DOUBLER_MIN_HEIGHT_MM` (above the lift) or shorter than
+    `PLATE_DOUBLER_MIN_LENGTH_MM`."""
+    n, s = arm.camera, arm.sign
+    xs = (min(x_span), max(x_span))
+
     # the camera's bundle (apex at the camera, so its edge is a line in (Y, Z) through it;
     # the window is sized at the plate only) and the reflected view's lower face, from the
     # plate's face up to the doubler's greatest height
@@ -149,9 +196,16 @@ def plate_doubler(
         for e in (-RAIL_BOX_CLEARANCE_MM, RAIL_BOX_CLEARANCE_MM)
     }
     tops = [(y, height(y)) for y in sorted(y for y in ys if y0 <= y <= y1)]
+    if lift > 0.0:
+        tops = _above(tops, lift + PLATE_DOUBLER_MIN_HEIGHT_MM)
+        if not tops:
+            return None
+        y0, y1 = tops[0][0], tops[-1][0]
+        if y1 - y0 < PLATE_DOUBLER_MIN_LENGTH_MM:
+            return None
     if max(h for _, h in tops) < PLATE_DOUBLER_MIN_HEIGHT_MM:
         return None
-    base = face - s * CUTTER_OVERLAP_MM
+    base = face + s * lift if lift > 0.0 else face - s * CUTTER_OVERLAP_MM
     outline = [(y0, base), (y1, base)] + [(y, face + s * h) for y, h in reversed(tops)]
     kept: list[tuple[float, float]] = []
     for q in outline:  # no repeated point, nor one on the line through its neighbours
@@ -167,6 +221,21 @@ def plate_doubler(
         (float(xs[0]), float(xs[1])),
         tuple((float(y), float(z)) for y, z in kept),
     )
+
+
+def _above(tops: list[tuple[float, float]], level: float) -> list[tuple[float, float]]:
+    """The first run (from the start) of the polyline `tops` (y, height) that stays at or above
+    `level`, ended where it crosses it; [] when it starts below."""
+    if not tops or tops[0][1] < level:
+        return []
+    out = [tops[0]]
+    for (ya, ha), (yb, hb) in zip(tops, tops[1:], strict=False):
+        if hb >= level:
+            out.append((yb, hb))
+            continue
+        out.append((ya + (yb - ya) * (ha - level) / (ha - hb), level))
+        break
+    return out
 
 
 def _arm_pieces(
@@ -228,14 +297,20 @@ def plate_doublers(
     bed_x_mm: float,
     plate_face_z_mm: dict[CameraName, float],
     keep_out: dict[CameraName, list[Rect]],
+    lift_over: dict[CameraName, list[Rect]] | None = None,
 ) -> tuple[PlateDoubler, ...]:
-    """Each plate's doubler (`plate_doubler`), for the plates that have room for one; the
-    arguments per camera as there (a plate without a cut-back has no `cut_y_mm`)."""
-    out = []
+    """Each plate's doubler prisms (`plate_doubler`), for the plates that have room for one;
+    the arguments per camera as there (a plate without a cut-back has no `cut_y_mm`)."""
+    out: list[PlateDoubler] = []
     for n, arm in arms.items():
-        doubler = plate_doubler(
-            d, arm, cut_y_mm.get(n, math.inf), end_y_mm, bed_x_mm, plate_face_z_mm[n], keep_out[n]
+        out += plate_doubler(
+            d,
+            arm,
+            cut_y_mm.get(n, math.inf),
+            end_y_mm,
+            bed_x_mm,
+            plate_face_z_mm[n],
+            keep_out[n],
+            (lift_over or {}).get(n, []),
         )
-        if doubler is not None:
-            out.append(doubler)
     return tuple(out)

@@ -64,7 +64,14 @@ from adapter.sizing.seat import (
     place_tongue,
     seat_avoid,
 )
-from adapter.sizing.stiffening import rail_box, rail_foot, seat_keep_out, thick_web, wall_rib
+from adapter.sizing.stiffening import (
+    rail_box,
+    rail_foot,
+    seat_keep_out,
+    thick_web,
+    tongue_keep_out,
+    wall_rib,
+)
 from adapter.sizing.tripod import NoRoomForMount, tripod_dims
 
 
@@ -368,6 +375,7 @@ def resolve_dims(
         bed_side * (half_x + w),
         {n: plate_z[n][1] if arms[n].sign > 0 else plate_z[n][0] for n in CAMERA_NAMES},
         {n: box_rects([windows[n]]) + seat_keep_out(seat, n) for n in CAMERA_NAMES},
+        {n: tongue_keep_out(seat, n) for n in CAMERA_NAMES},
     )
     strip_sides = {(s.camera, s.side) for s in seat.strips}
     for key, n, sx in side_links:  # a link strip parts a side notch from its plate's cut-back

@@ -60,6 +60,18 @@ def seat_keep_out(seat: PhoneSeat, name: CameraName) -> list[Rect]:
     """What the foot on `name`'s plate must keep off (phone frame, margins included): on the
     back plate the spring tongue and its slot (the foot would stiffen the spring away), on the
     front plate the screen relief (the foot stands on plate the relief takes away)."""
+    out = tongue_keep_out(seat, name)
+    r = seat.relief
+    if name == "front" and r is not None:
+        m = RELIEF_MARGIN_MM
+        out.append((r.x_mm[0] - m, -1e9, r.x_mm[1] + m, r.y_top_mm + m))
+    return out
+
+
+def tongue_keep_out(seat: PhoneSeat, name: CameraName) -> list[Rect]:
+    """The spring tongue and its slot on `name`'s plate (phone frame, margins included; none on
+    the front plate): the tongue bends out of the plate, so a part may pass over it
+    `KEEP_OUT_LIFT_MM` off the plate."""
     out = []
     t = seat.tongue
     if name == "back" and t is not None:
@@ -77,10 +89,6 @@ def seat_keep_out(seat: PhoneSeat, name: CameraName) -> list[Rect]:
                 ys[1] + half * abs(ux) + m,
             )
         )
-    r = seat.relief
-    if name == "front" and r is not None:
-        m = RELIEF_MARGIN_MM
-        out.append((r.x_mm[0] - m, -1e9, r.x_mm[1] + m, r.y_top_mm + m))
     return out
 
 
