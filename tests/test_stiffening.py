@@ -31,6 +31,7 @@ from adapter.sizing.stiffening import (
     rail_foot,
     seat_keep_out,
     thick_web,
+    tongue_keep_out,
 )
 from tests.cad_profiles import EXTREMES, write_extreme
 from tests.conftest import ROOT
@@ -330,3 +331,45 @@ def test_each_plate_has_a_wall_rib_on_the_bed_face_beside_the_phone(sized):
             assert max(past) <= lowest - RAIL_BOX_CLEARANCE_MM + 1e-9
         else:
             assert max(at_end) == pytest.approx(WALL_RIB_END_HEIGHT_MM)
+
+
+def test_a_doubler_over_a_keep_out_is_lifted_and_only_over_the_tongue(sized):
+    """A plate doubler prism lies on the plate off every keep-out (windows, tongue, relief), or
+    over the spring tongue's keep-out only, its base `KEEP_OUT_LIFT_MM` off the plate."""
+    d, dims = sized
+    c = dims.cradle
+    for x in c.plate_doublers:
+        n = x.camera
+        b = x.bounds()
+        rect = (b.lo[0], b.lo[1], b.hi[0], b.hi[1])
+        face = c.plate_z_mm[1] if dims.arms[n].sign > 0 else c.plate_z_mm[0]
+        base = min(dims.arms[n].sign * (z - face) for _, z in x.yz_mm)
+        win = c.windows[n]
+        assert not _overlap(rect, (win.lo[0], win.lo[1], win.hi[0], win.hi[1]))
+        tongue = tongue_keep_out(c.seat, n)
+        for r in seat_keep_out(c.seat, n):
+            if _overlap(rect, r):
+                assert r in tongue and base == pytest.approx(KEEP_OUT_LIFT_MM), (n, x)
+        if base > 0:
+            assert any(_overlap(rect, r) for r in tongue), (n, x)
+
+
+def test_the_pixel_7s_back_doubler_crosses_its_tongue_to_the_rail():
+    """The Pixel 7's back tongue lies across the back plate's strip between the bed face and the
+    rail: the doubler stands on the plate up to the tongue's keep-out, over it a lift off the
+    plate (the tongue bends out into the gap) and on the plate again past it up to the rail's
+    head's far face."""
+    d = resolve(load_profile(ROOT / "phones" / "google_pixel_7.yaml"))
+    dims = resolve_dims(d)
+    c, arm = dims.cradle, dims.arms["back"]
+    (keep,) = tongue_keep_out(c.seat, "back")
+    back = sorted((x for x in c.plate_doublers if x.camera == "back"), key=lambda x: x.x_mm[0])
+    assert [x.x_mm for x in back][:2] == [
+        pytest.approx((c.bed_side * (c.inner_half_x_mm + c.wall_mm), keep[0])),
+        pytest.approx((keep[0], keep[2])),
+    ]
+    head = d.cameras["back"].centre_mm[0] + arm.rail_half_x_mm
+    assert back[2].x_mm == pytest.approx((keep[2], head))
+    face = c.plate_z_mm[0]
+    bases = [max(z for _, z in x.yz_mm) for x in back]
+    assert bases == pytest.approx([face + CUTTER_OVERLAP_MM, face - KEEP_OUT_LIFT_MM, bases[0]])
