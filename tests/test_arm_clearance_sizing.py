@@ -1,8 +1,9 @@
 """The cradle's stiffening keeps clear of the arms over the whole slider travel, as sized (no
 CAD): on every library phone and every schema extreme, each rail foot, rail box, wall rib and
-plate doubler lies a `RAIL_BOX_CLEARANCE_MM` (or `RAIL_FOOT_CLEARANCE_MM`) short of where the
-arm's carriage, body and hood reach at -travel. The arm's reach is read off its own outlines (not
-`arm_envelope`'s boxes), so the sizing's simplification is checked too."""
+plate doubler (the pieces lifted over the spring tongue included) lies a
+`RAIL_BOX_CLEARANCE_MM` (or `RAIL_FOOT_CLEARANCE_MM`) short of where the arm's carriage, body
+and hood reach at -travel. The arm's reach is read off its own outlines (not `arm_envelope`'s
+boxes), so the sizing's simplification is checked too."""
 
 from __future__ import annotations
 

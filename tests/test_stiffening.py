@@ -107,26 +107,27 @@ def _lifted(arm, b) -> bool:
 
 def test_over_the_tongue_the_box_and_foot_run_on_lifted_off_the_plate():
     """On the iPhone 13 the tongue's keep-out lies on the camera's side of the back web: the
-    back box and foot stand on the plate up to it and run on to the wedge line a lift off the
-    plate over its strip (the tongue bends out into that gap); from the bed face to the
-    keep-out the box stands on the plate to the wedge line too."""
+    back box and foot stand on the plate up to it and run on to the wedge line, over its strip
+    a lift off the plate (the tongue bends out into that gap), on the plate either side of it
+    (the gap opens toward the camera only: no tunnel)."""
     d = resolve(load_profile(ROOT / "phones" / "apple_iphone_13.yaml"))
     dims = resolve_dims(d)
     c, arm = dims.cradle, dims.arms["back"]
     centre = d.cameras["back"].centre_mm
     (keep,) = seat_keep_out(c.seat, "back")
     wedge = centre[1] + arm.y_wedge_mm - RAIL_BOX_CLEARANCE_MM
-    for parts, filled in ((_mine(c.rail_boxes, arm), True), (_mine(c.rail_feet, arm), False)):
+    for parts in (_mine(c.rail_boxes, arm), _mine(c.rail_feet, arm)):
         over = [b for b in parts if _overlap((b.lo[0], b.lo[1], b.hi[0], b.hi[1]), keep)]
         assert over and all(_lifted(arm, b) for b in over)
-        assert max(b.hi[1] for b in over) == pytest.approx(wedge)
+        for b in over:
+            assert (b.lo[0], b.hi[0], b.hi[1]) == pytest.approx((keep[0], keep[2], wedge))
         on_plate = [b for b in parts if not _lifted(arm, b)]
         assert min(b.hi[1] for b in on_plate) == pytest.approx(keep[1])
-        full = [b for b in on_plate if b.hi[1] == pytest.approx(wedge)]
-        # the box from the bed face up to the keep-out's strip (printed before it)
-        assert bool(full) == filled
-        assert all(min(abs(b.lo[0] - keep[0]), abs(b.hi[0] - keep[0])) < 1e-9 for b in full)
-    # without the lift the keep-out cut both short (7.2 of 10.7 mm along y)
+        past = [b for b in on_plate if b.hi[1] == pytest.approx(wedge)]
+        assert {b.lo[1] for b in past} == {keep[1]}
+        assert min(b.hi[0] for b in past) == pytest.approx(keep[0])
+        assert max(b.lo[0] for b in past) >= keep[2] - 1e-9
+    # the keep-out cut both short (7.2 of 10.7 mm along y) before
     plain = [b for b in _mine(c.rail_boxes, arm) if not _overlap_y(b, keep[1], wedge)]
     assert len(plain) == 3
 
@@ -146,8 +147,12 @@ def test_a_keep_out_moves_the_foot_to_the_side_that_keeps_the_rail_root(sized):
     band = (lo[0] - 1, root_y1 + 0.5, hi[0] + 1, hi[1] + 1)
     clipped = rail_foot(arm, -dims.cradle.length_mm, centre, [band])
     on_plate = [b for b in clipped if not _lifted(arm, b)]
-    assert on_plate and all(b.hi[1] <= band[1] + 1e-9 for b in on_plate)
-    assert all(b.lo[1] == pytest.approx(lo[1]) for b in on_plate)
+    assert on_plate and not any(
+        _overlap((b.lo[0], b.lo[1], b.hi[0], b.hi[1]), band) for b in on_plate
+    )
+    # from the open end, or (beside the keep-out) on from where it cut the foot short
+    assert {round(b.lo[1], 6) for b in on_plate} <= {round(lo[1], 6), round(band[1], 6)}
+    assert min(b.lo[1] for b in on_plate) == pytest.approx(lo[1])
 
 
 def test_the_web_is_the_head_less_its_shoulders_and_the_slot_still_seats(sized):

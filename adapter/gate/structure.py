@@ -29,20 +29,18 @@ well below that; 10 MPa leaves a factor of 5 (issue 11)."""
 STRESS_BLOCKING = True
 """Whether a failed `structure.stress` rejects the build: on, every library phone's peak stress
 is under 6 MPa (bench/RESULTS.md), with the limit at 10."""
-STRUCTURE_BLOCKING = False
-"""Whether a failed `structure.mirror_tilt` rejects the build. Off, for the reason in
-`ADVISORY_REASON`: modelled honestly at the 3 mm pitch (no phone coarser, `MAX_ELEMENTS`), the
-whole rig tilts the library phones' mirrors 0.035-0.066 deg under its weight plus 2 N at each
-tip (the Mi A2 passes; with the plate doublers the Pixel 8 and the S23 are at 0.050-0.051, the
-Mi A2 optimized's front 0.051; the iPhones' and the Pixel 7's backs, 0.059-0.066, are their
-back rail, its box and the back arm: docs/structure.md). Under their own weight alone they stay
-under 0.01 deg and every phone passes the stress limit. Turn this on (this line alone: the
-weak-cradle test in tests/test_structure_gate.py holds either way) once every library phone
-passes at `PITCH_MM`."""
+STRUCTURE_BLOCKING = True
+"""Whether a failed `structure.mirror_tilt` rejects the build. On: modelled honestly at the 3 mm
+pitch (no phone coarser, `MAX_ELEMENTS`), every library phone's mirrors tilt 0.030-0.048 deg
+under the rig's weight plus 2 N at each tip (the Pixel 8's back the highest; under 0.01 deg
+under their own weight alone: docs/structure.md), so a layout that tilts a mirror past the
+limit is rejected like any other failed check (the weak-cradle test in
+tests/test_structure_gate.py). Turned off, the check is reported as advisory with
+`ADVISORY_REASON`."""
 ADVISORY_REASON = (
-    "advisory until every library phone passes at the 3 mm pitch: the whole rig tilts "
-    "0.035-0.066 deg under its weight plus the 2 N tip loads (under 0.01 deg under its own "
-    "weight) (docs/structure.md)"
+    "advisory (STRUCTURE_BLOCKING off): every library phone passes at the 3 mm pitch, the "
+    "whole rig tilting 0.030-0.048 deg under its weight plus the 2 N tip loads "
+    "(docs/structure.md)"
 )
 """Why the tilt check does not block, shown in its detail while `STRUCTURE_BLOCKING` is off."""
 

@@ -154,6 +154,7 @@ def rail_foot(
     y_k = [open_end_y_mm - centre_mm[1], arm.y_wedge_mm - RAIL_FOOT_CLEARANCE_MM]
     full = tuple(y_k)
     root = (arm.rail_y_mm[0], arm.rail_y_mm[1])
+    band: list[float] = []  # |X_K| toward the bed of the keep-outs that cut it short
     for x0, y0, x1, y1 in keep_out:
         xs = sorted(centre_mm[0] + arm.sign * x for x in (arm.web_x_end_mm, -wd * hx))
         ys = (centre_mm[1] + y_k[0], centre_mm[1] + y_k[1])
@@ -166,6 +167,8 @@ def rail_foot(
             return (min(span[1], root[1]) - max(span[0], root[0]), span[1] - span[0])
 
         y_k = list(max((below, above), key=kept))
+        if y_k[1] < ys[1] - centre_mm[1] - 1e-9:
+            band += [wd * arm.sign * (x - centre_mm[0]) for x in (x0, x1)]
     if y_k[1] - y_k[0] < RAIL_FOOT_MIN_HEIGHT_MM:
         return []
     numbers = _lowest_number_mm(arm)
@@ -178,14 +181,37 @@ def rail_foot(
         if low - (z0 + CUTTER_OVERLAP_MM) >= RAIL_FOOT_MIN_HEIGHT_MM:
             spans.append(((edge, -wd * hx), low))
     pieces = [(x_k, tuple(y_k), (z0, top)) for x_k, top in spans]
-    if y_k[0] == full[0] and y_k[1] < full[1] - 1e-9:  # cut short on the camera's side
-        lift = z0 + KEEP_OUT_LIFT_MM  # over the keep-out, off the plate (module docstring)
-        pieces += [
-            (x_k, (y_k[1], full[1]), (lift, top))
-            for x_k, top in spans
-            if top - lift >= RAIL_FOOT_MIN_HEIGHT_MM
-        ]
+    if y_k[0] == full[0] and y_k[1] < full[1] - 1e-9 and band:  # cut short on the camera's side
+        for x_k, top in spans:
+            pieces += _past_keep_out(wd, x_k, (min(band), max(band)), (y_k[1], full[1]), (z0, top))
     return [_k_box(arm, *piece) for piece in pieces]
+
+
+def _past_keep_out(
+    wd: float,
+    x_k: tuple[float, float],
+    band: tuple[float, float],
+    y_k: tuple[float, float],
+    z_k: tuple[float, float],
+) -> list[tuple[tuple[float, float], tuple[float, float], tuple[float, float]]]:
+    """The K boxes that carry a box or foot over `y_k` past where a keep-out on the camera's
+    side of the web cut it short: over the keep-out's strip (`band`, |X_K| toward the bed face,
+    `wd` the web's direction) `KEEP_OUT_LIFT_MM` off the plate, on the plate beside it (from
+    the bed face it is printed before the strip; past it the step down is a bridge of the
+    lift's height, which the fabrication notes allow to about 25 mm). The gap so left opens
+    toward the camera only: no tunnel, the genus is unchanged."""
+    u0, u1 = sorted(wd * x for x in x_k)
+    out = []
+    lifted = (max(u0, band[0]), min(u1, band[1]))
+    if (
+        lifted[1] > lifted[0] + 1e-6
+        and z_k[1] - (z_k[0] + KEEP_OUT_LIFT_MM) >= RAIL_FOOT_MIN_HEIGHT_MM
+    ):
+        out.append((lifted, y_k, (z_k[0] + KEEP_OUT_LIFT_MM, z_k[1])))
+    for side in ((u0, min(u1, band[0])), (max(u0, band[1]), u1)):
+        if side[1] > side[0] + 1e-6:
+            out.append((side, y_k, z_k))
+    return [((wd * a, wd * b), y, z) for (a, b), y, z in out]
 
 
 def _k_box(arm: ArmDims, xr, yr, zr) -> Box3:
@@ -232,7 +258,7 @@ def rail_box(
     yc = (arm.rail_y_mm[0] + arm.rail_y_mm[1]) / 2
     web_y0 = yc - arm.web_half_y_mm
     xs = sorted(centre_mm[0] + arm.sign * x for x in x_k)
-    y1_full, far = y1, 0.0  # far: |X_K| of the bed side of the keep-outs the box runs over
+    y1_full, band = y1, []  # band: |X_K| toward the bed of the keep-outs it runs over
     for r in keep_out:  # the box keeps to the web's side of a keep-out on its footprint
         if r[2] <= xs[0] or r[0] >= xs[1] or r[3] <= centre_mm[1] + y0:
             continue
@@ -247,7 +273,7 @@ def rail_box(
             arm.web_thin_half_y_mm > 0 and r[1] >= centre_mm[1] + yc + arm.web_thin_half_y_mm
         ):  # on the camera's side of the web: lifted over it (below)
             y1 = min(y1, r[1] - centre_mm[1])
-            far = max([far] + [wd * arm.sign * (x - centre_mm[0]) for x in (r[0], r[2])])
+            band += [wd * arm.sign * (x - centre_mm[0]) for x in (r[0], r[2])]
         else:
             return []
     if abs(x_k[1] - x_k[0]) < 2 * t or y1 - y0 < 2 * t or y1 <= web_y0:
@@ -257,13 +283,8 @@ def rail_box(
         pieces.append((x_k, (y0, y1), z_k))
     else:
         pieces += [(x_k, (y0, y0 + t), z_k), (x_k, (web_y0, y1), z_k)]
-    if y1 < y1_full - 1e-9:
-        # over the keep-out the web's thickening runs on to the wedge line a lift off the plate;
-        # from the bed face to the keep-out it stands on the plate (printed before the
-        # keep-out's strip, so the lifted part above it rests on it: no bridge)
-        pieces.append((x_k, (y1, y1_full), (z_k[0] + KEEP_OUT_LIFT_MM, z_k[1])))
-        if abs(x_k[1]) - far >= t:
-            pieces.append(((wd * far, x_k[1]), (y1, y1_full), z_k))
+    if y1 < y1_full - 1e-9 and band:  # the web's thickening runs on to the wedge line
+        pieces += _past_keep_out(wd, x_k, (min(band), max(band)), (y1, y1_full), z_k)
     return [_k_box(arm, *piece) for piece in pieces]
 
 
