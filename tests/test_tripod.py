@@ -70,7 +70,7 @@ def test_the_socket_sits_under_the_estimated_centre_and_the_mesh_agrees(built):
     r = com - t.socket_mm
     assert np.linalg.norm(r - (r @ t.up_vec) * t.up_vec) < 1.0
     total, offset, moment = balance(t, rig_masses(built))
-    assert 200 < total < 320  # a 166 g phone, about 50 g of PLA, the glass and the nut
+    assert 200 < total < 360  # a 166 g phone, about 134 g of PLA, the glass and the nut
     assert offset < 5.0
     assert moment == pytest.approx(total * 1e-3 * 9.81 * offset * 1e-3)
 
