@@ -27,7 +27,12 @@ from adapter.sizing.arm import ArmDims
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.cradle import Box3
 from adapter.sizing.plate_cuts import RELIEF_MARGIN_MM
-from adapter.sizing.seat import TONGUE_EDGE_MARGIN_MM, PhoneSeat
+from adapter.sizing.seat import (
+    PRELOAD_INTERFERENCE_MM,
+    THICKNESS_TOLERANCE_MM,
+    TONGUE_EDGE_MARGIN_MM,
+    PhoneSeat,
+)
 from adapter.sizing.slider import SCALE_FONT_MM, SCALE_MAJOR_MM
 
 SCALE_GLYPH_ADVANCE_PER_HEIGHT = 1.0
@@ -43,12 +48,30 @@ face and its wedge face): the scale's lowest line, read against the carriage's l
 in sight, and a clearance-sized gap would fuse when printed (fabrication notes)."""
 RAIL_FOOT_MIN_HEIGHT_MM = 1.0
 """A foot lower than this above the plate adds nothing worth a feature: none is made."""
+KEEP_OUT_LIFT_MM = PRELOAD_INTERFERENCE_MM + THICKNESS_TOLERANCE_MM + RAIL_FOOT_CLEARANCE_MM
+"""Height above the plate's outer face at which a rail's box and foot run on over a keep-out
+on the camera's side of the web (the spring tongue and its slot): the tongue's largest outward
+deflection (interference + tolerance) plus a clearance a printed gap keeps open. On the iPhone
+13 the tongue's keep-out cut the back box and foot to 7.2 of 10.7 mm along y; made rigid in the
+model the box alone took the back mirror 0.054 -> 0.034 deg."""
 
 
 def seat_keep_out(seat: PhoneSeat, name: CameraName) -> list[Rect]:
     """What the foot on `name`'s plate must keep off (phone frame, margins included): on the
     back plate the spring tongue and its slot (the foot would stiffen the spring away), on the
     front plate the screen relief (the foot stands on plate the relief takes away)."""
+    out = tongue_keep_out(seat, name)
+    r = seat.relief
+    if name == "front" and r is not None:
+        m = RELIEF_MARGIN_MM
+        out.append((r.x_mm[0] - m, -1e9, r.x_mm[1] + m, r.y_top_mm + m))
+    return out
+
+
+def tongue_keep_out(seat: PhoneSeat, name: CameraName) -> list[Rect]:
+    """The spring tongue and its slot on `name`'s plate (phone frame, margins included; none on
+    the front plate): the tongue bends out of the plate, so a part may pass over it
+    `KEEP_OUT_LIFT_MM` off the plate."""
     out = []
     t = seat.tongue
     if name == "back" and t is not None:
@@ -66,10 +89,6 @@ def seat_keep_out(seat: PhoneSeat, name: CameraName) -> list[Rect]:
                 ys[1] + half * abs(ux) + m,
             )
         )
-    r = seat.relief
-    if name == "front" and r is not None:
-        m = RELIEF_MARGIN_MM
-        out.append((r.x_mm[0] - m, -1e9, r.x_mm[1] + m, r.y_top_mm + m))
     return out
 
 
@@ -133,7 +152,9 @@ def rail_foot(
     if z1 - (z0 + CUTTER_OVERLAP_MM) < RAIL_FOOT_MIN_HEIGHT_MM:
         return []
     y_k = [open_end_y_mm - centre_mm[1], arm.y_wedge_mm - RAIL_FOOT_CLEARANCE_MM]
+    full = tuple(y_k)
     root = (arm.rail_y_mm[0], arm.rail_y_mm[1])
+    band: list[float] = []  # |X_K| toward the bed of the keep-outs that cut it short
     for x0, y0, x1, y1 in keep_out:
         xs = sorted(centre_mm[0] + arm.sign * x for x in (arm.web_x_end_mm, -wd * hx))
         ys = (centre_mm[1] + y_k[0], centre_mm[1] + y_k[1])
@@ -146,6 +167,8 @@ def rail_foot(
             return (min(span[1], root[1]) - max(span[0], root[0]), span[1] - span[0])
 
         y_k = list(max((below, above), key=kept))
+        if y_k[1] < ys[1] - centre_mm[1] - 1e-9:
+            band += [wd * arm.sign * (x - centre_mm[0]) for x in (x0, x1)]
     if y_k[1] - y_k[0] < RAIL_FOOT_MIN_HEIGHT_MM:
         return []
     numbers = _lowest_number_mm(arm)
@@ -157,13 +180,46 @@ def rail_foot(
         low = numbers[0] - RAIL_FOOT_CLEARANCE_MM
         if low - (z0 + CUTTER_OVERLAP_MM) >= RAIL_FOOT_MIN_HEIGHT_MM:
             spans.append(((edge, -wd * hx), low))
+    pieces = [(x_k, tuple(y_k), (z0, top)) for x_k, top in spans]
+    if y_k[0] == full[0] and y_k[1] < full[1] - 1e-9 and band:  # cut short on the camera's side
+        for x_k, top in spans:
+            pieces += _past_keep_out(wd, x_k, (min(band), max(band)), (y_k[1], full[1]), (z0, top))
+    return [_k_box(arm, *piece) for piece in pieces]
+
+
+def _past_keep_out(
+    wd: float,
+    x_k: tuple[float, float],
+    band: tuple[float, float],
+    y_k: tuple[float, float],
+    z_k: tuple[float, float],
+) -> list[tuple[tuple[float, float], tuple[float, float], tuple[float, float]]]:
+    """The K boxes that carry a box or foot over `y_k` past where a keep-out on the camera's
+    side of the web cut it short: over the keep-out's strip (`band`, |X_K| toward the bed face,
+    `wd` the web's direction) `KEEP_OUT_LIFT_MM` off the plate, on the plate beside it (from
+    the bed face it is printed before the strip; past it the step down is a bridge of the
+    lift's height, which the fabrication notes allow to about 25 mm). The gap so left opens
+    toward the camera only: no tunnel, the genus is unchanged."""
+    u0, u1 = sorted(wd * x for x in x_k)
     out = []
-    for x_k, top in spans:
-        corners = np.array([(x, y, z, 1.0) for x in x_k for y in y_k for z in (z0, top)])
-        p = (arm.k2phone @ corners.T).T[:, :3]
-        lo, hi = p.min(axis=0), p.max(axis=0)
-        out.append(Box3(tuple(float(v) for v in lo), tuple(float(v) for v in hi)))  # type: ignore[arg-type]
-    return out
+    lifted = (max(u0, band[0]), min(u1, band[1]))
+    if (
+        lifted[1] > lifted[0] + 1e-6
+        and z_k[1] - (z_k[0] + KEEP_OUT_LIFT_MM) >= RAIL_FOOT_MIN_HEIGHT_MM
+    ):
+        out.append((lifted, y_k, (z_k[0] + KEEP_OUT_LIFT_MM, z_k[1])))
+    for side in ((u0, min(u1, band[0])), (max(u0, band[1]), u1)):
+        if side[1] > side[0] + 1e-6:
+            out.append((side, y_k, z_k))
+    return [((wd * a, wd * b), y, z) for (a, b), y, z in out]
+
+
+def _k_box(arm: ArmDims, xr, yr, zr) -> Box3:
+    """The phone-frame box round the K box `xr` x `yr` x `zr` (each a pair, mm)."""
+    corners = np.array([(x, y, z, 1.0) for x in xr for y in yr for z in zr])
+    p = (arm.k2phone @ corners.T).T[:, :3]
+    lo, hi = p.min(axis=0), p.max(axis=0)
+    return Box3(tuple(float(v) for v in lo), tuple(float(v) for v in hi))  # type: ignore[arg-type]
 
 
 RAIL_BOX_CLEARANCE_MM = 1.0
@@ -202,17 +258,22 @@ def rail_box(
     yc = (arm.rail_y_mm[0] + arm.rail_y_mm[1]) / 2
     web_y0 = yc - arm.web_half_y_mm
     xs = sorted(centre_mm[0] + arm.sign * x for x in x_k)
+    y1_full, band = y1, []  # band: |X_K| toward the bed of the keep-outs it runs over
     for r in keep_out:  # the box keeps to the web's side of a keep-out on its footprint
         if r[2] <= xs[0] or r[0] >= xs[1] or r[3] <= centre_mm[1] + y0:
             continue
         if r[1] >= centre_mm[1] + y1:
             continue
-        if r[3] <= centre_mm[1] + web_y0:  # on the open end's side of the web
-            y0 = r[3] - centre_mm[1]
+        if r[3] <= centre_mm[1] + web_y0 or (
+            arm.web_thin_half_y_mm > 0 and r[3] <= centre_mm[1] + yc - arm.web_thin_half_y_mm
+        ):  # on the open end's side of the web (of its thin part: `thick_web` keeps the thick
+            # part by the head short of a keep-out on the web's strip)
+            y0 = max(y0, r[3] - centre_mm[1])
         elif r[1] >= centre_mm[1] + yc + arm.web_half_y_mm or (
             arm.web_thin_half_y_mm > 0 and r[1] >= centre_mm[1] + yc + arm.web_thin_half_y_mm
-        ):  # on the camera's side of the web
-            y1 = r[1] - centre_mm[1]
+        ):  # on the camera's side of the web: lifted over it (below)
+            y1 = min(y1, r[1] - centre_mm[1])
+            band += [wd * arm.sign * (x - centre_mm[0]) for x in (r[0], r[2])]
         else:
             return []
     if abs(x_k[1] - x_k[0]) < 2 * t or y1 - y0 < 2 * t or y1 <= web_y0:
@@ -222,13 +283,9 @@ def rail_box(
         pieces.append((x_k, (y0, y1), z_k))
     else:
         pieces += [(x_k, (y0, y0 + t), z_k), (x_k, (web_y0, y1), z_k)]
-    out = []
-    for xr, yr, zr in pieces:
-        corners = np.array([(x, y, z, 1.0) for x in xr for y in yr for z in zr])
-        p = (arm.k2phone @ corners.T).T[:, :3]
-        lo, hi = p.min(axis=0), p.max(axis=0)
-        out.append(Box3(tuple(float(v) for v in lo), tuple(float(v) for v in hi)))  # type: ignore[arg-type]
-    return out
+    if y1 < y1_full - 1e-9 and band:  # the web's thickening runs on to the wedge line
+        pieces += _past_keep_out(wd, x_k, (min(band), max(band)), (y1, y1_full), z_k)
+    return [_k_box(arm, *piece) for piece in pieces]
 
 
 WALL_RIB_END_HEIGHT_MM = 4.0
