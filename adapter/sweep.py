@@ -18,7 +18,17 @@ import yaml
 from adapter.errors import CheckFailed, ProfileError
 from adapter.sweep_profiles import random_profile
 
-CHECK_PREFIXES = ("geometry.", "optics.", "assembly.", "occlusion.", "print.")
+CHECK_PREFIXES = (
+    "geometry.",
+    "optics.",
+    "assembly.",
+    "occlusion.",
+    "print.",
+    "slider.",
+    "structure.",
+)
+"""The gate's check families: a `CheckFailed` line starting with one is a named refusal
+(tests/test_sweep.py checks every check of a real gate is in one)."""
 
 
 @dataclass(frozen=True)

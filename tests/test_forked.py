@@ -198,12 +198,17 @@ def test_a_stop_signal_during_a_fork_waits_for_its_end_and_is_raised_here():
     if not hasattr(signal, "pthread_sigmask"):
         pytest.skip("no pthread_sigmask on this platform")
     raised_inside = False
-    with pytest.raises(KeyboardInterrupt), signals_held():
-        try:
-            os.kill(os.getpid(), signal.SIGINT)
-            time.sleep(0.05)
-        except KeyboardInterrupt:
-            raised_inside = True
+    # Python's own Ctrl-C handler, whatever an earlier test's command installed
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt), signals_held():
+            try:
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(0.05)
+            except KeyboardInterrupt:
+                raised_inside = True
+    finally:
+        signal.signal(signal.SIGINT, before)
     assert not raised_inside
     assert not set(STOP_SIGNALS) & signal.pthread_sigmask(signal.SIG_BLOCK, [])
 

@@ -7,7 +7,7 @@ import os
 
 import pytest
 
-from adapter.sweep import sweep
+from adapter.sweep import CHECK_PREFIXES, sweep
 
 pytestmark = pytest.mark.cad  # every sweep profile is built, gated and exported
 
@@ -23,6 +23,15 @@ def _assert_sound(outcomes):
         assert o.kind in ("pass", "gate", "refused")
         if o.kind != "pass":
             assert o.reasons
+
+
+def test_every_check_of_the_gate_is_a_named_refusal_to_the_sweep(mi_a2):
+    """A blocking check failing in a sweep profile is the gate's refusal, not an error of ours:
+    every check the gate makes (and the structure checks, blocking since issue 11) is in a
+    family the sweep knows."""
+    names = [c.name for c in mi_a2.gate.checks]
+    assert any(n.startswith("structure.") for n in names)
+    assert [n for n in names if not n.startswith(CHECK_PREFIXES)] == []
 
 
 def test_sweep_sample(tmp_path):
