@@ -22,6 +22,7 @@ import multiprocessing
 import os
 import pickle
 import signal
+import threading
 import time
 import traceback
 from collections.abc import Callable
@@ -38,17 +39,26 @@ goes on as if it had not been stopped."""
 
 @contextmanager
 def signals_held():
-    """Block `STOP_SIGNALS` in this thread for the block's duration: one sent meanwhile stays
-    pending and is delivered (so raised here, as KeyboardInterrupt for SIGINT) when the block
-    ends. A no-op where the platform has no pthread_sigmask. Raises nothing itself."""
-    if not hasattr(signal, "pthread_sigmask"):
+    """For the block's duration, `STOP_SIGNALS` are only noted (a handler that records them),
+    then each noted one is raised again here when the block ends, to the handler that was in
+    place (KeyboardInterrupt for SIGINT). Python runs signal handlers in the main thread
+    whichever thread the kernel gave the signal to, so this holds in a process with threads
+    (OCCT's pool, BLAS), where a blocked signal mask would not. Outside the main thread (no
+    handlers can be set there) it does nothing. Raises nothing itself."""
+    if threading.current_thread() is not threading.main_thread():
         yield
         return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, STOP_SIGNALS)
+    noted: list[int] = []
+    before = {
+        s: signal.signal(s, lambda signum, _frame: noted.append(signum)) for s in STOP_SIGNALS
+    }
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        for s, handler in before.items():
+            signal.signal(s, handler)
+        for s in dict.fromkeys(noted):
+            signal.raise_signal(s)
 
 
 def freeze_inherited() -> None:
@@ -79,8 +89,7 @@ def die_with_parent(parent_pid: int) -> None:
     if os.getppid() != parent_pid:
         os._exit(1)
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    if hasattr(signal, "pthread_sigmask"):  # forked under `signals_held`: take them again
-        signal.pthread_sigmask(signal.SIG_UNBLOCK, STOP_SIGNALS)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # forked under `signals_held`'s handler
     devnull = os.open(os.devnull, os.O_RDWR)
     for fd in (0, 1, 2):
         os.dup2(devnull, fd)

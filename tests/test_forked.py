@@ -7,6 +7,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import numpy as np
@@ -194,10 +195,12 @@ def test_a_fork_freezes_in_the_child_only_and_the_build_can_still_free_its_cycle
 
 def test_a_stop_signal_during_a_fork_waits_for_its_end_and_is_raised_here():
     """A Ctrl-C landing while a child is forked is held back, then raised in the caller (not in
-    an at-fork hook, where Python would print it and go on)."""
-    if not hasattr(signal, "pthread_sigmask"):
-        pytest.skip("no pthread_sigmask on this platform")
+    an at-fork hook, where Python would print it and go on), also with other threads running
+    (the kernel may hand the signal to any of them)."""
     raised_inside = False
+    stop = threading.Event()
+    other = threading.Thread(target=stop.wait)
+    other.start()
     # Python's own Ctrl-C handler, whatever an earlier test's command installed
     before = signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
@@ -209,16 +212,18 @@ def test_a_stop_signal_during_a_fork_waits_for_its_end_and_is_raised_here():
                 raised_inside = True
     finally:
         signal.signal(signal.SIGINT, before)
+        stop.set()
+        other.join()
     assert not raised_inside
-    assert not set(STOP_SIGNALS) & signal.pthread_sigmask(signal.SIG_BLOCK, [])
 
 
-def _blocked_stop_signals() -> list[int]:
-    return sorted(int(s) for s in set(STOP_SIGNALS) & signal.pthread_sigmask(signal.SIG_BLOCK, []))
+def _child_signal_state() -> tuple[bool, bool]:
+    blocked = set(STOP_SIGNALS) & signal.pthread_sigmask(signal.SIG_BLOCK, [])
+    return bool(blocked), signal.getsignal(signal.SIGTERM) == signal.SIG_DFL
 
 
 @pytest.mark.skipif(not can_fork(), reason="the platform does not fork")
 def test_a_forked_child_takes_the_stop_signals_again():
-    """The child is forked with the stop signals held: it must not keep them blocked (a
-    SIGTERM would never end it)."""
-    assert Forked(_blocked_stop_signals, in_child=True).result() == []
+    """The child is forked under `signals_held`'s noting handler: it must not keep it (a SIGTERM
+    would never end it) nor have the signals blocked."""
+    assert Forked(_child_signal_state, in_child=True).result() == (False, True)
