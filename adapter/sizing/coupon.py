@@ -7,6 +7,7 @@ Frames: the phone frame (mm) for the cradle slice, the mirror frame for the pock
 
 from __future__ import annotations
 
+from adapter.sizing.openings import Openings
 from adapter.sizing.parts import CUTTER_OVERLAP_MM, MIN_CARRIAGE_LENGTH_FACTOR, ArmDims, PartDims
 
 WINDOW_BELOW_MM_FACTOR = 0.5
@@ -90,50 +91,41 @@ def cradle_end_genus(dims: PartDims, y0_mm: float) -> int:
     cut face is one opening (`cut`); a window, keep-out cut or view cut-back reaching below
     `y0_mm` runs into it."""
     c = dims.cradle
-    parent: dict[str, str] = {"cut": "cut"}
-
-    def find(k: str) -> str:
-        while parent[k] != k:
-            k = parent[k]
-        return k
-
-    def union(a: str, b: str) -> None:
-        parent[find(a)] = find(b)
+    openings = Openings("cut")
 
     steps = {f"step-{i}": v for i, v in enumerate(c.view_cuts)}
     for key, v in steps.items():
-        parent[key] = key
+        openings.add(key)
         if v.y_start_mm <= y0_mm:
-            union(key, "cut")
+            openings.union(key, "cut")
     for n, w in c.windows.items():
         if w.hi[1] <= y0_mm:
             continue
         key = f"window-{n}"
-        parent[key] = key
+        openings.add(key)
         if w.lo[1] <= y0_mm:
-            union(key, "cut")
+            openings.union(key, "cut")
         for s_key, v in steps.items():
             if v.y_start_mm < w.hi[1] and v.sign * w.hi[2] > 0:  # the step takes it in
-                union(key, s_key)
+                openings.union(key, s_key)
     # a link strip of plate parts a side notch from that plate's cut-back (`plate_cuts`)
     strips = {(dims.arms[st.camera].sign, st.side) for st in c.seat.strips}
     for i, cut in enumerate(c.keep_out_cuts):
         if cut.hi[1] <= y0_mm:
             continue
         key = f"keep-out-{i}"
-        parent[key] = key
+        openings.add(key)
         if cut.lo[1] <= y0_mm:
-            union(key, "cut")
+            openings.union(key, "cut")
         side = max(abs(cut.lo[0]), abs(cut.hi[0])) > c.inner_half_x_mm  # in a side wall
         sx = 1.0 if cut.lo[0] + cut.hi[0] > 0 else -1.0
         for s_key, v in steps.items():
             if side and (v.sign, sx) in strips:
                 continue
             if cut.hi[1] > v.y_start_mm:  # nothing above it there: one opening with the step
-                union(key, s_key)
-    openings = {find(k) for k in parent}
+                openings.union(key, s_key)
     clamp = c.clamp.genus if c.clamp_y_mm > y0_mm else 0
-    return len(openings) - 1 + clamp + _tongue_genus(c.seat.tongue, y0_mm)
+    return openings.count() - 1 + clamp + _tongue_genus(c.seat.tongue, y0_mm)
 
 
 def _tongue_genus(tongue, y0_mm: float) -> int:

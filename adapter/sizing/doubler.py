@@ -30,7 +30,7 @@ from adapter.design import CameraName, ResolvedDesign
 from adapter.sizing.arm import ArmDims, bundle_section_bbox
 from adapter.sizing.base import CUTTER_OVERLAP_MM
 from adapter.sizing.cradle import Box3, view_cut_start, view_floor_lines
-from adapter.sizing.stiffening import KEEP_OUT_LIFT_MM, RAIL_BOX_CLEARANCE_MM, Rect
+from adapter.sizing.stiffening import KEEP_OUT_LIFT_MM, RAIL_BOX_CLEARANCE_MM, Rect, prism_bounds
 
 PLATE_DOUBLER_HEIGHT_MM = 6.0
 """Most a doubler stands above its plate's outer face: a 2 mm plate with 6 mm on it is about
@@ -60,9 +60,7 @@ class PlateDoubler:
     yz_mm: tuple[tuple[float, float], ...]
 
     def bounds(self) -> Box3:
-        ys = [p[0] for p in self.yz_mm]
-        zs = [p[1] for p in self.yz_mm]
-        return Box3((self.x_mm[0], min(ys), min(zs)), (self.x_mm[1], max(ys), max(zs)))
+        return prism_bounds(self.x_mm, self.yz_mm)
 
 
 def _overlaps(a: tuple[float, float], b: tuple[float, float]) -> bool:

@@ -55,6 +55,7 @@ from adapter.sizing.cradle import (  # noqa: F401  (re-exported)
 from adapter.sizing.doubler import plate_doublers
 from adapter.sizing.label import label_dims
 from adapter.sizing.mount import check_mount
+from adapter.sizing.openings import Openings
 from adapter.sizing.plate_cuts import link_strips, screen_relief
 from adapter.sizing.seat import (
     LEAD_IN_MM,
@@ -249,15 +250,7 @@ def resolve_dims(
         raise _fail(d, *_too_long(by_camera, length))
 
     # openings of the cavity, merged where they meet: genus = openings - 1 (+ the clamp's)
-    parent: dict[str, str] = {"rim": "rim"}
-
-    def find(k: str) -> str:
-        while parent[k] != k:
-            k = parent[k]
-        return k
-
-    def union(a: str, b: str) -> None:
-        parent[find(a)] = find(b)
+    openings = Openings("rim")
 
     recesses, windows = [], {}
     for n in CAMERA_NAMES:
@@ -277,11 +270,11 @@ def resolve_dims(
             raise _fail(d, f"cameras.{n}", f"the {n} camera's window reaches under its rail")
         zs = sorted((inner_face - s * ov, s * (half_z + plate_t[n] + ov)))
         windows[n] = Box3((x0, y0, zs[0]), (x1, y1, zs[1]))
-        parent[f"window-{n}"] = f"window-{n}"
+        openings.add(f"window-{n}")
         if n in steps:
-            parent[f"step-{n}"] = f"step-{n}"
+            openings.add(f"step-{n}")
             if merged_window[n]:
-                union(f"window-{n}", f"step-{n}")
+                openings.union(f"window-{n}", f"step-{n}")
         if cam.bump is not None and cam.bump.centre_mm[1] + cam.bump.size_y_mm / 2 + c > -length:
             b = cam.bump
             z0, z1 = sorted((inner_face - s * ov, inner_face + s * (b.height_mm)))
@@ -305,11 +298,11 @@ def resolve_dims(
         if zone.edge in ("+x", "-x"):
             if b < -length:
                 continue
-            parent[key] = key
+            openings.add(key)
             sx = 1.0 if zone.edge == "+x" else -1.0
             if a < -length + w:
                 a = -length - ov  # runs out of the open end: a notch, no sliver
-                union(key, "rim")
+                openings.union(key, "rim")
             for n, cut in steps.items():
                 if b > cut.y_start_mm - ov:  # nothing above it there: one opening
                     b = max(b, cut.y_start_mm + ov)
@@ -322,9 +315,9 @@ def resolve_dims(
             a, b = max(a, -half_x + w), min(b, half_x - w)
             if b <= a:
                 continue
-            parent[key] = key
+            openings.add(key)
             for n in steps:  # a step opens the end wall's top above the cut
-                union(key, f"step-{n}")
+                openings.union(key, f"step-{n}")
             gaps.append(("end", a, b))
             # from deep enough to follow the wall round a rounded corner
             cuts.append(Box3((a, c - max(ov, r), z0), (b, outer_y + ov, z1)))
@@ -380,11 +373,10 @@ def resolve_dims(
     strip_sides = {(s.camera, s.side) for s in seat.strips}
     for key, n, sx in side_links:  # a link strip parts a side notch from its plate's cut-back
         if (n, sx) not in strip_sides:
-            union(key, f"step-{n}")
+            openings.union(key, f"step-{n}")
     if len(steps) == 2:
         check_end_attached(d, gaps, max(v.y_start_mm for v in steps.values()), outer_y, half_x)
-    openings = {find(k) for k in parent}
-    genus = len(openings) - 1 + clamp.genus + (seat.tongue is not None)
+    genus = openings.count() - 1 + clamp.genus + (seat.tongue is not None)
     inner_r = r + c if r > 0 else 0.0
     outer_r = inner_r + w if r > 0 else 0.0
     cradle = CradleDims(

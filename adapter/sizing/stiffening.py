@@ -331,6 +331,13 @@ def _span(yz: tuple[tuple[float, float], ...]) -> tuple[tuple[float, float], flo
     return (min(y for y, _ in yz), max(y for y, _ in yz)), min(z for _, z in yz)
 
 
+def prism_bounds(x_mm: tuple[float, float], yz_mm: tuple[tuple[float, float], ...]) -> Box3:
+    """The box round a prism along x over the (y, z) outline `yz_mm` (phone frame, mm)."""
+    ys = [p[0] for p in yz_mm]
+    zs = [p[1] for p in yz_mm]
+    return Box3((x_mm[0], min(ys), min(zs)), (x_mm[1], max(ys), max(zs)))
+
+
 @dataclass(frozen=True)
 class WallRib:
     """A rib standing on the datum side wall's top edge outside one plate (phone frame, mm):
@@ -341,9 +348,7 @@ class WallRib:
     yz_mm: tuple[tuple[float, float], ...]
 
     def bounds(self) -> Box3:
-        ys = [p[0] for p in self.yz_mm]
-        zs = [p[1] for p in self.yz_mm]
-        return Box3((self.x_mm[0], min(ys), min(zs)), (self.x_mm[1], max(ys), max(zs)))
+        return prism_bounds(self.x_mm, self.yz_mm)
 
 
 def wall_rib(
