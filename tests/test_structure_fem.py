@@ -355,7 +355,7 @@ def test_the_model_turns_numpy_huge_page_advice_off_and_back():
         pytest.skip("this numpy has no huge-page switch")
     seen = []
 
-    @memory.small_pages
+    @memory.small_pages()
     def probe(fail: bool) -> None:
         seen.append(switch(False))  # returns the setting it replaces
         if fail:

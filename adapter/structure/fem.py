@@ -178,7 +178,7 @@ def _dofs(mesh: VoxelMesh) -> np.ndarray:
     return (3 * mesh.elements[:, :, None] + np.arange(3)).reshape(-1, 24)
 
 
-@small_pages
+@small_pages()
 def stiffness(mesh: VoxelMesh, e_mpa: float, nu: float) -> sp.csr_matrix:
     """Global stiffness (3 n x 3 n, N/mm), assembled by node pairs: each element adds a 3x3
     block to each of its 64 (node, node) pairs, summed per pair and laid out as a
@@ -245,7 +245,7 @@ def rigid_body_modes(nodes_mm: np.ndarray) -> np.ndarray:
     return b.reshape(3 * n, 6)
 
 
-@small_pages
+@small_pages()
 def solve(
     k: sp.csr_matrix,
     loads: np.ndarray,
@@ -326,7 +326,7 @@ def frontal_factor(
     return frontal.FrontalCholesky(k, groups, tree.parent, dtype)
 
 
-@small_pages
+@small_pages()
 def von_mises_mpa(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np.ndarray:
     """Von Mises stress (MPa) per element and load case, (m, cases): the largest of its eight
     corners (a wall one cell thick bends about its centre, where the stress is zero; the
@@ -352,7 +352,7 @@ def _chunks(m: int, size: int = 2048) -> list[slice]:
     return [slice(i, min(i + size, m)) for i in range(0, m, size)]
 
 
-@small_pages
+@small_pages()
 def strain_energy(mesh: VoxelMesh, u: np.ndarray, e_mpa: float, nu: float) -> np.ndarray:
     """Strain energy (N mm) per element and load case, (m, cases): u_e' K_e u_e / 2, scaled by
     the fill as the stiffness is. Summed over the elements it is half the work of the loads."""

@@ -191,7 +191,7 @@ class FrontalCholesky:
     root's reach none at all) or not in postorder, or if a group is empty or repeats an
     unknown."""
 
-    @one_blas_thread
+    @one_blas_thread()
     def __init__(
         self,
         a: sp.spmatrix,
@@ -317,7 +317,7 @@ class FrontalCholesky:
             top = base + u2
         return most
 
-    @one_blas_thread
+    @one_blas_thread()
     def solve(self, b: np.ndarray) -> np.ndarray:
         """x with A_s x = b for b (n,) or (n, cases) over all of the matrix's n unknowns, in
         float64 (x is zero on the unknowns left out). A float32 factor's solution is refined

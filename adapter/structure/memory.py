@@ -3,19 +3,15 @@
 from __future__ import annotations
 
 import contextlib
-import functools
 from collections.abc import Callable, Iterator
-from typing import ParamSpec, TypeVar
 
 import numpy as np
 
-_P = ParamSpec("_P")
-_R = TypeVar("_R")
-
 
 @contextlib.contextmanager
-def _small_pages() -> Iterator[None]:
-    """numpy's transparent-huge-page advice off for the block, restored after. numpy advises
+def small_pages() -> Iterator[None]:
+    """numpy's transparent-huge-page advice off for the block (or the function decorated with
+    `@small_pages()`), restored after. numpy advises
     huge pages for every array over 4 MB; where the kernel must compact memory to give one
     (a busy machine), each first touch stalls: the model's fresh arrays (the factor, its
     update matrices, the element data) then cost 0.3-1.7 s of system time on top of 0.5 s
@@ -40,14 +36,3 @@ def hugepage_switch(numpy_module: object) -> Callable[[bool], bool] | None:
     if core is None:
         core = getattr(numpy_module, "core", None)
     return getattr(getattr(core, "multiarray", None), "_set_madvise_hugepage", None)
-
-
-def small_pages(fn: Callable[_P, _R]) -> Callable[_P, _R]:
-    """`fn` run inside `_small_pages`."""
-
-    @functools.wraps(fn)
-    def run(*args: _P.args, **kwargs: _P.kwargs) -> _R:
-        with _small_pages():
-            return fn(*args, **kwargs)
-
-    return run

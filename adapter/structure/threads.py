@@ -11,33 +11,17 @@ tests ran with OpenBLAS's default, up to 40 times slower on a loaded machine."""
 from __future__ import annotations
 
 import contextlib
-import functools
-from collections.abc import Callable, Iterator
-from typing import ParamSpec, TypeVar
+from collections.abc import Iterator
 
 from threadpoolctl import threadpool_limits
-
-_P = ParamSpec("_P")
-_R = TypeVar("_R")
 
 BLAS_THREADS = 1
 """BLAS threads inside the factor and its solves (the kernels are too small to share)."""
 
 
 @contextlib.contextmanager
-def _few_threads() -> Iterator[None]:
-    """The BLAS libraries loaded limited to `BLAS_THREADS` threads for the block, restored
-    after (also when it raises)."""
+def one_blas_thread() -> Iterator[None]:
+    """The BLAS libraries loaded limited to `BLAS_THREADS` threads for the block (or the
+    function decorated with `@one_blas_thread()`), restored after (also when it raises)."""
     with threadpool_limits(BLAS_THREADS, user_api="blas"):
         yield
-
-
-def one_blas_thread(fn: Callable[_P, _R]) -> Callable[_P, _R]:
-    """`fn` run inside `_few_threads`."""
-
-    @functools.wraps(fn)
-    def run(*args: _P.args, **kwargs: _P.kwargs) -> _R:
-        with _few_threads():
-            return fn(*args, **kwargs)
-
-    return run
